@@ -1,0 +1,9 @@
+//! Derivation and code generation for planar exoskeleton and biped dynamics.
+//!
+//! [`symbolic`] is the exact symbolic engine: expressions that are polynomials in velocities,
+//! accelerations, lengths, masses and inputs with trigonometric-polynomial coefficients in the
+//! angles, kept in a canonical form in which equality and the zero test are exact. The
+//! mechanics layer derives kinetic energy, Lagrange equations, mass matrices and contact
+//! reactions with it, and the emitter turns the results into Rust code.
+
+pub mod symbolic;

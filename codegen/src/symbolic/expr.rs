@@ -1,0 +1,586 @@
+//! Expressions in canonical form: construction, arithmetic and queries.
+//!
+//! An [`Expr`] is a sorted vector of [`Term`]s with distinct (monomial, trig factor) keys and
+//! non-zero coefficients. Every operation restores that invariant, so equality is structural
+//! and the zero test is `terms.is_empty()`. Addition merges two sorted vectors in `O(n + m)`;
+//! multiplication collects all pairwise products and sorts once.
+
+use std::iter::Sum;
+use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+use super::error::SymbolicError;
+use super::linear_form::LinearForm;
+use super::monomial::Monomial;
+use super::rational::Rational;
+use super::symbols::{SymbolId, SymbolKind, Symbols};
+use super::term::{Term, Trig, TrigFunction};
+
+/// The largest power [`Expr::pow`] accepts: `x^65536` is far beyond any model, and the bound
+/// keeps a typo such as `2^4000000000` from exhausting memory.
+pub const MAX_POWER: u32 = 1 << 16;
+
+/// An exact expression: a sum of `rational · monomial · trig factor` terms in canonical order.
+#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Expr {
+    terms: Vec<Term>,
+}
+
+impl Expr {
+    /// Zero.
+    pub fn zero() -> Self {
+        Self::default()
+    }
+
+    /// One.
+    pub fn one() -> Self {
+        Self::constant(Rational::one())
+    }
+
+    /// An integer constant.
+    pub fn integer(value: i64) -> Self {
+        Self::constant(Rational::integer(value))
+    }
+
+    /// The constant `numerator / denominator`.
+    pub fn rational(numerator: i64, denominator: i64) -> Result<Self, SymbolicError> {
+        Rational::new(numerator, denominator).map(Self::constant)
+    }
+
+    /// A decimal literal, exactly: `"0.45"` is `9/20` (see [`Rational::from_decimal`]).
+    pub fn from_decimal(literal: &str) -> Result<Self, SymbolicError> {
+        Rational::from_decimal(literal).map(Self::constant)
+    }
+
+    /// A rational constant.
+    pub fn constant(value: Rational) -> Self {
+        Self::single(value, Monomial::one(), Trig::One)
+    }
+
+    /// A symbol.
+    pub fn symbol(id: SymbolId) -> Self {
+        Self::single(Rational::one(), Monomial::atom(id), Trig::One)
+    }
+
+    /// `sin(angle)`.
+    pub fn sin_of(angle: &LinearForm) -> Self {
+        Self::trig(TrigFunction::Sin, angle)
+    }
+
+    /// `cos(angle)`.
+    pub fn cos_of(angle: &LinearForm) -> Self {
+        Self::trig(TrigFunction::Cos, angle)
+    }
+
+    /// `sin(self)`; `self` must be an angle (see [`Expr::as_linear_form`]). Angles with a
+    /// π offset are built as [`LinearForm`]s and passed to [`Expr::sin_of`].
+    pub fn sin(&self, symbols: &Symbols) -> Result<Self, SymbolicError> {
+        Ok(Self::sin_of(&self.angle_for("sin()", symbols)?))
+    }
+
+    /// `cos(self)`; `self` must be an angle (see [`Expr::as_linear_form`]).
+    pub fn cos(&self, symbols: &Symbols) -> Result<Self, SymbolicError> {
+        Ok(Self::cos_of(&self.angle_for("cos()", symbols)?))
+    }
+
+    /// The expression as a linear form: it must be `Σ rᵢ·aᵢ` with rational `rᵢ` and angle atoms
+    /// `aᵢ` (angle coordinates or parameters), without a constant term.
+    pub fn as_linear_form(&self, symbols: &Symbols) -> Result<LinearForm, SymbolicError> {
+        self.angle_for("a trig argument", symbols)
+    }
+
+    /// The product, or an error if an exponent would exceed
+    /// [`MAX_EXPONENT`](super::monomial::MAX_EXPONENT). The `*` operator panics in that case;
+    /// use this where exponents come from user input.
+    pub fn checked_mul(&self, other: &Expr) -> Result<Self, SymbolicError> {
+        let mut products = Vec::with_capacity(self.terms.len() * other.terms.len());
+        for left in &self.terms {
+            for right in &other.terms {
+                left.multiply_into(right, &mut products)?;
+            }
+        }
+        Ok(Self::from_terms(products))
+    }
+
+    /// `self^power` (`x^0 = 1`, also for `x = 0`).
+    pub fn pow(&self, power: u32) -> Result<Self, SymbolicError> {
+        if power > MAX_POWER {
+            return Err(SymbolicError::PowerTooLarge { power, limit: MAX_POWER });
+        }
+        let mut result = Expr::one();
+        let mut base = self.clone();
+        let mut remaining = power;
+        while remaining > 0 {
+            if remaining & 1 == 1 {
+                result = result.checked_mul(&base)?;
+            }
+            remaining >>= 1;
+            if remaining > 0 {
+                base = base.checked_mul(&base)?;
+            }
+        }
+        Ok(result)
+    }
+
+    /// `self / divisor`. The divisor must be one term without trig factor whose atoms are
+    /// parameters (`2·l²`, `m`): the canonical form has negative exponents for parameters only.
+    pub fn divide(&self, divisor: &Expr, symbols: &Symbols) -> Result<Self, SymbolicError> {
+        let not_invertible = |reason: String| SymbolicError::NotInvertible {
+            divisor: divisor.to_text(symbols),
+            reason,
+        };
+        let term = match divisor.terms.as_slice() {
+            [] => return Err(SymbolicError::DivisionByZero),
+            [term] => term,
+            _ => return Err(not_invertible("and it is a sum".to_string())),
+        };
+        if term.trig() != &Trig::One {
+            return Err(not_invertible("and it has a trig factor".to_string()));
+        }
+        for &(atom, _) in term.monomial().factors() {
+            let kind = symbols.kind(atom);
+            if kind != Some(SymbolKind::Parameter) {
+                return Err(not_invertible(format!(
+                    "but {} is {}",
+                    symbols.display_name(atom),
+                    kind.map_or("not in the registry", SymbolKind::describe)
+                )));
+            }
+        }
+        let inverse = Self::single(
+            term.coefficient().recip()?,
+            term.monomial().checked_inverse()?,
+            Trig::One,
+        );
+        self.checked_mul(&inverse)
+    }
+
+    /// The expression multiplied by a rational.
+    pub fn scaled(&self, factor: &Rational) -> Self {
+        if factor.is_zero() {
+            return Self::zero();
+        }
+        let mut result = self.clone();
+        for term in &mut result.terms {
+            term.scale(factor);
+        }
+        result
+    }
+
+    /// The value for the given atom values.
+    pub fn eval(&self, values: impl Fn(SymbolId) -> f64) -> f64 {
+        self.terms.iter().map(|term| term.eval(&values)).sum()
+    }
+
+    /// Whether the expression is exactly zero.
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The number of terms.
+    pub fn term_count(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// The terms in canonical order (for emitters).
+    pub fn terms(&self) -> &[Term] {
+        &self.terms
+    }
+
+    /// The value if the expression is a rational constant.
+    pub fn as_rational(&self) -> Option<Rational> {
+        match self.terms.as_slice() {
+            [] => Some(Rational::zero()),
+            [term] if term.monomial().is_one() && term.trig() == &Trig::One => {
+                Some(term.coefficient().clone())
+            }
+            _ => None,
+        }
+    }
+
+    /// The atoms that occur (in monomials or trig arguments), sorted and without duplicates.
+    pub fn symbols(&self) -> Vec<SymbolId> {
+        let mut atoms: Vec<SymbolId> = self
+            .terms
+            .iter()
+            .flat_map(|term| {
+                let in_monomial = term.monomial().factors().iter().map(|(atom, _)| *atom);
+                let in_trig = term
+                    .trig()
+                    .argument()
+                    .into_iter()
+                    .flat_map(|argument| argument.atoms().iter().map(|(atom, _)| *atom));
+                in_monomial.chain(in_trig)
+            })
+            .collect();
+        atoms.sort_unstable();
+        atoms.dedup();
+        atoms
+    }
+
+    /// Whether `atom` occurs (in a monomial or a trig argument).
+    pub fn contains(&self, atom: SymbolId) -> bool {
+        self.terms
+            .iter()
+            .any(|term| term.monomial().exponent_of(atom) != 0 || term.trig().contains(atom))
+    }
+
+    /// The highest exponent of `atom` over all terms (0 if it does not occur), or `None` if
+    /// `atom` occurs inside a trig argument, where the expression is not a polynomial in it.
+    pub fn degree_in(&self, atom: SymbolId) -> Option<i32> {
+        let mut degree = 0;
+        for term in &self.terms {
+            if term.trig().contains(atom) {
+                return None;
+            }
+            degree = degree.max(term.monomial().exponent_of(atom));
+        }
+        Some(degree)
+    }
+
+    /// The part multiplying `atom^power`: the terms in which `atom` has exactly that exponent,
+    /// with `atom^power` divided out. Exponents are read from monomials only, so trig factors
+    /// whose argument contains `atom` count as part of the coefficient. For expressions linear
+    /// in accelerations, `coefficient_of(q_ddot, 1)` is a mass-matrix entry.
+    pub fn coefficient_of(&self, atom: SymbolId, power: i32) -> Self {
+        Self::from_terms(
+            self.terms
+                .iter()
+                .filter(|term| term.monomial().exponent_of(atom) == power)
+                .map(|term| {
+                    let (coefficient, monomial, trig) = term.clone().into_parts();
+                    Term::new(coefficient, monomial.without(atom).0, trig)
+                })
+                .collect(),
+        )
+    }
+
+    /// The terms that contain none of `atoms` (neither in a monomial nor a trig argument).
+    pub fn constant_in(&self, atoms: &[SymbolId]) -> Self {
+        Expr {
+            terms: self
+                .terms
+                .iter()
+                .filter(|term| {
+                    atoms.iter().all(|&atom| {
+                        term.monomial().exponent_of(atom) == 0 && !term.trig().contains(atom)
+                    })
+                })
+                .cloned()
+                .collect(),
+        }
+    }
+
+    /// Collects terms by the part of their monomial over the atoms for which `selected` holds:
+    /// `Σ (collected monomial) · (coefficient expression)`, groups in canonical monomial order.
+    /// Collecting in accelerations gives mass-matrix rows; printers collect in velocities,
+    /// accelerations and inputs.
+    pub fn collect_by(&self, selected: impl Fn(SymbolId) -> bool) -> Vec<(Monomial, Expr)> {
+        let mut split: Vec<(Monomial, Term)> = self
+            .terms
+            .iter()
+            .map(|term| {
+                let (chosen, rest) = term.monomial().split(&selected);
+                let (coefficient, _, trig) = term.clone().into_parts();
+                (chosen, Term::new(coefficient, rest, trig))
+            })
+            .collect();
+        split.sort_by(|(a, _), (b, _)| a.cmp(b));
+        let mut groups: Vec<(Monomial, Vec<Term>)> = Vec::new();
+        for (chosen, term) in split {
+            match groups.last_mut() {
+                Some((last, terms)) if *last == chosen => terms.push(term),
+                _ => groups.push((chosen, vec![term])),
+            }
+        }
+        groups.into_iter().map(|(chosen, terms)| (chosen, Self::from_terms(terms))).collect()
+    }
+
+    /// Builds an expression from terms in any order: sorts, merges like terms, drops zeros.
+    pub(crate) fn from_terms(mut terms: Vec<Term>) -> Self {
+        // Like terms are summed exactly, so the unstable sort cannot change the result.
+        terms.sort_unstable_by(Term::cmp_key);
+        let mut merged: Vec<Term> = Vec::with_capacity(terms.len());
+        for term in terms {
+            match merged.last_mut() {
+                Some(last) if last.same_key(&term) => last.absorb(&term),
+                _ => merged.push(term),
+            }
+        }
+        merged.retain(|term| !term.coefficient().is_zero());
+        Expr { terms: merged }
+    }
+
+    /// The expression of a linear form without π offset (`None` if it has one).
+    pub(crate) fn from_linear_form(form: &LinearForm) -> Option<Self> {
+        if !form.pi_multiple().is_zero() {
+            return None;
+        }
+        Some(Expr {
+            terms: form
+                .atoms()
+                .iter()
+                .map(|(atom, coefficient)| {
+                    Term::new(coefficient.clone(), Monomial::atom(*atom), Trig::One)
+                })
+                .collect(),
+        })
+    }
+
+    /// A one-term expression (zero if the coefficient is zero).
+    pub(crate) fn single(coefficient: Rational, monomial: Monomial, trig: Trig) -> Self {
+        if coefficient.is_zero() {
+            return Self::zero();
+        }
+        Expr { terms: vec![Term::new(coefficient, monomial, trig)] }
+    }
+
+    fn trig(function: TrigFunction, angle: &LinearForm) -> Self {
+        match Trig::normalized(function, angle.clone()) {
+            Some((factor, trig)) => Self::single(factor, Monomial::one(), trig),
+            None => Self::zero(),
+        }
+    }
+
+    /// The linear form of `self`, or an error saying why `context` cannot take it as angle.
+    pub(crate) fn angle_for(
+        &self,
+        context: &str,
+        symbols: &Symbols,
+    ) -> Result<LinearForm, SymbolicError> {
+        let not_an_angle = |reason: String| SymbolicError::NotAnAngle {
+            context: context.to_string(),
+            argument: self.to_text(symbols),
+            reason,
+        };
+        let mut form = LinearForm::zero();
+        for term in &self.terms {
+            if term.trig() != &Trig::One {
+                return Err(not_an_angle("which contains a trig function".to_string()));
+            }
+            let atom = match term.monomial().factors() {
+                [] => {
+                    return Err(not_an_angle(format!(
+                        "whose constant {} is not a multiple of π (angles with π are built \
+                         with LinearForm::pi_times)",
+                        term.coefficient()
+                    )));
+                }
+                [(atom, 1)] => *atom,
+                _ => return Err(not_an_angle("which is not linear".to_string())),
+            };
+            match symbols.kind(atom) {
+                Some(kind) if kind.is_angle_atom() => {}
+                kind => {
+                    let what = kind.map_or("not in the registry", SymbolKind::describe);
+                    return Err(not_an_angle(if self.terms.len() == 1 {
+                        what.to_string()
+                    } else {
+                        format!("in which {} is {what}", symbols.display_name(atom))
+                    }));
+                }
+            }
+            form = &form + &LinearForm::term(atom, term.coefficient().clone());
+        }
+        Ok(form)
+    }
+}
+
+impl From<Rational> for Expr {
+    fn from(value: Rational) -> Self {
+        Expr::constant(value)
+    }
+}
+
+/// Merges two sorted term sequences, summing like terms and dropping cancelled ones.
+fn merge(left: impl Iterator<Item = Term>, right: impl Iterator<Item = Term>) -> Expr {
+    let (mut left, mut right) = (left.peekable(), right.peekable());
+    let mut terms = Vec::with_capacity(left.size_hint().0 + right.size_hint().0);
+    loop {
+        let ordering = match (left.peek(), right.peek()) {
+            (Some(a), Some(b)) => a.cmp_key(b),
+            (Some(_), None) => std::cmp::Ordering::Less,
+            (None, Some(_)) => std::cmp::Ordering::Greater,
+            (None, None) => break,
+        };
+        let next = match ordering {
+            std::cmp::Ordering::Less => left.next(),
+            std::cmp::Ordering::Greater => right.next(),
+            std::cmp::Ordering::Equal => match (left.next(), right.next()) {
+                (Some(mut a), Some(b)) => {
+                    a.absorb(&b);
+                    Some(a)
+                }
+                (a, b) => a.or(b),
+            },
+        };
+        if let Some(term) = next
+            && !term.coefficient().is_zero()
+        {
+            terms.push(term);
+        }
+    }
+    Expr { terms }
+}
+
+fn negated(mut term: Term) -> Term {
+    term.negate();
+    term
+}
+
+impl Add<&Expr> for &Expr {
+    type Output = Expr;
+    fn add(self, other: &Expr) -> Expr {
+        merge(self.terms.iter().cloned(), other.terms.iter().cloned())
+    }
+}
+
+impl Add<Expr> for Expr {
+    type Output = Expr;
+    fn add(self, other: Expr) -> Expr {
+        merge(self.terms.into_iter(), other.terms.into_iter())
+    }
+}
+
+impl Add<&Expr> for Expr {
+    type Output = Expr;
+    fn add(self, other: &Expr) -> Expr {
+        merge(self.terms.into_iter(), other.terms.iter().cloned())
+    }
+}
+
+impl Add<Expr> for &Expr {
+    type Output = Expr;
+    fn add(self, other: Expr) -> Expr {
+        merge(self.terms.iter().cloned(), other.terms.into_iter())
+    }
+}
+
+impl Sub<&Expr> for &Expr {
+    type Output = Expr;
+    fn sub(self, other: &Expr) -> Expr {
+        merge(self.terms.iter().cloned(), other.terms.iter().cloned().map(negated))
+    }
+}
+
+impl Sub<Expr> for Expr {
+    type Output = Expr;
+    fn sub(self, other: Expr) -> Expr {
+        merge(self.terms.into_iter(), other.terms.into_iter().map(negated))
+    }
+}
+
+impl Sub<&Expr> for Expr {
+    type Output = Expr;
+    fn sub(self, other: &Expr) -> Expr {
+        merge(self.terms.into_iter(), other.terms.iter().cloned().map(negated))
+    }
+}
+
+impl Sub<Expr> for &Expr {
+    type Output = Expr;
+    fn sub(self, other: Expr) -> Expr {
+        merge(self.terms.iter().cloned(), other.terms.into_iter().map(negated))
+    }
+}
+
+impl Neg for Expr {
+    type Output = Expr;
+    fn neg(mut self) -> Expr {
+        for term in &mut self.terms {
+            term.negate();
+        }
+        self
+    }
+}
+
+impl Neg for &Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        -self.clone()
+    }
+}
+
+/// The product.
+///
+/// # Panics
+/// If an exponent would exceed [`MAX_EXPONENT`](super::monomial::MAX_EXPONENT) (`x^(2^30)`);
+/// [`Expr::checked_mul`] reports that as an error instead.
+impl Mul<&Expr> for &Expr {
+    type Output = Expr;
+    fn mul(self, other: &Expr) -> Expr {
+        match self.checked_mul(other) {
+            Ok(product) => product,
+            Err(error) => panic!("{error} (use Expr::checked_mul to handle this)"),
+        }
+    }
+}
+
+impl Mul<Expr> for Expr {
+    type Output = Expr;
+    fn mul(self, other: Expr) -> Expr {
+        &self * &other
+    }
+}
+
+impl Mul<&Expr> for Expr {
+    type Output = Expr;
+    fn mul(self, other: &Expr) -> Expr {
+        &self * other
+    }
+}
+
+impl Mul<Expr> for &Expr {
+    type Output = Expr;
+    fn mul(self, other: Expr) -> Expr {
+        self * &other
+    }
+}
+
+impl AddAssign<&Expr> for Expr {
+    fn add_assign(&mut self, other: &Expr) {
+        *self = std::mem::take(self) + other;
+    }
+}
+
+impl AddAssign<Expr> for Expr {
+    fn add_assign(&mut self, other: Expr) {
+        *self = std::mem::take(self) + other;
+    }
+}
+
+impl SubAssign<&Expr> for Expr {
+    fn sub_assign(&mut self, other: &Expr) {
+        *self = std::mem::take(self) - other;
+    }
+}
+
+impl SubAssign<Expr> for Expr {
+    fn sub_assign(&mut self, other: Expr) {
+        *self = std::mem::take(self) - other;
+    }
+}
+
+impl MulAssign<&Expr> for Expr {
+    fn mul_assign(&mut self, other: &Expr) {
+        *self = &*self * other;
+    }
+}
+
+impl MulAssign<Expr> for Expr {
+    fn mul_assign(&mut self, other: Expr) {
+        *self = &*self * &other;
+    }
+}
+
+/// Sums many expressions with one sort instead of repeated merges.
+impl Sum for Expr {
+    fn sum<I: Iterator<Item = Expr>>(iter: I) -> Expr {
+        Expr::from_terms(iter.flat_map(|expr| expr.terms).collect())
+    }
+}
+
+impl<'a> Sum<&'a Expr> for Expr {
+    fn sum<I: Iterator<Item = &'a Expr>>(iter: I) -> Expr {
+        Expr::from_terms(iter.flat_map(|expr| expr.terms.iter().cloned()).collect())
+    }
+}
