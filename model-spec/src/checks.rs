@@ -1,0 +1,398 @@
+//! Semantic checks of a model that has been read: one namespace for the symbols of the
+//! equations, every expression uses only the symbols its place allows, derived parameters
+//! are computable, and masses, lengths and inertias are physically possible.
+
+use crate::diagnostic::{Diagnostic, ErrorKind, Span, did_you_mean};
+use crate::expr::{Expr, Function};
+use crate::load::DeclaredInput;
+use crate::model::{ContactKind, Model, ParameterDefinition};
+use crate::values::ParameterValues;
+
+/// Parameter values that replace the file's.
+type Overrides = Vec<(crate::model::ParameterId, f64)>;
+
+/// The suffix that names a coordinate's rate in torque laws: `beta1_dot`.
+pub const RATE_SUFFIX: &str = "_dot";
+
+/// Names that cannot be declared, because expressions or the tree give them a meaning.
+const RESERVED: &[&str] = &["pi", "ground", "t"];
+
+/// Which symbols an expression may use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Allowed {
+    /// Parameters only: masses, inertias, body-fixed points, derived parameters, gravity.
+    Parameters,
+    /// Parameters and coordinates: joint positions and body angles.
+    Configuration,
+    /// Parameters, coordinates and coordinate rates: torque laws of springs and dampers.
+    TorqueLaw,
+}
+
+impl Allowed {
+    fn describe(self) -> &'static str {
+        match self {
+            Allowed::Parameters => "may only use parameters",
+            Allowed::Configuration => "may use parameters and coordinates",
+            Allowed::TorqueLaw => "may use parameters, coordinates and their rates (`q_dot`)",
+        }
+    }
+}
+
+/// What a name in an expression refers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Meaning {
+    Parameter,
+    Coordinate,
+    Rate,
+    Input(&'static str),
+}
+
+/// All semantic diagnostics of `model`; `inputs` are the declared torque and reaction names.
+/// `declared` are all parameter and coordinate names of the file, including entries that could
+/// not be read, whose uses are then not reported as unknown.
+pub fn check(model: &Model, inputs: &[DeclaredInput], declared: &[String]) -> Vec<Diagnostic> {
+    let mut checker = Checker { model, inputs, declared, diagnostics: Vec::new() };
+    checker.namespace();
+    checker.all_expressions();
+    if checker.diagnostics.is_empty() {
+        checker.physical();
+    }
+    checker.diagnostics
+}
+
+struct Checker<'m> {
+    model: &'m Model,
+    inputs: &'m [DeclaredInput],
+    declared: &'m [String],
+    diagnostics: Vec<Diagnostic>,
+}
+
+impl Checker<'_> {
+    /// Parameters, coordinates, rates, torques and reactions all become symbols of the same
+    /// equations, so their names must differ.
+    fn namespace(&mut self) {
+        let mut declared: Vec<(String, Span, &str)> = Vec::new();
+        for p in &self.model.parameters {
+            declared.push((p.name.clone(), p.span, "a parameter"));
+        }
+        for c in &self.model.coordinates {
+            declared.push((c.name.clone(), c.span, "a coordinate"));
+        }
+        for input in self.inputs {
+            declared.push((input.name.clone(), input.span, input.what));
+        }
+        for (index, (name, span, what)) in declared.iter().enumerate() {
+            if RESERVED.contains(&name.as_str()) || Function::from_name(name).is_some() {
+                self.diagnostics.push(
+                    Diagnostic::new(ErrorKind::DuplicateName, *span, format!("`{name}` is reserved and cannot name {what}"))
+                        .with_hint("`pi`, `t`, `ground` and the function names sin, cos, sqrt have fixed meanings; choose another name"),
+                );
+            }
+            if let Some(base) = name.strip_suffix(RATE_SUFFIX)
+                && self.model.coordinate(base).is_some()
+            {
+                self.diagnostics.push(
+                        Diagnostic::new(ErrorKind::DuplicateName, *span, format!("`{name}` is the rate of coordinate `{base}` and cannot name {what}"))
+                            .with_hint(format!("`{base}{RATE_SUFFIX}` is written in torque laws for the rate of `{base}`; choose another name")),
+                    );
+            }
+            if let Some((_, first_span, first_what)) =
+                declared[..index].iter().find(|(n, _, _)| n == name)
+            {
+                let first = self.line_of(*first_span);
+                self.diagnostics.push(
+                    Diagnostic::new(ErrorKind::DuplicateName, *span, format!("`{name}` names both {first_what} (line {first}) and {what}"))
+                        .with_hint("every parameter, coordinate, torque and reaction is a symbol of the equations: give each its own name"),
+                );
+            }
+        }
+        let mut bodies: Vec<&str> = Vec::new();
+        for body in &self.model.bodies {
+            if body.name == "ground" {
+                self.diagnostics.push(
+                    Diagnostic::new(
+                        ErrorKind::DuplicateName,
+                        body.span,
+                        "a body cannot be called `ground`",
+                    )
+                    .with_hint("`ground` is the fixed world that root bodies are attached to"),
+                );
+            }
+            bodies.push(&body.name);
+            let mut points: Vec<&str> = Vec::new();
+            for point in &body.points {
+                if points.contains(&point.name.as_str()) {
+                    self.diagnostics.push(Diagnostic::new(
+                        ErrorKind::DuplicateName,
+                        point.span,
+                        format!("body `{}` has two points named `{}`", body.name, point.name),
+                    ));
+                }
+                points.push(&point.name);
+            }
+        }
+    }
+
+    fn line_of(&self, span: Span) -> usize {
+        let text = &self.model.source.text;
+        crate::diagnostic::LineIndex::new(text).line_column(text, span.offset).0
+    }
+
+    fn all_expressions(&mut self) {
+        let model = self.model;
+        for component in &model.gravity {
+            self.expression(component, Allowed::Parameters, "the gravity vector");
+        }
+        for p in &model.parameters {
+            if let ParameterDefinition::Derived(expr) = &p.definition {
+                self.expression(
+                    expr,
+                    Allowed::Parameters,
+                    &format!("the formula of parameter `{}`", p.name),
+                );
+            }
+        }
+        for c in &model.coordinates {
+            self.expression(
+                &c.reference,
+                Allowed::Parameters,
+                &format!("the reference value of coordinate `{}`", c.name),
+            );
+        }
+        for body in &model.bodies {
+            let owner = format!("body `{}`", body.name);
+            for e in &body.joint {
+                self.expression(
+                    e,
+                    Allowed::Configuration,
+                    &format!("the joint position of {owner}"),
+                );
+            }
+            self.expression(&body.angle, Allowed::Configuration, &format!("the angle of {owner}"));
+            self.expression(&body.mass, Allowed::Parameters, &format!("the mass of {owner}"));
+            self.expression(&body.inertia, Allowed::Parameters, &format!("the inertia of {owner}"));
+            for e in &body.com {
+                self.expression(e, Allowed::Parameters, &format!("the centre of mass of {owner}"));
+            }
+            for point in &body.points {
+                for e in &point.position {
+                    self.expression(
+                        e,
+                        Allowed::Parameters,
+                        &format!("point `{}` of {owner}", point.name),
+                    );
+                }
+            }
+        }
+        for pm in &model.point_masses {
+            let owner = format!("point mass `{}`", pm.name);
+            self.expression(&pm.mass, Allowed::Parameters, &format!("the mass of {owner}"));
+            for e in &pm.position {
+                self.expression(e, Allowed::Parameters, &format!("the position of {owner}"));
+            }
+        }
+        for spring in &model.springs {
+            self.expression(
+                &spring.torque,
+                Allowed::TorqueLaw,
+                &format!("the torque of spring `{}`", spring.name),
+            );
+        }
+        for contact in &model.contacts {
+            let owner = format!("contact `{}`", contact.name);
+            for e in &contact.point {
+                self.expression(e, Allowed::Parameters, &format!("the point of {owner}"));
+            }
+            if let Some(f) = &contact.friction {
+                self.expression(
+                    f,
+                    Allowed::Parameters,
+                    &format!("the friction coefficient of {owner}"),
+                );
+            }
+            if let ContactKind::Flat { half_length, .. } = &contact.kind {
+                self.expression(
+                    half_length,
+                    Allowed::Parameters,
+                    &format!("the half-length of {owner}"),
+                );
+            }
+        }
+    }
+
+    fn meaning(&self, name: &str) -> Option<Meaning> {
+        if self.model.parameter(name).is_some() {
+            return Some(Meaning::Parameter);
+        }
+        if self.model.coordinate(name).is_some() {
+            return Some(Meaning::Coordinate);
+        }
+        if name.strip_suffix(RATE_SUFFIX).is_some_and(|base| self.model.coordinate(base).is_some())
+        {
+            return Some(Meaning::Rate);
+        }
+        self.inputs.iter().find(|i| i.name == name).map(|i| Meaning::Input(i.what))
+    }
+
+    fn expression(&mut self, expr: &Expr, allowed: Allowed, place: &str) {
+        for (name, span) in expr.symbols() {
+            let permitted = |m: Meaning| match allowed {
+                Allowed::Parameters => m == Meaning::Parameter,
+                Allowed::Configuration => matches!(m, Meaning::Parameter | Meaning::Coordinate),
+                Allowed::TorqueLaw => {
+                    matches!(m, Meaning::Parameter | Meaning::Coordinate | Meaning::Rate)
+                }
+            };
+            match self.meaning(name) {
+                Some(meaning) if permitted(meaning) => {}
+                None if self.declared.iter().any(|d| d == name) => {}
+                Some(meaning) => {
+                    let what = match meaning {
+                        Meaning::Parameter => "a parameter",
+                        Meaning::Coordinate => "a coordinate",
+                        Meaning::Rate => "a coordinate rate",
+                        Meaning::Input(what) => what,
+                    };
+                    self.diagnostics.push(
+                        Diagnostic::new(ErrorKind::SymbolNotAllowed, span, format!("`{name}` is {what}; {place} {}", allowed.describe()))
+                            .with_hint(match allowed {
+                                Allowed::Parameters => "body-fixed quantities cannot change with the motion: use a parameter",
+                                Allowed::Configuration => "positions and angles depend on coordinates and parameters only",
+                                Allowed::TorqueLaw => "a torque law cannot use other torques or reactions",
+                            }),
+                    );
+                }
+                None => {
+                    let candidates = self.allowed_names(allowed);
+                    let suggestion = did_you_mean(name, candidates.iter().map(String::as_str))
+                        .map(|s| format!("{s} "))
+                        .unwrap_or_default();
+                    self.diagnostics.push(
+                        Diagnostic::new(ErrorKind::UnknownSymbol, span, format!("unknown symbol `{name}` in {place}"))
+                            .with_hint(format!("{suggestion}declare it under `parameters` or `coordinates`; {place} {}", allowed.describe())),
+                    );
+                }
+            }
+        }
+    }
+
+    fn allowed_names(&self, allowed: Allowed) -> Vec<String> {
+        let mut names: Vec<String> = self.model.parameters.iter().map(|p| p.name.clone()).collect();
+        if allowed != Allowed::Parameters {
+            names.extend(self.model.coordinates.iter().map(|c| c.name.clone()));
+        }
+        if allowed == Allowed::TorqueLaw {
+            names.extend(self.model.coordinates.iter().map(|c| format!("{}{RATE_SUFFIX}", c.name)));
+        }
+        names
+    }
+
+    /// Masses and lengths positive, inertias not negative, friction not negative: with the
+    /// file's values and with every variant's.
+    fn physical(&mut self) {
+        let model = self.model;
+        let mut cases: Vec<(Option<&str>, Overrides)> = vec![(None, Vec::new())];
+        cases.extend(model.variants.iter().map(|v| (Some(v.name.as_str()), v.values.clone())));
+        for (variant, overrides) in cases {
+            let values = match ParameterValues::new(model, &overrides) {
+                Ok(values) => values,
+                Err(errors) => {
+                    if variant.is_none() {
+                        self.diagnostics.extend(errors);
+                    }
+                    continue;
+                }
+            };
+            let before = self.diagnostics.len();
+            self.physical_with(&values, variant);
+            if variant.is_some() && self.diagnostics.len() > before {
+                // One variant's problems are enough to show; the same places would repeat.
+                break;
+            }
+        }
+    }
+
+    fn physical_with(&mut self, values: &ParameterValues, variant: Option<&str>) {
+        let model = self.model;
+        let suffix = variant.map(|v| format!(" (with variant `{v}`)")).unwrap_or_default();
+        let lookup = |name: &str| model.parameter(name).map(|id| values.get(id));
+        for p in &model.parameters {
+            let Some(id) = model.parameter(&p.name) else { continue };
+            let value = values.get(id);
+            let kind = match p.unit.as_deref() {
+                Some("kg") => "a mass",
+                Some("m") => "a length",
+                _ => continue,
+            };
+            if value <= 0.0 {
+                self.diagnostics.push(
+                    Diagnostic::new(ErrorKind::NonPositive, p.span, format!("parameter `{}` is {kind} and must be positive, but is {value}{suffix}", p.name))
+                        .with_hint("a signed offset is written as an expression of a positive length, e.g. `-d`"),
+                );
+            }
+        }
+        let positive =
+            |checker: &mut Self, expr: &Expr, what: String, strictly: bool, kind: ErrorKind| {
+                match expr.eval(&lookup) {
+                    Ok(value) if value > 0.0 || (!strictly && value == 0.0) => {}
+                    Ok(value) => {
+                        let need = if strictly { "positive" } else { "zero or positive" };
+                        checker.diagnostics.push(
+                            Diagnostic::new(
+                                kind,
+                                expr.span,
+                                format!("{what} must be {need}, but `{expr}` is {value}{suffix}"),
+                            )
+                            .with_hint("check the sign and the parameter values it uses"),
+                        );
+                    }
+                    Err(error) => checker.diagnostics.push(error),
+                }
+            };
+        for body in &model.bodies {
+            positive(
+                self,
+                &body.mass,
+                format!("the mass of body `{}`", body.name),
+                true,
+                ErrorKind::NonPositive,
+            );
+            positive(
+                self,
+                &body.inertia,
+                format!("the inertia of body `{}`", body.name),
+                false,
+                ErrorKind::NegativeInertia,
+            );
+        }
+        for pm in &model.point_masses {
+            positive(
+                self,
+                &pm.mass,
+                format!("the mass of point mass `{}`", pm.name),
+                true,
+                ErrorKind::NonPositive,
+            );
+        }
+        for contact in &model.contacts {
+            if let ContactKind::Flat { half_length, .. } = &contact.kind {
+                positive(
+                    self,
+                    half_length,
+                    format!("the half-length of contact `{}`", contact.name),
+                    true,
+                    ErrorKind::NonPositive,
+                );
+            }
+            if let Some(friction) = &contact.friction {
+                positive(
+                    self,
+                    friction,
+                    format!("the friction coefficient of contact `{}`", contact.name),
+                    false,
+                    ErrorKind::NonPositive,
+                );
+            }
+        }
+    }
+}

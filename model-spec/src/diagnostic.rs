@@ -1,0 +1,244 @@
+//! Diagnostics: what is wrong in a model file, where it is, and what to do about it.
+//!
+//! Every stage of loading (YAML, schema, expressions, name resolution, physical checks)
+//! reports into one [`Diagnostics`] list instead of stopping at the first problem, so a
+//! user sees all the mistakes of a file at once. Positions are byte ranges into the file;
+//! line and column (1-based, counted in characters) are computed from them when a
+//! diagnostic is shown.
+
+use std::fmt;
+
+/// The class of a mistake. Each class has a stable code (used in `--json` output and in the
+/// test fixtures under `tests/models/fail/`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ErrorKind {
+    YamlSyntax,
+    UnknownKey,
+    MissingField,
+    WrongType,
+    InvalidValue,
+    DuplicateName,
+    UnknownParent,
+    UnknownBody,
+    UnknownPoint,
+    UnknownSymbol,
+    UnknownFunction,
+    SymbolNotAllowed,
+    TreeCycle,
+    ParameterCycle,
+    NonPositive,
+    NegativeInertia,
+    UnknownContact,
+    UnknownPhase,
+    ExpressionSyntax,
+    NotANumber,
+}
+
+impl ErrorKind {
+    /// The stable, snake_case name of the class.
+    pub fn code(self) -> &'static str {
+        match self {
+            ErrorKind::YamlSyntax => "yaml_syntax",
+            ErrorKind::UnknownKey => "unknown_key",
+            ErrorKind::MissingField => "missing_field",
+            ErrorKind::WrongType => "wrong_type",
+            ErrorKind::InvalidValue => "invalid_value",
+            ErrorKind::DuplicateName => "duplicate_name",
+            ErrorKind::UnknownParent => "unknown_parent",
+            ErrorKind::UnknownBody => "unknown_body",
+            ErrorKind::UnknownPoint => "unknown_point",
+            ErrorKind::UnknownSymbol => "unknown_symbol",
+            ErrorKind::UnknownFunction => "unknown_function",
+            ErrorKind::SymbolNotAllowed => "symbol_not_allowed",
+            ErrorKind::TreeCycle => "tree_cycle",
+            ErrorKind::ParameterCycle => "parameter_cycle",
+            ErrorKind::NonPositive => "non_positive",
+            ErrorKind::NegativeInertia => "negative_inertia",
+            ErrorKind::UnknownContact => "unknown_contact",
+            ErrorKind::UnknownPhase => "unknown_phase",
+            ErrorKind::ExpressionSyntax => "expression_syntax",
+            ErrorKind::NotANumber => "not_a_number",
+        }
+    }
+}
+
+/// A byte range in the model file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct Span {
+    pub offset: usize,
+    pub len: usize,
+}
+
+impl Span {
+    pub fn new(offset: usize, len: usize) -> Span {
+        Span { offset, len }
+    }
+
+    /// The part of this span starting `start` bytes in and `len` bytes long.
+    pub fn sub(self, start: usize, len: usize) -> Span {
+        Span::new(self.offset + start, len)
+    }
+}
+
+/// One mistake in a model file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostic {
+    pub kind: ErrorKind,
+    /// What is wrong, in one sentence.
+    pub message: String,
+    /// Where it is.
+    pub span: Span,
+    /// What to do about it, when there is something useful to say.
+    pub hint: Option<String>,
+}
+
+impl Diagnostic {
+    pub fn new(kind: ErrorKind, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic { kind, message: message.into(), span, hint: None }
+    }
+
+    pub fn with_hint(mut self, hint: impl Into<String>) -> Diagnostic {
+        self.hint = Some(hint.into());
+        self
+    }
+}
+
+/// Line and column (both 1-based; columns count characters) of byte offsets in a text.
+#[derive(Debug, Clone)]
+pub struct LineIndex {
+    line_starts: Vec<usize>,
+}
+
+impl LineIndex {
+    pub fn new(text: &str) -> LineIndex {
+        let mut line_starts = vec![0];
+        line_starts.extend(text.match_indices('\n').map(|(at, _)| at + 1));
+        LineIndex { line_starts }
+    }
+
+    /// `(line, column)` of a byte offset; offsets past the end map to the end.
+    pub fn line_column(&self, text: &str, offset: usize) -> (usize, usize) {
+        let offset = offset.min(text.len());
+        let line = self.line_starts.partition_point(|&start| start <= offset);
+        let line_start = self.line_starts[line - 1];
+        let column = text
+            .get(line_start..offset)
+            .map_or(offset - line_start, |prefix| prefix.chars().count());
+        (line, column + 1)
+    }
+}
+
+/// A model file that did not load: its name, its text, and everything wrong with it.
+#[derive(Debug, Clone)]
+pub struct LoadError {
+    pub file: String,
+    pub source: String,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// A diagnostic with its position resolved to line and column, ready to print or serialise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Located<'a> {
+    pub diagnostic: &'a Diagnostic,
+    pub line: usize,
+    pub column: usize,
+}
+
+impl LoadError {
+    /// The diagnostics in file order, each with its line and column.
+    pub fn located(&self) -> Vec<Located<'_>> {
+        let index = LineIndex::new(&self.source);
+        let mut located: Vec<Located<'_>> = self
+            .diagnostics
+            .iter()
+            .map(|diagnostic| {
+                let (line, column) = index.line_column(&self.source, diagnostic.span.offset);
+                Located { diagnostic, line, column }
+            })
+            .collect();
+        located.sort_by_key(|l| (l.line, l.column, l.diagnostic.kind));
+        located
+    }
+}
+
+impl fmt::Display for LoadError {
+    /// Plain `file:line:column: message` lines, one per diagnostic, with hints indented.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for located in self.located() {
+            let d = located.diagnostic;
+            writeln!(
+                f,
+                "{}:{}:{}: error[{}]: {}",
+                self.file,
+                located.line,
+                located.column,
+                d.kind.code(),
+                d.message
+            )?;
+            if let Some(hint) = &d.hint {
+                writeln!(f, "    hint: {hint}")?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+/// The closest of `candidates` to `word`, if it is close enough to be a likely typo.
+pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let mut best: Option<(usize, &str)> = None;
+    for candidate in candidates {
+        let distance = edit_distance(word, candidate);
+        let limit = (word.chars().count().max(candidate.chars().count()) / 3).max(1);
+        if distance <= limit && best.is_none_or(|(d, _)| distance < d) {
+            best = Some((distance, candidate));
+        }
+    }
+    best.map(|(_, candidate)| candidate)
+}
+
+/// Levenshtein distance over characters (case-insensitive), for "did you mean" hints.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.to_lowercase().chars().collect();
+    let b: Vec<char> = b.to_lowercase().chars().collect();
+    let mut previous: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut current = vec![i + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let substitution = previous[j] + usize::from(ca != cb);
+            current.push(substitution.min(previous[j + 1] + 1).min(current[j] + 1));
+        }
+        previous = current;
+    }
+    previous[b.len()]
+}
+
+/// "did you mean `x`?" for the closest candidate, if any.
+pub fn did_you_mean<'a>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<String> {
+    closest(word, candidates).map(|c| format!("did you mean `{c}`?"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_column_counts_characters_not_bytes() {
+        let text = "a: 1\nφ: 2\n";
+        let index = LineIndex::new(text);
+        assert_eq!(index.line_column(text, 0), (1, 1));
+        assert_eq!(index.line_column(text, 5), (2, 1));
+        // "φ" is two bytes; the colon after it is the second character.
+        assert_eq!(index.line_column(text, 7), (2, 2));
+    }
+
+    #[test]
+    fn typo_suggestions_are_close_and_only_close() {
+        assert_eq!(closest("inertai", ["mass", "inertia", "com"]), Some("inertia"));
+        assert_eq!(closest("colour", ["mass", "inertia"]), None);
+    }
+}

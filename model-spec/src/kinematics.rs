@@ -1,0 +1,202 @@
+//! Numeric kinematics of a model at one pose: where every body frame, point and centre of
+//! mass is, the total mass and centre of mass, and the number of degrees of freedom each
+//! phase leaves. Used for summaries (`exo check`) and as an independent reference in tests;
+//! the derived equations come from `codegen`, not from here.
+
+use crate::diagnostic::Diagnostic;
+use crate::model::{Attachment, ContactKind, Model, PhaseId, Vector};
+use crate::values::ParameterValues;
+
+/// A pose: one value per coordinate, in model order.
+pub type Pose = Vec<f64>;
+
+/// Position and orientation of one body frame in the world.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    pub origin: [f64; 2],
+    pub angle: f64,
+}
+
+impl Frame {
+    /// World position of a point given in this frame.
+    pub fn apply(&self, local: [f64; 2]) -> [f64; 2] {
+        let (sin, cos) = self.angle.sin_cos();
+        [
+            self.origin[0] + cos * local[0] - sin * local[1],
+            self.origin[1] + sin * local[0] + cos * local[1],
+        ]
+    }
+}
+
+/// A model with numeric parameter values, ready to be evaluated at poses.
+pub struct Evaluator<'m> {
+    model: &'m Model,
+    parameters: ParameterValues,
+}
+
+impl<'m> Evaluator<'m> {
+    pub fn new(model: &'m Model, parameters: ParameterValues) -> Evaluator<'m> {
+        Evaluator { model, parameters }
+    }
+
+    pub fn parameters(&self) -> &ParameterValues {
+        &self.parameters
+    }
+
+    /// The reference pose the model file declares (zeros where it declares none).
+    pub fn reference_pose(&self) -> Result<Pose, Diagnostic> {
+        self.model.coordinates.iter().map(|c| self.value(&c.reference, &[])).collect()
+    }
+
+    fn value(&self, expr: &crate::expr::Expr, pose: &[f64]) -> Result<f64, Diagnostic> {
+        let lookup = |name: &str| {
+            self.model
+                .parameter(name)
+                .map(|id| self.parameters.get(id))
+                .or_else(|| self.model.coordinate(name).and_then(|id| pose.get(id.0).copied()))
+        };
+        expr.eval(&lookup)
+    }
+
+    fn vector(&self, vector: &Vector, pose: &[f64]) -> Result<[f64; 2], Diagnostic> {
+        Ok([self.value(&vector[0], pose)?, self.value(&vector[1], pose)?])
+    }
+
+    /// The frame of every body at `pose`, in body order.
+    pub fn frames(&self, pose: &[f64]) -> Result<Vec<Frame>, Diagnostic> {
+        let mut frames: Vec<Frame> = Vec::with_capacity(self.model.bodies.len());
+        for body in &self.model.bodies {
+            let joint = self.vector(&body.joint, pose)?;
+            let origin = match body.parent {
+                Attachment::Ground => joint,
+                Attachment::Body(parent) => frames[parent.0].apply(joint),
+            };
+            frames.push(Frame { origin, angle: self.value(&body.angle, pose)? });
+        }
+        Ok(frames)
+    }
+
+    /// Total mass of bodies and point masses, kg.
+    pub fn total_mass(&self) -> Result<f64, Diagnostic> {
+        let bodies: f64 =
+            self.model.bodies.iter().map(|b| self.value(&b.mass, &[])).sum::<Result<f64, _>>()?;
+        let points: f64 = self
+            .model
+            .point_masses
+            .iter()
+            .map(|p| self.value(&p.mass, &[]))
+            .sum::<Result<f64, _>>()?;
+        Ok(bodies + points)
+    }
+
+    /// Centre of mass of the whole mechanism at `pose`, in the world.
+    pub fn center_of_mass(&self, pose: &[f64]) -> Result<[f64; 2], Diagnostic> {
+        let frames = self.frames(pose)?;
+        let mut moment = [0.0; 2];
+        let mut add = |mass: f64, at: [f64; 2]| {
+            moment[0] += mass * at[0];
+            moment[1] += mass * at[1];
+        };
+        for (body, frame) in self.model.bodies.iter().zip(&frames) {
+            add(self.value(&body.mass, pose)?, frame.apply(self.vector(&body.com, pose)?));
+        }
+        for point in &self.model.point_masses {
+            add(
+                self.value(&point.mass, pose)?,
+                frames[point.body.0].apply(self.vector(&point.position, pose)?),
+            );
+        }
+        let total = self.total_mass()?;
+        Ok([moment[0] / total, moment[1] / total])
+    }
+
+    /// The constraint functions of a phase at `pose`: for each active contact its point's
+    /// world position, and for a flat contact also the body's angle.
+    fn constraints(&self, phase: PhaseId, pose: &[f64]) -> Result<Vec<f64>, Diagnostic> {
+        let frames = self.frames(pose)?;
+        let mut values = Vec::new();
+        for contact in self.model.phases[phase.0].contacts.iter().map(|c| &self.model.contacts[c.0])
+        {
+            let frame = frames[contact.body.0];
+            values.extend(frame.apply(self.vector(&contact.point, pose)?));
+            if let ContactKind::Flat { .. } = contact.kind {
+                values.push(frame.angle);
+            }
+        }
+        Ok(values)
+    }
+
+    /// Degrees of freedom a phase leaves at `pose`: coordinates less the rank of the
+    /// constraint Jacobian (by central differences), so redundant contacts are not counted
+    /// twice. Also returns the number of constraints, to show redundancy.
+    pub fn degrees_of_freedom(
+        &self,
+        phase: PhaseId,
+        pose: &[f64],
+    ) -> Result<(usize, usize), Diagnostic> {
+        const STEP: f64 = 1e-6;
+        let count = self.constraints(phase, pose)?.len();
+        let mut columns = Vec::with_capacity(pose.len());
+        for k in 0..pose.len() {
+            let mut plus = pose.to_vec();
+            let mut minus = pose.to_vec();
+            plus[k] += STEP;
+            minus[k] -= STEP;
+            let (f_plus, f_minus) =
+                (self.constraints(phase, &plus)?, self.constraints(phase, &minus)?);
+            columns.push(
+                f_plus
+                    .iter()
+                    .zip(&f_minus)
+                    .map(|(a, b)| (a - b) / (2.0 * STEP))
+                    .collect::<Vec<f64>>(),
+            );
+        }
+        let rank = numeric_rank(&columns, count);
+        Ok((pose.len() - rank, count))
+    }
+}
+
+/// Rank of a matrix given by columns of length `rows`, by Gaussian elimination with partial
+/// pivoting and a tolerance relative to the largest entry.
+fn numeric_rank(columns: &[Vec<f64>], rows: usize) -> usize {
+    let mut matrix: Vec<Vec<f64>> =
+        (0..rows).map(|r| columns.iter().map(|c| c[r]).collect()).collect();
+    let largest = matrix.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    let tolerance = 1e-7 * largest.max(1.0);
+    let mut rank = 0;
+    for column in 0..columns.len() {
+        let Some(pivot) = (rank..rows)
+            .max_by(|&a, &b| matrix[a][column].abs().total_cmp(&matrix[b][column].abs()))
+        else {
+            break;
+        };
+        if matrix[pivot][column].abs() <= tolerance {
+            continue;
+        }
+        matrix.swap(rank, pivot);
+        let (upper, lower) = matrix.split_at_mut(rank + 1);
+        let pivot_row = &upper[rank];
+        for row in lower {
+            let factor = row[column] / pivot_row[column];
+            for (entry, pivot_entry) in row.iter_mut().zip(pivot_row).skip(column) {
+                *entry -= factor * pivot_entry;
+            }
+        }
+        rank += 1;
+    }
+    rank
+}
+
+#[cfg(test)]
+mod tests {
+    use super::numeric_rank;
+
+    #[test]
+    fn rank_sees_dependent_rows() {
+        // Rows (1, 2, 0), (2, 4, 0), (0, 0, 1): rank 2.
+        let columns = vec![vec![1.0, 2.0, 0.0], vec![2.0, 4.0, 0.0], vec![0.0, 0.0, 1.0]];
+        assert_eq!(numeric_rank(&columns, 3), 2);
+        assert_eq!(numeric_rank(&[], 0), 0);
+    }
+}

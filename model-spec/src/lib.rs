@@ -1,0 +1,26 @@
+//! Model files for planar mechanisms (exoskeletons, bipeds): the YAML schema, the
+//! expression language used inside it, and validation with clear, located errors.
+//!
+//! The flow is one function, [`load_file`] (or [`load_str`]): YAML text → node tree with
+//! positions ([`tree`]) → schema reading ([`load`], via [`reader`]) → semantic checks
+//! ([`checks`]) → a [`Model`] whose names are resolved to typed handles. Every mistake found
+//! on the way is collected; a file that has any comes back as a [`LoadError`] listing them
+//! all with file, line, column and a hint. Numeric helpers for summaries (parameter values,
+//! kinematics at a pose, total mass) are in [`values`] and [`kinematics`].
+//!
+//! The format is documented in `model-spec/README.md`.
+
+pub mod checks;
+pub mod diagnostic;
+pub mod expr;
+pub mod kinematics;
+pub mod load;
+pub mod model;
+mod reader;
+pub mod tree;
+pub mod values;
+
+pub use diagnostic::{Diagnostic, ErrorKind, LoadError, Span};
+pub use load::{load_file, load_str};
+pub use model::Model;
+pub use values::ParameterValues;

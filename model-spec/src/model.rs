@@ -1,0 +1,323 @@
+//! The validated model: what a model file says, with every name resolved to a typed handle
+//! and every expression checked. Downstream crates (`codegen`) start from here.
+//!
+//! Conventions (the format reference in `model-spec/README.md` explains them at length):
+//! - the plane is (x, y), x forward and y up; gravity is a vector given in the file;
+//! - each body has a frame whose origin is the joint that attaches it to its parent and
+//!   whose x axis makes the angle `angle` (an expression of coordinates) with the world x
+//!   axis, counter-clockwise; centres of mass and named points are given in that frame;
+//! - a torque named in `actuators` or `springs` acts positively (counter-clockwise) on the
+//!   second body of `between` and negatively on the first.
+
+use crate::diagnostic::Span;
+use crate::expr::Expr;
+
+macro_rules! handle {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+        pub struct $name(pub usize);
+    };
+}
+
+handle!(
+    /// Index into [`Model::parameters`].
+    ParameterId
+);
+handle!(
+    /// Index into [`Model::coordinates`].
+    CoordinateId
+);
+handle!(
+    /// Index into [`Model::bodies`]; parents have smaller ids than their children.
+    BodyId
+);
+handle!(
+    /// Index into [`Model::contacts`].
+    ContactId
+);
+handle!(
+    /// Index into [`Model::phases`].
+    PhaseId
+);
+
+/// A 2-vector of expressions, `[x, y]`.
+pub type Vector = [Expr; 2];
+
+/// The file a model came from, kept so that later stages can point at it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SourceFile {
+    pub path: String,
+    pub text: String,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub name: String,
+    pub description: Option<String>,
+    pub source: SourceFile,
+    /// Acceleration of gravity as a vector in the plane, in m/s².
+    pub gravity: Vector,
+    pub parameters: Vec<Parameter>,
+    pub coordinates: Vec<Coordinate>,
+    /// Bodies in tree order: every parent before its children.
+    pub bodies: Vec<Body>,
+    pub point_masses: Vec<PointMass>,
+    pub actuators: Vec<Actuator>,
+    pub springs: Vec<Spring>,
+    pub contacts: Vec<Contact>,
+    pub phases: Vec<Phase>,
+    pub variants: Vec<Variant>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    pub name: String,
+    pub span: Span,
+    pub definition: ParameterDefinition,
+    pub unit: Option<String>,
+    pub doc: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParameterDefinition {
+    /// A number given in the file (the default of the generated `Params`).
+    Value(f64),
+    /// An expression of other parameters (e.g. a lumped mass), recomputed when they change.
+    Derived(Expr),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coordinate {
+    pub name: String,
+    pub span: Span,
+    pub kind: CoordinateKind,
+    pub doc: Option<String>,
+    /// The value at the model's reference pose (used by summaries), in SI units: an
+    /// expression of parameters, e.g. `pi/2` or `2*a + 2*b`.
+    pub reference: Expr,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CoordinateKind {
+    /// A length in metres.
+    Length,
+    /// An angle in radians, with the convention the paper measures it in.
+    Angle(AngleConvention),
+}
+
+/// How an angle coordinate is measured, as the source of the model states it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AngleConvention {
+    pub from: AngleReference,
+    pub positive: RotationSense,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AngleReference {
+    /// The horizontal, pointing forward (+x).
+    Horizontal,
+    /// The vertical, pointing up (+y).
+    VerticalUp,
+    /// The vertical, pointing down (−y).
+    VerticalDown,
+    /// The axis of the parent body (a relative joint angle).
+    ParentAxis,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RotationSense {
+    CounterClockwise,
+    Clockwise,
+}
+
+impl AngleReference {
+    pub const NAMES: [&'static str; 4] =
+        ["horizontal", "vertical_up", "vertical_down", "parent_axis"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            AngleReference::Horizontal => "horizontal",
+            AngleReference::VerticalUp => "vertical_up",
+            AngleReference::VerticalDown => "vertical_down",
+            AngleReference::ParentAxis => "parent_axis",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<AngleReference> {
+        [
+            AngleReference::Horizontal,
+            AngleReference::VerticalUp,
+            AngleReference::VerticalDown,
+            AngleReference::ParentAxis,
+        ]
+        .into_iter()
+        .find(|r| r.name() == name)
+    }
+}
+
+impl RotationSense {
+    pub const NAMES: [&'static str; 2] = ["counterclockwise", "clockwise"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            RotationSense::CounterClockwise => "counterclockwise",
+            RotationSense::Clockwise => "clockwise",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<RotationSense> {
+        match name {
+            "counterclockwise" => Some(RotationSense::CounterClockwise),
+            "clockwise" => Some(RotationSense::Clockwise),
+            _ => None,
+        }
+    }
+}
+
+/// What a body, a torque or a contact is attached to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Attachment {
+    Ground,
+    Body(BodyId),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    pub name: String,
+    pub span: Span,
+    pub parent: Attachment,
+    /// The origin of the body frame: in the parent's frame, or in the world for the ground.
+    pub joint: Vector,
+    /// The parent point named in `at:`, if the joint was given by name.
+    pub joint_point: Option<String>,
+    /// Absolute angle of the body's x axis from the world x axis, counter-clockwise.
+    pub angle: Expr,
+    pub mass: Expr,
+    /// Centre of mass in the body frame.
+    pub com: Vector,
+    /// Central moment of inertia about the axis normal to the plane, kg·m².
+    pub inertia: Expr,
+    pub points: Vec<Point>,
+    pub doc: Option<String>,
+}
+
+/// A named point fixed in a body (knee, hip, foot, load point), in the body frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    pub name: String,
+    pub span: Span,
+    pub position: Vector,
+}
+
+/// A mass without rotational inertia fixed to a body, e.g. a load carried on the torso.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointMass {
+    pub name: String,
+    pub span: Span,
+    pub body: BodyId,
+    pub position: Vector,
+    pub mass: Expr,
+    pub doc: Option<String>,
+}
+
+/// A torque input between two bodies (or a body and the ground).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Actuator {
+    pub name: String,
+    pub span: Span,
+    /// Acts −τ on the first and +τ on the second.
+    pub between: [Attachment; 2],
+    pub doc: Option<String>,
+}
+
+/// A torque given by a law (an expression of coordinates, their rates and parameters).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spring {
+    pub name: String,
+    pub span: Span,
+    pub between: [Attachment; 2],
+    pub torque: Expr,
+    /// The phases in which the spring acts; `None` means all.
+    pub phases: Option<Vec<PhaseId>>,
+    pub doc: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    pub name: String,
+    pub span: Span,
+    pub body: BodyId,
+    /// The contact point in the body frame.
+    pub point: Vector,
+    pub point_name: Option<String>,
+    pub kind: ContactKind,
+    /// Name of the tangential (x) reaction force, as the source names it.
+    pub tangential: String,
+    /// Name of the normal (y) reaction force.
+    pub normal: String,
+    pub friction: Option<Expr>,
+    pub doc: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ContactKind {
+    /// Holds the point still: two reactions.
+    Point,
+    /// A flat foot resting on the ground: the point is held and the body cannot turn; the
+    /// reaction moment is bounded by the normal force times the half-length.
+    Flat { moment: String, half_length: Expr },
+}
+
+impl ContactKind {
+    /// The number of scalar constraints the contact imposes.
+    pub fn constraint_count(&self) -> usize {
+        match self {
+            ContactKind::Point => 2,
+            ContactKind::Flat { .. } => 3,
+        }
+    }
+}
+
+/// A named set of active contacts (stance, single support, double support, flight).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Phase {
+    pub name: String,
+    pub span: Span,
+    pub contacts: Vec<ContactId>,
+    pub doc: Option<String>,
+}
+
+/// A named set of parameter values (e.g. the loads of a paper's tables).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variant {
+    pub name: String,
+    pub span: Span,
+    pub values: Vec<(ParameterId, f64)>,
+    pub doc: Option<String>,
+}
+
+impl Model {
+    pub fn parameter(&self, name: &str) -> Option<ParameterId> {
+        self.parameters.iter().position(|p| p.name == name).map(ParameterId)
+    }
+
+    pub fn coordinate(&self, name: &str) -> Option<CoordinateId> {
+        self.coordinates.iter().position(|c| c.name == name).map(CoordinateId)
+    }
+
+    pub fn body(&self, name: &str) -> Option<BodyId> {
+        self.bodies.iter().position(|b| b.name == name).map(BodyId)
+    }
+
+    pub fn phase(&self, name: &str) -> Option<PhaseId> {
+        self.phases.iter().position(|p| p.name == name).map(PhaseId)
+    }
+
+    pub fn attachment_name(&self, attachment: Attachment) -> &str {
+        match attachment {
+            Attachment::Ground => "ground",
+            Attachment::Body(id) => &self.bodies[id.0].name,
+        }
+    }
+}

@@ -1,0 +1,266 @@
+//! Reading the node tree against the schema: mappings with known keys, strings, numbers,
+//! expressions, 2-vectors and name lists. Every problem is recorded and reading goes on,
+//! so that one pass reports all the schema mistakes of a file.
+
+use crate::diagnostic::{Diagnostic, ErrorKind, Span, did_you_mean};
+use crate::expr::{self, Expr};
+use crate::tree::{Key, Node, Value};
+
+/// Reads nodes of one file and collects diagnostics.
+pub struct Reader<'s> {
+    source: &'s str,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// The fields of one mapping, checked against the keys it may have.
+pub struct Fields<'n> {
+    /// The mapping's owner, e.g. "body `shin`", for messages.
+    owner: String,
+    /// Where a missing field is reported: the key that names the owner.
+    owner_span: Span,
+    entries: Vec<(&'n Key, &'n Node)>,
+}
+
+impl<'n> Fields<'n> {
+    pub fn get(&self, key: &str) -> Option<&'n Node> {
+        self.entries.iter().find(|(k, _)| k.name == key).map(|(_, node)| *node)
+    }
+
+    pub fn required(&self, reader: &mut Reader<'_>, key: &str, meaning: &str) -> Option<&'n Node> {
+        let node = self.get(key);
+        if node.is_none() {
+            reader.push(
+                Diagnostic::new(
+                    ErrorKind::MissingField,
+                    self.owner_span,
+                    format!("{} has no `{key}`", self.owner),
+                )
+                .with_hint(format!("add `{key}:` ({meaning})")),
+            );
+        }
+        node
+    }
+}
+
+impl<'s> Reader<'s> {
+    pub fn new(source: &'s str) -> Reader<'s> {
+        Reader { source, diagnostics: Vec::new() }
+    }
+
+    pub fn push(&mut self, diagnostic: Diagnostic) {
+        self.diagnostics.push(diagnostic);
+    }
+
+    fn wrong_type(&mut self, node: &Node, expected: &str, what: &str) {
+        self.push(
+            Diagnostic::new(
+                ErrorKind::WrongType,
+                node.span,
+                format!("{what} must be {expected}, found {}", node.value.describe()),
+            )
+            .with_hint(type_hint(expected)),
+        );
+    }
+
+    /// The entries of a mapping, with duplicate keys reported (the first one is kept).
+    /// `null` (an empty section) reads as no entries.
+    pub fn entries<'n>(&mut self, node: &'n Node, what: &str) -> Vec<(&'n Key, &'n Node)> {
+        let entries = match &node.value {
+            Value::Map(entries) => entries,
+            Value::Null => return Vec::new(),
+            _ => {
+                self.wrong_type(node, "a mapping of `name: value` entries", what);
+                return Vec::new();
+            }
+        };
+        let mut kept: Vec<(&'n Key, &'n Node)> = Vec::new();
+        for (key, value) in entries {
+            if let Some((first, _)) = kept.iter().find(|(k, _)| k.name == key.name) {
+                let (line, _) = crate::diagnostic::LineIndex::new(self.source)
+                    .line_column(self.source, first.span.offset);
+                self.push(
+                    Diagnostic::new(
+                        ErrorKind::DuplicateName,
+                        key.span,
+                        format!("`{}` appears twice in {what}", key.name),
+                    )
+                    .with_hint(format!(
+                        "the first `{}` is on line {line}; rename or remove one",
+                        key.name
+                    )),
+                );
+                continue;
+            }
+            kept.push((key, value));
+        }
+        kept
+    }
+
+    /// A mapping whose keys must be among `allowed`.
+    pub fn fields<'n>(
+        &mut self,
+        node: &'n Node,
+        owner: String,
+        owner_span: Span,
+        allowed: &[&str],
+    ) -> Fields<'n> {
+        if !matches!(node.value, Value::Map(_)) {
+            self.wrong_type(node, &format!("a mapping with keys {}", allowed.join(", ")), &owner);
+            return Fields { owner, owner_span, entries: Vec::new() };
+        }
+        let entries = self.entries(node, &owner);
+        let mut known = Vec::with_capacity(entries.len());
+        for (key, value) in entries {
+            if allowed.contains(&key.name.as_str()) {
+                known.push((key, value));
+                continue;
+            }
+            let suggestion = did_you_mean(&key.name, allowed.iter().copied())
+                .map(|s| format!("{s} "))
+                .unwrap_or_default();
+            self.push(
+                Diagnostic::new(
+                    ErrorKind::UnknownKey,
+                    key.span,
+                    format!("unknown key `{}` in {owner}", key.name),
+                )
+                .with_hint(format!("{suggestion}the keys of {owner} are: {}", allowed.join(", "))),
+            );
+        }
+        Fields { owner, owner_span, entries: known }
+    }
+
+    /// A string; a number or boolean scalar is read as the text written (`unit: 1`).
+    pub fn string(&mut self, node: &Node, what: &str) -> Option<String> {
+        match &node.value {
+            Value::String(text) => Some(text.clone()),
+            Value::Number(_) | Value::Bool(_) => Some(self.text(node.span).trim().to_string()),
+            _ => {
+                self.wrong_type(node, "a string", what);
+                None
+            }
+        }
+    }
+
+    pub fn number(&mut self, node: &Node, what: &str) -> Option<f64> {
+        match node.value {
+            Value::Number(value) if value.is_finite() => Some(value),
+            Value::Number(_) => {
+                self.push(Diagnostic::new(
+                    ErrorKind::InvalidValue,
+                    node.span,
+                    format!("{what} must be a finite number"),
+                ));
+                None
+            }
+            _ => {
+                self.wrong_type(node, "a number", what);
+                None
+            }
+        }
+    }
+
+    /// An expression: a YAML number, or a string in the expression language.
+    pub fn expr(&mut self, node: &Node, what: &str) -> Option<Expr> {
+        match &node.value {
+            Value::Number(value) if value.is_finite() => {
+                let written = self.text(node.span).trim();
+                let literal = if written.parse::<f64>().is_ok() {
+                    written.to_string()
+                } else {
+                    format!("{value:?}")
+                };
+                Some(Expr {
+                    kind: expr::ExprKind::Number { literal, value: *value },
+                    span: node.span,
+                })
+            }
+            Value::String(text) => match expr::parse(text, self.expression_base(node.span, text)) {
+                Ok(parsed) => Some(parsed),
+                Err(diagnostic) => {
+                    self.push(diagnostic);
+                    None
+                }
+            },
+            _ => {
+                self.wrong_type(node, "a number or an expression", what);
+                None
+            }
+        }
+    }
+
+    /// `[x, y]`: two expressions.
+    pub fn vector(&mut self, node: &Node, what: &str) -> Option<[Expr; 2]> {
+        match &node.value {
+            Value::List(items) if items.len() == 2 => {
+                let x = self.expr(&items[0], &format!("the x component of {what}"));
+                let y = self.expr(&items[1], &format!("the y component of {what}"));
+                Some([x?, y?])
+            }
+            Value::List(items) => {
+                self.push(
+                    Diagnostic::new(
+                        ErrorKind::WrongType,
+                        node.span,
+                        format!("{what} must have two components [x, y], found {}", items.len()),
+                    )
+                    .with_hint("the model is planar: write `[x, y]`"),
+                );
+                None
+            }
+            _ => {
+                self.wrong_type(node, "a 2-vector `[x, y]`", what);
+                None
+            }
+        }
+    }
+
+    /// A list of names (`[a, b]`); a single name is read as a list of one.
+    pub fn names(&mut self, node: &Node, what: &str) -> Vec<(String, Span)> {
+        match &node.value {
+            Value::String(name) => vec![(name.clone(), node.span)],
+            Value::Null => Vec::new(),
+            Value::List(items) => items
+                .iter()
+                .filter_map(|item| {
+                    self.string(item, &format!("an entry of {what}")).map(|n| (n, item.span))
+                })
+                .collect(),
+            _ => {
+                self.wrong_type(node, "a list of names `[a, b]`", what);
+                Vec::new()
+            }
+        }
+    }
+
+    fn text(&self, span: Span) -> &'s str {
+        self.source.get(span.offset..span.offset + span.len).unwrap_or("")
+    }
+
+    /// Where the first character of a string scalar's text is in the file. A plain or quoted
+    /// single-line scalar is located exactly; for others (escapes, folded lines) positions
+    /// fall back to the start of the scalar.
+    fn expression_base(&self, span: Span, text: &str) -> Span {
+        let written = self.text(span);
+        let skip = usize::from(written.starts_with(['"', '\'']));
+        if written.get(skip..skip + text.len()) == Some(text) {
+            span.sub(skip, text.len())
+        } else {
+            Span::new(span.offset, 0)
+        }
+    }
+}
+
+fn type_hint(expected: &str) -> String {
+    if expected.starts_with("a mapping") {
+        "write `key: value` entries, indented below, or `{key: value, ...}`".into()
+    } else if expected.contains("2-vector") {
+        "write `[x, y]`, e.g. `[l/2, 0]`".into()
+    } else if expected.starts_with("a list") {
+        "write `[a, b, c]`".into()
+    } else if expected.contains("expression") {
+        "write a number (`0.5`) or a formula (`l/2`, `pi/2 - psi`)".into()
+    } else {
+        format!("write {expected}")
+    }
+}

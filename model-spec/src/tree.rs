@@ -1,0 +1,252 @@
+//! The YAML document as a tree of nodes that remember where they are in the file.
+//!
+//! `serde-saphyr` parses the YAML and gives every node its position; this module keeps the
+//! tree generic (maps, lists, scalars) so that the schema reader can report every unknown
+//! key, missing field and wrong type of a file at once. A derived `Deserialize` for the
+//! model types would stop at the first one.
+
+use crate::diagnostic::{Diagnostic, ErrorKind, Span};
+use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde_saphyr::{DuplicateKeyPolicy, Options, Spanned};
+use std::fmt;
+
+/// A YAML node and where it is written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Node {
+    pub value: Value,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Null,
+    Bool(bool),
+    /// A number; its text is read back from the file so that `0.45` stays `0.45`.
+    Number(f64),
+    String(String),
+    List(Vec<Node>),
+    /// Entries in file order; duplicate keys are kept so that they can be reported.
+    Map(Vec<(Key, Node)>),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Key {
+    pub name: String,
+    pub span: Span,
+}
+
+impl Value {
+    /// How a node of this type is named in a "wrong type" message.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Value::Null => "nothing (null)",
+            Value::Bool(_) => "a boolean",
+            Value::Number(_) => "a number",
+            Value::String(_) => "a string",
+            Value::List(_) => "a list",
+            Value::Map(_) => "a mapping",
+        }
+    }
+}
+
+/// Parses a YAML document into a [`Node`] tree.
+pub fn parse_document(source: &str) -> Result<Node, Diagnostic> {
+    let mut options = Options::default();
+    // Duplicates reach the schema reader, which names both places.
+    options.duplicate_keys = DuplicateKeyPolicy::PassThrough;
+    // YAML 1.2 booleans only: a normal force `N` or a coordinate `y` must stay a name, not
+    // become the YAML 1.1 boolean `false`/`true`.
+    options.strict_booleans = true;
+    let raw: Spanned<RawValue> =
+        serde_saphyr::from_str_with_options(source, options).map_err(|error| {
+            let span = error
+                .location()
+                .and_then(|l| l.span().byte_offset())
+                .map_or(Span::default(), |offset| Span::new(offset as usize, 0));
+            let message = error.without_snippet().to_string();
+            let message = message.lines().next().unwrap_or("invalid YAML").to_string();
+            Diagnostic::new(ErrorKind::YamlSyntax, span, format!("invalid YAML: {message}"))
+                .with_hint("check indentation, colons after keys, and matching brackets")
+        })?;
+    Ok(convert(raw))
+}
+
+fn span_of<T>(spanned: &Spanned<T>) -> Span {
+    let span = spanned.referenced.span();
+    Span::new(span.byte_offset().unwrap_or(0) as usize, span.byte_len().unwrap_or(0) as usize)
+}
+
+fn convert(raw: Spanned<RawValue>) -> Node {
+    let span = span_of(&raw);
+    let value = match raw.value {
+        RawValue::Null => Value::Null,
+        RawValue::Bool(b) => Value::Bool(b),
+        RawValue::Number(x) => Value::Number(x),
+        RawValue::String(s) => Value::String(s),
+        RawValue::List(items) => Value::List(items.into_iter().map(convert).collect()),
+        RawValue::Map(entries) => Value::Map(
+            entries
+                .into_iter()
+                .map(|(key, node)| {
+                    let key_span = span_of(&key);
+                    (Key { name: key.value, span: key_span }, convert(node))
+                })
+                .collect(),
+        ),
+    };
+    Node { value, span }
+}
+
+/// What serde-saphyr hands over, before spans are turned into [`Span`]s.
+enum RawValue {
+    Null,
+    Bool(bool),
+    Number(f64),
+    String(String),
+    List(Vec<Spanned<RawValue>>),
+    Map(Vec<(Spanned<String>, Spanned<RawValue>)>),
+}
+
+impl<'de> Deserialize<'de> for RawValue {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(RawVisitor)
+    }
+}
+
+struct RawVisitor;
+
+impl<'de> Visitor<'de> for RawVisitor {
+    type Value = RawValue;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a YAML value")
+    }
+    fn visit_unit<E>(self) -> Result<RawValue, E> {
+        Ok(RawValue::Null)
+    }
+    fn visit_none<E>(self) -> Result<RawValue, E> {
+        Ok(RawValue::Null)
+    }
+    fn visit_bool<E>(self, v: bool) -> Result<RawValue, E> {
+        Ok(RawValue::Bool(v))
+    }
+    fn visit_i64<E>(self, v: i64) -> Result<RawValue, E> {
+        Ok(RawValue::Number(v as f64))
+    }
+    fn visit_u64<E>(self, v: u64) -> Result<RawValue, E> {
+        Ok(RawValue::Number(v as f64))
+    }
+    fn visit_i128<E>(self, v: i128) -> Result<RawValue, E> {
+        Ok(RawValue::Number(v as f64))
+    }
+    fn visit_u128<E>(self, v: u128) -> Result<RawValue, E> {
+        Ok(RawValue::Number(v as f64))
+    }
+    fn visit_f64<E>(self, v: f64) -> Result<RawValue, E> {
+        Ok(RawValue::Number(v))
+    }
+    fn visit_str<E>(self, v: &str) -> Result<RawValue, E> {
+        Ok(RawValue::String(v.to_string()))
+    }
+    fn visit_string<E>(self, v: String) -> Result<RawValue, E> {
+        Ok(RawValue::String(v))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut access: A) -> Result<RawValue, A::Error> {
+        let mut items = Vec::new();
+        while let Some(item) = access.next_element::<Spanned<RawValue>>()? {
+            items.push(item);
+        }
+        Ok(RawValue::List(items))
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut access: A) -> Result<RawValue, A::Error> {
+        let mut entries = Vec::new();
+        while let Some(key) = access.next_key::<Spanned<KeyText>>()? {
+            let value = access.next_value::<Spanned<RawValue>>()?;
+            let key = Spanned::new(key.value.0, key.referenced, key.defined);
+            entries.push((key, value));
+        }
+        Ok(RawValue::Map(entries))
+    }
+}
+
+/// A mapping key: any scalar, read as its text (so `1:` or `true:` become "1", "true" and
+/// are then reported as unknown keys rather than failing the whole parse).
+struct KeyText(String);
+
+impl<'de> Deserialize<'de> for KeyText {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct KeyVisitor;
+        impl<'de> Visitor<'de> for KeyVisitor {
+            type Value = KeyText;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a mapping key (a name)")
+            }
+            fn visit_str<E>(self, v: &str) -> Result<KeyText, E> {
+                Ok(KeyText(v.to_string()))
+            }
+            fn visit_bool<E>(self, v: bool) -> Result<KeyText, E> {
+                Ok(KeyText(v.to_string()))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<KeyText, E> {
+                Ok(KeyText(v.to_string()))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<KeyText, E> {
+                Ok(KeyText(v.to_string()))
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<KeyText, E> {
+                Ok(KeyText(v.to_string()))
+            }
+            fn visit_unit<E>(self) -> Result<KeyText, E> {
+                Ok(KeyText("null".into()))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, _: A) -> Result<KeyText, A::Error> {
+                Err(de::Error::custom("a list cannot be a mapping key"))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, _: A) -> Result<KeyText, A::Error> {
+                Err(de::Error::custom("a mapping cannot be a mapping key"))
+            }
+        }
+        deserializer.deserialize_any(KeyVisitor)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nodes_know_their_byte_ranges() {
+        let source = "name: foo\nlist: [1, 2.5]\n";
+        let node = parse_document(source).unwrap();
+        let Value::Map(entries) = node.value else { panic!("expected a map") };
+        assert_eq!(entries[0].0.name, "name");
+        assert_eq!(entries[0].0.span, Span::new(0, 4));
+        assert_eq!(entries[0].1.span, Span::new(6, 3));
+        let Value::List(items) = &entries[1].1.value else { panic!("expected a list") };
+        assert_eq!(items[1].value, Value::Number(2.5));
+        assert_eq!(&source[items[1].span.offset..][..items[1].span.len], "2.5");
+    }
+
+    #[test]
+    fn one_letter_names_are_not_yaml_1_1_booleans() {
+        let node = parse_document("normal: N\nat: [x, y]\nflag: true\n").unwrap();
+        let Value::Map(entries) = node.value else { panic!("expected a map") };
+        assert_eq!(entries[0].1.value, Value::String("N".into()));
+        let Value::List(items) = &entries[1].1.value else { panic!("expected a list") };
+        assert_eq!(items[1].value, Value::String("y".into()));
+        assert_eq!(entries[2].1.value, Value::Bool(true));
+    }
+
+    #[test]
+    fn duplicate_keys_are_kept_for_the_reader() {
+        let node = parse_document("a: 1\na: 2\n").unwrap();
+        let Value::Map(entries) = node.value else { panic!("expected a map") };
+        assert_eq!(entries.len(), 2);
+    }
+
+    #[test]
+    fn syntax_errors_have_a_position() {
+        let error = parse_document("a: [1, 2\nb: 3\n").unwrap_err();
+        assert_eq!(error.kind, ErrorKind::YamlSyntax);
+    }
+}

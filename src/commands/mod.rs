@@ -1,0 +1,3 @@
+//! One module per `exo` command.
+
+pub mod check;

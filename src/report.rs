@@ -1,0 +1,83 @@
+//! How failures reach the user: model-file errors with the offending line (through miette)
+//! or as JSON, and plain command-line errors.
+
+use miette::{
+    GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource, Report,
+};
+use model_spec::LoadError;
+use serde_json::json;
+use std::io::IsTerminal;
+
+/// Why a command failed, printed by `main` before it exits with code 1.
+pub enum Failure {
+    /// A model file that did not load.
+    Model { error: LoadError, json: bool },
+    /// A bad flag or an impossible request.
+    Usage { message: String, json: bool },
+}
+
+impl Failure {
+    pub fn print(&self) {
+        match self {
+            Failure::Model { error, json: true } => println!("{}", model_errors_json(error)),
+            Failure::Model { error, json: false } => eprint!("{}", render_model_errors(error)),
+            Failure::Usage { message, json: true } => {
+                println!(
+                    "{}",
+                    json!({ "errors": [{ "message": message, "line": null, "column": null, "hint": null }] })
+                )
+            }
+            Failure::Usage { message, json: false } => eprintln!("error: {message}"),
+        }
+    }
+}
+
+/// `{"file": …, "errors": [{"code", "message", "line", "column", "hint"}, …]}`.
+pub fn model_errors_json(error: &LoadError) -> serde_json::Value {
+    let errors: Vec<serde_json::Value> = error
+        .located()
+        .iter()
+        .map(|l| {
+            json!({
+                "code": l.diagnostic.kind.code(),
+                "message": l.diagnostic.message,
+                "line": l.line,
+                "column": l.column,
+                "hint": l.diagnostic.hint,
+            })
+        })
+        .collect();
+    json!({ "file": error.file, "errors": errors })
+}
+
+/// Every diagnostic with its source line and a caret, then a count.
+pub fn render_model_errors(error: &LoadError) -> String {
+    let colour = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+    let theme = if colour { GraphicalTheme::unicode() } else { GraphicalTheme::unicode_nocolor() };
+    let handler = GraphicalReportHandler::new_themed(theme);
+    let mut out = String::new();
+    let located = error.located();
+    for l in &located {
+        let d = l.diagnostic;
+        let mut diagnostic =
+            MietteDiagnostic::new(format!("{}:{}:{}: {}", error.file, l.line, l.column, d.message))
+                .with_code(d.kind.code())
+                .with_label(LabeledSpan::at(d.span.offset..d.span.offset + d.span.len, "here"));
+        if let Some(hint) = &d.hint {
+            diagnostic = diagnostic.with_help(hint.clone());
+        }
+        let report = Report::new(diagnostic)
+            .with_source_code(NamedSource::new(error.file.clone(), error.source.clone()));
+        if handler.render_report(&mut out, report.as_ref()).is_err() {
+            out.push_str(&format!("{}:{}:{}: {}\n", error.file, l.line, l.column, d.message));
+        }
+    }
+    let count = located.len();
+    out.push_str(&format!(
+        "{} error{} in {}\n",
+        count,
+        if count == 1 { "" } else { "s" },
+        error.file
+    ));
+    out
+}
