@@ -224,17 +224,19 @@ impl Expr {
             .any(|term| term.monomial().exponent_of(atom) != 0 || term.trig().contains(atom))
     }
 
-    /// The highest exponent of `atom` over all terms (0 if it does not occur), or `None` if
-    /// `atom` occurs inside a trig argument, where the expression is not a polynomial in it.
+    /// The highest exponent of `atom` over all terms (terms without `atom` count as exponent
+    /// 0, and so does the zero expression), or `None` if `atom` occurs inside a trig argument,
+    /// where the expression is not a polynomial in it. Negative for `m/l` in `l`.
     pub fn degree_in(&self, atom: SymbolId) -> Option<i32> {
-        let mut degree = 0;
+        let mut degree: Option<i32> = None;
         for term in &self.terms {
             if term.trig().contains(atom) {
                 return None;
             }
-            degree = degree.max(term.monomial().exponent_of(atom));
+            let exponent = term.monomial().exponent_of(atom);
+            degree = Some(degree.map_or(exponent, |degree| degree.max(exponent)));
         }
-        Some(degree)
+        Some(degree.unwrap_or(0))
     }
 
     /// The part multiplying `atom^power`: the terms in which `atom` has exactly that exponent,
