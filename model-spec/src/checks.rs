@@ -48,15 +48,26 @@ enum Meaning {
 }
 
 /// All semantic diagnostics of `model`; `inputs` are the declared torque and reaction names.
-/// `declared` are all parameter and coordinate names of the file, including entries that could
-/// not be read, whose uses are then not reported as unknown.
-pub fn check(model: &Model, inputs: &[DeclaredInput], declared: &[String]) -> Vec<Diagnostic> {
+/// Names: one namespace for all symbols, and every expression uses only symbols its place
+/// allows. `declared` are all parameter and coordinate names of the file, including entries
+/// that could not be read, whose uses are then not reported as unknown.
+pub fn check_names(
+    model: &Model,
+    inputs: &[DeclaredInput],
+    declared: &[String],
+) -> Vec<Diagnostic> {
     let mut checker = Checker { model, inputs, declared, diagnostics: Vec::new() };
     checker.namespace();
     checker.all_expressions();
-    if checker.diagnostics.is_empty() {
-        checker.physical();
-    }
+    checker.diagnostics
+}
+
+/// Physics: derived parameters computable; masses and lengths positive, inertias and friction
+/// not negative, with the file's values and every variant's. Needs a model whose names all
+/// resolve ([`check_names`] found nothing).
+pub fn check_physics(model: &Model) -> Vec<Diagnostic> {
+    let mut checker = Checker { model, inputs: &[], declared: &[], diagnostics: Vec::new() };
+    checker.physical();
     checker.diagnostics
 }
 
@@ -316,6 +327,7 @@ impl Checker<'_> {
         let model = self.model;
         let suffix = variant.map(|v| format!(" (with variant `{v}`)")).unwrap_or_default();
         let lookup = |name: &str| model.parameter(name).map(|id| values.get(id));
+        let before_parameters = self.diagnostics.len();
         for p in &model.parameters {
             let Some(id) = model.parameter(&p.name) else { continue };
             let value = values.get(id);
@@ -326,8 +338,12 @@ impl Checker<'_> {
             };
             if value <= 0.0 {
                 self.diagnostics.push(
-                    Diagnostic::new(ErrorKind::NonPositive, p.span, format!("parameter `{}` is {kind} and must be positive, but is {value}{suffix}", p.name))
-                        .with_hint("a signed offset is written as an expression of a positive length, e.g. `-d`"),
+                    Diagnostic::new(ErrorKind::NonPositive, p.span, format!("parameter `{}` is {kind} and must be positive, but is {}{suffix}", p.name, show(value)))
+                        .with_hint(if kind == "a mass" {
+                            "masses are positive; check the value and its unit (kg)"
+                        } else {
+                            "lengths are positive; a signed offset is written as an expression of one, e.g. `-d`"
+                        }),
                 );
             }
         }
@@ -341,7 +357,10 @@ impl Checker<'_> {
                             Diagnostic::new(
                                 kind,
                                 expr.span,
-                                format!("{what} must be {need}, but `{expr}` is {value}{suffix}"),
+                                format!(
+                                    "{what} must be {need}, but `{expr}` is {}{suffix}",
+                                    show(value)
+                                ),
                             )
                             .with_hint("check the sign and the parameter values it uses"),
                         );
@@ -349,6 +368,10 @@ impl Checker<'_> {
                     Err(error) => checker.diagnostics.push(error),
                 }
             };
+        if self.diagnostics.len() > before_parameters {
+            // A parameter out of range makes every quantity built from it out of range too.
+            return;
+        }
         for body in &model.bodies {
             positive(
                 self,
@@ -395,4 +418,9 @@ impl Checker<'_> {
             }
         }
     }
+}
+
+/// A value for a message: rounded to 9 decimals, so float noise does not show.
+fn show(value: f64) -> String {
+    format!("{}", (value * 1e9).round() / 1e9)
 }

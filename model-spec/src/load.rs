@@ -39,7 +39,12 @@ pub fn load_str(text: &str, path: &str) -> Result<Model, LoadError> {
     let model = loader.model(&root, SourceFile { path: path.to_string(), text: text.to_string() });
     let mut diagnostics = loader.reader.diagnostics;
     if let Some(model) = &model {
-        diagnostics.extend(checks::check(model, &loader.inputs, &loader.declared.symbols));
+        diagnostics.extend(checks::check_names(model, &loader.inputs, &loader.declared.symbols));
+        // Physical checks evaluate expressions, which needs every entry read and every
+        // name resolved; otherwise they would only repeat the problems already reported.
+        if diagnostics.is_empty() {
+            diagnostics.extend(checks::check_physics(model));
+        }
     }
     match model {
         Some(model) if diagnostics.is_empty() => Ok(model),

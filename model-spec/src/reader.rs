@@ -19,6 +19,9 @@ pub struct Fields<'n> {
     /// Where a missing field is reported: the key that names the owner.
     owner_span: Span,
     entries: Vec<(&'n Key, &'n Node)>,
+    /// Keys that are not allowed here; a required key that one of them misspells is not
+    /// reported missing as well.
+    unknown: Vec<String>,
 }
 
 impl<'n> Fields<'n> {
@@ -28,7 +31,8 @@ impl<'n> Fields<'n> {
 
     pub fn required(&self, reader: &mut Reader<'_>, key: &str, meaning: &str) -> Option<&'n Node> {
         let node = self.get(key);
-        if node.is_none() {
+        let misspelt = self.unknown.iter().any(|u| crate::diagnostic::closest(u, [key]).is_some());
+        if node.is_none() && !misspelt {
             reader.push(
                 Diagnostic::new(
                     ErrorKind::MissingField,
@@ -106,15 +110,17 @@ impl<'s> Reader<'s> {
     ) -> Fields<'n> {
         if !matches!(node.value, Value::Map(_)) {
             self.wrong_type(node, &format!("a mapping with keys {}", allowed.join(", ")), &owner);
-            return Fields { owner, owner_span, entries: Vec::new() };
+            return Fields { owner, owner_span, entries: Vec::new(), unknown: Vec::new() };
         }
         let entries = self.entries(node, &owner);
         let mut known = Vec::with_capacity(entries.len());
+        let mut unknown = Vec::new();
         for (key, value) in entries {
             if allowed.contains(&key.name.as_str()) {
                 known.push((key, value));
                 continue;
             }
+            unknown.push(key.name.clone());
             let suggestion = did_you_mean(&key.name, allowed.iter().copied())
                 .map(|s| format!("{s} "))
                 .unwrap_or_default();
@@ -127,7 +133,7 @@ impl<'s> Reader<'s> {
                 .with_hint(format!("{suggestion}the keys of {owner} are: {}", allowed.join(", "))),
             );
         }
-        Fields { owner, owner_span, entries: known }
+        Fields { owner, owner_span, entries: known, unknown }
     }
 
     /// A string; a number or boolean scalar is read as the text written (`unit: 1`).

@@ -59,16 +59,23 @@ pub fn parse_document(source: &str) -> Result<Node, Diagnostic> {
     options.strict_booleans = true;
     let raw: Spanned<RawValue> =
         serde_saphyr::from_str_with_options(source, options).map_err(|error| {
-            let span = error
-                .location()
-                .and_then(|l| l.span().byte_offset())
-                .map_or(Span::default(), |offset| Span::new(offset as usize, 0));
+            let span = error.location().map_or(Span::default(), |l| {
+                Span::new(offset_of(source, l.line() as usize, l.column() as usize), 0)
+            });
             let message = error.without_snippet().to_string();
             let message = message.lines().next().unwrap_or("invalid YAML").to_string();
             Diagnostic::new(ErrorKind::YamlSyntax, span, format!("invalid YAML: {message}"))
                 .with_hint("check indentation, colons after keys, and matching brackets")
         })?;
     Ok(convert(raw))
+}
+
+/// Byte offset of a 1-based line and character column (clamped to the text).
+fn offset_of(source: &str, line: usize, column: usize) -> usize {
+    let line_start =
+        source.split_inclusive('\n').take(line.saturating_sub(1)).map(str::len).sum::<usize>();
+    let rest = &source[line_start.min(source.len())..];
+    line_start + rest.chars().take(column.saturating_sub(1)).map(char::len_utf8).sum::<usize>()
 }
 
 fn span_of<T>(spanned: &Spanned<T>) -> Span {

@@ -59,28 +59,34 @@ impl ParameterValues {
                 break;
             }
         }
-        for (index, parameter) in model.parameters.iter().enumerate() {
-            if values[index].is_none() {
-                let waiting: Vec<&str> = match &parameter.definition {
-                    ParameterDefinition::Derived(expr) => expr
-                        .symbols()
-                        .into_iter()
-                        .map(|(name, _)| name)
-                        .filter(|name| {
-                            model.parameter(name).is_some_and(|id| values[id.0].is_none())
-                        })
-                        .collect(),
-                    ParameterDefinition::Value(_) => Vec::new(),
-                };
-                errors.push(
-                    Diagnostic::new(
-                        ErrorKind::ParameterCycle,
-                        parameter.span,
-                        format!("derived parameter `{}` depends on itself (through {})", parameter.name, waiting.join(", ")),
-                    )
-                    .with_hint("a derived parameter is computed from given ones; break the cycle by giving one of them a `value`"),
-                );
+        // What is left unresolved depends on a cycle; report the parameters on one, not
+        // those that merely use them.
+        let unresolved = |name: &str| model.parameter(name).filter(|id| values[id.0].is_none());
+        let waits_on = |index: usize| -> Vec<usize> {
+            match &model.parameters[index].definition {
+                ParameterDefinition::Derived(expr) => expr
+                    .symbols()
+                    .into_iter()
+                    .filter_map(|(name, _)| unresolved(name))
+                    .map(|id| id.0)
+                    .collect(),
+                ParameterDefinition::Value(_) => Vec::new(),
             }
+        };
+        for (index, parameter) in model.parameters.iter().enumerate() {
+            if values[index].is_some() || !reaches(index, index, &waits_on) {
+                continue;
+            }
+            let through: Vec<&str> =
+                waits_on(index).into_iter().map(|i| model.parameters[i].name.as_str()).collect();
+            errors.push(
+                Diagnostic::new(
+                    ErrorKind::ParameterCycle,
+                    parameter.span,
+                    format!("derived parameter `{}` depends on itself (through {})", parameter.name, through.join(", ")),
+                )
+                .with_hint("a derived parameter is computed from given ones; break the cycle by giving one of them a `value`"),
+            );
         }
         if !errors.is_empty() {
             return Err(errors);
@@ -95,4 +101,20 @@ impl ParameterValues {
     pub fn as_slice(&self) -> &[f64] {
         &self.values
     }
+}
+
+/// Whether `target` can be reached from `start` by one or more steps of `next`.
+fn reaches(start: usize, target: usize, next: &dyn Fn(usize) -> Vec<usize>) -> bool {
+    let mut seen = vec![start];
+    let mut stack = next(start);
+    while let Some(current) = stack.pop() {
+        if current == target {
+            return true;
+        }
+        if !seen.contains(&current) {
+            seen.push(current);
+            stack.extend(next(current));
+        }
+    }
+    false
 }
