@@ -411,7 +411,26 @@ impl Loader<'_> {
                 },
                 _ => None,
             });
+            if parent_node.is_none_or(|p| !matches!(p.value, Value::String(_))) {
+                // The body cannot be placed in the tree, so it is not read further: say why
+                // here (a missing or misspelt `parent`, a wrong type, or not a mapping).
+                let owner = format!("body `{}`", key.name);
+                let fields = self.reader.fields(node, owner.clone(), key.span, BODY_KEYS);
+                if let Some(p) = fields.required(
+                    &mut self.reader,
+                    "parent",
+                    "`ground` or the name of another body",
+                ) {
+                    self.reader.string(p, &format!("the parent of {owner}"));
+                }
+            }
             parent.push(resolved);
+        }
+        if entries.is_empty() {
+            self.reader.push(
+                Diagnostic::new(ErrorKind::MissingField, section.span, "the model has no bodies")
+                    .with_hint("a model needs at least one body, attached to `ground`"),
+            );
         }
         let order = self.tree_order(&entries, &parent);
         // Ids are given as bodies are read, parents first. A body that cannot be read is

@@ -1,0 +1,100 @@
+//! `exo check` as a user runs it: summaries, `--json` keys, and errors with exit code 1.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn exo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_exo"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("the exo binary runs")
+}
+
+fn json(output: &Output) -> Value {
+    serde_json::from_slice(&output.stdout)
+        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&output.stdout)))
+}
+
+#[test]
+fn check_json_has_the_public_keys() {
+    let output = exo(&["check", "model-spec/models/garcia2023_exoskeleton.yaml", "--json"]);
+    assert!(output.status.success());
+    let summary = json(&output);
+    assert_eq!(summary["name"], "garcia2023_exoskeleton");
+    assert_eq!(
+        summary["coordinates"],
+        serde_json::json!(["x_o", "y_o", "phi0", "phi1", "phi2", "phi3"])
+    );
+    assert_eq!(summary["bodies"], serde_json::json!(["foot", "shin", "thigh", "upper_body"]));
+    assert_eq!(summary["phases"]["stance"], 3);
+    assert_eq!(summary["phases"]["flight"], 6);
+    assert_eq!(summary["total_mass_kg"], 56.0);
+}
+
+#[test]
+fn check_reports_paper_b_mass_per_load_and_takes_parameter_overrides() {
+    let output = exo(&["check", "model-spec/models/lavrovsky2014_biped.yaml", "--json"]);
+    let summary = json(&output);
+    let mass = |variant: &str| summary["variants"][variant]["total_mass_kg"].as_f64().unwrap();
+    assert!((mass("load_100kg") - 186.4).abs() < 1e-9);
+    assert!((mass("load_75kg") - 161.4).abs() < 1e-9);
+    assert!((mass("load_50kg") - 136.4).abs() < 1e-9);
+    let output = exo(&[
+        "check",
+        "model-spec/models/lavrovsky2014_biped.yaml",
+        "--json",
+        "--params",
+        "m_load=60",
+    ]);
+    assert!((json(&output)["total_mass_kg"].as_f64().unwrap() - 146.4).abs() < 1e-9);
+}
+
+#[test]
+fn check_text_summary_names_what_a_user_looks_for() {
+    let output = exo(&[
+        "check",
+        "model-spec/models/garcia2023_exoskeleton.yaml",
+        "--q",
+        "phi1=0,phi2=0,phi3=0",
+    ]);
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains("total mass 56.000 kg"), "{text}");
+    // All links horizontal: the centre of mass is 63/56 = 1.125 m ahead of the ankle, at its height.
+    assert!(text.contains("x = 1.1250 m, y = 0.0000 m"), "{text}");
+    assert!(text.contains("stance") && text.contains("3 degrees of freedom"), "{text}");
+}
+
+#[test]
+fn check_json_errors_have_message_line_column_and_hint() {
+    let output = exo(&["check", "tests/models/fail/many_errors.yaml", "--json"]);
+    assert_eq!(output.status.code(), Some(1));
+    let report = json(&output);
+    let errors = report["errors"].as_array().expect("an errors list");
+    assert_eq!(errors.len(), 4);
+    let first = &errors[0];
+    assert_eq!((first["line"].as_u64(), first["column"].as_u64()), (Some(25), Some(21)));
+    assert!(first["message"].as_str().unwrap().contains("`offset`"));
+    assert!(first["hint"].is_string());
+}
+
+#[test]
+fn check_shows_the_offending_line_to_a_person() {
+    let output = exo(&["check", "tests/models/fail/unknown_key.yaml"]);
+    assert_eq!(output.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&output.stderr);
+    assert!(text.contains("inertai: I_shank"), "{text}");
+    assert!(text.contains("did you mean `inertia`?"), "{text}");
+    assert!(text.contains("1 error in tests/models/fail/unknown_key.yaml"), "{text}");
+}
+
+#[test]
+fn bad_flags_and_missing_files_are_errors_not_panics() {
+    let output = exo(&["check", "model-spec/models/garcia2023_exoskeleton.yaml", "--q", "phi9=1"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("`phi9` is not a coordinate"));
+    let output = exo(&["check", "no/such/model.yaml", "--json"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(json(&output)["errors"][0]["message"].as_str().unwrap().contains("cannot read"));
+}
