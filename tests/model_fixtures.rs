@@ -91,6 +91,7 @@ fn every_error_class_has_a_fixture() {
         "unknown_phase",
         "expression_syntax",
         "not_a_number",
+        "convention_mismatch",
     ] {
         assert!(codes.iter().any(|c| c == code), "no fixture expects `{code}`");
     }

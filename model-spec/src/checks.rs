@@ -5,7 +5,9 @@
 use crate::diagnostic::{Diagnostic, ErrorKind, Span, did_you_mean};
 use crate::expr::{Expr, Function};
 use crate::load::DeclaredInput;
-use crate::model::{ContactKind, Model, ParameterDefinition};
+use crate::model::{
+    AngleReference, ContactKind, CoordinateKind, Model, ParameterDefinition, RotationSense,
+};
 use crate::values::ParameterValues;
 
 /// Parameter values that replace the file's.
@@ -372,6 +374,9 @@ impl Checker<'_> {
             // A parameter out of range makes every quantity built from it out of range too.
             return;
         }
+        if variant.is_none() {
+            self.conventions(values);
+        }
         for body in &model.bodies {
             positive(
                 self,
@@ -416,6 +421,88 @@ impl Checker<'_> {
                     ErrorKind::NonPositive,
                 );
             }
+        }
+    }
+}
+
+impl Checker<'_> {
+    /// A body whose angle is `±q + c` for one angle coordinate `q` shows how `q` is measured:
+    /// the sign is the sense of rotation and `c` the direction from which it is measured. It
+    /// must agree with what the coordinate declares, or the paper's convention is misread.
+    fn conventions(&mut self, values: &ParameterValues) {
+        let model = self.model;
+        for body in &model.bodies {
+            let symbols = body.angle.symbols();
+            let Some((name, _)) = symbols.iter().find(|(n, _)| model.coordinate(n).is_some())
+            else {
+                continue;
+            };
+            if symbols.iter().any(|(n, _)| n != name && model.coordinate(n).is_some()) {
+                continue;
+            }
+            let Some(id) = model.coordinate(name) else { continue };
+            let CoordinateKind::Angle(convention) = model.coordinates[id.0].kind else { continue };
+            let at = |q: f64| {
+                body.angle.eval(&|symbol: &str| {
+                    if symbol == *name {
+                        Some(q)
+                    } else {
+                        model.parameter(symbol).map(|p| values.get(p))
+                    }
+                })
+            };
+            let (Ok(f0), Ok(f1), Ok(f2)) = (at(0.0), at(1.0), at(2.0)) else { continue };
+            let slope = f1 - f0;
+            let affine = (f2 - f0 - 2.0 * slope).abs() < 1e-9;
+            if !affine || (slope.abs() - 1.0).abs() > 1e-9 {
+                continue;
+            }
+            let sense = if slope > 0.0 {
+                RotationSense::CounterClockwise
+            } else {
+                RotationSense::Clockwise
+            };
+            let direction = f0.rem_euclid(std::f64::consts::TAU);
+            let near = |target: f64| {
+                let d = (direction - target.rem_euclid(std::f64::consts::TAU)).abs();
+                d.min(std::f64::consts::TAU - d) < 1e-9
+            };
+            let from = if near(0.0) {
+                Some(AngleReference::Horizontal)
+            } else if near(std::f64::consts::FRAC_PI_2) {
+                Some(AngleReference::VerticalUp)
+            } else if near(-std::f64::consts::FRAC_PI_2) {
+                Some(AngleReference::VerticalDown)
+            } else {
+                None
+            };
+            let parent_relative = convention.from == AngleReference::ParentAxis;
+            let sense_wrong = sense != convention.positive;
+            let from_wrong = !parent_relative && from.is_some_and(|f| f != convention.from);
+            if !sense_wrong && !from_wrong {
+                continue;
+            }
+            let actual = format!(
+                "{} from {}",
+                sense.name(),
+                from.map_or("an oblique direction".to_string(), |f| f.name().replace('_', " "))
+            );
+            self.diagnostics.push(
+                Diagnostic::new(
+                    ErrorKind::ConventionMismatch,
+                    body.angle.span,
+                    format!(
+                        "body `{}` has angle `{}`, so `{name}` is measured {actual}; coordinate `{name}` declares {} from {}",
+                        body.name,
+                        body.angle,
+                        convention.positive.name(),
+                        convention.from.name().replace('_', " ")
+                    ),
+                )
+                .with_hint(format!(
+                    "correct `measured_from`/`positive` of `{name}` or the angle expression; e.g. an angle from the upward vertical, clockwise, is `pi/2 - {name}`"
+                )),
+            );
         }
     }
 }

@@ -32,6 +32,7 @@ pub enum ErrorKind {
     UnknownPhase,
     ExpressionSyntax,
     NotANumber,
+    ConventionMismatch,
 }
 
 impl ErrorKind {
@@ -58,6 +59,7 @@ impl ErrorKind {
             ErrorKind::UnknownPhase => "unknown_phase",
             ErrorKind::ExpressionSyntax => "expression_syntax",
             ErrorKind::NotANumber => "not_a_number",
+            ErrorKind::ConventionMismatch => "convention_mismatch",
         }
     }
 }
