@@ -186,7 +186,7 @@ fn canonical_form_is_independent_of_construction_order() -> Result {
     assert_eq!((&a + &b) * (&a - &b), a.pow(2)? - b.pow(2)?);
     // Reordered sums and products are structurally equal, so they also hash equally.
     let first = &a * &cos + &b * &b - &cos;
-    let second = -&cos + (&b).pow(2)? + &cos * &a;
+    let second = -&cos + b.pow(2)? + &cos * &a;
     assert_eq!(first, second);
     let hash = |expr: &Expr| {
         use std::hash::{BuildHasher, BuildHasherDefault};

@@ -13,11 +13,15 @@ use super::linear_form::LinearForm;
 use super::monomial::Monomial;
 use super::rational::Rational;
 use super::symbols::{SymbolId, SymbolKind, Symbols};
-use super::term::{Term, Trig, TrigFunction};
+use super::term::{Term, Trig, TrigFunction, TrigProduct};
 
 /// The largest power [`Expr::pow`] accepts: `x^65536` is far beyond any model, and the bound
 /// keeps a typo such as `2^4000000000` from exhausting memory.
 pub const MAX_POWER: u32 = 1 << 16;
+
+/// The largest table of trig-factor products [`Expr::checked_mul`] builds (entries of a few
+/// dozen bytes); beyond it products are computed pair by pair.
+const MAX_TRIG_PRODUCT_TABLE: usize = 1 << 16;
 
 /// An exact expression: a sum of `rational · monomial · trig factor` terms in canonical order.
 #[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -92,13 +96,44 @@ impl Expr {
     /// [`MAX_EXPONENT`](super::monomial::MAX_EXPONENT). The `*` operator panics in that case;
     /// use this where exponents come from user input.
     pub fn checked_mul(&self, other: &Expr) -> Result<Self, SymbolicError> {
-        let mut products = Vec::with_capacity(self.terms.len() * other.terms.len());
-        for left in &self.terms {
-            for right in &other.terms {
-                left.multiply_into(right, &mut products)?;
+        let mut products = Vec::with_capacity(2 * self.terms.len() * other.terms.len());
+        let (left_trigs, left_index) = self.distinct_trigs();
+        let (right_trigs, right_index) = other.distinct_trigs();
+        if left_trigs.len() * right_trigs.len() <= MAX_TRIG_PRODUCT_TABLE {
+            // Mechanics expressions repeat few trig factors over many monomials (a velocity is
+            // Σ sin(Φᵢ)·(φ̇₁ + … + φ̇ᵢ)), so each product of trig factors is computed once.
+            let mut table: Vec<Option<TrigProduct>> =
+                vec![None; left_trigs.len() * right_trigs.len()];
+            for (left, &i) in self.terms.iter().zip(&left_index) {
+                for (right, &j) in other.terms.iter().zip(&right_index) {
+                    let trig_product = table[i * right_trigs.len() + j]
+                        .get_or_insert_with(|| left_trigs[i].product(right_trigs[j]));
+                    left.multiply_into(right, trig_product, &mut products)?;
+                }
+            }
+        } else {
+            for left in &self.terms {
+                for right in &other.terms {
+                    let trig_product = left.trig().product(right.trig());
+                    left.multiply_into(right, &trig_product, &mut products)?;
+                }
             }
         }
         Ok(Self::from_terms(products))
+    }
+
+    /// The distinct trig factors (sorted) and, for each term, the index of its factor.
+    fn distinct_trigs(&self) -> (Vec<&Trig>, Vec<usize>) {
+        let mut trigs: Vec<&Trig> = self.terms.iter().map(Term::trig).collect();
+        trigs.sort_unstable();
+        trigs.dedup();
+        let index = self
+            .terms
+            .iter()
+            // Every term's factor is in the list, so the search always succeeds.
+            .map(|term| trigs.binary_search(&term.trig()).unwrap_or_default())
+            .collect();
+        (trigs, index)
     }
 
     /// `self^power` (`x^0 = 1`, also for `x = 0`).

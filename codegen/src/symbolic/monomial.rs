@@ -19,7 +19,7 @@ pub const MAX_EXPONENT: i32 = 1 << 30;
 
 /// `∏ aᵢ^eᵢ`, atoms sorted by id, exponents non-zero. The empty product is one.
 #[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct Monomial(SmallVec<[(SymbolId, i32); 4]>);
+pub struct Monomial(SmallVec<[(SymbolId, i32); 6]>);
 
 impl Monomial {
     /// The empty product.

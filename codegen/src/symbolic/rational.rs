@@ -236,22 +236,47 @@ impl Rational {
         .unwrap_or(f64::NAN)
     }
 
+    /// Reduces an `i64` fraction (denominator non-zero): the fast path of every operation.
+    fn from_i64_fraction(numerator: i64, denominator: i64) -> Self {
+        let negative = (numerator < 0) != (denominator < 0);
+        let (mut top, mut bottom) = (numerator.unsigned_abs(), denominator.unsigned_abs());
+        if bottom != 1 {
+            // gcd(0, b) = b turns 0/b into 0/1; b ≠ 0, so the divisor is never zero.
+            let divisor = top.gcd(&bottom);
+            top /= divisor;
+            bottom /= divisor;
+        }
+        Self::from_reduced(negative, u128::from(top), u128::from(bottom))
+    }
+
     /// Reduces an `i128` fraction (denominator non-zero) and picks the representation.
     fn from_i128_fraction(numerator: i128, denominator: i128) -> Self {
-        let divisor = numerator.gcd(&denominator);
-        // `gcd` of two non-zero values is positive; the only way it overflows is
-        // gcd(i128::MIN, i128::MIN), which i64 inputs cannot produce.
-        let (mut num, mut den) = (numerator / divisor, denominator / divisor);
-        if den < 0 {
-            num = -num;
-            den = -den;
+        if let (Ok(numerator), Ok(denominator)) =
+            (i64::try_from(numerator), i64::try_from(denominator))
+        {
+            return Self::from_i64_fraction(numerator, denominator);
         }
-        match (i64::try_from(num), i64::try_from(den)) {
-            (Ok(num), Ok(den)) => Rational(Repr::Small { num, den }),
-            _ => Rational(Repr::Big(Box::new(BigRational::new_raw(
-                BigInt::from(num),
-                BigInt::from(den),
-            )))),
+        let negative = (numerator < 0) != (denominator < 0);
+        let (mut top, mut bottom) = (numerator.unsigned_abs(), denominator.unsigned_abs());
+        let divisor = top.gcd(&bottom);
+        top /= divisor;
+        bottom /= divisor;
+        Self::from_reduced(negative, top, bottom)
+    }
+
+    /// `±top/bottom` from a reduced fraction of magnitudes (working on magnitudes means
+    /// `i64::MIN` needs no special case): small when it fits, big otherwise.
+    fn from_reduced(negative: bool, top: u128, bottom: u128) -> Self {
+        let num = u64::try_from(top).ok().and_then(|top| {
+            if negative { 0i64.checked_sub_unsigned(top) } else { i64::try_from(top).ok() }
+        });
+        match (num, i64::try_from(bottom)) {
+            (Some(num), Ok(den)) => Rational(Repr::Small { num, den }),
+            _ => {
+                let magnitude = BigInt::from(top);
+                let num = if negative { -magnitude } else { magnitude };
+                Rational(Repr::Big(Box::new(BigRational::new_raw(num, BigInt::from(bottom)))))
+            }
         }
     }
 
@@ -280,6 +305,7 @@ impl From<i64> for Rational {
 impl Ord for Rational {
     fn cmp(&self, other: &Self) -> Ordering {
         match (&self.0, &other.0) {
+            (Repr::Small { num: a, den: 1 }, Repr::Small { num: c, den: 1 }) => a.cmp(c),
             (Repr::Small { num: a, den: b }, Repr::Small { num: c, den: d }) => {
                 // Denominators are positive, so cross-multiplication preserves the order;
                 // i64 × i64 always fits in i128.
@@ -301,11 +327,17 @@ impl Add<&Rational> for &Rational {
     fn add(self, other: &Rational) -> Rational {
         match (&self.0, &other.0) {
             (Repr::Small { num: a, den: b }, Repr::Small { num: c, den: d }) => {
-                if b == d {
-                    return Rational::from_i128_fraction(
-                        i128::from(*a) + i128::from(*c),
-                        i128::from(*b),
-                    );
+                if *b == 1
+                    && *d == 1
+                    && let Some(sum) = a.checked_add(*c)
+                {
+                    return Rational::integer(sum);
+                }
+                if let (Some(ad), Some(cb), Some(bd)) =
+                    (a.checked_mul(*d), c.checked_mul(*b), b.checked_mul(*d))
+                    && let Some(sum) = ad.checked_add(cb)
+                {
+                    return Rational::from_i64_fraction(sum, bd);
                 }
                 // |a·d + c·b| < 2^127 and |b·d| < 2^126: no i128 overflow.
                 Rational::from_i128_fraction(
@@ -330,8 +362,11 @@ impl Mul<&Rational> for &Rational {
     fn mul(self, other: &Rational) -> Rational {
         match (&self.0, &other.0) {
             (Repr::Small { num: a, den: b }, Repr::Small { num: c, den: d }) => {
-                if *b == 1 && *d == 1 {
-                    return Rational::from_i128_fraction(i128::from(*a) * i128::from(*c), 1);
+                if let (Some(ac), Some(bd)) = (a.checked_mul(*c), b.checked_mul(*d)) {
+                    if bd == 1 {
+                        return Rational::integer(ac);
+                    }
+                    return Rational::from_i64_fraction(ac, bd);
                 }
                 Rational::from_i128_fraction(
                     i128::from(*a) * i128::from(*c),

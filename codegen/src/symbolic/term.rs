@@ -13,6 +13,7 @@
 //! one trig factor and `sin² + cos² = 1` holds by construction.
 
 use std::cmp::Ordering;
+use std::sync::Arc;
 
 use smallvec::{SmallVec, smallvec};
 
@@ -22,15 +23,17 @@ use super::monomial::Monomial;
 use super::rational::Rational;
 use super::symbols::SymbolId;
 
-/// The trig factor of a term.
+/// The trig factor of a term. Arguments are shared: products, derivatives and copies of a
+/// term reuse the same argument instead of copying it (order, equality and hashing look at the
+/// argument's value only).
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Trig {
     /// No trig factor.
     One,
     /// `cos(L)` with `L` normalised.
-    Cos(LinearForm),
+    Cos(Arc<LinearForm>),
     /// `sin(L)` with `L` normalised.
-    Sin(LinearForm),
+    Sin(Arc<LinearForm>),
 }
 
 /// The two trig functions, before normalisation decides which one a term carries.
@@ -39,6 +42,9 @@ pub(crate) enum TrigFunction {
     Cos,
     Sin,
 }
+
+/// The product of two trig factors as a sum of scaled trig factors.
+pub(crate) type TrigProduct = SmallVec<[(Rational, Trig); 2]>;
 
 /// A trig function value in canonical form: `factor · trig`, or exactly zero.
 pub(crate) type ScaledTrig = Option<(Rational, Trig)>;
@@ -75,6 +81,12 @@ impl Trig {
             argument = -argument;
             // cos is even, sin is odd.
             negative = function == TrigFunction::Sin;
+        }
+
+        if argument.pi_multiple().is_zero() && !argument.is_constant() {
+            // The common case in mechanics: nothing to fold.
+            let factor = if negative { -Rational::one() } else { Rational::one() };
+            return Some((factor, function.of(argument)));
         }
 
         // Offset k·π with k reduced to [0, 2), then split into quarter turns and a remainder.
@@ -115,17 +127,11 @@ impl Trig {
                 return Some((factor, Trig::One));
             }
         }
-        Some((
-            factor,
-            match function {
-                TrigFunction::Cos => Trig::Cos(argument),
-                TrigFunction::Sin => Trig::Sin(argument),
-            },
-        ))
+        Some((factor, function.of(argument)))
     }
 
     /// The product of two trig factors, by the product-to-sum rules.
-    pub(crate) fn product(&self, other: &Trig) -> SmallVec<[(Rational, Trig); 2]> {
+    pub(crate) fn product(&self, other: &Trig) -> TrigProduct {
         use TrigFunction::{Cos, Sin};
         let (a, b, first, second, second_sign) = match (self, other) {
             (Trig::One, trig) | (trig, Trig::One) => {
@@ -142,6 +148,7 @@ impl Trig {
         };
         let half = Rational::HALF;
         let mut result = SmallVec::new();
+        let (a, b): (&LinearForm, &LinearForm) = (a, b);
         for (function, argument, sign) in [(first, a - b, 1), (second, a + b, second_sign)] {
             if let Some((factor, trig)) = Trig::normalized(function, argument) {
                 let factor = &factor * &half;
@@ -153,6 +160,14 @@ impl Trig {
 }
 
 impl TrigFunction {
+    /// The trig factor of this function at a normalised argument.
+    fn of(self, argument: LinearForm) -> Trig {
+        match self {
+            TrigFunction::Cos => Trig::Cos(Arc::new(argument)),
+            TrigFunction::Sin => Trig::Sin(Arc::new(argument)),
+        }
+    }
+
     fn other(self) -> Self {
         match self {
             TrigFunction::Cos => TrigFunction::Sin,
@@ -240,23 +255,18 @@ impl Term {
         (self.coefficient, self.monomial, self.trig)
     }
 
-    /// Pushes the one or two terms of `self · other` onto `out`.
+    /// Pushes the one or two terms of `self · other` onto `out`, given the product of the
+    /// two trig factors.
     pub(crate) fn multiply_into(
         &self,
         other: &Term,
+        trig_product: &TrigProduct,
         out: &mut Vec<Term>,
     ) -> Result<(), SymbolicError> {
         let monomial = self.monomial.checked_mul(&other.monomial)?;
         let coefficient = &self.coefficient * &other.coefficient;
-        match (&self.trig, &other.trig) {
-            (Trig::One, trig) | (trig, Trig::One) => {
-                out.push(Term::new(coefficient, monomial, trig.clone()));
-            }
-            (a, b) => {
-                for (factor, trig) in a.product(b) {
-                    out.push(Term::new(&coefficient * &factor, monomial.clone(), trig));
-                }
-            }
+        for (factor, trig) in trig_product {
+            out.push(Term::new(&coefficient * factor, monomial.clone(), trig.clone()));
         }
         Ok(())
     }
@@ -266,6 +276,14 @@ impl Term {
 mod tests {
     use super::*;
     use crate::symbolic::Symbols;
+
+    fn cos_trig(argument: LinearForm) -> Trig {
+        Trig::Cos(Arc::new(argument))
+    }
+
+    fn sin_trig(argument: LinearForm) -> Trig {
+        Trig::Sin(Arc::new(argument))
+    }
 
     fn ratio(numerator: i64, denominator: i64) -> Result<Rational, SymbolicError> {
         Rational::new(numerator, denominator)
@@ -281,26 +299,26 @@ mod tests {
         let one = Rational::one();
         let minus_one = -Rational::one();
         // Hand table of the reduction formulas.
-        assert_eq!(cos(shifted(ratio(1, 2)?)), Some((minus_one.clone(), Trig::Sin(x.clone()))));
-        assert_eq!(cos(shifted(Rational::one())), Some((minus_one.clone(), Trig::Cos(x.clone()))));
-        assert_eq!(cos(shifted(ratio(3, 2)?)), Some((one.clone(), Trig::Sin(x.clone()))));
-        assert_eq!(sin(shifted(ratio(1, 2)?)), Some((one.clone(), Trig::Cos(x.clone()))));
-        assert_eq!(sin(shifted(Rational::one())), Some((minus_one.clone(), Trig::Sin(x.clone()))));
-        assert_eq!(sin(shifted(ratio(-1, 2)?)), Some((minus_one.clone(), Trig::Cos(x.clone()))));
-        assert_eq!(cos(shifted(Rational::integer(-4))), Some((one.clone(), Trig::Cos(x.clone()))));
+        assert_eq!(cos(shifted(ratio(1, 2)?)), Some((minus_one.clone(), sin_trig(x.clone()))));
+        assert_eq!(cos(shifted(Rational::one())), Some((minus_one.clone(), cos_trig(x.clone()))));
+        assert_eq!(cos(shifted(ratio(3, 2)?)), Some((one.clone(), sin_trig(x.clone()))));
+        assert_eq!(sin(shifted(ratio(1, 2)?)), Some((one.clone(), cos_trig(x.clone()))));
+        assert_eq!(sin(shifted(Rational::one())), Some((minus_one.clone(), sin_trig(x.clone()))));
+        assert_eq!(sin(shifted(ratio(-1, 2)?)), Some((minus_one.clone(), cos_trig(x.clone()))));
+        assert_eq!(cos(shifted(Rational::integer(-4))), Some((one.clone(), cos_trig(x.clone()))));
         // cos(−x − π/3) = cos(x + π/3); sin(−x) = −sin x.
         assert_eq!(
             cos(-shifted(ratio(1, 3)?)),
-            Some((one.clone(), Trig::Cos(shifted(ratio(1, 3)?))))
+            Some((one.clone(), cos_trig(shifted(ratio(1, 3)?))))
         );
-        assert_eq!(sin(-x.clone()), Some((minus_one.clone(), Trig::Sin(x.clone()))));
+        assert_eq!(sin(-x.clone()), Some((minus_one.clone(), sin_trig(x.clone()))));
         // sin(π/2 − x) = cos x.
         assert_eq!(
             sin(&LinearForm::pi_times(ratio(1, 2)?) - &x),
-            Some((one.clone(), Trig::Cos(x.clone())))
+            Some((one.clone(), cos_trig(x.clone())))
         );
         // The remaining offset lies in [0, π/2): x + 5π/6 = (x + π/3) + π/2.
-        assert_eq!(cos(shifted(ratio(5, 6)?)), Some((minus_one, Trig::Sin(shifted(ratio(1, 3)?)))));
+        assert_eq!(cos(shifted(ratio(5, 6)?)), Some((minus_one, sin_trig(shifted(ratio(1, 3)?)))));
         Ok(())
     }
 
@@ -316,12 +334,12 @@ mod tests {
         assert_eq!(cos(ratio(1, 3)?), Some((ratio(1, 2)?, Trig::One)));
         assert_eq!(sin(ratio(7, 6)?), Some((ratio(-1, 2)?, Trig::One)));
         let quarter = LinearForm::pi_times(ratio(1, 4)?);
-        assert_eq!(sin(ratio(1, 4)?), Some((Rational::one(), Trig::Cos(quarter.clone()))));
-        assert_eq!(cos(ratio(1, 4)?), Some((Rational::one(), Trig::Cos(quarter))));
+        assert_eq!(sin(ratio(1, 4)?), Some((Rational::one(), cos_trig(quarter.clone()))));
+        assert_eq!(cos(ratio(1, 4)?), Some((Rational::one(), cos_trig(quarter))));
         // sin(π/3) = cos(π/6): kept symbolic (irrational), in one spelling.
         assert_eq!(
             sin(ratio(1, 3)?),
-            Some((Rational::one(), Trig::Cos(LinearForm::pi_times(ratio(1, 6)?))))
+            Some((Rational::one(), cos_trig(LinearForm::pi_times(ratio(1, 6)?))))
         );
         Ok(())
     }
