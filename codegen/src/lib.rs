@@ -7,3 +7,4 @@
 //! reactions with it, and the emitter turns the results into Rust code.
 
 pub mod symbolic;
+pub mod mechanics;

@@ -33,6 +33,10 @@ pub enum ErrorKind {
     ExpressionSyntax,
     NotANumber,
     ConventionMismatch,
+    /// Valid in the language, but not something the symbolic derivation can represent
+    /// exactly (a square root in a body's geometry, a constant angle offset that is not a
+    /// multiple of π).
+    UnsupportedExpression,
 }
 
 impl ErrorKind {
@@ -60,6 +64,7 @@ impl ErrorKind {
             ErrorKind::ExpressionSyntax => "expression_syntax",
             ErrorKind::NotANumber => "not_a_number",
             ErrorKind::ConventionMismatch => "convention_mismatch",
+            ErrorKind::UnsupportedExpression => "unsupported_expression",
         }
     }
 }

@@ -1,0 +1,128 @@
+//! Contacts and phases: for each phase, the constraint functions of its active contacts, their
+//! Jacobian J(q) and J̇·q̇, the reactions λ (Q = Jᵀλ), the springs that act, and the linear
+//! system of the mixed inverse-dynamics problem.
+
+use super::kinematics::{BodyMotion, Point2, at, vector};
+use super::lagrange::torque_direction;
+use super::lower::ModelSymbols;
+use crate::symbolic::{Expr, SymbolId};
+use model_spec::Diagnostic;
+use model_spec::model::{ContactKind, Model, PhaseId};
+
+/// One scalar constraint of a contact: the contact point's x or y, or a flat foot's angle,
+/// held at its value.
+#[derive(Debug, Clone)]
+pub struct Constraint {
+    /// e.g. "floor.x", "floor.y", "floor.angle".
+    pub name: String,
+    /// The function held constant: φ(q).
+    pub function: Expr,
+    /// The reaction that holds it (force along x or y, or moment).
+    pub reaction: SymbolId,
+    /// Row of J: ∂φ/∂q.
+    pub jacobian: Vec<Expr>,
+    /// J̇·q̇ for this row: φ̈ with q̈ = 0.
+    pub bias: Expr,
+}
+
+/// A spring acting in a phase, with its law and how it enters the equations.
+#[derive(Debug, Clone)]
+pub struct SpringForce {
+    pub symbol: SymbolId,
+    /// τ(q, q̇, parameters).
+    pub torque: Expr,
+    /// g with Q = g·τ.
+    pub direction: Vec<Expr>,
+}
+
+/// The equations of one phase.
+#[derive(Debug, Clone)]
+pub struct PhaseEquations {
+    pub phase: PhaseId,
+    pub name: String,
+    pub constraints: Vec<Constraint>,
+    pub springs: Vec<SpringForce>,
+    /// Σ g_k·τ_k over the active springs: the known generalized forces.
+    pub spring_forces: Vec<Expr>,
+}
+
+impl PhaseEquations {
+    pub fn reactions(&self) -> Vec<SymbolId> {
+        self.constraints.iter().map(|c| c.reaction).collect()
+    }
+}
+
+pub fn phase_equations(
+    model: &Model,
+    s: &ModelSymbols,
+    motions: &[BodyMotion],
+) -> Result<Vec<PhaseEquations>, Diagnostic> {
+    let springs = model
+        .springs
+        .iter()
+        .zip(&s.springs)
+        .map(|(spring, &symbol)| {
+            Ok(SpringForce {
+                symbol,
+                torque: s.expr(&spring.torque)?,
+                direction: torque_direction(&spring.between, s, motions),
+            })
+        })
+        .collect::<Result<Vec<_>, Diagnostic>>()?;
+    let n = s.coordinates.len();
+    let mut phases = Vec::with_capacity(model.phases.len());
+    for (index, phase) in model.phases.iter().enumerate() {
+        let mut constraints = Vec::new();
+        for contact_id in &phase.contacts {
+            let contact = &model.contacts[contact_id.0];
+            let motion = &motions[contact.body.0];
+            let point: Point2 = motion.world(&vector(s, &contact.point)?);
+            let reactions = &s.reactions[contact_id.0];
+            let mut functions = vec![
+                (format!("{}.x", contact.name), point[0].clone(), reactions[0]),
+                (format!("{}.y", contact.name), point[1].clone(), reactions[1]),
+            ];
+            if let ContactKind::Flat { .. } = contact.kind {
+                let angle: Expr = s
+                    .coordinates
+                    .iter()
+                    .map(|&q| Expr::constant(motion.angle.coefficient_of(q)) * Expr::symbol(q))
+                    .sum();
+                functions.push((format!("{}.angle", contact.name), angle, reactions[2]));
+            }
+            for (name, function, reaction) in functions {
+                let jacobian: Vec<Expr> = s.coordinates.iter().map(|&q| function.diff(q)).collect();
+                let second = function
+                    .time_derivative(&s.symbols)
+                    .and_then(|v| v.time_derivative(&s.symbols))
+                    .map_err(|e| at(e, contact.span))?;
+                constraints.push(Constraint {
+                    name,
+                    function,
+                    reaction,
+                    jacobian,
+                    bias: second.constant_in(&s.accelerations),
+                });
+            }
+        }
+        let active: Vec<SpringForce> = model
+            .springs
+            .iter()
+            .zip(&springs)
+            .filter(|(spring, _)| {
+                spring.phases.as_ref().is_none_or(|p| p.contains(&PhaseId(index)))
+            })
+            .map(|(_, force)| force.clone())
+            .collect();
+        let spring_forces =
+            (0..n).map(|i| active.iter().map(|f| &f.direction[i] * &f.torque).sum()).collect();
+        phases.push(PhaseEquations {
+            phase: PhaseId(index),
+            name: phase.name.clone(),
+            constraints,
+            springs: active,
+            spring_forces,
+        });
+    }
+    Ok(phases)
+}
