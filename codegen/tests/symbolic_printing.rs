@@ -91,13 +91,13 @@ fn signs_divisions_offsets_and_inputs() -> Result {
         + &model.x_o * &model.g;
     assert_eq!(
         expr.to_text(s),
-        "-(l*m1 + J)*phi1_dot*phi2_dot + m1/l*sin(2*phi1 + phi2 + pi/3)*M_TP - 3/2 + g*x_o"
+        "-(l*m1 + J)*phi1_dot*phi2_dot + m1/l*sin(2*phi1 + phi2 + pi/3)*M_TP + g*x_o - 3/2"
     );
     assert_eq!(
         expr.to_latex(s),
         "-\\left(l m_{1} + J\\right) \\dot{\\varphi}_{1} \\dot{\\varphi}_{2} \
          + \\frac{m_{1}}{l} \\sin(2 \\varphi_{1} + \\varphi_{2} + \\frac{\\pi}{3}) M_{TP} \
-         - \\frac{3}{2} + g x_{o}"
+         + g x_{o} - \\frac{3}{2}"
     );
     Ok(())
 }

@@ -96,6 +96,12 @@ impl Expr {
     /// [`MAX_EXPONENT`](super::monomial::MAX_EXPONENT). The `*` operator panics in that case;
     /// use this where exponents come from user input.
     pub fn checked_mul(&self, other: &Expr) -> Result<Self, SymbolicError> {
+        if let Some(product) = self.times_single_term(other)? {
+            return Ok(product);
+        }
+        if let Some(product) = other.times_single_term(self)? {
+            return Ok(product);
+        }
         let mut products = Vec::with_capacity(2 * self.terms.len() * other.terms.len());
         let (left_trigs, left_index) = self.distinct_trigs();
         let (right_trigs, right_index) = other.distinct_trigs();
@@ -122,6 +128,29 @@ impl Expr {
         Ok(Self::from_terms(products))
     }
 
+    /// `self · other` when `other` is one term without trig factor: the monomial order is
+    /// compatible with multiplication, so the product is already sorted and needs no merging.
+    fn times_single_term(&self, other: &Expr) -> Result<Option<Self>, SymbolicError> {
+        let [factor] = other.terms.as_slice() else {
+            return Ok(None);
+        };
+        if factor.trig() != &Trig::One {
+            return Ok(None);
+        }
+        let terms = self
+            .terms
+            .iter()
+            .map(|term| {
+                Ok(Term::new(
+                    term.coefficient() * factor.coefficient(),
+                    term.monomial().checked_mul(factor.monomial())?,
+                    term.trig().clone(),
+                ))
+            })
+            .collect::<Result<_, SymbolicError>>()?;
+        Ok(Some(Expr { terms }))
+    }
+
     /// The distinct trig factors (sorted) and, for each term, the index of its factor.
     fn distinct_trigs(&self) -> (Vec<&Trig>, Vec<usize>) {
         let mut trigs: Vec<&Trig> = self.terms.iter().map(Term::trig).collect();
@@ -141,19 +170,26 @@ impl Expr {
         if power > MAX_POWER {
             return Err(SymbolicError::PowerTooLarge { power, limit: MAX_POWER });
         }
-        let mut result = Expr::one();
+        // Binary exponentiation; `result` stays `None` until the first factor, which saves
+        // a multiplication by one.
+        let mut result: Option<Expr> = None;
         let mut base = self.clone();
         let mut remaining = power;
         while remaining > 0 {
             if remaining & 1 == 1 {
-                result = result.checked_mul(&base)?;
+                result = Some(match result {
+                    // The highest bit is the last use of `base`.
+                    None if remaining == 1 => std::mem::take(&mut base),
+                    None => base.clone(),
+                    Some(result) => result.checked_mul(&base)?,
+                });
             }
             remaining >>= 1;
             if remaining > 0 {
                 base = base.checked_mul(&base)?;
             }
         }
-        Ok(result)
+        Ok(result.unwrap_or_else(Expr::one))
     }
 
     /// `self / divisor`. The divisor must be one term without trig factor whose atoms are
@@ -334,8 +370,9 @@ impl Expr {
 
     /// Builds an expression from terms in any order: sorts, merges like terms, drops zeros.
     pub(crate) fn from_terms(mut terms: Vec<Term>) -> Self {
-        // Like terms are summed exactly, so the unstable sort cannot change the result.
-        terms.sort_unstable_by(Term::cmp_key);
+        // A stable sort finds the sorted runs that products and derivatives produce (see the
+        // monomial order) and merges them instead of sorting from scratch.
+        terms.sort_by(Term::cmp_key);
         let mut merged: Vec<Term> = Vec::with_capacity(terms.len());
         for term in terms {
             match merged.last_mut() {

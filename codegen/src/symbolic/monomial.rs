@@ -4,10 +4,16 @@
 //! exponents express division by parameters (`m/l`). Most monomials of a mechanics derivation
 //! have a handful of factors, so they live inline in a small vector.
 //!
+//! Monomials are ordered lexicographically by their exponent vectors (variables in id order):
+//! `a² > a·b > a > b > 1 > 1/a`. That is a monomial order — `u < v` implies `u·w < v·w` — so
+//! multiplying a sorted expression by one monomial keeps it sorted, which the engine exploits.
+//!
 //! Exponents are bounded by [`MAX_EXPONENT`] in magnitude; products and powers that would
 //! exceed it are reported as [`SymbolicError::ExponentOverflow`]. The bound is far beyond any
 //! physical model and leaves room below `i32::MAX` so that lowering an exponent by
 //! differentiation never overflows.
+
+use std::cmp::Ordering;
 
 use smallvec::SmallVec;
 
@@ -18,7 +24,7 @@ use super::symbols::SymbolId;
 pub const MAX_EXPONENT: i32 = 1 << 30;
 
 /// `∏ aᵢ^eᵢ`, atoms sorted by id, exponents non-zero. The empty product is one.
-#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Monomial(SmallVec<[(SymbolId, i32); 6]>);
 
 impl Monomial {
@@ -77,6 +83,23 @@ impl Monomial {
             }
         }
         Ok(Monomial(factors))
+    }
+
+    /// `self · atom`: the common case of a product, without the general merge.
+    pub fn times_atom(&self, atom: SymbolId) -> Result<Monomial, SymbolicError> {
+        let mut product = self.clone();
+        match self.0.binary_search_by_key(&atom, |(id, _)| *id) {
+            Ok(index) => {
+                let exponent = bounded_exponent(atom, i64::from(self.0[index].1) + 1)?;
+                if exponent == 0 {
+                    product.0.remove(index);
+                } else {
+                    product.0[index].1 = exponent;
+                }
+            }
+            Err(index) => product.0.insert(index, (atom, 1)),
+        }
+        Ok(product)
     }
 
     /// `self^power`, or the atom whose exponent would exceed [`MAX_EXPONENT`].
@@ -150,6 +173,38 @@ impl Monomial {
     }
 }
 
+impl Ord for Monomial {
+    /// Lexicographic order of the exponent vectors, reading the sparse factor lists: at the
+    /// first atom where the exponents differ (an absent atom has exponent 0), the larger
+    /// exponent is the larger monomial.
+    fn cmp(&self, other: &Self) -> Ordering {
+        let (left, right) = (&self.0[..], &other.0[..]);
+        let (mut i, mut j) = (0, 0);
+        loop {
+            match (left.get(i), right.get(j)) {
+                (None, None) => return Ordering::Equal,
+                (Some(&(_, exponent)), None) => return exponent.cmp(&0),
+                (None, Some(&(_, exponent))) => return 0.cmp(&exponent),
+                (Some(&(a, e)), Some(&(b, f))) => match a.cmp(&b) {
+                    Ordering::Less => return e.cmp(&0),
+                    Ordering::Greater => return 0.cmp(&f),
+                    Ordering::Equal if e != f => return e.cmp(&f),
+                    Ordering::Equal => {
+                        i += 1;
+                        j += 1;
+                    }
+                },
+            }
+        }
+    }
+}
+
+impl PartialOrd for Monomial {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
 /// Checks an exponent against [`MAX_EXPONENT`].
 fn bounded_exponent(atom: SymbolId, exponent: i64) -> Result<i32, SymbolicError> {
     i32::try_from(exponent)
@@ -181,6 +236,36 @@ mod tests {
         assert_eq!(squared.without(b), (Monomial(SmallVec::from_slice(&[(a, 2)])), 2));
         let inverse_a = Monomial(SmallVec::from_slice(&[(a, -1)]));
         assert_eq!(Monomial::atom(a).checked_mul(&inverse_a)?, Monomial::one());
+        Ok(())
+    }
+
+    #[test]
+    fn order_is_lexicographic_in_exponents_and_multiplicative() -> Result<(), SymbolicError> {
+        let mut symbols = Symbols::new();
+        let a = symbols.add_parameter("a")?;
+        let b = symbols.add_parameter("b")?;
+        let c = symbols.add_parameter("c")?;
+        let monomial = |factors: &[(SymbolId, i32)]| Monomial(SmallVec::from_slice(factors));
+        // Written down in increasing order by hand: exponent vectors (a, b, c).
+        let increasing = [
+            monomial(&[(a, -1)]),         // (-1, 0, 0)
+            monomial(&[(a, -1), (c, 1)]), // (-1, 0, 1)
+            Monomial::one(),              // (0, 0, 0)
+            monomial(&[(c, 2)]),          // (0, 0, 2)
+            monomial(&[(b, 1), (c, -1)]), // (0, 1, -1)
+            monomial(&[(b, 1)]),          // (0, 1, 0)
+            monomial(&[(a, 1)]),          // (1, 0, 0)
+            monomial(&[(a, 1), (b, 1)]),  // (1, 1, 0)
+            monomial(&[(a, 2)]),          // (2, 0, 0)
+        ];
+        for window in increasing.windows(2) {
+            assert!(window[0] < window[1], "{:?} < {:?}", window[0], window[1]);
+        }
+        for factor in &increasing {
+            for window in increasing.windows(2) {
+                assert!(window[0].checked_mul(factor)? < window[1].checked_mul(factor)?);
+            }
+        }
         Ok(())
     }
 

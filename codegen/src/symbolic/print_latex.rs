@@ -24,7 +24,7 @@ impl Expr {
         let mut latex = String::new();
         for (index, group) in groups.iter().enumerate() {
             latex.push_str(sign_prefix(index, group.negative));
-            match group.coefficient.terms() {
+            match group.terms.as_slice() {
                 [term] => latex.push_str(&term_latex(
                     term.coefficient(),
                     term.monomial(),

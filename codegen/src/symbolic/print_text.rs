@@ -17,45 +17,49 @@ use super::rational::Rational;
 use super::symbols::{SymbolId, SymbolKind, Symbols};
 use super::term::{Term, Trig};
 
-/// One printed group: `± coefficient · collected`, the coefficient's first term positive.
+/// One printed group: `± (terms) · collected`, the first term positive.
 pub(super) struct PrintedGroup {
     pub(super) negative: bool,
-    pub(super) coefficient: Expr,
+    /// The coefficient's terms in printing order.
+    pub(super) terms: Vec<Term>,
     pub(super) collected: Monomial,
 }
 
-/// The groups of `expr` in printing order (shared with the LaTeX printer).
+/// The groups of `expr` in printing order (shared with the LaTeX printer): accelerations,
+/// velocities, inputs, rest; within that, monomials in decreasing order, as polynomials are
+/// usually written (`a^2 + a*b + b + 1`), and for equal monomials 1, then cos, then sin.
 pub(super) fn layout(expr: &Expr, symbols: &Symbols) -> Vec<PrintedGroup> {
-    let mut groups = expr.collect_by(|atom| collected_rank(symbols, atom).is_some());
-    // Stable: groups of equal rank keep their canonical order.
-    groups.sort_by_key(|(collected, _)| {
+    let rank = |collected: &Monomial| {
         collected
             .factors()
             .iter()
             .filter_map(|(atom, _)| collected_rank(symbols, *atom))
             .min()
             .unwrap_or(u8::MAX)
-    });
+    };
+    let mut groups = expr.collect_by(|atom| collected_rank(symbols, atom).is_some());
+    groups.sort_by(|(a, _), (b, _)| rank(a).cmp(&rank(b)).then_with(|| b.cmp(a)));
     let mut printed = Vec::with_capacity(groups.len());
     for (collected, coefficient) in groups {
-        if collected.is_one() || coefficient.term_count() == 1 {
+        let mut terms: Vec<Term> = coefficient.terms().to_vec();
+        terms.sort_by(|a, b| b.monomial().cmp(a.monomial()).then_with(|| a.trig().cmp(b.trig())));
+        if collected.is_one() || terms.len() == 1 {
             // Without a collected factor parentheses would only add noise.
-            for term in coefficient.terms() {
-                let (magnitude, negative) = positive_part(term);
+            for term in terms {
+                let negative = term.coefficient().is_negative();
+                let (coefficient, monomial, trig) = term.into_parts();
                 printed.push(PrintedGroup {
                     negative,
-                    coefficient: magnitude,
+                    terms: vec![Term::new(coefficient.abs(), monomial, trig)],
                     collected: collected.clone(),
                 });
             }
         } else {
-            let negative =
-                coefficient.terms().first().is_some_and(|term| term.coefficient().is_negative());
-            printed.push(PrintedGroup {
-                negative,
-                coefficient: if negative { -coefficient } else { coefficient },
-                collected,
-            });
+            let negative = terms.first().is_some_and(|term| term.coefficient().is_negative());
+            if negative {
+                terms.iter_mut().for_each(Term::negate);
+            }
+            printed.push(PrintedGroup { negative, terms, collected });
         }
     }
     printed
@@ -81,14 +85,6 @@ fn collected_rank(symbols: &Symbols, atom: SymbolId) -> Option<u8> {
     }
 }
 
-/// A term as a one-term expression with positive coefficient, and whether it was negative.
-fn positive_part(term: &Term) -> (Expr, bool) {
-    let negative = term.coefficient().is_negative();
-    let single =
-        Expr::single(term.coefficient().abs(), term.monomial().clone(), term.trig().clone());
-    (single, negative)
-}
-
 impl Expr {
     /// The expression as plain text (see the module documentation for the layout).
     pub fn to_text(&self, symbols: &Symbols) -> String {
@@ -99,7 +95,7 @@ impl Expr {
         let mut text = String::new();
         for (index, group) in groups.iter().enumerate() {
             text.push_str(sign_prefix(index, group.negative));
-            match group.coefficient.terms() {
+            match group.terms.as_slice() {
                 [term] => text.push_str(&term_text(
                     term.coefficient(),
                     term.monomial(),

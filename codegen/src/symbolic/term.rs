@@ -147,7 +147,7 @@ impl Trig {
             (Trig::Cos(a), Trig::Sin(b)) => (b, a, Sin, Sin, 1),
         };
         let half = Rational::HALF;
-        let mut result = SmallVec::new();
+        let mut result: TrigProduct = SmallVec::new();
         let (a, b): (&LinearForm, &LinearForm) = (a, b);
         for (function, argument, sign) in [(first, a - b, 1), (second, a + b, second_sign)] {
             if let Some((factor, trig)) = Trig::normalized(function, argument) {
@@ -155,6 +155,8 @@ impl Trig {
                 result.push((if sign < 0 { -factor } else { factor }, trig));
             }
         }
+        // In canonical order, so that products with one monomial come out sorted.
+        result.sort_by(|(_, x), (_, y)| x.cmp(y));
         result
     }
 }
@@ -227,7 +229,13 @@ impl Term {
 
     /// Compares the parts that identify a term in an expression (monomial and trig factor).
     pub(crate) fn cmp_key(&self, other: &Term) -> Ordering {
-        self.monomial.cmp(&other.monomial).then_with(|| self.trig.cmp(&other.trig))
+        self.monomial.cmp(&other.monomial).then_with(|| match (&self.trig, &other.trig) {
+            // Shared arguments are common (products and derivatives reuse them).
+            (Trig::Cos(a), Trig::Cos(b)) | (Trig::Sin(a), Trig::Sin(b)) if Arc::ptr_eq(a, b) => {
+                Ordering::Equal
+            }
+            (a, b) => a.cmp(b),
+        })
     }
 
     /// Whether two terms have the same monomial and trig factor.
