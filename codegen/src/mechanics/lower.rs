@@ -97,11 +97,12 @@ impl ModelSymbols {
         Ok(model_symbols)
     }
 
-    /// Paper-style LaTeX for the names the default rule would render poorly.
+    /// Paper-style LaTeX for the names the default rule would render poorly: `a_star` is
+    /// paper B's a_* (a subscript, so that a power `a_*^2` stays valid LaTeX).
     fn name_in_latex(&mut self, model: &Model) {
         for (p, &id) in model.parameters.iter().zip(&self.parameters) {
             if let Some(base) = p.name.strip_suffix("_star") {
-                let _ = self.symbols.set_latex(id, &format!("{}^{{*}}", latex_base(base)));
+                let _ = self.symbols.set_latex(id, &format!("{}_{{*}}", latex_base(base)));
             }
         }
     }

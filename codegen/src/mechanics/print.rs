@@ -49,11 +49,12 @@ impl Printer<'_> {
         };
     }
 
-    fn indexed(&self, base: &str, indices: &[SymbolId]) -> String {
+    /// `M[x, y]` or `M_{x,\,y}`; `latex_base` may carry a superscript (`h^{v}`).
+    fn indexed(&self, base: &str, latex_base: &str, indices: &[SymbolId]) -> String {
         let names: Vec<String> = indices.iter().map(|&i| self.name(i)).collect();
         match self.format {
             Format::Text => format!("{base}[{}]", names.join(", ")),
-            Format::Latex => format!("{base}_{{{}}}", names.join(",\\,")),
+            Format::Latex => format!("{latex_base}_{{{}}}", names.join(",\\,")),
         }
     }
 }
@@ -85,21 +86,25 @@ pub fn listing(derivation: &Derivation, format: Format) -> String {
             let entry = &derivation.free.mass_matrix[i][j];
             if !entry.is_zero() {
                 let (left, right) =
-                    (p.indexed("M", &[s.coordinates[i], s.coordinates[j]]), p.expr(entry));
+                    (p.indexed("M", "M", &[s.coordinates[i], s.coordinates[j]]), p.expr(entry));
                 p.equation(&left, &right);
             }
         }
     }
     p.heading("velocity bias h_v(q, q̇)");
     for i in 0..n {
-        let (left, right) =
-            (p.indexed("h_v", &[s.coordinates[i]]), p.expr(&derivation.free.velocity_bias[i]));
+        let (left, right) = (
+            p.indexed("h_v", "h^{v}", &[s.coordinates[i]]),
+            p.expr(&derivation.free.velocity_bias[i]),
+        );
         p.equation(&left, &right);
     }
     p.heading("gravity bias h_g(q) = ∂V/∂q");
     for i in 0..n {
-        let (left, right) =
-            (p.indexed("h_g", &[s.coordinates[i]]), p.expr(&derivation.free.gravity_bias[i]));
+        let (left, right) = (
+            p.indexed("h_g", "h^{g}", &[s.coordinates[i]]),
+            p.expr(&derivation.free.gravity_bias[i]),
+        );
         p.equation(&left, &right);
     }
     p.heading("input map B (generalized force of each actuator)");
@@ -107,7 +112,7 @@ pub fn listing(derivation: &Derivation, format: Format) -> String {
         for (k, &u) in s.actuators.iter().enumerate() {
             let entry = &derivation.free.input_map[i][k];
             if !entry.is_zero() {
-                let (left, right) = (p.indexed("B", &[s.coordinates[i], u]), p.expr(entry));
+                let (left, right) = (p.indexed("B", "B", &[s.coordinates[i], u]), p.expr(entry));
                 p.equation(&left, &right);
             }
         }

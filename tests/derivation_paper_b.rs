@@ -1,0 +1,177 @@
+//! Paper B (Lavrovsky & Pismennaya, 2014): the derived equations of the seven-link model equal
+//! the paper's eqs. (1)–(6) term by term, in double support (both feet held, both ankle
+//! springs acting), with the paper's lumped parameters written in the model's parameters.
+
+use codegen::mechanics::{Derivation, derive};
+use codegen::symbolic::{Expr, LinearForm, Rational};
+use std::path::Path;
+
+fn derivation() -> Derivation {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("model-spec/models/lavrovsky2014_biped.yaml");
+    derive(&model_spec::load_file(&path).expect("paper B loads")).expect("paper B derives")
+}
+
+struct Paper<'d> {
+    d: &'d Derivation,
+}
+
+impl Paper<'_> {
+    fn s(&self, name: &str) -> Expr {
+        Expr::symbol(
+            self.d.symbols.symbols.by_name(name).unwrap_or_else(|| panic!("symbol {name}")),
+        )
+    }
+    fn n(&self, value: i64) -> Expr {
+        Expr::integer(value)
+    }
+    fn angle(&self, terms: &[(&str, i64)]) -> LinearForm {
+        let symbols = &self.d.symbols.symbols;
+        terms.iter().fold(LinearForm::zero(), |sum, (name, k)| {
+            sum + LinearForm::angle(symbols.by_name(name).expect("angle"), symbols)
+                .expect("angle atom")
+                .scaled(&Rational::from(*k))
+        })
+    }
+    fn sin(&self, terms: &[(&str, i64)]) -> Expr {
+        Expr::sin_of(&self.angle(terms))
+    }
+    fn cos(&self, terms: &[(&str, i64)]) -> Expr {
+        Expr::cos_of(&self.angle(terms))
+    }
+    fn sq(&self, e: Expr) -> Expr {
+        e.pow(2).expect("a square")
+    }
+    /// The torso's centre of mass: the torso body (uniform, mid-length) and the load.
+    fn k_r(&self) -> Expr {
+        self.s("m_torso") * self.s("torso_length") * Expr::rational(1, 2).unwrap()
+            + self.s("m_load") * self.s("load_height")
+    }
+    fn j(&self) -> Expr {
+        self.s("I_torso")
+            + self.s("m_torso") * self.sq(self.s("torso_length")) * Expr::rational(1, 4).unwrap()
+            + self.s("m_load") * self.sq(self.s("load_height"))
+    }
+    fn total_mass(&self) -> Expr {
+        self.s("m_torso") + self.s("m_load") + self.n(2) * self.s("m_a") + self.n(2) * self.s("m_b")
+    }
+    fn j_a_star(&self) -> Expr {
+        self.s("I_a")
+            + self.s("m_a") * self.sq(self.s("a_star"))
+            + self.n(4) * self.s("m_b") * self.sq(self.s("a"))
+    }
+    fn k_a(&self) -> Expr {
+        self.s("m_a") * self.s("a_star") + self.n(2) * self.s("m_b") * self.s("a")
+    }
+    fn k_b(&self) -> Expr {
+        self.s("m_b") * self.s("b_star")
+    }
+    fn j_ab(&self) -> Expr {
+        self.n(2) * self.s("m_b") * self.s("a") * self.s("b_star")
+    }
+    fn j_b(&self) -> Expr {
+        self.s("I_b") + self.s("m_b") * self.sq(self.s("b_star"))
+    }
+}
+
+/// Eqs. (1)–(5) as left − right, with (6) for the generalized forces, in the order of q =
+/// (x, y, psi, alpha1, alpha2, beta1, beta2), and M_i1 = c(β_i − β0) (eq. 18).
+fn paper_equations(p: &Paper<'_>) -> Vec<Expr> {
+    let (xdd, ydd) = (p.s("x_ddot"), p.s("y_ddot"));
+    let g = p.s("g");
+    let acc = |name: &str| p.s(&format!("{name}_ddot"));
+    let rate2 = |name: &str| p.sq(p.s(&format!("{name}_dot")));
+    let sin = |name: &str| p.sin(&[(name, 1)]);
+    let cos = |name: &str| p.cos(&[(name, 1)]);
+    let legs = [("alpha1", "beta1", "1"), ("alpha2", "beta2", "2")];
+    let mut row_x =
+        p.total_mass() * &xdd + p.k_r() * (acc("psi") * cos("psi") - rate2("psi") * sin("psi"));
+    let mut row_y =
+        p.total_mass() * &ydd - p.k_r() * (acc("psi") * sin("psi") + rate2("psi") * cos("psi"));
+    for (alpha, beta, i) in legs {
+        row_x += p.k_a() * (acc(alpha) * cos(alpha) - rate2(alpha) * sin(alpha))
+            + p.k_b() * (acc(beta) * cos(beta) - rate2(beta) * sin(beta));
+        row_y += p.k_a() * (acc(alpha) * sin(alpha) + rate2(alpha) * cos(alpha))
+            + p.k_b() * (acc(beta) * sin(beta) + rate2(beta) * cos(beta));
+        row_x -= p.s(&format!("R_{i}x"));
+        row_y -= p.s(&format!("R_{i}y"));
+    }
+    row_y += p.total_mass() * &g;
+    let row_psi = p.j() * acc("psi")
+        - p.k_r() * (&ydd * sin("psi") - &xdd * cos("psi"))
+        - &g * p.k_r() * sin("psi")
+        - (-p.s("M13") - p.s("M23"));
+    let mut rows = vec![row_x, row_y, row_psi];
+    let mut beta_rows = Vec::new();
+    for (alpha, beta, i) in legs {
+        let (rx, ry) = (p.s(&format!("R_{i}x")), p.s(&format!("R_{i}y")));
+        let difference = |a: &str, b: &str| (p.sin(&[(a, 1), (b, -1)]), p.cos(&[(a, 1), (b, -1)]));
+        let (sin_ab, cos_ab) = difference(alpha, beta);
+        let q_alpha = -p.s(&format!("M{i}2")) - p.s(&format!("M{i}3"))
+            + p.n(2) * p.s("a") * (&rx * cos(alpha) + &ry * sin(alpha));
+        let spring = p.s("c") * (p.s(beta) - p.s("beta0"));
+        let q_beta = p.s(&format!("M{i}2"))
+            + spring
+            + p.n(2) * p.s("b") * (&rx * cos(beta) + &ry * sin(beta));
+        rows.push(
+            p.j_a_star() * acc(alpha)
+                + p.j_ab() * acc(beta) * &cos_ab
+                + p.k_a() * (&xdd * cos(alpha) + &ydd * sin(alpha))
+                + p.j_ab() * rate2(beta) * &sin_ab
+                + &g * p.k_a() * sin(alpha)
+                - q_alpha,
+        );
+        beta_rows.push(
+            p.j_b() * acc(beta)
+                + p.j_ab() * acc(alpha) * &cos_ab
+                + p.k_b() * (&xdd * cos(beta) + &ydd * sin(beta))
+                - p.j_ab() * rate2(alpha) * &sin_ab
+                + &g * p.k_b() * sin(beta)
+                - q_beta,
+        );
+    }
+    rows.extend(beta_rows);
+    rows
+}
+
+#[test]
+fn double_support_equations_equal_eqs_1_to_6() {
+    let d = derivation();
+    let p = Paper { d: &d };
+    let phase =
+        d.phases.iter().find(|p| p.equations.name == "double_support").expect("double support");
+    let mixed = &phase.mixed;
+    let names = ["x", "y", "psi", "alpha1", "alpha2", "beta1", "beta2"];
+    for (i, paper) in paper_equations(&p).iter().enumerate() {
+        let lhs: Expr = mixed
+            .columns
+            .iter()
+            .zip(&mixed.matrix[i])
+            .map(|((_, symbol), a)| a * &Expr::symbol(*symbol))
+            .sum();
+        let ours = lhs - &mixed.rhs[i];
+        let difference = &ours - paper;
+        assert!(
+            difference.is_zero(),
+            "row {}: differs by {}",
+            names[i],
+            difference.to_text(&d.symbols.symbols)
+        );
+    }
+}
+
+#[test]
+fn the_hip_torque_enters_psi_and_alpha_with_the_same_sign() {
+    // shared/PAPERS.md: eq. (6) is consistent (Q_psi = -ΣM_i3, Q_alpha_i = -M_i3 - ...); Appendix 2's
+    // C̃ has the opposite sign in the alpha rows. The derivation decides, from the power of the torque.
+    let d = derivation();
+    let (psi, alpha1) = (2, 3);
+    let hip = d
+        .symbols
+        .actuators
+        .iter()
+        .position(|&u| d.symbols.symbols.name(u) == Some("M13"))
+        .expect("M13");
+    let entry = |row: usize| d.free.input_map[row][hip].as_rational().expect("a constant");
+    assert_eq!((entry(psi), entry(alpha1)), (Rational::from(-1), Rational::from(-1)));
+}

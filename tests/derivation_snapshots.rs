@@ -1,0 +1,39 @@
+//! Every derived quantity of both papers' models, pinned: a change to a model file or to the
+//! derivation shows up as a reviewed diff of these listings (`cargo insta review`).
+
+use codegen::mechanics::derive;
+use codegen::mechanics::print::{Format, listing};
+use std::path::Path;
+
+fn listing_of(name: &str, format: Format) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("model-spec/models").join(name);
+    let model = model_spec::load_file(&path).expect("model loads");
+    listing(&derive(&model).expect("model derives"), format)
+}
+
+#[test]
+fn paper_a_equations_text() {
+    insta::assert_snapshot!(listing_of("garcia2023_exoskeleton.yaml", Format::Text));
+}
+
+#[test]
+fn paper_a_equations_latex() {
+    insta::assert_snapshot!(listing_of("garcia2023_exoskeleton.yaml", Format::Latex));
+}
+
+#[test]
+fn paper_b_equations_text() {
+    insta::assert_snapshot!(listing_of("lavrovsky2014_biped.yaml", Format::Text));
+}
+
+#[test]
+fn paper_b_equations_latex() {
+    insta::assert_snapshot!(listing_of("lavrovsky2014_biped.yaml", Format::Latex));
+}
+
+#[test]
+fn listings_are_deterministic() {
+    for name in ["garcia2023_exoskeleton.yaml", "lavrovsky2014_biped.yaml"] {
+        assert_eq!(listing_of(name, Format::Text), listing_of(name, Format::Text));
+    }
+}
