@@ -37,6 +37,20 @@ enum Command {
         #[arg(long, value_name = "NAME=VALUE,...")]
         q: Option<String>,
     },
+    /// Print the derived equations of a model.
+    Derive {
+        /// The model file (YAML).
+        model: PathBuf,
+        /// `text` (readable, what the snapshots pin) or `latex`.
+        #[arg(long, value_enum, default_value = "text")]
+        format: DeriveFormat,
+    },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum DeriveFormat {
+    Text,
+    Latex,
 }
 
 fn main() -> ExitCode {
@@ -45,6 +59,13 @@ fn main() -> ExitCode {
         Command::Check { model, json, params, q } => {
             commands::check::run(&model, json, params.as_deref(), q.as_deref())
         }
+        Command::Derive { model, format } => commands::derive::run(
+            &model,
+            match format {
+                DeriveFormat::Text => codegen::mechanics::print::Format::Text,
+                DeriveFormat::Latex => codegen::mechanics::print::Format::Latex,
+            },
+        ),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,3 +1,4 @@
 //! One module per `exo` command.
 
 pub mod check;
+pub mod derive;
