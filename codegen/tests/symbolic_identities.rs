@@ -242,6 +242,11 @@ fn substitution_fixes_coordinates() -> Result {
         expr.substitute_angle(phi0_id, &quarter, &symbols),
         Err(SymbolicError::InvalidSubstitution { .. })
     ));
+    // Without π offset an angle may also replace monomial occurrences: φ0 = φ1 − l
+    // (l is a parameter, so an angle atom) turns φ0·l into φ1·l − l².
+    let angle = (&phi1 - &l).as_linear_form(&symbols)?;
+    assert_eq!((&phi0 * &l).substitute_angle(phi0_id, &angle, &symbols)?, &phi1 * &l - l.pow(2)?);
+    assert_eq!(phi0.substitute_angle(phi0_id, &angle, &symbols)?, &phi1 - &l);
     Ok(())
 }
 

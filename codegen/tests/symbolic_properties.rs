@@ -223,6 +223,18 @@ fn derivative_at_zero(f: impl Fn(f64) -> f64) -> f64 {
     (4.0 * central(h / 2.0) - central(h)) / 3.0
 }
 
+/// The canonical-form invariant, checked from outside: terms strictly increasing in
+/// (monomial, trig factor), no zero coefficients.
+fn check_canonical(expr: &Expr) -> Result<(), TestCaseError> {
+    let terms = expr.terms();
+    for pair in terms.windows(2) {
+        let key = |index: usize| (pair[index].monomial(), pair[index].trig());
+        prop_assert!(key(0) < key(1), "out of order: {:?} then {:?}", pair[0], pair[1]);
+    }
+    prop_assert!(terms.iter().all(|term| !term.coefficient().is_zero()));
+    Ok(())
+}
+
 fn failure(error: SymbolicError) -> TestCaseError {
     TestCaseError::fail(error.to_string())
 }
@@ -244,6 +256,7 @@ proptest! {
         let (expected, scale) = direct(&tree, &atoms, &lookup);
         prop_assume!(scale < MAX_SCALE);
         let expr = build(&tree, &atoms).map_err(failure)?;
+        check_canonical(&expr)?;
         let actual = expr.eval(lookup);
         prop_assert!(
             (actual - expected).abs() <= 1e-9 * (1.0 + scale),
@@ -270,7 +283,9 @@ proptest! {
             direct(&tree, &atoms, &shifted).0
         });
         let expr = build(&tree, &atoms).map_err(failure)?;
-        let symbolic = expr.diff(atom).eval(|id| values[id.index()]);
+        let derivative = expr.diff(atom);
+        check_canonical(&derivative)?;
+        let symbolic = derivative.eval(|id| values[id.index()]);
         prop_assert!(
             (symbolic - numeric).abs() <= 1e-6 * (1.0 + scale),
             "d/d{}: engine {symbolic}, finite difference {numeric}, scale {scale}",
@@ -312,7 +327,9 @@ proptest! {
             direct(&tree, &atoms, &|id: SymbolId| moved[id.index()]).0
         });
         let expr = build(&tree, &atoms).map_err(failure)?;
-        let symbolic = expr.time_derivative(symbols).map_err(failure)?.eval(|id| values[id.index()]);
+        let derivative = expr.time_derivative(symbols).map_err(failure)?;
+        check_canonical(&derivative)?;
+        let symbolic = derivative.eval(|id| values[id.index()]);
         prop_assert!(
             (symbolic - numeric).abs() <= 1e-6 * (1.0 + scale),
             "engine {symbolic}, finite difference {numeric}, scale {scale}"
@@ -353,6 +370,7 @@ proptest! {
         prop_assume!(scale < MAX_SCALE && replacement_scale < MAX_SCALE);
         let replacement_expr = build(&replacement_tree, &atoms).map_err(failure)?;
         let result = expr.substitute(atom, &replacement_expr, symbols).map_err(failure)?;
+        check_canonical(&result)?;
         prop_assert!(!result.contains(atom) || replacement_expr.contains(atom));
         let actual = result.eval(lookup);
         prop_assert!(
@@ -380,6 +398,7 @@ proptest! {
         let in_monomial = expr.terms().iter().any(|term| term.monomial().exponent_of(atoms.phi1) != 0);
         match expr.substitute_angle(atoms.phi1, &form, &atoms.symbols) {
             Ok(result) => {
+                check_canonical(&result)?;
                 let substituted = |id: SymbolId| if id == atoms.phi1 { replacement_value } else { values[id.index()] };
                 let (expected, scale) = direct(&tree, &atoms, &substituted);
                 prop_assume!(scale < MAX_SCALE);

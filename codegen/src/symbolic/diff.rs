@@ -14,17 +14,33 @@ use super::rational::Rational;
 use super::symbols::{SymbolId, Symbols, TimeDerivative};
 use super::term::{Term, Trig};
 
+/// Where a term of a derivative comes from. Within one source (and one atom), the map from
+/// the original terms to the derivative's terms preserves their order — dividing by an atom
+/// and multiplying by its rate are monotone in the monomial order, and `cos → sin` keeps the
+/// order of arguments — so each source yields a sorted run, and the runs are merged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Source {
+    Monomial,
+    CosToSin,
+    SinToCos,
+}
+
+impl Source {
+    fn of_trig(trig: &Trig) -> Source {
+        match trig {
+            Trig::Sin(_) => Source::SinToCos,
+            Trig::One | Trig::Cos(_) => Source::CosToSin,
+        }
+    }
+}
+
 impl Expr {
     /// `∂self/∂atom`, for any atom, including angle atoms inside trig arguments.
     pub fn diff(&self, atom: SymbolId) -> Expr {
-        // Dividing by `atom` preserves the monomial order, and the trig part keeps monomials,
-        // so each half comes out (nearly) sorted; collecting them apart keeps the final sort
-        // a merge of runs.
-        let mut from_monomials = Vec::new();
-        let mut from_trig = Vec::new();
+        let mut runs: BTreeMap<Source, Vec<Term>> = BTreeMap::new();
         for term in self.terms() {
             if let Some((exponent, lowered)) = term.monomial().derivative(atom) {
-                from_monomials.push(Term::new(
+                runs.entry(Source::Monomial).or_default().push(Term::new(
                     term.coefficient() * &Rational::integer(i64::from(exponent)),
                     lowered,
                     term.trig().clone(),
@@ -35,7 +51,7 @@ impl Expr {
                 if let (false, Some((_, sign, derived))) =
                     (rate.is_zero(), trig_derivative(term.trig()))
                 {
-                    from_trig.push(Term::new(
+                    runs.entry(Source::of_trig(term.trig())).or_default().push(Term::new(
                         &(term.coefficient() * &rate) * &sign,
                         term.monomial().clone(),
                         derived,
@@ -43,24 +59,21 @@ impl Expr {
                 }
             }
         }
-        from_monomials.append(&mut from_trig);
-        Expr::from_terms(from_monomials)
+        Expr::from_sorted_runs(runs.into_values().collect())
     }
 
     /// `d self/dt`: coordinates become velocities and velocities accelerations. An error only
     /// for atoms whose derivative the registry does not hold: accelerations (there are no third
     /// derivatives) and ids from another registry, or an exponent overflow.
     pub fn time_derivative(&self, symbols: &Symbols) -> Result<Expr, SymbolicError> {
-        // The contributions of one atom, from monomials (· ȧ/a) or from trig arguments (· ȧ),
-        // are each a monotone image of the sorted terms: bucketing them keeps the final sort
-        // a merge of sorted runs. A BTreeMap keeps the bucket order deterministic.
-        let mut buckets: BTreeMap<(SymbolId, bool), Vec<Term>> = BTreeMap::new();
+        // One sorted run per (atom, source); a BTreeMap keeps their order deterministic.
+        let mut runs: BTreeMap<(SymbolId, Source), Vec<Term>> = BTreeMap::new();
         for term in self.terms() {
             for &(atom, _) in term.monomial().factors() {
                 if let TimeDerivative::Symbol(rate) = symbols.time_derivative(atom)?
                     && let Some((exponent, lowered)) = term.monomial().derivative(atom)
                 {
-                    buckets.entry((atom, false)).or_default().push(Term::new(
+                    runs.entry((atom, Source::Monomial)).or_default().push(Term::new(
                         term.coefficient() * &Rational::integer(i64::from(exponent)),
                         lowered.times_atom(rate)?,
                         term.trig().clone(),
@@ -69,9 +82,10 @@ impl Expr {
             }
             if let Some((argument, sign, derived)) = trig_derivative(term.trig()) {
                 let signed = term.coefficient() * &sign;
+                let source = Source::of_trig(term.trig());
                 for (atom, coefficient) in argument.atoms() {
                     if let TimeDerivative::Symbol(rate) = symbols.time_derivative(*atom)? {
-                        buckets.entry((*atom, true)).or_default().push(Term::new(
+                        runs.entry((*atom, source)).or_default().push(Term::new(
                             &signed * coefficient,
                             term.monomial().times_atom(rate)?,
                             derived.clone(),
@@ -80,7 +94,7 @@ impl Expr {
                 }
             }
         }
-        Ok(Expr::from_terms(buckets.into_values().flatten().collect()))
+        Ok(Expr::from_sorted_runs(runs.into_values().collect()))
     }
 }
 
@@ -89,7 +103,7 @@ impl Expr {
 fn trig_derivative(trig: &Trig) -> Option<(&LinearForm, Rational, Trig)> {
     match trig {
         Trig::One => None,
-        Trig::Cos(argument) => Some((argument, -Rational::one(), Trig::Sin(argument.clone()))),
+        Trig::Cos(argument) => Some((argument, Rational::MINUS_ONE, Trig::Sin(argument.clone()))),
         Trig::Sin(argument) => Some((argument, Rational::one(), Trig::Cos(argument.clone()))),
     }
 }

@@ -23,6 +23,10 @@ pub const MAX_POWER: u32 = 1 << 16;
 /// dozen bytes); beyond it products are computed pair by pair.
 const MAX_TRIG_PRODUCT_TABLE: usize = 1 << 16;
 
+/// How many product terms [`Expr::checked_mul`] collects before merging them into the result,
+/// so that memory follows the size of the result rather than the number of term pairs.
+const PRODUCT_CHUNK: usize = 1 << 18;
+
 /// An exact expression: a sum of `rational · monomial · trig factor` terms in canonical order.
 #[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Expr {
@@ -102,10 +106,11 @@ impl Expr {
         if let Some(product) = other.times_single_term(self)? {
             return Ok(product);
         }
-        let mut products = Vec::with_capacity(2 * self.terms.len() * other.terms.len());
+        let mut products =
+            ProductTerms::new(self.terms.len().saturating_mul(other.terms.len()).saturating_mul(2));
         let (left_trigs, left_index) = self.distinct_trigs();
         let (right_trigs, right_index) = other.distinct_trigs();
-        if left_trigs.len() * right_trigs.len() <= MAX_TRIG_PRODUCT_TABLE {
+        if left_trigs.len().saturating_mul(right_trigs.len()) <= MAX_TRIG_PRODUCT_TABLE {
             // Mechanics expressions repeat few trig factors over many monomials (a velocity is
             // Σ sin(Φᵢ)·(φ̇₁ + … + φ̇ᵢ)), so each product of trig factors is computed once.
             let mut table: Vec<Option<TrigProduct>> =
@@ -114,18 +119,20 @@ impl Expr {
                 for (right, &j) in other.terms.iter().zip(&right_index) {
                     let trig_product = table[i * right_trigs.len() + j]
                         .get_or_insert_with(|| left_trigs[i].product(right_trigs[j]));
-                    left.multiply_into(right, trig_product, &mut products)?;
+                    left.multiply_into(right, trig_product, &mut products.pending)?;
                 }
+                products.merge_if_full();
             }
         } else {
             for left in &self.terms {
                 for right in &other.terms {
                     let trig_product = left.trig().product(right.trig());
-                    left.multiply_into(right, &trig_product, &mut products)?;
+                    left.multiply_into(right, &trig_product, &mut products.pending)?;
                 }
+                products.merge_if_full();
             }
         }
-        Ok(Self::from_terms(products))
+        Ok(products.finish())
     }
 
     /// `self · other` when `other` is one term without trig factor: the monomial order is
@@ -373,15 +380,41 @@ impl Expr {
         // A stable sort finds the sorted runs that products and derivatives produce (see the
         // monomial order) and merges them instead of sorting from scratch.
         terms.sort_by(Term::cmp_key);
-        let mut merged: Vec<Term> = Vec::with_capacity(terms.len());
-        for term in terms {
-            match merged.last_mut() {
-                Some(last) if last.same_key(&term) => last.absorb(&term),
-                _ => merged.push(term),
+        terms.dedup_by(|later, earlier| {
+            let like = earlier.same_key(later);
+            if like {
+                earlier.absorb(later);
             }
+            like
+        });
+        terms.retain(|term| !term.coefficient().is_zero());
+        Expr { terms }
+    }
+
+    /// Sums runs of terms that are each already in canonical order (strictly increasing keys,
+    /// non-zero coefficients), by balanced pairwise merging: like terms combine as early as
+    /// possible and no sort is needed.
+    pub(crate) fn from_sorted_runs(runs: Vec<Vec<Term>>) -> Self {
+        let mut sums: Vec<Expr> = runs
+            .into_iter()
+            .filter(|terms| !terms.is_empty())
+            .map(|terms| {
+                debug_assert!(terms.windows(2).all(|pair| pair[0].cmp_key(&pair[1]).is_lt()));
+                Expr { terms }
+            })
+            .collect();
+        while sums.len() > 1 {
+            let mut pairs = sums.into_iter();
+            let mut merged = Vec::new();
+            while let Some(first) = pairs.next() {
+                merged.push(match pairs.next() {
+                    Some(second) => first + second,
+                    None => first,
+                });
+            }
+            sums = merged;
         }
-        merged.retain(|term| !term.coefficient().is_zero());
-        Expr { terms: merged }
+        sums.pop().unwrap_or_default()
     }
 
     /// The expression of a linear form without π offset (`None` if it has one).
@@ -389,10 +422,12 @@ impl Expr {
         if !form.pi_multiple().is_zero() {
             return None;
         }
+        // Degree-one monomials ascend as their atom ids descend (`b < a` for ids `a < b`).
         Some(Expr {
             terms: form
                 .atoms()
                 .iter()
+                .rev()
                 .map(|(atom, coefficient)| {
                     Term::new(coefficient.clone(), Monomial::atom(*atom), Trig::One)
                 })
@@ -456,6 +491,32 @@ impl Expr {
             form = &form + &LinearForm::term(atom, term.coefficient().clone());
         }
         Ok(form)
+    }
+}
+
+/// The terms of a product under construction: merged ones and a pending chunk.
+struct ProductTerms {
+    merged: Expr,
+    pending: Vec<Term>,
+}
+
+impl ProductTerms {
+    fn new(expected: usize) -> Self {
+        ProductTerms {
+            merged: Expr::zero(),
+            pending: Vec::with_capacity(expected.min(PRODUCT_CHUNK)),
+        }
+    }
+
+    fn merge_if_full(&mut self) {
+        if self.pending.len() >= PRODUCT_CHUNK {
+            let chunk = std::mem::replace(&mut self.pending, Vec::with_capacity(PRODUCT_CHUNK));
+            self.merged = std::mem::take(&mut self.merged) + Expr::from_terms(chunk);
+        }
+    }
+
+    fn finish(self) -> Expr {
+        self.merged + Expr::from_terms(self.pending)
     }
 }
 
@@ -646,15 +707,33 @@ impl MulAssign<Expr> for Expr {
     }
 }
 
-/// Sums many expressions with one sort instead of repeated merges.
+/// Sums many expressions by balanced merging instead of a left-to-right chain of merges.
 impl Sum for Expr {
     fn sum<I: Iterator<Item = Expr>>(iter: I) -> Expr {
-        Expr::from_terms(iter.flat_map(|expr| expr.terms).collect())
+        Expr::from_sorted_runs(iter.map(|expr| expr.terms).collect())
     }
 }
 
 impl<'a> Sum<&'a Expr> for Expr {
     fn sum<I: Iterator<Item = &'a Expr>>(iter: I) -> Expr {
-        Expr::from_terms(iter.flat_map(|expr| expr.terms.iter().cloned()).collect())
+        Expr::from_sorted_runs(iter.map(|expr| expr.terms.clone()).collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn linear_forms_convert_to_canonical_expressions() -> Result<(), SymbolicError> {
+        let mut symbols = Symbols::new();
+        let a = Expr::symbol(symbols.add_angle_coordinate("a")?);
+        let b = Expr::symbol(symbols.add_parameter("b")?);
+        let sum = &a - &(&b * &Expr::integer(2));
+        let form = sum.as_linear_form(&symbols)?;
+        assert_eq!(Expr::from_linear_form(&form), Some(sum));
+        let shifted = &form + &LinearForm::pi_times(Rational::one());
+        assert_eq!(Expr::from_linear_form(&shifted), None);
+        Ok(())
     }
 }

@@ -177,6 +177,7 @@ impl Ord for Monomial {
     /// Lexicographic order of the exponent vectors, reading the sparse factor lists: at the
     /// first atom where the exponents differ (an absent atom has exponent 0), the larger
     /// exponent is the larger monomial.
+    #[inline]
     fn cmp(&self, other: &Self) -> Ordering {
         let (left, right) = (&self.0[..], &other.0[..]);
         let (mut i, mut j) = (0, 0);

@@ -46,6 +46,9 @@ impl Rational {
         Rational(Repr::Small { num: 1, den: 1 })
     }
 
+    /// Minus one.
+    pub const MINUS_ONE: Rational = Rational::integer(-1);
+
     /// One half, used by the product-to-sum rules.
     pub const HALF: Rational = Rational::fraction(1, 2);
 
@@ -156,6 +159,7 @@ impl Rational {
     }
 
     /// Whether the value is zero.
+    #[inline]
     pub fn is_zero(&self) -> bool {
         matches!(self.0, Repr::Small { num: 0, .. })
     }
@@ -166,6 +170,7 @@ impl Rational {
     }
 
     /// Whether the value is strictly negative.
+    #[inline]
     pub fn is_negative(&self) -> bool {
         match &self.0 {
             Repr::Small { num, .. } => *num < 0,
@@ -303,6 +308,7 @@ impl From<i64> for Rational {
 }
 
 impl Ord for Rational {
+    #[inline]
     fn cmp(&self, other: &Self) -> Ordering {
         match (&self.0, &other.0) {
             (Repr::Small { num: a, den: 1 }, Repr::Small { num: c, den: 1 }) => a.cmp(c),
@@ -324,6 +330,7 @@ impl PartialOrd for Rational {
 
 impl Add<&Rational> for &Rational {
     type Output = Rational;
+    #[inline]
     fn add(self, other: &Rational) -> Rational {
         match (&self.0, &other.0) {
             (Repr::Small { num: a, den: b }, Repr::Small { num: c, den: d }) => {
@@ -359,6 +366,7 @@ impl Sub<&Rational> for &Rational {
 
 impl Mul<&Rational> for &Rational {
     type Output = Rational;
+    #[inline]
     fn mul(self, other: &Rational) -> Rational {
         match (&self.0, &other.0) {
             (Repr::Small { num: a, den: b }, Repr::Small { num: c, den: d }) => {
@@ -380,12 +388,14 @@ impl Mul<&Rational> for &Rational {
 
 impl Neg for &Rational {
     type Output = Rational;
+    #[inline]
     fn neg(self) -> Rational {
         match &self.0 {
-            // -i64::MIN does not fit in i64: going through i128 promotes it.
-            Repr::Small { num, den } => {
-                Rational::from_i128_fraction(-i128::from(*num), i128::from(*den))
-            }
+            Repr::Small { num, den } => match num.checked_neg() {
+                Some(num) => Rational(Repr::Small { num, den: *den }),
+                // -i64::MIN does not fit in i64: going through i128 promotes it.
+                None => Rational::from_i128_fraction(-i128::from(*num), i128::from(*den)),
+            },
             Repr::Big(big) => Rational::from_big(-(**big).clone()),
         }
     }

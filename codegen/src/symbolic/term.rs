@@ -228,6 +228,7 @@ impl Term {
     }
 
     /// Compares the parts that identify a term in an expression (monomial and trig factor).
+    #[inline]
     pub(crate) fn cmp_key(&self, other: &Term) -> Ordering {
         self.monomial.cmp(&other.monomial).then_with(|| match (&self.trig, &other.trig) {
             // Shared arguments are common (products and derivatives reuse them).
