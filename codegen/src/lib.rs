@@ -6,5 +6,5 @@
 //! mechanics layer derives kinetic energy, Lagrange equations, mass matrices and contact
 //! reactions with it, and the emitter turns the results into Rust code.
 
-pub mod symbolic;
 pub mod mechanics;
+pub mod symbolic;
