@@ -127,6 +127,15 @@ fn fractions_and_small_cases() -> Result {
         sum.to_latex(s),
         "\\frac{1}{2} - \\frac{1}{2} \\cos(2 \\varphi_{1} + 2 \\varphi_{2})"
     );
+    // With offsets other than quarter turns the form stays correct but is not unique: the
+    // limit stated in the module documentation, pinned here.
+    let x = LinearForm::angle(
+        model.symbols.by_name("phi1").ok_or(SymbolicError::UnknownSymbol { id: 0 })?,
+        s,
+    )?;
+    let third = LinearForm::pi_times(Rational::new(1, 3)?);
+    let pair = Expr::cos_of(&(&x + &third)) + Expr::cos_of(&(&x - &third));
+    assert_eq!(pair.to_text(s), "cos(phi1 + pi/3) + sin(phi1 + pi/6)");
     // Angles print on their own too.
     let angle = (&model.phi1 - &(&model.phi3 * &Expr::rational(1, 2)?)).as_linear_form(s)?
         - LinearForm::pi_times(Rational::new(2, 5)?);

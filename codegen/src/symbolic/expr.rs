@@ -3,8 +3,11 @@
 //! An [`Expr`] is a sorted vector of [`Term`]s with distinct (monomial, trig factor) keys and
 //! non-zero coefficients. Every operation restores that invariant, so equality is structural
 //! and the zero test is `terms.is_empty()`. Addition merges two sorted vectors in `O(n + m)`;
-//! multiplication collects all pairwise products and sorts once.
+//! multiplication by a single term keeps the order (the monomial order is multiplicative);
+//! general multiplication computes each product of two trig factors once, collects the term
+//! products in bounded chunks and sorts them, and sums of many expressions merge pairwise.
 
+use std::borrow::Cow;
 use std::iter::Sum;
 use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -106,31 +109,23 @@ impl Expr {
         if let Some(product) = other.times_single_term(self)? {
             return Ok(product);
         }
+        // A square needs each pair of distinct terms once, doubled: half the work.
+        let square = self.terms.len() > 1 && self == other;
+        let two = Rational::integer(2);
         let mut products =
             ProductTerms::new(self.terms.len().saturating_mul(other.terms.len()).saturating_mul(2));
-        let (left_trigs, left_index) = self.distinct_trigs();
-        let (right_trigs, right_index) = other.distinct_trigs();
-        if left_trigs.len().saturating_mul(right_trigs.len()) <= MAX_TRIG_PRODUCT_TABLE {
-            // Mechanics expressions repeat few trig factors over many monomials (a velocity is
-            // Σ sin(Φᵢ)·(φ̇₁ + … + φ̇ᵢ)), so each product of trig factors is computed once.
-            let mut table: Vec<Option<TrigProduct>> =
-                vec![None; left_trigs.len() * right_trigs.len()];
-            for (left, &i) in self.terms.iter().zip(&left_index) {
-                for (right, &j) in other.terms.iter().zip(&right_index) {
-                    let trig_product = table[i * right_trigs.len() + j]
-                        .get_or_insert_with(|| left_trigs[i].product(right_trigs[j]));
-                    left.multiply_into(right, trig_product, &mut products.pending)?;
+        let mut trig_products = TrigProducts::new(self, other);
+        for (i, left) in self.terms.iter().enumerate() {
+            let first = if square { i } else { 0 };
+            for (j, right) in other.terms.iter().enumerate().skip(first) {
+                let trig_product = trig_products.get(i, j, left, right);
+                let start = products.pending.len();
+                left.multiply_into(right, &trig_product, &mut products.pending)?;
+                if square && j != i {
+                    products.pending[start..].iter_mut().for_each(|term| term.scale(&two));
                 }
-                products.merge_if_full();
             }
-        } else {
-            for left in &self.terms {
-                for right in &other.terms {
-                    let trig_product = left.trig().product(right.trig());
-                    left.multiply_into(right, &trig_product, &mut products.pending)?;
-                }
-                products.merge_if_full();
-            }
+            products.merge_if_full();
         }
         Ok(products.finish())
     }
@@ -156,20 +151,6 @@ impl Expr {
             })
             .collect::<Result<_, SymbolicError>>()?;
         Ok(Some(Expr { terms }))
-    }
-
-    /// The distinct trig factors (sorted) and, for each term, the index of its factor.
-    fn distinct_trigs(&self) -> (Vec<&Trig>, Vec<usize>) {
-        let mut trigs: Vec<&Trig> = self.terms.iter().map(Term::trig).collect();
-        trigs.sort_unstable();
-        trigs.dedup();
-        let index = self
-            .terms
-            .iter()
-            // Every term's factor is in the list, so the search always succeeds.
-            .map(|term| trigs.binary_search(&term.trig()).unwrap_or_default())
-            .collect();
-        (trigs, index)
     }
 
     /// `self^power` (`x^0 = 1`, also for `x = 0`).
@@ -492,6 +473,66 @@ impl Expr {
         }
         Ok(form)
     }
+}
+
+/// The products of the trig factors of two expressions. Mechanics expressions repeat few trig
+/// factors over many monomials (a velocity is Σ sin(Φᵢ)·(φ̇₁ + … + φ̇ᵢ)), so each product of
+/// two distinct factors is computed once and kept in a table, unless the table would be large.
+enum TrigProducts<'a> {
+    Table {
+        /// For each term of the left and right expression, the index of its trig factor.
+        left_index: Vec<usize>,
+        right_index: Vec<usize>,
+        left: Vec<&'a Trig>,
+        right: Vec<&'a Trig>,
+        table: Vec<Option<TrigProduct>>,
+    },
+    Direct,
+}
+
+impl<'a> TrigProducts<'a> {
+    fn new(left: &'a Expr, right: &'a Expr) -> Self {
+        let (left_trigs, left_index) = distinct_trigs(left);
+        let (right_trigs, right_index) = distinct_trigs(right);
+        let size = left_trigs.len().saturating_mul(right_trigs.len());
+        if size > MAX_TRIG_PRODUCT_TABLE {
+            return TrigProducts::Direct;
+        }
+        TrigProducts::Table {
+            left_index,
+            right_index,
+            left: left_trigs,
+            right: right_trigs,
+            table: vec![None; size],
+        }
+    }
+
+    /// The product of the trig factors of the `i`-th left and `j`-th right term.
+    fn get(&mut self, i: usize, j: usize, left: &Term, right: &Term) -> Cow<'_, TrigProduct> {
+        match self {
+            TrigProducts::Table { left_index, right_index, left: lefts, right: rights, table } => {
+                let (a, b) = (left_index[i], right_index[j]);
+                Cow::Borrowed(
+                    table[a * rights.len() + b].get_or_insert_with(|| lefts[a].product(rights[b])),
+                )
+            }
+            TrigProducts::Direct => Cow::Owned(left.trig().product(right.trig())),
+        }
+    }
+}
+
+/// The distinct trig factors of `expr` (sorted) and, for each term, the index of its factor.
+fn distinct_trigs(expr: &Expr) -> (Vec<&Trig>, Vec<usize>) {
+    let mut trigs: Vec<&Trig> = expr.terms.iter().map(Term::trig).collect();
+    trigs.sort_unstable();
+    trigs.dedup();
+    let index = expr
+        .terms
+        .iter()
+        // Every term's factor is in the list, so the search always succeeds.
+        .map(|term| trigs.binary_search(&term.trig()).unwrap_or_default())
+        .collect();
+    (trigs, index)
 }
 
 /// The terms of a product under construction: merged ones and a pending chunk.

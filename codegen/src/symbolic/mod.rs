@@ -12,8 +12,15 @@
 //! `L` is normalised (first atom coefficient positive, π offset reduced into `[0, π/2)` with the
 //! quarter turns folded into signs and sin↔cos swaps), products of trig factors are turned into
 //! sums (`cos a · cos b = ½cos(a − b) + ½cos(a + b)`), and the terms are kept sorted by
-//! (monomial, trig factor) with like terms merged. Linear forms are never expanded:
-//! `cos(φ₁ + φ₂)` stays one factor, which keeps chains with relative joint angles small.
+//! (monomial, trig factor) with like terms merged. Monomials are ordered lexicographically by
+//! their exponent vectors in symbol-id order, an order compatible with multiplication, so
+//! multiplying by a monomial or differentiating keeps runs of terms sorted and results are
+//! merged rather than re-sorted; trig factors order as 1 < cos < sin, then by argument.
+//! Linear forms are never expanded: `cos(φ₁ + φ₂)` stays one factor, which keeps chains with
+//! relative joint angles small, and they are shared between terms rather than copied.
+//!
+//! Symbol ids follow creation order in [`Symbols`] (the model file's order), so the model fixes
+//! the canonical order and with it the printed form ([`Expr::to_text`], [`Expr::to_latex`]).
 //!
 //! # Why it is exact
 //! Treat the atoms as independent variables. Monomials times `cos(ω·a)`, `sin(ω·a)` for
