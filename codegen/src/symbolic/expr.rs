@@ -765,6 +765,15 @@ impl<'a> Sum<&'a Expr> for Expr {
 mod tests {
     use super::*;
 
+    /// Expressions and the registry can be shared across threads (arguments are `Arc`s).
+    #[test]
+    fn expressions_are_send_and_sync() {
+        fn assert_send_sync<T: Send + Sync>() {}
+        assert_send_sync::<Expr>();
+        assert_send_sync::<Symbols>();
+        assert_send_sync::<SymbolicError>();
+    }
+
     #[test]
     fn linear_forms_convert_to_canonical_expressions() -> Result<(), SymbolicError> {
         let mut symbols = Symbols::new();
