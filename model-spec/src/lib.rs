@@ -10,6 +10,7 @@
 //!
 //! The format is documented in `model-spec/README.md`.
 
+pub mod chain;
 pub mod checks;
 pub mod diagnostic;
 pub mod expr;

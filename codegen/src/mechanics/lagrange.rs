@@ -6,6 +6,7 @@ use super::lower::ModelSymbols;
 use crate::symbolic::Expr;
 use model_spec::Diagnostic;
 use model_spec::model::{Attachment, Model};
+use rayon::prelude::*;
 
 /// T and V.
 #[derive(Debug, Clone)]
@@ -15,6 +16,9 @@ pub struct Energies {
 }
 
 /// T = Σ ½m|v_c|² + ½Iω² (+ ½m|v|² for point masses); V = −Σ m g·r_c.
+///
+/// Each mass's share is computed on its own (in parallel) and the shares are added in model
+/// order; exact arithmetic makes the sum independent of the order anyway.
 pub fn energies(
     model: &Model,
     s: &ModelSymbols,
@@ -22,24 +26,39 @@ pub fn energies(
 ) -> Result<Energies, Diagnostic> {
     let half = Expr::rational(1, 2).map_err(|e| at(e, model_spec::Span::default()))?;
     let gravity = vector(s, &model.gravity)?;
-    let mut kinetic = Expr::zero();
-    let mut potential = Expr::zero();
-    let mut add_mass = |kinetic: &mut Expr, mass: &Expr, position: &Point2, speed: &Point2| {
-        *kinetic += &half * mass * (&speed[0] * &speed[0] + &speed[1] * &speed[1]);
-        potential -= mass * (&gravity[0] * &position[0] + &gravity[1] * &position[1]);
+    let share = |mass: &Expr, position: &Point2, speed: &Point2| Energies {
+        kinetic: &half * mass * (&speed[0] * &speed[0] + &speed[1] * &speed[1]),
+        potential: -(mass * (&gravity[0] * &position[0] + &gravity[1] * &position[1])),
     };
-    for (body, motion) in model.bodies.iter().zip(motions) {
-        let mass = s.expr(&body.mass)?;
-        add_mass(&mut kinetic, &mass, &motion.center_of_mass, &motion.center_of_mass_velocity);
-        kinetic +=
-            &half * s.expr(&body.inertia)? * (&motion.angular_velocity * &motion.angular_velocity);
+    let bodies: Vec<Energies> = model
+        .bodies
+        .par_iter()
+        .zip(motions)
+        .map(|(body, motion)| {
+            let mass = s.expr(&body.mass)?;
+            let mut energies =
+                share(&mass, &motion.center_of_mass, &motion.center_of_mass_velocity);
+            energies.kinetic += &half
+                * s.expr(&body.inertia)?
+                * (&motion.angular_velocity * &motion.angular_velocity);
+            Ok(energies)
+        })
+        .collect::<Result<_, Diagnostic>>()?;
+    let points: Vec<Energies> = model
+        .point_masses
+        .par_iter()
+        .map(|point| {
+            let position = motions[point.body.0].world(&vector(s, &point.position)?);
+            let speed = velocity(&position, s).map_err(|e| at(e, point.span))?;
+            Ok(share(&s.expr(&point.mass)?, &position, &speed))
+        })
+        .collect::<Result<_, Diagnostic>>()?;
+    let mut total = Energies { kinetic: Expr::zero(), potential: Expr::zero() };
+    for part in bodies.iter().chain(&points) {
+        total.kinetic += &part.kinetic;
+        total.potential += &part.potential;
     }
-    for point in &model.point_masses {
-        let position = motions[point.body.0].world(&vector(s, &point.position)?);
-        let speed = velocity(&position, s).map_err(|e| at(e, point.span))?;
-        add_mass(&mut kinetic, &s.expr(&point.mass)?, &position, &speed);
-    }
-    Ok(Energies { kinetic, potential })
+    Ok(total)
 }
 
 /// The coefficients g with which a torque τ between `pair` enters the generalized forces,
@@ -77,17 +96,27 @@ pub fn free_equations(
     energies: &Energies,
 ) -> Result<FreeEquations, Diagnostic> {
     let n = s.coordinates.len();
+    // One row per coordinate, each on its own (in parallel), collected in coordinate order.
+    let rows: Vec<(Vec<Expr>, Expr, Expr)> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let momentum = energies.kinetic.diff(s.velocities[i]);
+            let masses: Vec<Expr> = s.velocities.iter().map(|&rate| momentum.diff(rate)).collect();
+            let rate_of_momentum =
+                momentum.time_derivative(&s.symbols).map_err(|e| at(e, model.bodies[0].span))?;
+            // The q̈ terms of d/dt ∂T/∂q̇ are M·q̈; what is left, less ∂T/∂q, is h_v.
+            let velocity_bias = rate_of_momentum.constant_in(&s.accelerations)
+                - energies.kinetic.diff(s.coordinates[i]);
+            Ok((masses, velocity_bias, energies.potential.diff(s.coordinates[i])))
+        })
+        .collect::<Result<_, Diagnostic>>()?;
     let mut mass_matrix = Vec::with_capacity(n);
     let mut velocity_bias = Vec::with_capacity(n);
     let mut gravity_bias = Vec::with_capacity(n);
-    for i in 0..n {
-        let momentum = energies.kinetic.diff(s.velocities[i]);
-        mass_matrix.push(s.velocities.iter().map(|&rate| momentum.diff(rate)).collect::<Vec<_>>());
-        let rate_of_momentum =
-            momentum.time_derivative(&s.symbols).map_err(|e| at(e, model.bodies[0].span))?;
-        let row = rate_of_momentum - energies.kinetic.diff(s.coordinates[i]);
-        velocity_bias.push(row.constant_in(&s.accelerations));
-        gravity_bias.push(energies.potential.diff(s.coordinates[i]));
+    for (masses, velocity, gravity) in rows {
+        mass_matrix.push(masses);
+        velocity_bias.push(velocity);
+        gravity_bias.push(gravity);
     }
     let columns: Vec<Vec<Expr>> =
         model.actuators.iter().map(|a| torque_direction(&a.between, s, motions)).collect();
