@@ -5,6 +5,7 @@
 
 use crate::diagnostic::Diagnostic;
 use crate::model::{Attachment, ContactKind, Model, PhaseId, Vector};
+use crate::scalar::Scalar;
 use crate::values::ParameterValues;
 
 /// A pose: one value per coordinate, in model order.
@@ -12,20 +13,30 @@ pub type Pose = Vec<f64>;
 
 /// Position and orientation of one body frame in the world.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Frame {
-    pub origin: [f64; 2],
-    pub angle: f64,
+pub struct Frame<T = f64> {
+    pub origin: [T; 2],
+    pub angle: T,
 }
 
-impl Frame {
+impl<T: Scalar> Frame<T> {
     /// World position of a point given in this frame.
-    pub fn apply(&self, local: [f64; 2]) -> [f64; 2] {
-        let (sin, cos) = self.angle.sin_cos();
+    pub fn apply(&self, local: [T; 2]) -> [T; 2] {
+        let (sin, cos) = (self.angle.sin(), self.angle.cos());
         [
             self.origin[0] + cos * local[0] - sin * local[1],
             self.origin[1] + sin * local[0] + cos * local[1],
         ]
     }
+}
+
+/// A mass of the mechanism at a pose: a body (with its rotational inertia and angle) or a
+/// point mass (no inertia; the angle of the body that carries it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassElement<T = f64> {
+    pub mass: f64,
+    pub inertia: f64,
+    pub position: [T; 2],
+    pub angle: T,
 }
 
 /// A model with numeric parameter values, ready to be evaluated at poses.
@@ -45,26 +56,32 @@ impl<'m> Evaluator<'m> {
 
     /// The reference pose the model file declares (zeros where it declares none).
     pub fn reference_pose(&self) -> Result<Pose, Diagnostic> {
-        self.model.coordinates.iter().map(|c| self.value(&c.reference, &[])).collect()
+        let no_pose: &[f64] = &[];
+        self.model.coordinates.iter().map(|c| self.value(&c.reference, no_pose)).collect()
     }
 
-    fn value(&self, expr: &crate::expr::Expr, pose: &[f64]) -> Result<f64, Diagnostic> {
+    fn value<T: Scalar>(&self, expr: &crate::expr::Expr, pose: &[T]) -> Result<T, Diagnostic> {
         let lookup = |name: &str| {
             self.model
                 .parameter(name)
-                .map(|id| self.parameters.get(id))
+                .map(|id| T::constant(self.parameters.get(id)))
                 .or_else(|| self.model.coordinate(name).and_then(|id| pose.get(id.0).copied()))
         };
-        expr.eval(&lookup)
+        expr.eval_as(&lookup)
     }
 
-    fn vector(&self, vector: &Vector, pose: &[f64]) -> Result<[f64; 2], Diagnostic> {
+    fn vector<T: Scalar>(&self, vector: &Vector, pose: &[T]) -> Result<[T; 2], Diagnostic> {
         Ok([self.value(&vector[0], pose)?, self.value(&vector[1], pose)?])
     }
 
     /// The frame of every body at `pose`, in body order.
     pub fn frames(&self, pose: &[f64]) -> Result<Vec<Frame>, Diagnostic> {
-        let mut frames: Vec<Frame> = Vec::with_capacity(self.model.bodies.len());
+        self.frames_as(pose)
+    }
+
+    /// [`Evaluator::frames`] on any [`Scalar`] (hyper-dual numbers give exact derivatives).
+    pub fn frames_as<T: Scalar>(&self, pose: &[T]) -> Result<Vec<Frame<T>>, Diagnostic> {
+        let mut frames: Vec<Frame<T>> = Vec::with_capacity(self.model.bodies.len());
         for body in &self.model.bodies {
             let joint = self.vector(&body.joint, pose)?;
             let origin = match body.parent {
@@ -78,36 +95,47 @@ impl<'m> Evaluator<'m> {
 
     /// Total mass of bodies and point masses, kg.
     pub fn total_mass(&self) -> Result<f64, Diagnostic> {
-        let bodies: f64 =
-            self.model.bodies.iter().map(|b| self.value(&b.mass, &[])).sum::<Result<f64, _>>()?;
-        let points: f64 = self
+        let no_pose: &[f64] = &[];
+        let masses = self
             .model
-            .point_masses
+            .bodies
             .iter()
-            .map(|p| self.value(&p.mass, &[]))
-            .sum::<Result<f64, _>>()?;
-        Ok(bodies + points)
+            .map(|b| &b.mass)
+            .chain(self.model.point_masses.iter().map(|p| &p.mass));
+        masses.map(|mass| self.value(mass, no_pose)).sum()
+    }
+
+    /// Every body and point mass at `pose`: mass, central inertia, world position, angle.
+    pub fn mass_elements<T: Scalar>(&self, pose: &[T]) -> Result<Vec<MassElement<T>>, Diagnostic> {
+        let frames = self.frames_as(pose)?;
+        let mut elements = Vec::with_capacity(frames.len() + self.model.point_masses.len());
+        let no_pose: &[f64] = &[];
+        for (body, frame) in self.model.bodies.iter().zip(&frames) {
+            elements.push(MassElement {
+                mass: self.value(&body.mass, no_pose)?,
+                inertia: self.value(&body.inertia, no_pose)?,
+                position: frame.apply(self.vector(&body.com, pose)?),
+                angle: frame.angle,
+            });
+        }
+        for point in &self.model.point_masses {
+            let frame = frames[point.body.0];
+            elements.push(MassElement {
+                mass: self.value(&point.mass, no_pose)?,
+                inertia: 0.0,
+                position: frame.apply(self.vector(&point.position, pose)?),
+                angle: frame.angle,
+            });
+        }
+        Ok(elements)
     }
 
     /// Centre of mass of the whole mechanism at `pose`, in the world.
     pub fn center_of_mass(&self, pose: &[f64]) -> Result<[f64; 2], Diagnostic> {
-        let frames = self.frames(pose)?;
-        let mut moment = [0.0; 2];
-        let mut add = |mass: f64, at: [f64; 2]| {
-            moment[0] += mass * at[0];
-            moment[1] += mass * at[1];
-        };
-        for (body, frame) in self.model.bodies.iter().zip(&frames) {
-            add(self.value(&body.mass, pose)?, frame.apply(self.vector(&body.com, pose)?));
-        }
-        for point in &self.model.point_masses {
-            add(
-                self.value(&point.mass, pose)?,
-                frames[point.body.0].apply(self.vector(&point.position, pose)?),
-            );
-        }
-        let total = self.total_mass()?;
-        Ok([moment[0] / total, moment[1] / total])
+        let elements = self.mass_elements(pose)?;
+        let total: f64 = elements.iter().map(|e| e.mass).sum();
+        let moment = |axis: usize| elements.iter().map(|e| e.mass * e.position[axis]).sum::<f64>();
+        Ok([moment(0) / total, moment(1) / total])
     }
 
     /// The constraint functions of a phase at `pose`: for each active contact its point's

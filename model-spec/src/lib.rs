@@ -18,6 +18,7 @@ pub mod kinematics;
 pub mod load;
 pub mod model;
 mod reader;
+pub mod scalar;
 pub mod tree;
 pub mod values;
 

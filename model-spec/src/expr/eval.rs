@@ -3,15 +3,22 @@
 
 use super::ast::{BinaryOp, Expr, ExprKind, Function};
 use crate::diagnostic::{Diagnostic, ErrorKind};
+use crate::scalar::Scalar;
 
 impl Expr {
     /// The value of the expression, with `lookup` giving the value of each symbol (`None`
     /// for a symbol with no value here). A non-finite result (division by zero, square root
     /// of a negative number, overflow) is an error that points at the operation.
     pub fn eval(&self, lookup: &dyn Fn(&str) -> Option<f64>) -> Result<f64, Diagnostic> {
+        self.eval_as(lookup)
+    }
+
+    /// [`Expr::eval`] on any [`Scalar`], e.g. hyper-dual numbers for exact derivatives. A
+    /// power's exponent is taken as a constant (its derivative is not followed).
+    pub fn eval_as<T: Scalar>(&self, lookup: &dyn Fn(&str) -> Option<T>) -> Result<T, Diagnostic> {
         let value = match &self.kind {
-            ExprKind::Number { value, .. } => *value,
-            ExprKind::Pi => std::f64::consts::PI,
+            ExprKind::Number { value, .. } => T::constant(*value),
+            ExprKind::Pi => T::constant(std::f64::consts::PI),
             ExprKind::Symbol(name) => lookup(name).ok_or_else(|| {
                 Diagnostic::new(
                     ErrorKind::UnknownSymbol,
@@ -19,35 +26,36 @@ impl Expr {
                     format!("`{name}` has no value here"),
                 )
             })?,
-            ExprKind::Neg(inner) => -inner.eval(lookup)?,
+            ExprKind::Neg(inner) => -inner.eval_as(lookup)?,
             ExprKind::Binary { op, lhs, rhs } => {
-                let (a, b) = (lhs.eval(lookup)?, rhs.eval(lookup)?);
+                let (a, b) = (lhs.eval_as(lookup)?, rhs.eval_as(lookup)?);
                 match op {
                     BinaryOp::Add => a + b,
                     BinaryOp::Sub => a - b,
                     BinaryOp::Mul => a * b,
-                    BinaryOp::Div if b == 0.0 => {
+                    BinaryOp::Div if b.value() == 0.0 => {
                         return Err(self.not_a_number(format!("division by zero: `{rhs}` is 0")));
                     }
                     BinaryOp::Div => a / b,
-                    BinaryOp::Pow => a.powf(b),
+                    BinaryOp::Pow => a.powf(b.value()),
                 }
             }
             ExprKind::Call { function, argument } => {
-                let x = argument.eval(lookup)?;
+                let x = argument.eval_as(lookup)?;
                 match function {
                     Function::Sin => x.sin(),
                     Function::Cos => x.cos(),
-                    Function::Sqrt if x < 0.0 => {
+                    Function::Sqrt if x.value() < 0.0 => {
                         return Err(self.not_a_number(format!(
-                            "square root of a negative number: `{argument}` is {x}"
+                            "square root of a negative number: `{argument}` is {}",
+                            x.value()
                         )));
                     }
                     Function::Sqrt => x.sqrt(),
                 }
             }
         };
-        if value.is_finite() {
+        if value.value().is_finite() {
             Ok(value)
         } else {
             Err(self.not_a_number(format!("`{self}` does not evaluate to a finite number")))

@@ -1,0 +1,3 @@
+//! Shared by the workspace tests: an independent numerical route to a model's dynamics.
+
+pub mod reference;
