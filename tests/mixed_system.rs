@@ -19,12 +19,14 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
         assert!(a[pivot][column].abs() > 1e-12, "singular system");
         a.swap(column, pivot);
         b.swap(column, pivot);
-        for row in column + 1..n {
-            let factor = a[row][column] / a[column][column];
-            for k in column..n {
-                a[row][k] -= factor * a[column][k];
+        let (upper, lower) = a.split_at_mut(column + 1);
+        let pivot_row = &upper[column];
+        for (offset, row) in lower.iter_mut().enumerate() {
+            let factor = row[column] / pivot_row[column];
+            for (entry, pivot_entry) in row.iter_mut().zip(pivot_row).skip(column) {
+                *entry -= factor * pivot_entry;
             }
-            b[row] -= factor * b[column];
+            b[column + 1 + offset] -= factor * b[column];
         }
     }
     let mut x = vec![0.0; n];
@@ -100,8 +102,8 @@ proptest! {
             let (what, symbol) = stance.mixed.columns[*column];
             let expected = match what {
                 Unknown::Acceleration(_) => 0.0,
-                Unknown::Torque(_) => closed.torques.iter().find(|(u, _)| *u == symbol).map(|(_, e)| e.eval(&at)).expect("torque"),
-                Unknown::Reaction(_) => closed.reactions.iter().find(|(r, _)| *r == symbol).map(|(_, e)| e.eval(&at)).expect("reaction"),
+                Unknown::Torque(_) => closed.torques.iter().find(|(u, _)| *u == symbol).map(|(_, e)| e.eval(at)).expect("torque"),
+                Unknown::Reaction(_) => closed.reactions.iter().find(|(r, _)| *r == symbol).map(|(_, e)| e.eval(at)).expect("reaction"),
             };
             let name = d.symbols.symbols.name(symbol).unwrap_or("?");
             prop_assert!((value - expected).abs() <= 1e-9 * expected.abs().max(1.0), "{name}: {value} vs closed form {expected}");
