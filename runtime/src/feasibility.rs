@@ -1,0 +1,143 @@
+//! Feasibility of a contact along a motion (paper A's conditions (8)): N ≥ 0, |F| ≤ f·N and
+//! |M| ≤ a·N at every instant. From the reactions along the motion it finds the smallest
+//! normal force, the friction coefficient and foot half-length the motion requires
+//! (max |F|/N, max |M|/N), when each occurs, and whether given f and a suffice.
+
+use thiserror::Error;
+
+/// The reactions of one contact at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSample {
+    pub t: f64,
+    pub normal: f64,
+    pub tangential: f64,
+    /// The reaction moment of a flat contact.
+    pub moment: Option<f64>,
+}
+
+/// A value and the instant it occurs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AtInstant {
+    pub value: f64,
+    pub t: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Feasibility {
+    pub min_normal_force: AtInstant,
+    /// max |F|/N: the motion slips with any smaller friction coefficient.
+    pub required_friction: AtInstant,
+    /// max |M|/N: the foot tips with any smaller half-length (flat contacts only).
+    pub required_half_length: Option<AtInstant>,
+    /// With the given f and a: the first instant a condition fails, and which.
+    pub first_violation: Option<Violation>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    pub t: f64,
+    pub condition: &'static str,
+}
+
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FeasibilityError {
+    #[error("no samples: the motion has no instants")]
+    Empty,
+    #[error(
+        "the normal force is {normal} N at t = {t} s: the foot lifts off, so no friction coefficient or foot length makes the motion feasible (|F|/N and |M|/N are undefined)"
+    )]
+    LiftOff { t: f64, normal: f64 },
+    #[error("a reaction is not finite at t = {t} s (a singular pose?)")]
+    NotFinite { t: f64 },
+}
+
+/// Assesses a motion's contact reactions; `friction` and `half_length` are the given f and a.
+pub fn assess(
+    samples: &[ContactSample],
+    friction: Option<f64>,
+    half_length: Option<f64>,
+) -> Result<Feasibility, FeasibilityError> {
+    let first = samples.first().ok_or(FeasibilityError::Empty)?;
+    let mut min_normal = AtInstant { value: first.normal, t: first.t };
+    let mut required_friction = AtInstant { value: 0.0, t: first.t };
+    let mut required_half_length: Option<AtInstant> = None;
+    let mut first_violation = None;
+    for s in samples {
+        let finite =
+            s.normal.is_finite() && s.tangential.is_finite() && s.moment.is_none_or(f64::is_finite);
+        if !finite {
+            return Err(FeasibilityError::NotFinite { t: s.t });
+        }
+        if s.normal <= 0.0 {
+            return Err(FeasibilityError::LiftOff { t: s.t, normal: s.normal });
+        }
+        if s.normal < min_normal.value {
+            min_normal = AtInstant { value: s.normal, t: s.t };
+        }
+        let friction_ratio = s.tangential.abs() / s.normal;
+        if friction_ratio > required_friction.value {
+            required_friction = AtInstant { value: friction_ratio, t: s.t };
+        }
+        if let Some(moment) = s.moment {
+            let length_ratio = moment.abs() / s.normal;
+            if required_half_length.is_none_or(|r| length_ratio > r.value) {
+                required_half_length = Some(AtInstant { value: length_ratio, t: s.t });
+            }
+            if first_violation.is_none() && half_length.is_some_and(|a| length_ratio > a) {
+                first_violation =
+                    Some(Violation { t: s.t, condition: "|M| <= a*N (the foot tips)" });
+            }
+        }
+        if first_violation.is_none() && friction.is_some_and(|f| friction_ratio > f) {
+            first_violation = Some(Violation { t: s.t, condition: "|F| <= f*N (the foot slips)" });
+        }
+    }
+    Ok(Feasibility {
+        min_normal_force: min_normal,
+        required_friction,
+        required_half_length,
+        first_violation,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(t: f64, normal: f64, tangential: f64, moment: f64) -> ContactSample {
+        ContactSample { t, normal, tangential, moment: Some(moment) }
+    }
+
+    #[test]
+    fn finds_the_worst_ratios_and_their_instants() {
+        let samples = [
+            sample(0.0, 500.0, 2.0, 60.0),
+            sample(1.0, 400.0, -4.0, 40.0),
+            sample(2.0, 550.0, 1.0, -99.0),
+        ];
+        let report = assess(&samples, Some(0.005), Some(0.15)).unwrap();
+        assert_eq!(report.min_normal_force, AtInstant { value: 400.0, t: 1.0 });
+        assert_eq!(report.required_friction, AtInstant { value: 0.01, t: 1.0 });
+        assert_eq!(report.required_half_length, Some(AtInstant { value: 0.18, t: 2.0 }));
+        // 4/400 = 0.01 > 0.005 at t = 1; 99/550 = 0.18 > 0.15 only at t = 2.
+        assert_eq!(
+            report.first_violation,
+            Some(Violation { t: 1.0, condition: "|F| <= f*N (the foot slips)" })
+        );
+        let generous = assess(&samples, Some(0.02), Some(0.2)).unwrap();
+        assert_eq!(generous.first_violation, None);
+    }
+
+    #[test]
+    fn lift_off_and_nan_are_errors_with_the_instant() {
+        let error = assess(&[sample(0.0, 10.0, 0.0, 0.0), sample(0.5, -1.0, 0.0, 0.0)], None, None)
+            .unwrap_err();
+        assert_eq!(error, FeasibilityError::LiftOff { t: 0.5, normal: -1.0 });
+        assert!(error.to_string().contains("lifts off"));
+        assert_eq!(
+            assess(&[sample(0.2, f64::NAN, 0.0, 0.0)], None, None),
+            Err(FeasibilityError::NotFinite { t: 0.2 })
+        );
+        assert_eq!(assess(&[], None, None), Err(FeasibilityError::Empty));
+    }
+}
