@@ -142,4 +142,10 @@ proptest! {
     fn paper_b_equations_match_the_numerical_routes(s in state(7)) {
         check_state("lavrovsky2014_biped.yaml", &s);
     }
+
+    /// Relative joint angles, a sole below the ankle, a point mass: none of it in the papers.
+    #[test]
+    fn orthosis_equations_match_the_numerical_routes(s in state(6)) {
+        check_state("knee_ankle_orthosis.yaml", &s);
+    }
 }

@@ -1,4 +1,4 @@
-//! Every derived quantity of both papers' models, pinned: a change to a model file or to the
+//! Every derived quantity of both papers' models (and of the orthosis model), pinned: a change to a model file or to the
 //! derivation shows up as a reviewed diff of these listings (`cargo insta review`).
 
 use codegen::mechanics::derive;
@@ -29,6 +29,11 @@ fn paper_b_equations_text() {
 #[test]
 fn paper_b_equations_latex() {
     insta::assert_snapshot!(listing_of("lavrovsky2014_biped.yaml", Format::Latex));
+}
+
+#[test]
+fn orthosis_equations_text() {
+    insta::assert_snapshot!(listing_of("knee_ankle_orthosis.yaml", Format::Text));
 }
 
 #[test]

@@ -124,6 +124,15 @@ impl<'s> Reader<'s> {
             let suggestion = did_you_mean(&key.name, allowed.iter().copied())
                 .map(|s| format!("{s} "))
                 .unwrap_or_default();
+            // `{doc: ankle, horizontal}`: the comma ended the doc and `horizontal` became a key.
+            let split_text = value.value == Value::Null && self.text(node.span).starts_with('{');
+            let suggestion = if split_text {
+                format!(
+                    "inside `{{...}}` a comma ends a value: quote text that contains commas, e.g. `doc: \"a, b\"`; {suggestion}"
+                )
+            } else {
+                suggestion
+            };
             self.push(
                 Diagnostic::new(
                     ErrorKind::UnknownKey,
