@@ -6,5 +6,6 @@
 //! mechanics layer derives kinetic energy, Lagrange equations, mass matrices and contact
 //! reactions with it, and the emitter turns the results into Rust code.
 
+pub mod emit;
 pub mod mechanics;
 pub mod symbolic;

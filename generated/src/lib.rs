@@ -1,1 +1,25 @@
-//! placeholder
+//! Rust generated at build time from the model files, one module per file.
+//!
+//! The build script loads every `*.yaml` in `model-spec/models/`, derives its equations
+//! exactly (`codegen::mechanics`) and emits them as flat `f64` code (`codegen::emit`): the
+//! module `garcia2023_exoskeleton` comes from `garcia2023_exoskeleton.yaml`, and so on. Add a
+//! model file and rebuild to get a new module; an invalid file fails the build with the
+//! messages `exo check` prints. Set `EXO_GENERATED_DIR` to a folder to get a readable copy
+//! of the generated sources there.
+//!
+//! Every module has the same shape: constants naming each index (`COORDINATES`,
+//! `ACTUATORS`, `POINTS`, …), `Given` (the model file's numbers) and `Params` (computed
+//! once from them), the free equations M(q)·q̈ + h(q, q̇) = B(q)·u + Q_springs
+//! (`mass_matrix`, `bias`, `input_map`, …), energies and point kinematics, and one
+//! submodule per phase with its constraints and inverse-dynamics system.
+//!
+//! ```
+//! use generated::garcia2023_exoskeleton as model;
+//!
+//! let p = model::Params::default();
+//! let q = [0.0, 0.0, 0.0, 1.5, 1.6, 1.4];
+//! let m = model::mass_matrix(&p, &q);
+//! assert_eq!(m[3][4], m[4][3]);
+//! ```
+
+include!(concat!(env!("OUT_DIR"), "/models.rs"));

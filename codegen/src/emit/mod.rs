@@ -1,0 +1,205 @@
+//! The emitter: a [`Derivation`] turned into fast, flat, dependency-free Rust.
+//!
+//! [`emit_model`] writes the contents of one module per model (the `generated` crate
+//! includes one per model file): constants naming every index, `Given` and `Params`, the
+//! free-mechanism functions (mass matrix, biases, input map, energies, points, springs) and
+//! one submodule per phase (constraints, mixed inverse-dynamics system, closed-form
+//! reactions and torques). Everything is `f64` arrays: no allocation, no panics, no traits.
+//!
+//! # How the code is made fast
+//! - Every coefficient that depends on parameters only is computed once, in `Params`:
+//!   M_ij = K_ij·cos(q_i − q_j) reads a field `k_<n>` instead of summing mass·length
+//!   products on every call. Coefficients are hash-consed over the whole model (up to sign),
+//!   so equal ones share a field ([`coefficients`]). Trig arguments that mix coordinates with
+//!   parameters or π are opened by the angle-sum identities first ([`split`]).
+//! - Each function calls `sin_cos` once per angle coordinate it uses and builds every other
+//!   sine and cosine from those by the angle-sum identities ([`trig`]).
+//! - Products of rates that occur more than once, and outputs that occur more than once up to
+//!   sign (both triangles of M), are computed once per call ([`function`]).
+//!
+//! [`operation_counts`] reports what one call of each function costs; the same table is
+//! written into the module as `OPERATION_COUNTS`.
+//!
+//! # Determinism
+//! The same model gives the same bytes: every table is a `BTreeMap` or a `Vec` filled in
+//! model order, the symbolic engine is canonical, and the text is formatted by
+//! `prettyplease` (no rustfmt at build time). The first line names the model file and the
+//! SHA-256 of its text.
+//!
+//! The arithmetic is built as a small tree ([`arith`]) so that parentheses are exactly the
+//! needed ones and the counts are read off what is printed. Names from the model become
+//! identifiers only after [`names`] has checked them; a construct the generated code cannot
+//! express is an [`EmitError`].
+
+mod arith;
+mod coefficients;
+mod constants;
+mod error;
+mod function;
+mod module;
+mod names;
+mod params;
+mod phase;
+mod points;
+mod split;
+mod trig;
+
+pub use arith::Counts;
+pub use error::EmitError;
+
+use model_spec::Model;
+use proc_macro2::TokenStream;
+use quote::quote;
+use sha2::{Digest, Sha256};
+
+use crate::mechanics::Derivation;
+
+/// The formatted Rust source of the module for `model`, starting with the line
+/// `// Generated from <source_path> (sha256 <hex>) by codegen; do not edit.`
+pub fn emit_model(
+    model: &Model,
+    derivation: &Derivation,
+    source_path: &str,
+    source_text: &str,
+) -> Result<String, EmitError> {
+    let generated = module::generate(model, derivation)?;
+    let body = format(generated.tokens, &model.name)?;
+    Ok(format!("{}\n\n{body}", header(source_path, source_text)))
+}
+
+/// What one call of each generated function costs, in emission order; phase functions are
+/// named `phase::function`.
+pub fn operation_counts(
+    model: &Model,
+    derivation: &Derivation,
+) -> Result<Vec<(String, Counts)>, EmitError> {
+    Ok(module::generate(model, derivation)?.counts)
+}
+
+/// The index of a crate of generated modules: `pub mod <name> { include!(…/<name>.rs); }`
+/// per model, documented with the model's description and file. The modules' files are
+/// expected in `OUT_DIR`.
+pub fn models_index(models: &[&Model]) -> Result<String, EmitError> {
+    let mut items = Vec::with_capacity(models.len());
+    let mut seen = std::collections::BTreeSet::new();
+    for model in models {
+        let module = names::identifier(&model.name, "the model name")?;
+        if !seen.insert(model.name.as_str()) {
+            return Err(EmitError::DuplicateName {
+                what: "the model name",
+                name: model.name.clone(),
+            });
+        }
+        let mut doc = vec![format!("The model `{}`, from `{}`.", model.name, model.source.path)];
+        if let Some(description) = &model.description {
+            doc.push(String::new());
+            doc.push(params::one_line(description));
+        }
+        let doc = constants::doc_lines(&doc);
+        let allow = (!names::is_snake_case(&model.name)).then(|| quote!(#[allow(non_snake_case)]));
+        let file = format!("/{}.rs", model.name);
+        items.push(quote! {
+            #doc
+            #allow
+            pub mod #module {
+                include!(concat!(env!("OUT_DIR"), #file));
+            }
+        });
+    }
+    format(quote!(#(#items)*), "the models index")
+}
+
+/// The first line of a generated file.
+fn header(source_path: &str, source_text: &str) -> String {
+    let digest = Sha256::digest(source_text.as_bytes());
+    let hex: String = digest.iter().map(|byte| format!("{byte:02x}")).collect();
+    // A path with a line break would end the comment early.
+    let path = source_path.escape_debug();
+    format!("// Generated from {path} (sha256 {hex}) by codegen; do not edit.")
+}
+
+/// Tokens to formatted source.
+fn format(tokens: TokenStream, what: &str) -> Result<String, EmitError> {
+    let file: syn::File = syn::parse2(tokens).map_err(|error| EmitError::Syntax {
+        what: what.to_string(),
+        message: error.to_string(),
+    })?;
+    Ok(prettyplease::unparse(&file))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mechanics::derive;
+
+    const FIXTURE: &str = "\
+name: pendulum
+gravity: [0, -g]
+parameters:
+  g: {value: 9.81, unit: m/s^2}
+  m: {value: 2, unit: kg}
+  l: {value: 0.5, unit: m}
+  I: {derived: m*l^2/12, unit: kg*m^2}
+coordinates:
+  x: {kind: length}
+  theta: {kind: angle, measured_from: horizontal, positive: counterclockwise}
+bodies:
+  rod: {parent: ground, at: [x, 0], angle: theta, mass: m, inertia: I, com: [l/2, 0], points: {tip: [l, 0]}}
+actuators:
+  drive: {between: [ground, rod]}
+contacts:
+  tip: {body: rod, point: tip, kind: point, reactions: {tangential: F, normal: R}}
+phases:
+  free: []
+  held: [tip]
+";
+
+    fn fixture() -> (Model, Derivation) {
+        let model = model_spec::load_str(FIXTURE, "pendulum.yaml").expect("the fixture loads");
+        let derivation = derive(&model).expect("the fixture derives");
+        (model, derivation)
+    }
+
+    #[test]
+    fn emission_is_deterministic_and_starts_with_the_generated_from_line() {
+        let (model, derivation) = fixture();
+        let first = emit_model(&model, &derivation, "models/pendulum.yaml", FIXTURE);
+        let second = emit_model(&model, &derivation, "models/pendulum.yaml", FIXTURE);
+        let (Ok(first), Ok(second)) = (first, second) else { panic!("emission failed") };
+        assert_eq!(first, second);
+        let digest: String =
+            Sha256::digest(FIXTURE.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
+        let expected = format!(
+            "// Generated from models/pendulum.yaml (sha256 {digest}) by codegen; do not edit.\n"
+        );
+        assert!(first.starts_with(&expected), "{}", &first[..200.min(first.len())]);
+        // A fresh derivation of the same model gives the same bytes as well.
+        let (model, derivation) = fixture();
+        assert_eq!(emit_model(&model, &derivation, "models/pendulum.yaml", FIXTURE), Ok(first));
+    }
+
+    #[test]
+    fn one_sin_cos_per_angle_and_no_per_call_parameter_arithmetic() {
+        let (model, derivation) = fixture();
+        let source = emit_model(&model, &derivation, "pendulum.yaml", FIXTURE).expect("emits");
+        assert!(source.contains("let (s_theta, c_theta) = q[1].sin_cos();"), "{source}");
+        let counts = operation_counts(&model, &derivation).expect("counts");
+        let mass_matrix = counts.iter().find(|(name, _)| name == "mass_matrix").map(|c| c.1);
+        // M = [[m, −(ml/2)·sin θ], [·, ml²/4 + I]]: one product with a precomputed
+        // coefficient, shared by both triangles, and one sin.
+        assert_eq!(
+            mass_matrix,
+            Some(Counts { additions: 0, multiplications: 1, sin_cos_calls: 1 })
+        );
+        assert!(counts.iter().any(|(name, _)| name == "held::mixed_system"));
+    }
+
+    #[test]
+    fn a_name_rust_cannot_spell_is_an_error() {
+        let text = FIXTURE.replace("name: pendulum", "name: self");
+        let model = model_spec::load_str(&text, "bad.yaml").expect("the model loads");
+        let derivation = derive(&model).expect("derives");
+        let error = emit_model(&model, &derivation, "bad.yaml", &text);
+        assert!(matches!(error, Err(EmitError::Identifier { .. })), "{error:?}");
+    }
+}

@@ -1,0 +1,205 @@
+//! One phase submodule (`pub mod stance { … }`): the phase's constraints and reactions, the
+//! springs that act in it, the constraint Jacobian and J̇·q̇, the spring forces, the mixed
+//! inverse-dynamics system and, where the contacts hold coordinates, the closed-form
+//! reactions and torques.
+
+use model_spec::model::Phase;
+use proc_macro2::{Literal, TokenStream};
+use quote::quote;
+
+use super::constants::{doc_lines, names_const};
+use super::error::EmitError;
+use super::function::{Array, Context, Function, Shape};
+use super::names::{identifier, is_snake_case};
+use super::params::sentence;
+use crate::mechanics::DerivedPhase;
+use crate::mechanics::reactions::ClosedForm;
+use crate::symbolic::{Expr, SymbolId};
+
+/// Items a phase module must not be called, because they share its namespace.
+const TYPE_ITEMS: [&str; 3] = ["Given", "Params", "UnknownParameter"];
+
+/// The module of `phase`, whose active contacts are called `contacts`.
+pub(crate) fn phase_module(
+    context: &mut Context<'_>,
+    phase: &Phase,
+    contacts: &[&str],
+    derived: &DerivedPhase,
+    actuators: usize,
+) -> Result<TokenStream, EmitError> {
+    let module = identifier(&phase.name, "the phase")?;
+    if TYPE_ITEMS.contains(&phase.name.as_str()) {
+        return Err(EmitError::DuplicateName { what: "the phase name", name: phase.name.clone() });
+    }
+    let n = context.n;
+    let equations = &derived.equations;
+    let m = equations.constraints.len();
+    let name_of = |id: SymbolId| context.symbols.symbols.name(id).unwrap_or("?").to_string();
+    let constraint_names: Vec<String> =
+        equations.constraints.iter().map(|c| c.name.clone()).collect();
+    let reaction_names: Vec<String> = equations.reactions().into_iter().map(name_of).collect();
+    let spring_names: Vec<String> = equations.springs.iter().map(|s| name_of(s.symbol)).collect();
+    let column_names: Vec<String> =
+        derived.mixed.columns.iter().map(|(_, id)| name_of(*id)).collect();
+    let path = |name: &str| format!("{}::{name}", phase.name);
+
+    let mut items = vec![
+        names_const(
+            "CONSTRAINTS",
+            &["The scalar constraints of the phase, in the order of the Jacobian's rows.".into()],
+            &constraint_names,
+        ),
+        names_const(
+            "REACTIONS",
+            &["The reaction that holds each constraint, in the same order.".into()],
+            &reaction_names,
+        ),
+        names_const(
+            "ACTIVE_SPRINGS",
+            &["The springs that act in this phase.".into()],
+            &spring_names,
+        ),
+        names_const(
+            "COLUMNS",
+            &["What each column of `mixed_system` multiplies: the accelerations, the actuator \
+               torques, the reactions."
+                .into()],
+            &column_names,
+        ),
+    ];
+
+    let jacobian: Vec<&Expr> = equations.constraints.iter().flat_map(|c| &c.jacobian).collect();
+    let bias: Vec<&Expr> = equations.constraints.iter().map(|c| &c.bias).collect();
+    let system: Vec<&Expr> =
+        derived.mixed.matrix.iter().flatten().chain(&derived.mixed.rhs).collect();
+    let functions = [
+        Function {
+            name: "constraint_jacobian",
+            path: path("constraint_jacobian"),
+            doc: vec!["The constraint Jacobian J(q): one row per constraint, ∂φ/∂q.".into()],
+            arrays: &[Array::Q],
+            shape: Shape::Matrix(m, n),
+            outputs: jacobian,
+        },
+        Function {
+            name: "constraint_bias",
+            path: path("constraint_bias"),
+            doc: vec!["J̇·q̇, one entry per constraint: J·q̈ + J̇·q̇ = 0 holds the contacts.".into()],
+            arrays: &[Array::Q, Array::Qd],
+            shape: Shape::Vector(m),
+            outputs: bias,
+        },
+        Function {
+            name: "spring_forces",
+            path: path("spring_forces"),
+            doc: vec!["The generalized forces of the springs active in this phase.".into()],
+            arrays: &[Array::Q, Array::Qd],
+            shape: Shape::Vector(n),
+            outputs: equations.spring_forces.iter().collect(),
+        },
+        Function {
+            name: "mixed_system",
+            path: path("mixed_system"),
+            doc: vec![
+                "The mixed inverse-dynamics system A·x = b with x the [`COLUMNS`] (all q̈, all \
+                 torques, all reactions): rows 0..N are M·q̈ − B·u − Jᵀ·λ = −h + Q_springs, \
+                 the remaining rows J·q̈ = −J̇·q̇. Move the columns of known quantities to \
+                 the right-hand side and solve for the rest."
+                    .into(),
+            ],
+            arrays: &[Array::Q, Array::Qd],
+            shape: Shape::System { rows: n + m, columns: n + actuators + m },
+            outputs: system,
+        },
+    ];
+    for function in &functions {
+        items.push(context.function(function)?);
+    }
+    let mut doc = vec![match phase.doc.as_deref() {
+        Some(text) => format!("Phase `{}`: {}", phase.name, sentence(text)),
+        None => format!("Phase `{}`.", phase.name),
+    }];
+    doc.push(String::new());
+    doc.push(if contacts.is_empty() {
+        "No contacts are active.".to_string()
+    } else {
+        format!("Active contacts: {}.", contacts.join(", "))
+    });
+    match &derived.closed_form {
+        Ok(closed) => items.extend(closed_form_items(context, &phase.name, closed, actuators)?),
+        Err(why) => {
+            doc.push(String::new());
+            doc.push(format!("No closed-form reactions: {why}."));
+        }
+    }
+    let doc = doc_lines(&doc);
+    let allow = (!is_snake_case(&phase.name)).then(|| quote!(#[allow(non_snake_case)]));
+    Ok(quote! {
+        #doc
+        #allow
+        pub mod #module {
+            use super::Params;
+
+            #(#items)*
+        }
+    })
+}
+
+fn closed_form_items(
+    context: &mut Context<'_>,
+    phase: &str,
+    closed: &ClosedForm,
+    actuators: usize,
+) -> Result<Vec<TokenStream>, EmitError> {
+    let free = closed.free.iter().map(|&i| Literal::usize_unsuffixed(i));
+    let count = Literal::usize_unsuffixed(closed.free.len());
+    let held: Vec<String> = closed
+        .fixed
+        .iter()
+        .map(|(q, value)| {
+            let name = context.symbols.symbols.name(*q).unwrap_or("?");
+            format!("`{name}` = {}", value.to_text(&context.symbols.symbols))
+        })
+        .collect();
+    let free_doc = doc_lines(&[
+        "The coordinates the contacts leave free (indices into q); the others are held:".into(),
+        format!("{}.", held.join(", ")),
+    ]);
+    let reactions: Vec<&Expr> = closed.reactions.iter().map(|(_, e)| e).collect();
+    let torques: Vec<&Expr> = closed.torques.iter().map(|(_, e)| e).collect();
+    let functions = [
+        Function {
+            name: "reactions",
+            path: format!("{phase}::reactions"),
+            doc: vec![
+                "The reactions (in the order of [`REACTIONS`]) that make the contacts hold \
+                 while the free coordinates move with the given rates and accelerations; the \
+                 held coordinates' entries of q, q̇, q̈ are not read."
+                    .into(),
+            ],
+            arrays: &[Array::Q, Array::Qd, Array::Qdd],
+            shape: Shape::Vector(closed.reactions.len()),
+            outputs: reactions,
+        },
+        Function {
+            name: "torques",
+            path: format!("{phase}::torques"),
+            doc: vec![
+                "The actuator torques that produce the given motion of the free coordinates \
+                 (held coordinates as for [`reactions`])."
+                    .into(),
+            ],
+            arrays: &[Array::Q, Array::Qd, Array::Qdd],
+            shape: Shape::Vector(actuators),
+            outputs: torques,
+        },
+    ];
+    let mut items = vec![quote! {
+        #free_doc
+        pub const FREE: [usize; #count] = [#(#free),*];
+    }];
+    for function in &functions {
+        items.push(context.function(function)?);
+    }
+    Ok(items)
+}

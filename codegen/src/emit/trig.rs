@@ -1,0 +1,404 @@
+//! The sines and cosines one generated function needs, computed with one `sin_cos` (or
+//! `sin`, `cos`) call per angle coordinate and the angle-sum identities for everything else.
+//!
+//! Every trig argument of the function is a linear form in angle coordinates. Per coordinate
+//! the function uses one base angle, the coordinate times the greatest common divisor of its
+//! coefficients (usually 1; `φ/2` if a form has `φ/2`), so each form is an integer
+//! combination of base angles. A form `F` that is not a base angle is written `F = A + B`
+//! with both parts shorter (preferring a part the function needs anyway, so that
+//! `φ1 + φ2 + φ3` reuses `φ1 + φ2`), and
+//! `cos(A + B) = cos A·cos B − sin A·sin B`, `sin(A + B) = sin A·cos B + cos A·sin B`.
+//! Only the values that some output or some later form uses are computed.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive};
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::quote;
+
+use super::arith::{Counts, Method, Node};
+use super::error::EmitError;
+use super::names::LocalNames;
+use crate::symbolic::{LinearForm, Rational, SymbolId, Trig};
+
+/// How the emitter refers to the coordinates: index into `q` and name, by symbol.
+pub(crate) type Coordinates = BTreeMap<SymbolId, (usize, String)>;
+
+/// An integer combination of base angles: (coordinate index, multiple), sorted by index,
+/// first multiple positive.
+type Combination = Vec<(usize, i64)>;
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+struct Need {
+    sin: bool,
+    cos: bool,
+}
+
+impl Need {
+    const BOTH: Need = Need { sin: true, cos: true };
+
+    fn merge(&mut self, other: Need) {
+        self.sin |= other.sin;
+        self.cos |= other.cos;
+    }
+}
+
+/// How a combination is computed.
+#[derive(Debug, Clone)]
+enum Recipe {
+    /// A base angle: `sin_cos` of the coordinate times its unit.
+    Base,
+    /// `F = ±A ± B`.
+    Sum { first: (bool, Combination), second: (bool, Combination) },
+}
+
+/// The trig values of one function: the `let` statements and the name of each value.
+#[derive(Debug, Default)]
+pub(crate) struct TrigTable {
+    pub(crate) statements: Vec<TokenStream>,
+    pub(crate) counts: Counts,
+    values: BTreeMap<Trig, (bool, Ident)>,
+}
+
+impl TrigTable {
+    /// The table for the trig factors `needed` (arguments over angle coordinates only).
+    pub(crate) fn build(
+        needed: &BTreeSet<Trig>,
+        coordinates: &Coordinates,
+        names: &mut LocalNames,
+        function: &str,
+    ) -> Result<TrigTable, EmitError> {
+        let forms: BTreeMap<&LinearForm, Need> =
+            needed.iter().fold(BTreeMap::new(), |mut forms, trig| {
+                match trig {
+                    Trig::One => {}
+                    Trig::Cos(form) => {
+                        forms.entry(&**form).or_default().merge(Need { sin: false, cos: true })
+                    }
+                    Trig::Sin(form) => {
+                        forms.entry(&**form).or_default().merge(Need { sin: true, cos: false })
+                    }
+                }
+                forms
+            });
+        let units = units(forms.keys().copied(), coordinates, function)?;
+        let mut wanted: BTreeMap<Combination, Need> = BTreeMap::new();
+        let mut lookup: Vec<(Trig, bool, Combination)> = Vec::new();
+        for trig in needed {
+            let (form, is_sin) = match trig {
+                Trig::One => continue,
+                Trig::Cos(form) => (form, false),
+                Trig::Sin(form) => (form, true),
+            };
+            let (flipped, combination) =
+                normalized(combination_of(form, &units, coordinates, function)?);
+            let need = if is_sin {
+                Need { sin: true, cos: false }
+            } else {
+                Need { sin: false, cos: true }
+            };
+            wanted.entry(combination.clone()).or_default().merge(need);
+            // sin(−F) = −sin F, cos(−F) = cos F.
+            lookup.push((trig.clone(), flipped && is_sin, combination));
+        }
+        let recipes = plan(wanted);
+        let mut table = TrigTable::default();
+        let mut idents: BTreeMap<Combination, (Option<Ident>, Option<Ident>)> = BTreeMap::new();
+        let mut ordered: Vec<(&Combination, &(Need, Recipe))> = recipes.iter().collect();
+        ordered.sort_by_key(|(combination, _)| (norm(combination), (*combination).clone()));
+        for (combination, (need, recipe)) in ordered {
+            let name = form_name(combination, &units, coordinates);
+            let sin = need.sin.then(|| names.fresh(&format!("s_{name}")));
+            let cos = need.cos.then(|| names.fresh(&format!("c_{name}")));
+            match recipe {
+                Recipe::Base => table.push_base(combination, &units, &sin, &cos, function)?,
+                Recipe::Sum { first, second } => {
+                    let part = |(negative, combination): &(bool, Combination)| {
+                        let (s, c) = idents.get(combination).cloned().unwrap_or_default();
+                        (*negative, s, c)
+                    };
+                    table.push_sum(part(first), part(second), &sin, &cos, function)?;
+                }
+            }
+            idents.insert(combination.clone(), (sin, cos));
+        }
+        for (trig, negated, combination) in lookup {
+            let (sin, cos) = idents.get(&combination).cloned().unwrap_or_default();
+            let ident = match trig {
+                Trig::Sin(_) => sin,
+                _ => cos,
+            };
+            if let Some(ident) = ident {
+                table.values.insert(trig, (negated, ident));
+            }
+        }
+        Ok(table)
+    }
+
+    /// The variable holding `trig` and whether it enters negated.
+    pub(crate) fn get(&self, trig: &Trig) -> Option<&(bool, Ident)> {
+        self.values.get(trig)
+    }
+
+    fn push_base(
+        &mut self,
+        combination: &Combination,
+        units: &BTreeMap<usize, Rational>,
+        sin: &Option<Ident>,
+        cos: &Option<Ident>,
+        function: &str,
+    ) -> Result<(), EmitError> {
+        let Some(&(index, _)) = combination.first() else { return Ok(()) };
+        let angle = angle_node(index, units.get(&index), function)?;
+        let (call, statement) = match (sin, cos) {
+            (Some(s), Some(c)) => {
+                let call = angle.method(Method::SinCos);
+                let statement = quote!(let (#s, #c) = #call;);
+                (call, statement)
+            }
+            (Some(s), None) => {
+                let call = angle.method(Method::Sin);
+                let statement = quote!(let #s = #call;);
+                (call, statement)
+            }
+            (None, Some(c)) => {
+                let call = angle.method(Method::Cos);
+                let statement = quote!(let #c = #call;);
+                (call, statement)
+            }
+            (None, None) => return Ok(()),
+        };
+        self.counts += call.counts();
+        self.statements.push(statement);
+        Ok(())
+    }
+
+    fn push_sum(
+        &mut self,
+        (first_negative, first_sin, first_cos): (bool, Option<Ident>, Option<Ident>),
+        (second_negative, second_sin, second_cos): (bool, Option<Ident>, Option<Ident>),
+        sin: &Option<Ident>,
+        cos: &Option<Ident>,
+        function: &str,
+    ) -> Result<(), EmitError> {
+        let (Some(sa), Some(ca), Some(sb), Some(cb)) =
+            (first_sin, first_cos, second_sin, second_cos)
+        else {
+            return Err(EmitError::UnsupportedAngle {
+                function: function.to_string(),
+                angle: "an angle-sum part without both sine and cosine".to_string(),
+            });
+        };
+        let product = |x: &Ident, y: &Ident| Node::product(vec![Node::atom(x), Node::atom(y)]);
+        // With A = ±Â, B = ±B̂: sin F = ±sin Â cos B̂ ± cos Â sin B̂,
+        // cos F = cos Â cos B̂ ∓ sin Â sin B̂ (minus when the signs agree).
+        if let Some(s) = sin {
+            let value = Node::sum(vec![
+                (first_negative, product(&sa, &cb)),
+                (second_negative, product(&ca, &sb)),
+            ]);
+            self.counts += value.counts();
+            self.statements.push(quote!(let #s = #value;));
+        }
+        if let Some(c) = cos {
+            let value = Node::sum(vec![
+                (false, product(&ca, &cb)),
+                (first_negative == second_negative, product(&sa, &sb)),
+            ]);
+            self.counts += value.counts();
+            self.statements.push(quote!(let #c = #value;));
+        }
+        Ok(())
+    }
+}
+
+/// Per coordinate, the gcd of the absolute values of its coefficients over `forms`.
+fn units<'a>(
+    forms: impl Iterator<Item = &'a LinearForm>,
+    coordinates: &Coordinates,
+    function: &str,
+) -> Result<BTreeMap<usize, Rational>, EmitError> {
+    let mut gcds: BTreeMap<usize, (BigInt, BigInt)> = BTreeMap::new();
+    for form in forms {
+        for (atom, coefficient) in form.atoms() {
+            let index = coordinate_index(*atom, coordinates, form, function)?;
+            let (numerator, denominator) =
+                (coefficient.numerator().abs(), coefficient.denominator());
+            let entry =
+                gcds.entry(index).or_insert_with(|| (numerator.clone(), denominator.clone()));
+            *entry = (entry.0.gcd(&numerator), entry.1.lcm(&denominator));
+        }
+    }
+    Ok(gcds
+        .into_iter()
+        .map(|(index, (numerator, denominator))| {
+            (index, Rational::from_big(BigRational::new(numerator, denominator)))
+        })
+        .collect())
+}
+
+fn coordinate_index(
+    atom: SymbolId,
+    coordinates: &Coordinates,
+    form: &LinearForm,
+    function: &str,
+) -> Result<usize, EmitError> {
+    coordinates.get(&atom).map(|(index, _)| *index).ok_or_else(|| EmitError::UnsupportedAngle {
+        function: function.to_string(),
+        angle: format!("{form:?}"),
+    })
+}
+
+/// A form as integer multiples of the base angles.
+fn combination_of(
+    form: &LinearForm,
+    units: &BTreeMap<usize, Rational>,
+    coordinates: &Coordinates,
+    function: &str,
+) -> Result<Combination, EmitError> {
+    let too_large = || EmitError::UnsupportedAngle {
+        function: function.to_string(),
+        angle: format!("{form:?}"),
+    };
+    let mut combination = Vec::with_capacity(form.atoms().len());
+    for (atom, coefficient) in form.atoms() {
+        let index = coordinate_index(*atom, coordinates, form, function)?;
+        let unit = units.get(&index).ok_or_else(too_large)?;
+        let multiple = coefficient.checked_div(unit).map_err(|_| too_large())?;
+        let multiple = multiple
+            .is_integer()
+            .then(|| multiple.numerator().to_i64())
+            .flatten()
+            .filter(|m| m.unsigned_abs() <= 1 << 20)
+            .ok_or_else(too_large)?;
+        combination.push((index, multiple));
+    }
+    combination.sort_unstable();
+    Ok(combination)
+}
+
+/// The combination with its first multiple positive, and whether it was negated.
+fn normalized(combination: Combination) -> (bool, Combination) {
+    match combination.first() {
+        Some(&(_, first)) if first < 0 => {
+            (true, combination.into_iter().map(|(index, m)| (index, -m)).collect())
+        }
+        _ => (false, combination),
+    }
+}
+
+fn norm(combination: &Combination) -> u64 {
+    combination.iter().map(|(_, m)| m.unsigned_abs()).sum()
+}
+
+/// `a − sign·b`, without zero entries.
+fn minus(a: &Combination, b: &Combination, negative: bool) -> Combination {
+    let mut result: BTreeMap<usize, i64> = a.iter().copied().collect();
+    for &(index, m) in b {
+        *result.entry(index).or_default() -= if negative { -m } else { m };
+    }
+    result.into_iter().filter(|(_, m)| *m != 0).collect()
+}
+
+/// How to compute every wanted combination and the ones they are built from.
+fn plan(wanted: BTreeMap<Combination, Need>) -> BTreeMap<Combination, (Need, Recipe)> {
+    let mut pending: BTreeMap<(u64, Combination), Need> =
+        wanted.into_iter().map(|(c, need)| ((norm(&c), c), need)).collect();
+    let mut recipes = BTreeMap::new();
+    // Longest first: the parts of a form are shorter, so they are planned after it and
+    // collect every form that needs them.
+    while let Some(((size, combination), need)) = pending.pop_last() {
+        if size == 1 {
+            recipes.insert(combination, (need, Recipe::Base));
+            continue;
+        }
+        let (first, second) = split(&combination, size, &pending);
+        for (_, part) in [&first, &second] {
+            pending.entry((norm(part), part.clone())).or_default().merge(Need::BOTH);
+        }
+        // The identities are symmetric in the parts; the one on lower coordinates is written
+        // first, so that cos(φ1 − φ2) reads cos φ1·cos φ2 + sin φ1·sin φ2.
+        let (first, second) = if first.1 <= second.1 { (first, second) } else { (second, first) };
+        recipes.insert(combination, (need, Recipe::Sum { first, second }));
+    }
+    recipes
+}
+
+/// `F = ±A ± B` with both shorter than `F`: a pending form and the rest if the rest is a base
+/// angle or pending too, else `F` less one unit of its last coordinate.
+fn split(
+    combination: &Combination,
+    size: u64,
+    pending: &BTreeMap<(u64, Combination), Need>,
+) -> ((bool, Combination), (bool, Combination)) {
+    for ((part_size, part), _) in pending.iter().rev() {
+        if *part_size >= size {
+            continue;
+        }
+        for negative in [false, true] {
+            let (rest_negative, rest) = normalized(minus(combination, part, negative));
+            let rest_size = norm(&rest);
+            if rest_size < size
+                && (rest_size == 1 || pending.contains_key(&(rest_size, rest.clone())))
+            {
+                return ((negative, part.clone()), (rest_negative, rest));
+            }
+        }
+    }
+    let (index, multiple) = combination.last().copied().unwrap_or((0, 1));
+    let step = vec![(index, 1)];
+    let (rest_negative, rest) = normalized(minus(combination, &step, multiple < 0));
+    ((rest_negative, rest), (multiple < 0, step))
+}
+
+/// `q[i]` times the unit, as a tree.
+fn angle_node(index: usize, unit: Option<&Rational>, function: &str) -> Result<Node, EmitError> {
+    let coordinate = Node::atom(q_element(index));
+    let Some(unit) = unit.filter(|u| !u.is_one()) else { return Ok(coordinate) };
+    let (numerator, denominator) = (unit.numerator(), unit.denominator());
+    let what = format!("{function}: the angle unit {unit}");
+    let number = |n: &BigInt| Node::number(n.to_f64().unwrap_or(f64::INFINITY), &what);
+    let scaled = if numerator.is_one() {
+        coordinate
+    } else {
+        Node::product(vec![number(&numerator)?, coordinate])
+    };
+    Ok(if denominator.is_one() { scaled } else { Node::quotient(scaled, number(&denominator)?) })
+}
+
+/// `q[i]`.
+pub(crate) fn q_element(index: usize) -> TokenStream {
+    let index = Literal::usize_unsuffixed(index);
+    quote!(q[#index])
+}
+
+/// A readable name for a combination: `phi1`, `phi1_m_phi2`, `2phi1`, `phi1_over_2`.
+fn form_name(
+    combination: &Combination,
+    units: &BTreeMap<usize, Rational>,
+    coordinates: &Coordinates,
+) -> String {
+    let names: BTreeMap<usize, &str> =
+        coordinates.values().map(|(index, name)| (*index, name.as_str())).collect();
+    let mut text = String::new();
+    for (position, &(index, multiple)) in combination.iter().enumerate() {
+        let name = names.get(&index).copied().unwrap_or("q");
+        let unit = units.get(&index).cloned().unwrap_or_else(Rational::one);
+        let coefficient = &Rational::integer(multiple.abs()) * &unit;
+        let (numerator, denominator) = (coefficient.numerator(), coefficient.denominator());
+        if position > 0 {
+            text.push_str(if multiple < 0 { "_m_" } else { "_p_" });
+        }
+        if !numerator.is_one() {
+            text.push_str(&numerator.to_string());
+        }
+        text.push_str(name);
+        if !denominator.is_one() {
+            text.push_str(&format!("_over_{denominator}"));
+        }
+    }
+    text
+}
