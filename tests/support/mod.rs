@@ -1,3 +1,4 @@
 //! Shared by the workspace tests: an independent numerical route to a model's dynamics.
 
+pub mod recursive;
 pub mod reference;
