@@ -4,6 +4,8 @@
 //! generated code; `recursive_chain.rs` checks them against the exact reference.
 
 #![allow(dead_code)]
+// The matrix formulas read best with explicit indices.
+#![allow(clippy::needless_range_loop)]
 
 use model_spec::chain::AngleStyle;
 
