@@ -1,0 +1,70 @@
+//! The emitted source itself: the files the build wrote are exactly what the emitter gives
+//! for the model files now (emission is deterministic), they start with the generated-from
+//! line, and they keep the promises about their shape: one trig call per angle coordinate
+//! at most, no allocation or panicking calls.
+
+use codegen::emit::{emit_model, operation_counts};
+use codegen::mechanics::derive;
+use model_spec::load_file;
+use model_spec::model::CoordinateKind;
+use std::path::Path;
+
+/// The build's output for each paper's model, and the model file it came from.
+const BUILT: [(&str, &str); 2] = [
+    (
+        "garcia2023_exoskeleton.yaml",
+        include_str!(concat!(env!("OUT_DIR"), "/garcia2023_exoskeleton.rs")),
+    ),
+    ("lavrovsky2014_biped.yaml", include_str!(concat!(env!("OUT_DIR"), "/lavrovsky2014_biped.rs"))),
+];
+
+fn emit(file: &str) -> (String, model_spec::Model) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/models").join(file);
+    let model = load_file(&path).expect("the model loads");
+    let derivation = derive(&model).expect("the model derives");
+    let relative = format!("model-spec/models/{file}");
+    let source =
+        emit_model(&model, &derivation, &relative, &model.source.text).expect("the model emits");
+    (source, model)
+}
+
+#[test]
+fn the_build_output_is_what_the_emitter_gives_every_time() {
+    for (file, built) in BUILT {
+        let (first, _) = emit(file);
+        let (second, _) = emit(file);
+        assert_eq!(first, second, "{file}: two emissions differ");
+        assert_eq!(first, built, "{file}: the build wrote something else");
+    }
+}
+
+#[test]
+fn files_start_with_the_generated_from_line() {
+    for (file, built) in BUILT {
+        let first_line = built.lines().next().unwrap_or_default();
+        let prefix = format!("// Generated from model-spec/models/{file} (sha256 ");
+        assert!(first_line.starts_with(&prefix), "{first_line}");
+        assert!(first_line.ends_with(") by codegen; do not edit."), "{first_line}");
+        let hex = &first_line[prefix.len()..prefix.len() + 64];
+        assert!(hex.bytes().all(|b| b.is_ascii_hexdigit() && !b.is_ascii_uppercase()), "{hex}");
+    }
+}
+
+#[test]
+fn at_most_one_trig_call_per_angle_coordinate_and_nothing_that_allocates_or_panics() {
+    for (file, built) in BUILT {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/models").join(file);
+        let model = load_file(&path).expect("the model loads");
+        let derivation = derive(&model).expect("the model derives");
+        let angles =
+            model.coordinates.iter().filter(|c| matches!(c.kind, CoordinateKind::Angle(_))).count();
+        for (function, counts) in operation_counts(&model, &derivation).expect("counts") {
+            assert!(counts.sin_cos_calls <= angles, "{file}: {function} makes {counts:?}");
+        }
+        // The only allocation is the error of `Given::set`, which names the parameter.
+        for word in ["unwrap", "expect(", "panic!", "Vec", "Box", "dyn ", "unsafe", "vec!"] {
+            assert!(!built.contains(word), "{file} contains {word}");
+        }
+        assert_eq!(built.matches("to_string()").count(), 1, "{file}");
+    }
+}
