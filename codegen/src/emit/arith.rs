@@ -187,6 +187,26 @@ impl Node {
         }
     }
 
+    /// Whether a literal of the tree is close to a constant of `std::f64::consts`, which
+    /// clippy's `approx_constant` would flag (the test is wider than clippy's, so that an
+    /// allowance is never missing).
+    pub(crate) fn has_near_constant(&self) -> bool {
+        match self {
+            Node::Literal(value) => is_near_constant(*value),
+            Node::Atom(_) => false,
+            Node::Sum(terms) => terms.iter().any(|(_, term)| term.has_near_constant()),
+            Node::Product(factors) => factors.iter().any(Node::has_near_constant),
+            Node::Quotient(numerator, denominator) => {
+                numerator.has_near_constant() || denominator.has_near_constant()
+            }
+            Node::Negative(inner) => inner.has_near_constant(),
+            Node::Method { receiver, method } => {
+                receiver.has_near_constant()
+                    || matches!(method, Method::Powf(exponent) if exponent.has_near_constant())
+            }
+        }
+    }
+
     /// Whether the tree has no variables: a method called on it would not know its float
     /// type, so its literals are written with an `f64` suffix.
     fn is_constant(&self) -> bool {
@@ -288,6 +308,34 @@ impl ToTokens for Node {
     fn to_tokens(&self, tokens: &mut TokenStream) {
         tokens.extend(self.write(Level::Any, false));
     }
+}
+
+/// Whether `value` is within 1 % of a named constant (π, e, √2, ln 2, …): clippy flags a
+/// literal that spells the first three to five digits of one.
+pub(crate) fn is_near_constant(value: f64) -> bool {
+    use std::f64::consts::*;
+    const NAMED: [f64; 19] = [
+        E,
+        FRAC_1_PI,
+        FRAC_1_SQRT_2,
+        FRAC_2_PI,
+        FRAC_2_SQRT_PI,
+        FRAC_PI_2,
+        FRAC_PI_3,
+        FRAC_PI_4,
+        FRAC_PI_6,
+        FRAC_PI_8,
+        LN_2,
+        LN_10,
+        LOG2_10,
+        LOG2_E,
+        LOG10_2,
+        LOG10_E,
+        PI,
+        SQRT_2,
+        TAU,
+    ];
+    NAMED.iter().any(|constant| (value.abs() - constant).abs() <= 0.01 * constant)
 }
 
 /// A float literal in the shortest form that reads back as the same `f64` (so clippy's

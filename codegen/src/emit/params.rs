@@ -152,11 +152,15 @@ fn given_items(given: &[&Parameter<'_>]) -> Result<TokenStream, EmitError> {
     let (derive_default, default_impl) = if all_zero {
         (quote!(Default,), quote!())
     } else {
+        // The numbers are the model file's, and one may happen to be close to π or e.
+        let approx = values
+            .iter()
+            .any(Node::has_near_constant)
+            .then(|| quote!(#[allow(clippy::approx_constant)]));
         let default_impl = quote! {
             impl Default for Given {
                 /// The values written in the model file.
-                // The numbers are the model file's; one may be close to a named constant.
-                #[allow(clippy::approx_constant)]
+                #approx
                 fn default() -> Self {
                     Given { #(#fields: #values),* }
                 }
@@ -247,11 +251,13 @@ fn params_items(
         }
     }
     let mut statements = Vec::new();
+    let mut near_constant = false;
     for p in dependency_order(parameters)? {
         if let (ParameterDefinition::Derived(expr), Some(local)) =
             (p.definition, derived_locals.get(p.name))
         {
             let value = syntax_node(expr, &reads, p.name)?;
+            near_constant |= value.has_near_constant();
             statements.push(quote!(let #local = #value;));
         }
     }
@@ -274,6 +280,7 @@ fn params_items(
     }
     for (field, expr) in coefficients.fields() {
         let value = coefficient_node(expr, &by_symbol, &field.to_string())?;
+        near_constant |= value.has_near_constant();
         field_docs.push(format!(" Precomputed coefficient `{}`.", describe(expr)));
         initialisers.push(quote!(#field: #value));
         field_names.push(field);
@@ -287,6 +294,8 @@ fn params_items(
         } else {
             quote!(_given)
         };
+    // Derived parameters are the model file's formulas, with its numbers.
+    let approx = near_constant.then(|| quote!(#[allow(clippy::approx_constant)]));
     let get = if parameters.is_empty() {
         quote!(
             pub fn get(&self, _name: &str) -> Option<f64> {
@@ -319,8 +328,7 @@ fn params_items(
 
         impl From<Given> for Params {
             /// Derived parameters in dependency order, then the coefficients.
-            // Derived parameters are the model file's formulas, with its numbers.
-            #[allow(clippy::approx_constant)]
+            #approx
             #allow
             fn from(#argument: Given) -> Self {
                 #(#statements)*
