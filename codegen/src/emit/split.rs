@@ -98,3 +98,47 @@ fn open_trig(trig: &Trig, s: &ModelSymbols) -> Result<Vec<(Trig, Expr)>, Symboli
     }
     Ok(opened)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mechanics::derive;
+
+    #[test]
+    fn a_parameter_offset_is_opened_into_coefficients() {
+        let text = "\
+name: offset
+gravity: [0, -g]
+parameters: {g: 9.81, m: 2, l: 1, theta0: 0.3}
+coordinates: {phi: {kind: angle, measured_from: horizontal, positive: counterclockwise}}
+bodies:
+  rod: {parent: ground, at: [0, 0], angle: phi + theta0 + pi/3, mass: m, inertia: 0, com: [l, 0]}
+";
+        let model = model_spec::load_str(text, "offset.yaml").expect("loads");
+        let derivation = derive(&model).expect("derives");
+        let s = &derivation.symbols;
+        // V = m·g·l·sin(φ + θ0 + π/3): one group per trig factor of φ alone.
+        let groups = split(&derivation.potential_energy, s, "V").expect("splits");
+        let [(monomial, items)] = groups.as_slice() else { panic!("{groups:?}") };
+        assert!(monomial.is_one());
+        // sin(φ + c) = sin φ·cos c + cos φ·sin c, with c = θ0 + π/3 in the coefficients.
+        let opened: Vec<(&str, String)> = items
+            .iter()
+            .map(|(trig, coefficient)| {
+                let function = match trig {
+                    Trig::One => "1",
+                    Trig::Cos(_) => "cos phi",
+                    Trig::Sin(_) => "sin phi",
+                };
+                (function, coefficient.to_text(&s.symbols))
+            })
+            .collect();
+        assert_eq!(
+            opened,
+            [
+                ("cos phi", "g*m*l*sin(theta0 + pi/3)".to_string()),
+                ("sin phi", "g*m*l*cos(theta0 + pi/3)".to_string()),
+            ]
+        );
+    }
+}

@@ -71,20 +71,8 @@ impl TrigTable {
         names: &mut LocalNames,
         function: &str,
     ) -> Result<TrigTable, EmitError> {
-        let forms: BTreeMap<&LinearForm, Need> =
-            needed.iter().fold(BTreeMap::new(), |mut forms, trig| {
-                match trig {
-                    Trig::One => {}
-                    Trig::Cos(form) => {
-                        forms.entry(&**form).or_default().merge(Need { sin: false, cos: true })
-                    }
-                    Trig::Sin(form) => {
-                        forms.entry(&**form).or_default().merge(Need { sin: true, cos: false })
-                    }
-                }
-                forms
-            });
-        let units = units(forms.keys().copied(), coordinates, function)?;
+        let forms: BTreeSet<&LinearForm> = needed.iter().filter_map(Trig::argument).collect();
+        let units = units(forms.into_iter(), coordinates, function)?;
         let mut wanted: BTreeMap<Combination, Need> = BTreeMap::new();
         let mut lookup: Vec<(Trig, bool, Combination)> = Vec::new();
         for trig in needed {
@@ -95,12 +83,10 @@ impl TrigTable {
             };
             let (flipped, combination) =
                 normalized(combination_of(form, &units, coordinates, function)?);
-            let need = if is_sin {
-                Need { sin: true, cos: false }
-            } else {
-                Need { sin: false, cos: true }
-            };
-            wanted.entry(combination.clone()).or_default().merge(need);
+            wanted
+                .entry(combination.clone())
+                .or_default()
+                .merge(Need { sin: is_sin, cos: !is_sin });
             // sin(−F) = −sin F, cos(−F) = cos F.
             lookup.push((trig.clone(), flipped && is_sin, combination));
         }
@@ -401,4 +387,58 @@ fn form_name(
         }
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cos_wanted(combinations: &[Combination]) -> BTreeMap<Combination, Need> {
+        combinations.iter().map(|c| (c.clone(), Need { sin: false, cos: true })).collect()
+    }
+
+    fn parts(recipe: &Recipe) -> Option<((bool, Combination), (bool, Combination))> {
+        match recipe {
+            Recipe::Base => None,
+            Recipe::Sum { first, second } => Some((first.clone(), second.clone())),
+        }
+    }
+
+    #[test]
+    fn a_chain_of_relative_angles_reuses_each_shorter_sum() {
+        let (a, ab, abc) = (vec![(0, 1)], vec![(0, 1), (1, 1)], vec![(0, 1), (1, 1), (2, 1)]);
+        let recipes = plan(cos_wanted(&[abc.clone(), ab.clone(), a.clone()]));
+        assert_eq!(parts(&recipes[&abc].1), Some(((false, ab.clone()), (false, vec![(2, 1)]))));
+        assert_eq!(parts(&recipes[&ab].1), Some(((false, a.clone()), (false, vec![(1, 1)]))));
+        // The parts of a sum are needed whole: sine and cosine.
+        assert_eq!(recipes[&ab].0, Need::BOTH);
+        assert_eq!(recipes[&abc].0, Need { sin: false, cos: true });
+        assert!(matches!(recipes[&a].1, Recipe::Base));
+        assert_eq!(recipes.len(), 5, "a, b, c, a + b, a + b + c and nothing else: {recipes:?}");
+    }
+
+    #[test]
+    fn differences_and_multiples_split_into_base_angles() {
+        let difference = vec![(0, 1), (1, -1)];
+        let recipes = plan(cos_wanted(std::slice::from_ref(&difference)));
+        assert_eq!(
+            parts(&recipes[&difference].1),
+            Some(((false, vec![(0, 1)]), (true, vec![(1, 1)])))
+        );
+        let double = vec![(3, 2)];
+        let recipes = plan(cos_wanted(std::slice::from_ref(&double)));
+        assert_eq!(
+            parts(&recipes[&double].1),
+            Some(((false, vec![(3, 1)]), (false, vec![(3, 1)])))
+        );
+    }
+
+    #[test]
+    fn names_spell_the_form() {
+        let coordinates: Coordinates = BTreeMap::new();
+        let units: BTreeMap<usize, Rational> =
+            [(0, Rational::one()), (1, Rational::HALF)].into_iter().collect();
+        // Without a registry entry a coordinate is called `q`.
+        assert_eq!(form_name(&vec![(0, 2), (1, -3)], &units, &coordinates), "2q_m_3q_over_2");
+    }
 }
