@@ -1,7 +1,7 @@
 //! The emitter on a model made of its special cases (`tests/models/edge_cases.yaml`: trig
 //! arguments offset by a parameter and by π/3, a half angle, a damper, a keyword and
 //! upper-case names, a derived parameter called `N`): the emitted module compiles with
-//! `rustc -D warnings`, and at a set of random states every function prints what the
+//! clippy's lints and `-D warnings`, and at a set of random states every function prints what the
 //! derivation evaluates to. The model is not part of the `generated` crate, so the test
 //! compiles it on its own.
 
@@ -78,13 +78,16 @@ fn edge_cases_compile_without_warnings_and_agree_with_the_derivation() {
     std::fs::write(scratch.0.join("model.rs"), &source).expect("writes the module");
     std::fs::write(scratch.0.join("main.rs"), program(&states)).expect("writes the program");
     let binary = scratch.0.join("check");
-    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".to_string());
-    let compiled = Command::new(rustc)
-        .args(["--edition", "2024", "-D", "warnings", "-o"])
-        .arg(&binary)
-        .arg(scratch.0.join("main.rs"))
-        .output()
-        .expect("rustc runs");
+    let compile = |compiler: &str| {
+        Command::new(compiler)
+            .args(["--edition", "2024", "-D", "warnings", "-o"])
+            .arg(&binary)
+            .arg(scratch.0.join("main.rs"))
+            .output()
+    };
+    // clippy-driver is rustc with clippy's lints (the workspace's `clippy -D warnings`);
+    // plain rustc where the clippy component is missing.
+    let compiled = compile("clippy-driver").or_else(|_| compile("rustc")).expect("a compiler runs");
     assert!(compiled.status.success(), "{}", String::from_utf8_lossy(&compiled.stderr));
     let run = Command::new(&binary).output().expect("the program runs");
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
