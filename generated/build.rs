@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::exit;
 
 use codegen::emit::{emit_model, models_index};
-use codegen::mechanics::derive;
+use codegen::mechanics::{Derivation, derive};
 use model_spec::{LoadError, Model, load_file};
 
 /// The models folder, relative to the workspace root.
@@ -28,7 +28,7 @@ fn main() {
     }
     println!("cargo:rerun-if-changed={}", root.join(MODELS).display());
 
-    let mut models: Vec<Model> = Vec::new();
+    let mut models: Vec<(Model, Derivation)> = Vec::new();
     for path in model_files() {
         println!("cargo:rerun-if-changed={}", root.join(&path).display());
         let model = load_file(&path).unwrap_or_else(|error| fail(&error.to_string()));
@@ -43,9 +43,9 @@ fn main() {
         let source = emit_model(&model, &derivation, &model.source.path, &model.source.text)
             .unwrap_or_else(|error| fail(&format!("{}: {error}", model.source.path)));
         write(&out_dir, copy_to.as_deref(), &format!("{}.rs", model.name), &source);
-        models.push(model);
+        models.push((model, derivation));
     }
-    let index = models_index(&models.iter().collect::<Vec<_>>())
+    let index = models_index(&models.iter().map(|(m, d)| (m, d)).collect::<Vec<_>>())
         .unwrap_or_else(|error| fail(&error.to_string()));
     write(&out_dir, copy_to.as_deref(), "models.rs", &index);
 }

@@ -9,6 +9,7 @@ mod commands;
 mod report;
 
 use clap::{Parser, Subcommand};
+use codegen::mechanics::print::Format;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -37,13 +38,37 @@ enum Command {
         #[arg(long, value_name = "NAME=VALUE,...")]
         q: Option<String>,
     },
-    /// Print the derived equations of a model.
+    /// Print the derived equations of a model, or the Rust generated from them.
     Derive {
         /// The model file (YAML).
         model: PathBuf,
-        /// `text` (readable, what the snapshots pin) or `latex`.
+        /// `text` (readable, what the snapshots pin), `latex`, or `rust` (the generated module).
         #[arg(long, value_enum, default_value = "text")]
         format: DeriveFormat,
+    },
+    /// Evaluate the generated equations at one state: M, h, B, energies, and with --phase
+    /// the phase's reactions.
+    Eval {
+        /// The model file (YAML); its generated code must be built from this very file.
+        model: PathBuf,
+        /// A phase of the model, for its reactions (and torques).
+        #[arg(long)]
+        phase: Option<String>,
+        /// Coordinates, e.g. `--q phi1=pi/2,phi2=1.4` (others are 0).
+        #[arg(long, value_name = "NAME=VALUE,...")]
+        q: Option<String>,
+        /// Rates, named by their coordinates.
+        #[arg(long, value_name = "NAME=VALUE,...")]
+        qd: Option<String>,
+        /// Accelerations, named by their coordinates.
+        #[arg(long, value_name = "NAME=VALUE,...")]
+        qdd: Option<String>,
+        /// Parameter values instead of the file's.
+        #[arg(long, value_name = "NAME=VALUE,...")]
+        params: Option<String>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -51,6 +76,7 @@ enum Command {
 enum DeriveFormat {
     Text,
     Latex,
+    Rust,
 }
 
 fn main() -> ExitCode {
@@ -62,8 +88,20 @@ fn main() -> ExitCode {
         Command::Derive { model, format } => commands::derive::run(
             &model,
             match format {
-                DeriveFormat::Text => codegen::mechanics::print::Format::Text,
-                DeriveFormat::Latex => codegen::mechanics::print::Format::Latex,
+                DeriveFormat::Text => commands::derive::Output::Listing(Format::Text),
+                DeriveFormat::Latex => commands::derive::Output::Listing(Format::Latex),
+                DeriveFormat::Rust => commands::derive::Output::Rust,
+            },
+        ),
+        Command::Eval { model, phase, q, qd, qdd, params, json } => commands::eval::run(
+            &model,
+            &commands::eval::Request {
+                phase: phase.as_deref(),
+                q: q.as_deref(),
+                qd: qd.as_deref(),
+                qdd: qdd.as_deref(),
+                params: params.as_deref(),
+                json,
             },
         ),
     };

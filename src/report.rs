@@ -8,6 +8,14 @@ use model_spec::LoadError;
 use serde_json::json;
 use std::io::IsTerminal;
 
+/// Writes a command's output to standard output. A closed pipe (`exo derive … | head`) ends
+/// the output quietly instead of panicking, as `print!` would.
+pub fn output(text: &str) {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    let _ = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush());
+}
+
 /// Why a command failed, printed by `main` before it exits with code 1.
 pub enum Failure {
     /// A model file that did not load.
@@ -19,13 +27,13 @@ pub enum Failure {
 impl Failure {
     pub fn print(&self) {
         match self {
-            Failure::Model { error, json: true } => println!("{}", model_errors_json(error)),
+            Failure::Model { error, json: true } => {
+                output(&format!("{}\n", model_errors_json(error)))
+            }
             Failure::Model { error, json: false } => eprint!("{}", render_model_errors(error)),
             Failure::Usage { message, json: true } => {
-                println!(
-                    "{}",
-                    json!({ "errors": [{ "message": message, "line": null, "column": null, "hint": null }] })
-                )
+                let errors = json!({ "errors": [{ "message": message, "line": null, "column": null, "hint": null }] });
+                output(&format!("{errors}\n"))
             }
             Failure::Usage { message, json: false } => eprintln!("error: {message}"),
         }

@@ -22,4 +22,9 @@
 //! assert_eq!(m[3][4], m[4][3]);
 //! ```
 
+mod dynamics;
+
+/// Re-exported for the `Model` glue of every generated module.
+pub use runtime;
+
 include!(concat!(env!("OUT_DIR"), "/models.rs"));

@@ -3,7 +3,11 @@
 //! motions (paper A's exponential approach law and any user law), [`feasibility`] the contact
 //! conditions along a motion (no lift-off, no slipping, no tipping).
 
+pub mod dynamics;
 pub mod feasibility;
 pub mod integrate;
 pub mod linear_response;
 pub mod motion;
+
+/// Re-exported so that generated code names the same nalgebra types.
+pub use nalgebra;

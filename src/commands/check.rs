@@ -2,7 +2,7 @@
 //! summarise it, or list all its errors.
 
 use crate::assignments;
-use crate::report::Failure;
+use crate::report::{Failure, output};
 use model_spec::kinematics::Evaluator;
 use model_spec::model::{Attachment, ContactKind, CoordinateKind, Model, ParameterId, PhaseId};
 use model_spec::{ParameterValues, load_file};
@@ -29,9 +29,12 @@ pub fn run(
     };
     let summary = Summary::new(&model, &overrides, pose).map_err(usage)?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&summary.to_json(&model)).unwrap_or_default());
+        output(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&summary.to_json(&model)).unwrap_or_default()
+        ));
     } else {
-        print!("{}", summary.to_text(&model));
+        output(&summary.to_text(&model));
     }
     Ok(())
 }

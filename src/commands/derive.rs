@@ -1,14 +1,20 @@
-//! `exo derive MODEL.yaml [--format text|latex]`: the derived equations of a model — energies,
-//! mass matrix, biases, input map, and per phase the Lagrange equations, constraints and
-//! closed-form reactions.
+//! `exo derive MODEL.yaml [--format text|latex|rust]`: the derived equations of a model —
+//! energies, mass matrix, biases, input map, and per phase the Lagrange equations, constraints
+//! and closed-form reactions — or the Rust module generated from them.
 
-use crate::report::Failure;
+use crate::report::{Failure, output};
 use codegen::mechanics::derive;
 use codegen::mechanics::print::{Format, listing};
 use model_spec::{LoadError, load_file};
 use std::path::Path;
 
-pub fn run(path: &Path, format: Format) -> Result<(), Failure> {
+/// What to print.
+pub enum Output {
+    Listing(Format),
+    Rust,
+}
+
+pub fn run(path: &Path, what: Output) -> Result<(), Failure> {
     let model = load_file(path).map_err(|error| Failure::Model { error, json: false })?;
     let derivation = derive(&model).map_err(|diagnostic| Failure::Model {
         error: LoadError {
@@ -18,6 +24,21 @@ pub fn run(path: &Path, format: Format) -> Result<(), Failure> {
         },
         json: false,
     })?;
-    print!("{}", listing(&derivation, format));
+    match what {
+        Output::Listing(format) => output(&listing(&derivation, format)),
+        Output::Rust => {
+            let source = codegen::emit::emit_model(
+                &model,
+                &derivation,
+                &model.source.path,
+                &model.source.text,
+            )
+            .map_err(|error| Failure::Usage {
+                message: format!("{}: {error}", model.source.path),
+                json: false,
+            })?;
+            output(&source);
+        }
+    }
     Ok(())
 }

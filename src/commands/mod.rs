@@ -2,3 +2,4 @@
 
 pub mod check;
 pub mod derive;
+pub mod eval;

@@ -125,9 +125,14 @@ pub(crate) fn model_constants(model: &Model, points: &[String]) -> TokenStream {
             .into()],
         points,
     );
+    let digest = super::source_digest(&model.source.text);
     quote! {
         #name_doc
         pub const NAME: &str = #name;
+
+        /// SHA-256 of the model file this module was generated from: a tool holding the file
+        /// can tell whether this code is stale.
+        pub const SOURCE_SHA256: &str = #digest;
 
         /// The number of generalized coordinates.
         pub const N: usize = #n;

@@ -79,10 +79,13 @@ pub fn operation_counts(
 /// The index of a crate of generated modules: `pub mod <name> { include!(…/<name>.rs); }`
 /// per model, documented with the model's description and file. The modules' files are
 /// expected in `OUT_DIR`.
-pub fn models_index(models: &[&Model]) -> Result<String, EmitError> {
+pub fn models_index(models: &[(&Model, &Derivation)]) -> Result<String, EmitError> {
     let mut items = Vec::with_capacity(models.len());
+    let mut registry = Vec::with_capacity(models.len());
     let mut seen = std::collections::BTreeSet::new();
-    for model in models {
+    for (model, derivation) in models {
+        let closed_form: Vec<bool> =
+            derivation.phases.iter().map(|p| p.closed_form.is_ok()).collect();
         let module = names::identifier(&model.name, "the model name")?;
         if !seen.insert(model.name.as_str()) {
             return Err(EmitError::DuplicateName {
@@ -98,21 +101,49 @@ pub fn models_index(models: &[&Model]) -> Result<String, EmitError> {
         let doc = constants::doc_lines(&doc);
         let allow = (!names::is_snake_case(&model.name)).then(|| quote!(#[allow(non_snake_case)]));
         let file = format!("/{}.rs", model.name);
+        let phases = phase_list(model, |_| true)?;
+        let closed = phase_list(model, |index| closed_form[index])?;
         items.push(quote! {
             #doc
             #allow
             pub mod #module {
                 include!(concat!(env!("OUT_DIR"), #file));
+                crate::model_dynamics!(phases: [#(#phases),*], closed: [#(#closed),*]);
             }
         });
+        registry.push(quote!(Box::new(#module::Model::default())));
     }
+    items.push(quote! {
+        /// Every generated model behind the runtime's `Dynamics` interface, with the
+        /// parameters of its model file.
+        pub fn all_models() -> Vec<Box<dyn runtime::dynamics::Dynamics>> {
+            vec![#(#registry),*]
+        }
+    });
     format(quote!(#(#items)*), "the models index")
+}
+
+/// `(module, "name")` for the phases `keep` selects, as `model_dynamics!` takes them.
+fn phase_list(model: &Model, keep: impl Fn(usize) -> bool) -> Result<Vec<TokenStream>, EmitError> {
+    let mut list = Vec::new();
+    for (index, phase) in model.phases.iter().enumerate() {
+        if keep(index) {
+            let module = names::identifier(&phase.name, "a phase name")?;
+            let name = phase.name.as_str();
+            list.push(quote!((#module, #name)));
+        }
+    }
+    Ok(list)
+}
+
+/// The SHA-256 of a model file's text, in hex.
+pub fn source_digest(source_text: &str) -> String {
+    Sha256::digest(source_text.as_bytes()).iter().map(|byte| format!("{byte:02x}")).collect()
 }
 
 /// The first line of a generated file.
 fn header(source_path: &str, source_text: &str) -> String {
-    let digest = Sha256::digest(source_text.as_bytes());
-    let hex: String = digest.iter().map(|byte| format!("{byte:02x}")).collect();
+    let hex = source_digest(source_text);
     // A path with a line break would end the comment early.
     let path = source_path.escape_debug();
     format!("// Generated from {path} (sha256 {hex}) by codegen; do not edit.")

@@ -1,0 +1,266 @@
+//! `exo eval MODEL.yaml [--phase P] --q … --qd … --qdd … [--params …] [--json]`: the generated
+//! mass matrix, bias, input map and energies at one state, and with `--phase` the phase's
+//! reactions (and the torques, where the phase has them in closed form). Coordinates not
+//! given are 0; parameters not given take the model's values.
+
+use crate::assignments;
+use crate::report::{Failure, output};
+use model_spec::load_file;
+use runtime::dynamics::Dynamics;
+use runtime::nalgebra::{DMatrix, DVector};
+use serde_json::{Map, Value, json};
+use std::fmt::Write;
+use std::path::Path;
+
+/// The state and the options of one evaluation, as given on the command line.
+pub struct Request<'a> {
+    pub phase: Option<&'a str>,
+    pub q: Option<&'a str>,
+    pub qd: Option<&'a str>,
+    pub qdd: Option<&'a str>,
+    pub params: Option<&'a str>,
+    pub json: bool,
+}
+
+pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {
+    let json = request.json;
+    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
+    let usage = |message: String| Failure::Usage { message, json };
+    let mut dynamics = generated_model(&model).map_err(usage)?;
+    let names: Vec<&str> = dynamics.coordinates().to_vec();
+    let vector = |flag: &str, text: Option<&str>| -> Result<Vec<f64>, String> {
+        let mut values = vec![0.0; names.len()];
+        for a in assignments::parse(flag, text.unwrap_or(""), &names, "coordinate")? {
+            if let Some(i) = names.iter().position(|n| *n == a.name) {
+                values[i] = a.value;
+            }
+        }
+        Ok(values)
+    };
+    let q = vector("--q", request.q).map_err(usage)?;
+    let qd = vector("--qd", request.qd).map_err(usage)?;
+    let qdd = vector("--qdd", request.qdd).map_err(usage)?;
+    if let Some(text) = request.params {
+        let parameters: Vec<&str> = dynamics.parameters().to_vec();
+        for a in assignments::parse("--params", text, &parameters, "parameter").map_err(usage)? {
+            dynamics.set_parameter(&a.name, a.value).map_err(|e| usage(e.to_string()))?;
+        }
+    }
+    let evaluation = evaluate(dynamics.as_ref(), request.phase, &q, &qd, &qdd).map_err(usage)?;
+    if json {
+        output(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&evaluation.to_json(dynamics.as_ref()))
+                .unwrap_or_default()
+        ));
+    } else {
+        output(&evaluation.to_text(dynamics.as_ref()));
+    }
+    Ok(())
+}
+
+/// The generated module for the model, checked to be generated from this very file.
+fn generated_model(model: &model_spec::Model) -> Result<Box<dyn Dynamics>, String> {
+    let all = generated::all_models();
+    let names: Vec<&str> = all.iter().map(|m| m.name()).collect();
+    let Some(found) = all.into_iter().find(|m| m.name() == model.name) else {
+        return Err(format!(
+            "model `{}` has no generated code: code is generated for the files in model-spec/models/ ({}); put the file there and rebuild",
+            model.name,
+            names.join(", ")
+        ));
+    };
+    if found.source_sha256() != codegen::emit::source_digest(&model.source.text) {
+        return Err(format!(
+            "the generated code for `{}` comes from a different version of {}: rebuild (`cargo build`) to regenerate it from this file",
+            model.name, model.source.path
+        ));
+    }
+    Ok(found)
+}
+
+struct Evaluation {
+    mass_matrix: DMatrix<f64>,
+    bias: DVector<f64>,
+    velocity_bias: DVector<f64>,
+    gravity_bias: DVector<f64>,
+    input_map: DMatrix<f64>,
+    kinetic_energy: f64,
+    potential_energy: f64,
+    phase: Option<PhaseEvaluation>,
+}
+
+struct PhaseEvaluation {
+    name: String,
+    reactions: Vec<(&'static str, f64)>,
+    torques: Vec<(&'static str, f64)>,
+    /// How well the given accelerations can be produced (0 in closed form); a large value
+    /// means they violate the phase's constraints or need forces no actuator gives.
+    residual: f64,
+    closed_form: bool,
+}
+
+fn evaluate(
+    d: &dyn Dynamics,
+    phase: Option<&str>,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Result<Evaluation, String> {
+    let text = |e: runtime::dynamics::DynamicsError| e.to_string();
+    let phase = match phase {
+        None => None,
+        Some(name) => Some(evaluate_phase(d, name, q, qd, qdd)?),
+    };
+    let evaluation = Evaluation {
+        mass_matrix: d.mass_matrix(q).map_err(text)?,
+        bias: d.bias(q, qd).map_err(text)?,
+        velocity_bias: d.velocity_bias(q, qd).map_err(text)?,
+        gravity_bias: d.gravity_bias(q).map_err(text)?,
+        input_map: d.input_map(q).map_err(text)?,
+        kinetic_energy: d.kinetic_energy(q, qd).map_err(text)?,
+        potential_energy: d.potential_energy(q).map_err(text)?,
+        phase,
+    };
+    let finite = evaluation.mass_matrix.iter().chain(evaluation.bias.iter()).all(|v| v.is_finite());
+    if !finite {
+        return Err("the equations are not finite at this state (check the parameters)".into());
+    }
+    Ok(evaluation)
+}
+
+/// Closed form where the phase has it; otherwise the mixed system with all accelerations
+/// known, solved for torques and reactions in the least-squares sense.
+fn evaluate_phase(
+    d: &dyn Dynamics,
+    name: &str,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Result<PhaseEvaluation, String> {
+    let info = d.phases().into_iter().find(|p| p.name == name).ok_or_else(|| {
+        let known: Vec<&str> = d.phases().iter().map(|p| p.name).collect();
+        format!(
+            "--phase: model `{}` has no phase `{name}`; its phases are: {}",
+            d.name(),
+            known.join(", ")
+        )
+    })?;
+    if info.closed_form {
+        let (reactions, torques) = d.closed_form(name, q, qd, qdd).map_err(|e| e.to_string())?;
+        return Ok(PhaseEvaluation {
+            name: name.to_string(),
+            reactions: info.reactions.iter().copied().zip(reactions.iter().copied()).collect(),
+            torques: d.actuators().iter().copied().zip(torques.iter().copied()).collect(),
+            residual: 0.0,
+            closed_form: true,
+        });
+    }
+    let (a, b) = d.mixed_system(name, q, qd).map_err(|e| e.to_string())?;
+    let n = q.len();
+    // Columns 0..n are the accelerations (known here); the rest are torques and reactions.
+    let known = a.columns(0, n) * DVector::from_row_slice(qdd);
+    let rhs = b - known;
+    let unknowns = a.columns(n, a.ncols() - n).into_owned();
+    let solution = unknowns
+        .clone()
+        .svd(true, true)
+        .solve(&rhs, 1e-12)
+        .map_err(|e| format!("the phase's system cannot be solved here: {e}"))?;
+    let residual = (&unknowns * &solution - &rhs).norm();
+    let actuators = d.actuators().len();
+    Ok(PhaseEvaluation {
+        name: name.to_string(),
+        torques: d
+            .actuators()
+            .iter()
+            .copied()
+            .zip(solution.iter().take(actuators).copied())
+            .collect(),
+        reactions: info
+            .reactions
+            .iter()
+            .copied()
+            .zip(solution.iter().skip(actuators).copied())
+            .collect(),
+        residual,
+        closed_form: false,
+    })
+}
+
+fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect()
+}
+
+impl Evaluation {
+    fn to_json(&self, d: &dyn Dynamics) -> Value {
+        let mut object = json!({
+            "model": d.name(),
+            "coordinates": d.coordinates(),
+            "actuators": d.actuators(),
+            "mass_matrix": rows(&self.mass_matrix),
+            "bias": self.bias.iter().collect::<Vec<_>>(),
+            "velocity_bias": self.velocity_bias.iter().collect::<Vec<_>>(),
+            "gravity_bias": self.gravity_bias.iter().collect::<Vec<_>>(),
+            "input_map": rows(&self.input_map),
+            "kinetic_energy_j": self.kinetic_energy,
+            "potential_energy_j": self.potential_energy,
+        });
+        if let (Some(phase), Value::Object(map)) = (&self.phase, &mut object) {
+            let named = |pairs: &[(&str, f64)]| {
+                pairs.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<Map<_, _>>()
+            };
+            map.insert("phase".into(), json!(phase.name));
+            map.insert("reactions".into(), Value::Object(named(&phase.reactions)));
+            map.insert("torques".into(), Value::Object(named(&phase.torques)));
+            map.insert("closed_form".into(), json!(phase.closed_form));
+            map.insert("residual".into(), json!(phase.residual));
+        }
+        object
+    }
+
+    fn to_text(&self, d: &dyn Dynamics) -> String {
+        let mut out = String::new();
+        let names = d.coordinates();
+        let _ = writeln!(out, "model {}, q = ({})", d.name(), names.join(", "));
+        let _ = writeln!(out, "\nmass matrix M(q):");
+        for (name, row) in names.iter().zip(self.mass_matrix.row_iter()) {
+            let row: Vec<String> = row.iter().map(|v| format!("{v:>11.5}")).collect();
+            let _ = writeln!(out, "  {name:<8} {}", row.join(" "));
+        }
+        let _ = writeln!(out, "\nbias h = h_v + h_g:");
+        for (i, name) in names.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "  {name:<8} {:>12.5} = {:>12.5} + {:>12.5}",
+                self.bias[i], self.velocity_bias[i], self.gravity_bias[i]
+            );
+        }
+        let _ = writeln!(out, "\ninput map B(q) (columns {}):", d.actuators().join(", "));
+        for (name, row) in names.iter().zip(self.input_map.row_iter()) {
+            let row: Vec<String> = row.iter().map(|v| format!("{v:>8.3}")).collect();
+            let _ = writeln!(out, "  {name:<8} {}", row.join(" "));
+        }
+        let _ =
+            writeln!(out, "\nT = {:.6} J, V = {:.6} J", self.kinetic_energy, self.potential_energy);
+        if let Some(phase) = &self.phase {
+            let how = if phase.closed_form {
+                "closed form"
+            } else {
+                "least squares on the phase's system"
+            };
+            let _ = writeln!(out, "\nphase {} ({how}):", phase.name);
+            for (name, value) in phase.reactions.iter().chain(&phase.torques) {
+                let _ = writeln!(out, "  {name:<8} {value:>12.5}");
+            }
+            if !phase.closed_form {
+                let _ = writeln!(
+                    out,
+                    "  residual {:.3e} (large: the accelerations break the constraints or need forces no actuator gives)",
+                    phase.residual
+                );
+            }
+        }
+        out
+    }
+}

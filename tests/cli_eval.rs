@@ -1,0 +1,74 @@
+//! `exo eval` and `exo derive --format rust` as a user runs them.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn exo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_exo"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("exo runs")
+}
+
+fn json(output: &Output) -> Value {
+    serde_json::from_slice(&output.stdout)
+        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&output.stdout)))
+}
+
+#[test]
+fn eval_upright_at_rest_gives_the_weight_as_normal_force() {
+    // All links vertical (phi = 90°) and at rest: N = (m0 + 2m1 + m)·g = 56·9.81, no friction
+    // force, no friction moment, no torques (gravity has no lever arm).
+    let output = exo(&[
+        "eval",
+        "model-spec/models/garcia2023_exoskeleton.yaml",
+        "--phase",
+        "stance",
+        "--q",
+        "phi1=pi/2,phi2=pi/2,phi3=pi/2",
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let result = json(&output);
+    for key in ["coordinates", "mass_matrix", "bias", "input_map", "reactions"] {
+        assert!(result.get(key).is_some(), "no `{key}`");
+    }
+    assert_eq!(result["coordinates"][3], "phi1");
+    assert!((result["reactions"]["N"].as_f64().unwrap() - 56.0 * 9.81).abs() < 1e-9);
+    assert!(result["reactions"]["F_TP"].as_f64().unwrap().abs() < 1e-9);
+    assert!(result["reactions"]["M_TP"].as_f64().unwrap().abs() < 1e-9);
+    // M[x_o][x_o] is the total mass.
+    assert!((result["mass_matrix"][0][0].as_f64().unwrap() - 56.0).abs() < 1e-12);
+}
+
+#[test]
+fn eval_takes_parameters_and_explains_bad_flags() {
+    let output = exo(&[
+        "eval",
+        "model-spec/models/lavrovsky2014_biped.yaml",
+        "--params",
+        "m_load=50",
+        "--json",
+    ]);
+    assert!((json(&output)["mass_matrix"][0][0].as_f64().unwrap() - 136.4).abs() < 1e-9);
+    let output = exo(&["eval", "model-spec/models/lavrovsky2014_biped.yaml", "--phase", "hopping"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("single_support"));
+    let output = exo(&["eval", "tests/models/fixture_base.yaml"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("has no generated code"));
+}
+
+#[test]
+fn derive_prints_the_generated_module() {
+    let output = exo(&["derive", "model-spec/models/knee_ankle_orthosis.yaml", "--format", "rust"]);
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        text.starts_with("// Generated from model-spec/models/knee_ankle_orthosis.yaml (sha256 "),
+        "{}",
+        &text[..100.min(text.len())]
+    );
+    assert!(text.contains("pub fn mass_matrix("));
+}

@@ -1,0 +1,60 @@
+//! An unactuated, frictionless simulation of every model (floating base, no contact, springs
+//! and dampers off) conserves T + V to 1e-8 relative over 5 s with a tight adaptive
+//! integrator: the generated M(q) and h(q, q̇) are consistent with the generated energies.
+
+use runtime::dynamics::Dynamics;
+use runtime::integrate::{Tolerances, dormand_prince};
+use runtime::nalgebra::DVector;
+
+fn simulate(mut dynamics: Box<dyn Dynamics>) {
+    let name = dynamics.name();
+    // Springs and dampers are applied torques, not part of V: switch them off.
+    for parameter in ["k_ankle", "d_ankle", "c"] {
+        if dynamics.parameter(parameter).is_some() {
+            dynamics.set_parameter(parameter, 0.0).expect("a spring parameter");
+        }
+    }
+    let n = dynamics.coordinates().len();
+    // A tumbling start: every angle and rate non-zero, the base moving.
+    let mut state: Vec<f64> = (0..n).map(|i| 0.3 + 0.2 * i as f64).collect();
+    state.extend((0..n).map(|i| 0.5 - 0.15 * i as f64));
+    let energy = |y: &[f64]| -> f64 {
+        dynamics.kinetic_energy(&y[..n], &y[n..]).expect("T")
+            + dynamics.potential_energy(&y[..n]).expect("V")
+    };
+    let start = energy(&state);
+    let scale = dynamics.kinetic_energy(&state[..n], &state[n..]).expect("T").abs()
+        + dynamics.potential_energy(&state[..n]).expect("V").abs();
+    let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), String> {
+        let (q, qd) = (&y[..n], &y[n..]);
+        let mass = dynamics.mass_matrix(q).map_err(|e| e.to_string())?;
+        let bias = dynamics.bias(q, qd).map_err(|e| e.to_string())?;
+        let qdd = mass.lu().solve(&(-bias)).ok_or("singular mass matrix")?;
+        dy[..n].copy_from_slice(qd);
+        dy[n..].copy_from_slice(DVector::as_slice(&qdd));
+        Ok(())
+    };
+    let tolerances = Tolerances {
+        relative: 1e-12,
+        absolute: 1e-13,
+        first_step: 1e-4,
+        minimum_step: 1e-12,
+        maximum_step: 0.01,
+    };
+    let mut drift = 0.0f64;
+    let mut samples = Vec::new();
+    dormand_prince(&mut rhs, 0.0, 5.0, &state, tolerances, |_, y| samples.push(y.to_vec()))
+        .expect("integrates");
+    for y in &samples {
+        drift = drift.max((energy(y) - start).abs() / scale);
+    }
+    assert!(samples.len() > 100, "{name}: {} steps", samples.len());
+    assert!(drift < 1e-8, "{name}: T + V drifts by {drift:e} of |T| + |V|");
+}
+
+#[test]
+fn every_model_conserves_energy_in_free_flight() {
+    for dynamics in generated::all_models() {
+        simulate(dynamics);
+    }
+}

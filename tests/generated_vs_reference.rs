@@ -1,0 +1,138 @@
+//! The generated code of every model file (through the runtime's `Dynamics` interface, as
+//! controllers use it) agrees with the independent numeric reference of `support::reference`
+//! at 1,000 random states per model, to 1e-9 relative; and paper A's closed-form reactions and
+//! torques agree with the reference's equations solved by hand for the held foot.
+
+mod support;
+
+use model_spec::{ParameterValues, load_file};
+use runtime::dynamics::Dynamics;
+use std::path::Path;
+use support::reference::Reference;
+
+/// SplitMix64: a small deterministic generator, so failures reproduce.
+struct Random(u64);
+
+impl Random {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn between(&mut self, low: f64, high: f64) -> f64 {
+        low + (high - low) * self.next()
+    }
+}
+
+fn model_of(name: &str) -> (model_spec::Model, Box<dyn Dynamics>) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("model-spec/models")
+        .join(format!("{name}.yaml"));
+    let model = load_file(&path).expect("model loads");
+    let dynamics =
+        generated::all_models().into_iter().find(|m| m.name() == name).expect("generated module");
+    (model, dynamics)
+}
+
+fn relative_error(ours: &[f64], reference: &[f64]) -> f64 {
+    let scale = reference.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    ours.iter().zip(reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale
+}
+
+#[test]
+fn every_generated_model_matches_the_reference_at_1000_states() {
+    let names: Vec<&str> = generated::all_models().iter().map(|m| m.name()).collect();
+    assert!(
+        names.contains(&"knee_ankle_orthosis"),
+        "the third model went through the same path: {names:?}"
+    );
+    for name in names {
+        let (model, dynamics) = model_of(name);
+        let reference =
+            Reference::new(&model, ParameterValues::new(&model, &[]).expect("parameters"));
+        let n = model.coordinates.len();
+        let mut random = Random(0x5EED ^ n as u64);
+        let mut worst = (0.0f64, 0.0f64);
+        for _ in 0..1000 {
+            let q: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
+            let qd: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
+            let qdd: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
+            let mass = dynamics.mass_matrix(&q).expect("mass matrix");
+            let exact_mass = reference.mass_matrix(&q);
+            let flat: Vec<f64> = exact_mass.iter().flatten().copied().collect();
+            let ours: Vec<f64> = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| mass[(i, j)])
+                .collect();
+            worst.0 = worst.0.max(relative_error(&ours, &flat));
+            let bias = dynamics.bias(&q, &qd).expect("bias");
+            let equations: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|j| mass[(i, j)] * qdd[j]).sum::<f64>() + bias[i])
+                .collect();
+            worst.1 = worst.1.max(relative_error(&equations, &reference.equations(&q, &qd, &qdd)));
+        }
+        assert!(
+            worst.0 < 1e-9 && worst.1 < 1e-9,
+            "{name}: worst relative error M {:e}, M·q̈ + h {:e}",
+            worst.0,
+            worst.1
+        );
+    }
+}
+
+#[test]
+fn paper_a_closed_form_reactions_match_the_reference_with_the_foot_held() {
+    let (model, dynamics) = model_of("garcia2023_exoskeleton");
+    let reference = Reference::new(&model, ParameterValues::new(&model, &[]).expect("parameters"));
+    let mut random = Random(7);
+    for _ in 0..1000 {
+        // x_o = y_o = phi0 = 0 and at rest: the foot held; the leg anywhere, moving.
+        let mut q = vec![0.0; 6];
+        let mut qd = vec![0.0; 6];
+        let mut qdd = vec![0.0; 6];
+        for k in 3..6 {
+            q[k] = random.between(0.3, 2.8);
+            qd[k] = random.between(-2.0, 2.0);
+            qdd[k] = random.between(-2.0, 2.0);
+        }
+        let e = reference.equations(&q, &qd, &qdd);
+        // By hand from the model's actuators (M1: foot→shin, M2: shin→thigh, M3: thigh→upper):
+        // rows phi1..phi3 read M1 − M2, M2 − M3, M3, so M3 = e5, M2 = e4 + M3, M1 = e3 + M2;
+        // row phi0 reads M_TP − M1, rows x_o and y_o read F_TP and N.
+        let m3 = e[5];
+        let m2 = e[4] + m3;
+        let m1 = e[3] + m2;
+        let expected_reactions = [e[0], e[1], e[2] + m1];
+        let (reactions, torques) =
+            dynamics.closed_form("stance", &q, &qd, &qdd).expect("closed form");
+        let ours: Vec<f64> = reactions.iter().chain(torques.iter()).copied().collect();
+        let hand: Vec<f64> = expected_reactions.iter().chain(&[m1, m2, m3]).copied().collect();
+        assert!(relative_error(&ours, &hand) < 1e-9, "{ours:?} vs {hand:?}");
+    }
+}
+
+#[test]
+fn the_interface_rejects_wrong_lengths_and_unknown_names() {
+    let (_, mut dynamics) = model_of("lavrovsky2014_biped");
+    assert!(dynamics.mass_matrix(&[0.0; 3]).unwrap_err().to_string().contains("needs 7"));
+    assert!(
+        dynamics
+            .mixed_system("hopping", &[0.0; 7], &[0.0; 7])
+            .unwrap_err()
+            .to_string()
+            .contains("single_support")
+    );
+    assert!(dynamics.closed_form("single_support", &[0.0; 7], &[0.0; 7], &[0.0; 7]).is_err());
+    assert!(dynamics.set_parameter("m_lod", 50.0).is_err());
+    dynamics.set_parameter("m_load", 50.0).expect("a given parameter");
+    // M is derived from m_load: 136.4 kg with a 50 kg load.
+    assert!((dynamics.parameter("M").unwrap() - 136.4).abs() < 1e-9);
+    // m_thigh_human = −2.5 kg makes the thigh's mass m_a zero, and a_star divides by it.
+    assert!(dynamics.set_parameter("m_thigh_human", -2.5).is_err());
+    assert!(
+        (dynamics.parameter("m_a").unwrap() - 11.5).abs() < 1e-12,
+        "a refused value changes nothing"
+    );
+}
