@@ -10,7 +10,8 @@ use std::process::exit;
 
 use codegen::emit::{emit_model, models_index};
 use codegen::mechanics::{Derivation, derive};
-use model_spec::{LoadError, Model, load_file};
+use model_spec::chain::{AngleStyle, chain_model};
+use model_spec::{LoadError, Model, load_file, load_str};
 
 /// The models folder, relative to the workspace root.
 const MODELS: &str = "model-spec/models";
@@ -48,7 +49,47 @@ fn main() {
     let index = models_index(&models.iter().map(|(m, d)| (m, d)).collect::<Vec<_>>())
         .unwrap_or_else(|error| fail(&error.to_string()));
     write(&out_dir, copy_to.as_deref(), "models.rs", &index);
+    if std::env::var_os("CARGO_FEATURE_CHAINS").is_some() {
+        write_chains(&out_dir);
+    }
 }
+
+/// The n-link chains of the benchmarks (feature `chains`): absolute angles up to 20 links,
+/// relative angles up to 8 (beyond that the flattened equations run to megabytes of code,
+/// whose operation counts the benchmark reports without compiling them).
+fn write_chains(out_dir: &Path) {
+    let mut index = String::from(
+        "/// The benchmark chains, generated like the model files.\npub mod chains {\n",
+    );
+    for (links, style) in CHAINS {
+        let text = chain_model(links, style);
+        let file = format!("chain{links}_{}.yaml", style.name());
+        let model = load_str(&text, &file).unwrap_or_else(|error| fail(&error.to_string()));
+        let derivation = derive(&model).unwrap_or_else(|d| fail(&d.message));
+        let source = emit_model(&model, &derivation, &file, &text)
+            .unwrap_or_else(|error| fail(&format!("{file}: {error}")));
+        write(out_dir, None, &format!("{}.rs", model.name), &source);
+        index += &format!(
+            "    pub mod {0} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{0}.rs\")); }}\n",
+            model.name
+        );
+    }
+    index += "}\n";
+    write(out_dir, None, "chains.rs", &index);
+}
+
+const CHAINS: [(usize, AngleStyle); 10] = [
+    (2, AngleStyle::Absolute),
+    (4, AngleStyle::Absolute),
+    (8, AngleStyle::Absolute),
+    (12, AngleStyle::Absolute),
+    (16, AngleStyle::Absolute),
+    (20, AngleStyle::Absolute),
+    (2, AngleStyle::Relative),
+    (4, AngleStyle::Relative),
+    (6, AngleStyle::Relative),
+    (8, AngleStyle::Relative),
+];
 
 /// The model files, sorted by name, as paths relative to the workspace root.
 fn model_files() -> Vec<PathBuf> {

@@ -28,3 +28,6 @@ mod dynamics;
 pub use runtime;
 
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
+
+#[cfg(feature = "chains")]
+include!(concat!(env!("OUT_DIR"), "/chains.rs"));

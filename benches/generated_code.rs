@@ -1,0 +1,103 @@
+//! Per-call cost of the generated mass matrix + bias, next to numerical algorithms in the same
+//! run: both papers' models, and planar n-link chains against a recursive Newton–Euler pass
+//! (bias) plus a composite-rigid-body mass matrix (`tests/support/recursive.rs`). Before the
+//! timed runs it prints the generated code's operation counts against n, with the
+//! composite-rigid-body algorithm's 4n² + 10n flops for scale.
+//!
+//! Run with `cargo bench --features chain-benchmarks --bench generated_code` (the feature
+//! generates the chains into the `generated` crate).
+
+#[path = "../tests/support/recursive.rs"]
+mod recursive;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use model_spec::chain::{AngleStyle, chain_model};
+use recursive::Chain;
+use std::hint::black_box;
+
+fn counts(links: usize, style: AngleStyle) -> Option<(usize, usize, usize)> {
+    let text = chain_model(links, style);
+    let model = model_spec::load_str(&text, "chain.yaml").ok()?;
+    let derivation = codegen::mechanics::derive(&model).ok()?;
+    let table = codegen::emit::operation_counts(&model, &derivation).ok()?;
+    let find = |name: &str| table.iter().find(|(f, _)| f == name).map(|(_, c)| *c);
+    let (m, b) = (find("mass_matrix")?, find("bias")?);
+    Some((
+        m.additions + m.multiplications,
+        b.additions + b.multiplications,
+        m.sin_cos_calls.max(b.sin_cos_calls),
+    ))
+}
+
+fn print_operation_counts() {
+    println!("| chain | n | mass_matrix flops | CRBA 4n²+10n | bias flops | sin_cos calls |");
+    println!("| --- | ---: | ---: | ---: | ---: | ---: |");
+    for style in [AngleStyle::Absolute, AngleStyle::Relative] {
+        for links in [2, 4, 8, 12, 16, 20] {
+            if style == AngleStyle::Relative && links > 12 {
+                continue;
+            }
+            let n = links + 2;
+            if let Some((m, b, trig)) = counts(links, style) {
+                println!(
+                    "| {} | {links} | {m} | {} | {b} | {trig} |",
+                    style.name(),
+                    4 * n * n + 10 * n
+                );
+            }
+        }
+    }
+}
+
+macro_rules! papers {
+    ($c:expr, $($model:ident),*) => {$({
+        use generated::$model as model;
+        let p = model::Params::default();
+        let q: [f64; model::N] = std::array::from_fn(|i| 0.3 + 0.1 * i as f64);
+        let qd: [f64; model::N] = std::array::from_fn(|i| 0.2 - 0.05 * i as f64);
+        $c.bench_function(concat!(stringify!($model), ": generated mass_matrix + bias"), |b| {
+            b.iter(|| (model::mass_matrix(black_box(&p), black_box(&q)), model::bias(black_box(&p), black_box(&q), black_box(&qd))))
+        });
+    })*};
+}
+
+macro_rules! chains {
+    ($group:expr, $(($module:ident, $links:expr, $style:expr)),*) => {$({
+        use generated::chains::$module as model;
+        let p = model::Params::default();
+        let q: [f64; model::N] = std::array::from_fn(|i| 0.3 + 0.1 * i as f64);
+        let qd: [f64; model::N] = std::array::from_fn(|i| 0.2 - 0.05 * i as f64);
+        let chain = Chain::like_model($links, $style);
+        let zero = vec![0.0; model::N];
+        let label = format!("{} n={}", $style.name(), $links);
+        $group.bench_with_input(BenchmarkId::new("generated", &label), &(), |b, _| {
+            b.iter(|| (model::mass_matrix(black_box(&p), black_box(&q)), model::bias(black_box(&p), black_box(&q), black_box(&qd))))
+        });
+        $group.bench_with_input(BenchmarkId::new("recursive (CRBA + RNEA)", &label), &(), |b, _| {
+            b.iter(|| (chain.mass_matrix(black_box(&q)), chain.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&zero))))
+        });
+    })*};
+}
+
+fn benchmarks(c: &mut Criterion) {
+    print_operation_counts();
+    papers!(c, garcia2023_exoskeleton, lavrovsky2014_biped);
+    let mut group = c.benchmark_group("chain mass_matrix + bias per call");
+    chains!(
+        group,
+        (chain2_absolute, 2, AngleStyle::Absolute),
+        (chain4_absolute, 4, AngleStyle::Absolute),
+        (chain8_absolute, 8, AngleStyle::Absolute),
+        (chain12_absolute, 12, AngleStyle::Absolute),
+        (chain16_absolute, 16, AngleStyle::Absolute),
+        (chain20_absolute, 20, AngleStyle::Absolute),
+        (chain2_relative, 2, AngleStyle::Relative),
+        (chain4_relative, 4, AngleStyle::Relative),
+        (chain6_relative, 6, AngleStyle::Relative),
+        (chain8_relative, 8, AngleStyle::Relative)
+    );
+    group.finish();
+}
+
+criterion_group!(benches, benchmarks);
+criterion_main!(benches);
