@@ -6,7 +6,10 @@
 
 mod assignments;
 mod commands;
+mod generated_model;
+mod plot;
 mod report;
+mod scenario;
 
 use clap::{Parser, Subcommand};
 use codegen::mechanics::print::Format;
@@ -70,6 +73,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Check a programme motion against lift-off, slipping and tipping (paper A's conditions),
+    /// with the friction and foot length it needs; writes CSV and SVG figures.
+    Feasibility {
+        /// The model file (YAML).
+        model: PathBuf,
+        /// The scenario (phase, contact, motion); paper A's Figs. 2–3 by default for its model.
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Where to write motion.csv and the figures (default out/feasibility/<model>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -93,6 +111,9 @@ fn main() -> ExitCode {
                 DeriveFormat::Rust => commands::derive::Output::Rust,
             },
         ),
+        Command::Feasibility { model, scenario, out, json } => {
+            commands::feasibility::run(&model, scenario.as_deref(), out.as_deref(), json)
+        }
         Command::Eval { model, phase, q, qd, qdd, params, json } => commands::eval::run(
             &model,
             &commands::eval::Request {

@@ -6,6 +6,7 @@
 pub mod dynamics;
 pub mod feasibility;
 pub mod integrate;
+pub mod inverse_dynamics;
 pub mod linear_response;
 pub mod motion;
 

@@ -26,7 +26,7 @@ pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {
     let json = request.json;
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let usage = |message: String| Failure::Usage { message, json };
-    let mut dynamics = generated_model(&model).map_err(usage)?;
+    let mut dynamics = crate::generated_model::for_file(&model).map_err(usage)?;
     let names: Vec<&str> = dynamics.coordinates().to_vec();
     let vector = |flag: &str, text: Option<&str>| -> Result<Vec<f64>, String> {
         let mut values = vec![0.0; names.len()];
@@ -57,26 +57,6 @@ pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {
         output(&evaluation.to_text(dynamics.as_ref()));
     }
     Ok(())
-}
-
-/// The generated module for the model, checked to be generated from this very file.
-fn generated_model(model: &model_spec::Model) -> Result<Box<dyn Dynamics>, String> {
-    let all = generated::all_models();
-    let names: Vec<&str> = all.iter().map(|m| m.name()).collect();
-    let Some(found) = all.into_iter().find(|m| m.name() == model.name) else {
-        return Err(format!(
-            "model `{}` has no generated code: code is generated for the files in model-spec/models/ ({}); put the file there and rebuild",
-            model.name,
-            names.join(", ")
-        ));
-    };
-    if found.source_sha256() != codegen::emit::source_digest(&model.source.text) {
-        return Err(format!(
-            "the generated code for `{}` comes from a different version of {}: rebuild (`cargo build`) to regenerate it from this file",
-            model.name, model.source.path
-        ));
-    }
-    Ok(found)
 }
 
 struct Evaluation {
@@ -129,8 +109,7 @@ fn evaluate(
     Ok(evaluation)
 }
 
-/// Closed form where the phase has it; otherwise the mixed system with all accelerations
-/// known, solved for torques and reactions in the least-squares sense.
+/// The phase's reactions and torques (closed form, or least squares on its system).
 fn evaluate_phase(
     d: &dyn Dynamics,
     name: &str,
@@ -146,45 +125,13 @@ fn evaluate_phase(
             known.join(", ")
         )
     })?;
-    if info.closed_form {
-        let (reactions, torques) = d.closed_form(name, q, qd, qdd).map_err(|e| e.to_string())?;
-        return Ok(PhaseEvaluation {
-            name: name.to_string(),
-            reactions: info.reactions.iter().copied().zip(reactions.iter().copied()).collect(),
-            torques: d.actuators().iter().copied().zip(torques.iter().copied()).collect(),
-            residual: 0.0,
-            closed_form: true,
-        });
-    }
-    let (a, b) = d.mixed_system(name, q, qd).map_err(|e| e.to_string())?;
-    let n = q.len();
-    // Columns 0..n are the accelerations (known here); the rest are torques and reactions.
-    let known = a.columns(0, n) * DVector::from_row_slice(qdd);
-    let rhs = b - known;
-    let unknowns = a.columns(n, a.ncols() - n).into_owned();
-    let solution = unknowns
-        .clone()
-        .svd(true, true)
-        .solve(&rhs, 1e-12)
-        .map_err(|e| format!("the phase's system cannot be solved here: {e}"))?;
-    let residual = (&unknowns * &solution - &rhs).norm();
-    let actuators = d.actuators().len();
+    let loads = runtime::inverse_dynamics::loads(d, name, q, qd, qdd).map_err(|e| e.to_string())?;
     Ok(PhaseEvaluation {
         name: name.to_string(),
-        torques: d
-            .actuators()
-            .iter()
-            .copied()
-            .zip(solution.iter().take(actuators).copied())
-            .collect(),
-        reactions: info
-            .reactions
-            .iter()
-            .copied()
-            .zip(solution.iter().skip(actuators).copied())
-            .collect(),
-        residual,
-        closed_form: false,
+        reactions: info.reactions.iter().copied().zip(loads.reactions).collect(),
+        torques: d.actuators().iter().copied().zip(loads.torques).collect(),
+        residual: loads.residual,
+        closed_form: info.closed_form,
     })
 }
 

@@ -1,0 +1,343 @@
+//! `exo feasibility MODEL.yaml [--scenario FILE] [--out DIR] [--json]`: can a programme motion
+//! be done without the foot lifting off, slipping or tipping, and with which torques? Paper A's
+//! conditions (8) along the motion, the friction coefficient and half foot length it needs, a
+//! table of the paper's claims next to the project's numbers, and CSV and SVG files of the
+//! paper's Figs. 2–3 in the output folder.
+
+use crate::plot::{Series, line_chart};
+use crate::report::{Failure, output};
+use crate::scenario::{PAPER_A, Scenario, constant};
+use model_spec::model::ContactKind;
+use model_spec::{ParameterValues, load_file};
+use runtime::feasibility::{ContactSample, Feasibility, assess};
+use runtime::inverse_dynamics::{Instant, along_motion};
+use serde_json::{Map, Value, json};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+pub fn run(
+    path: &Path,
+    scenario_file: Option<&Path>,
+    out: Option<&Path>,
+    json: bool,
+) -> Result<(), Failure> {
+    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
+    let usage = |message: String| Failure::Usage { message, json };
+    let dynamics = crate::generated_model::for_file(&model).map_err(usage)?;
+    let scenario = match scenario_file {
+        Some(file) => {
+            let text = std::fs::read_to_string(file)
+                .map_err(|e| usage(format!("cannot read {}: {e}", file.display())))?;
+            Scenario::parse(&text, &file.display().to_string()).map_err(usage)?
+        }
+        None if model.name == "garcia2023_exoskeleton" => {
+            Scenario::parse(PAPER_A, "model-spec/scenarios/garcia2023_figs2_3.yaml")
+                .map_err(usage)?
+        }
+        None => {
+            return Err(usage(format!(
+                "model `{}` has no default scenario: give one with --scenario FILE (see model-spec/scenarios/)",
+                model.name
+            )));
+        }
+    };
+    if let Some(expected) = &scenario.model
+        && expected != &model.name
+    {
+        return Err(usage(format!("the scenario is for model `{expected}`, not `{}`", model.name)));
+    }
+    let phase =
+        dynamics.phases().into_iter().find(|p| p.name == scenario.phase).ok_or_else(|| {
+            usage(format!("scenario: model `{}` has no phase `{}`", model.name, scenario.phase))
+        })?;
+    let contact = model.contacts.iter().find(|c| c.name == scenario.contact).ok_or_else(|| {
+        usage(format!("scenario: model `{}` has no contact `{}`", model.name, scenario.contact))
+    })?;
+    let row = |name: &str| phase.reactions.iter().position(|r| *r == name);
+    let (Some(tangential), Some(normal)) = (row(&contact.tangential), row(&contact.normal)) else {
+        return Err(usage(format!(
+            "scenario: contact `{}` is not active in phase `{}`",
+            contact.name, phase.name
+        )));
+    };
+    let moment = match &contact.kind {
+        ContactKind::Flat { moment, .. } => row(moment),
+        ContactKind::Point => None,
+    };
+    // The friction coefficient and half-length to check: the scenario's, else the model's.
+    let values = ParameterValues::new(&model, &[]).map_err(|errors| {
+        usage(errors.iter().map(|d| d.message.clone()).collect::<Vec<_>>().join("; "))
+    })?;
+    let model_value = |expr: &model_spec::expr::Expr| {
+        expr.eval(&|name| model.parameter(name).map(|id| values.get(id))).ok()
+    };
+    let friction = match &scenario.friction {
+        Some(text) => Some(constant(text, "friction").map_err(usage)?),
+        None => contact.friction.as_ref().and_then(model_value),
+    };
+    let half_length = match (&scenario.half_length, &contact.kind) {
+        (Some(text), _) => Some(constant(text, "half_length").map_err(usage)?),
+        (None, ContactKind::Flat { half_length, .. }) => model_value(half_length),
+        (None, ContactKind::Point) => None,
+    };
+    let motion = scenario.motion(dynamics.coordinates()).map_err(usage)?;
+    let instants =
+        along_motion(dynamics.as_ref(), phase.name, &motion, scenario.duration_s, scenario.steps())
+            .map_err(|e| usage(e.to_string()))?;
+    let samples: Vec<ContactSample> = instants
+        .iter()
+        .map(|i| ContactSample {
+            t: i.t,
+            normal: i.loads.reactions[normal],
+            tangential: i.loads.reactions[tangential],
+            moment: moment.map(|m| i.loads.reactions[m]),
+        })
+        .collect();
+    let report = assess(&samples, friction, half_length).map_err(|e| usage(e.to_string()))?;
+    let folder = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("out").join("feasibility").join(&model.name));
+    let files = write_outputs(
+        &folder,
+        dynamics.coordinates(),
+        dynamics.actuators(),
+        &scenario,
+        &instants,
+        &samples,
+    )
+    .map_err(usage)?;
+    let worst_residual = instants.iter().map(|i| i.loads.residual).fold(0.0, f64::max);
+    let summary = Summary {
+        report,
+        friction,
+        half_length,
+        instants: &instants,
+        actuators: dynamics.actuators(),
+        files,
+        worst_residual,
+    };
+    if json {
+        output(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&summary.to_json(&scenario)).unwrap_or_default()
+        ));
+    } else {
+        output(&summary.to_text(&model.name, &scenario));
+    }
+    Ok(())
+}
+
+struct Summary<'a> {
+    report: Feasibility,
+    friction: Option<f64>,
+    half_length: Option<f64>,
+    instants: &'a [Instant],
+    actuators: &'a [&'static str],
+    files: Vec<PathBuf>,
+    worst_residual: f64,
+}
+
+impl Summary<'_> {
+    fn torques_at_start(&self) -> Vec<(&'static str, f64)> {
+        self.actuators.iter().copied().zip(self.instants[0].loads.torques.iter().copied()).collect()
+    }
+
+    fn to_json(&self, scenario: &Scenario) -> Value {
+        let r = &self.report;
+        let torques: Map<String, Value> =
+            self.torques_at_start().into_iter().map(|(k, v)| (k.to_string(), json!(v))).collect();
+        let claims: Map<String, Value> = scenario
+            .claims
+            .iter()
+            .map(|(k, c)| {
+                (k.clone(), json!({"value": c.value, "at_least": c.at_least, "text": c.text}))
+            })
+            .collect();
+        json!({
+            "min_normal_force_n": r.min_normal_force.value,
+            "min_normal_force_at_s": r.min_normal_force.t,
+            "required_friction_coefficient": r.required_friction.value,
+            "required_friction_coefficient_at_s": r.required_friction.t,
+            "required_half_foot_length_m": r.required_half_length.map(|a| a.value),
+            "required_half_foot_length_at_s": r.required_half_length.map(|a| a.t),
+            "torques_at_start_nm": torques,
+            "friction_coefficient_checked": self.friction,
+            "half_foot_length_checked_m": self.half_length,
+            "first_violation": r.first_violation.as_ref().map(|v| json!({"t_s": v.t, "condition": v.condition})),
+            "feasible": r.first_violation.is_none(),
+            "paper_claims": claims,
+            "worst_residual": self.worst_residual,
+            "files": self.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+        })
+    }
+
+    fn to_text(&self, model: &str, scenario: &Scenario) -> String {
+        let r = &self.report;
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "model {model}, phase {}, contact {}: {} s at {} s steps",
+            scenario.phase, scenario.contact, scenario.duration_s, scenario.step_s
+        );
+        let _ = writeln!(out, "\n| quantity | paper | this project | at t |");
+        let _ = writeln!(out, "| --- | --- | --- | ---: |");
+        let claim = |key: &str| {
+            scenario
+                .claims
+                .get(key)
+                .and_then(|c| c.text.clone().or_else(|| c.at_least.map(|v| format!(">= {v}"))))
+                .unwrap_or_else(|| "-".into())
+        };
+        let _ = writeln!(
+            out,
+            "| min N | {} | {:.2} N | {:.3} s |",
+            claim("min_normal_force_n"),
+            r.min_normal_force.value,
+            r.min_normal_force.t
+        );
+        let _ = writeln!(
+            out,
+            "| required f = max abs(F)/N | {} | {:.5} | {:.3} s |",
+            claim("required_friction_coefficient"),
+            r.required_friction.value,
+            r.required_friction.t
+        );
+        if let Some(a) = r.required_half_length {
+            let _ = writeln!(
+                out,
+                "| required a = max abs(M)/N | {} | {:.2} cm | {:.3} s |",
+                claim("required_half_foot_length_m"),
+                a.value * 100.0,
+                a.t
+            );
+        }
+        for (name, value) in self.torques_at_start() {
+            let _ = writeln!(out, "| {name} at t = 0 | - | {value:.3} N·m | 0 s |");
+        }
+        let checked = format!(
+            "f = {}, a = {}",
+            self.friction.map_or("-".into(), |f| format!("{f}")),
+            self.half_length.map_or("-".into(), |a| format!("{a} m"))
+        );
+        match &r.first_violation {
+            None => {
+                let _ =
+                    writeln!(out, "\nwith {checked}: feasible (no lift-off, slipping or tipping)");
+            }
+            Some(v) => {
+                let _ = writeln!(
+                    out,
+                    "\nwith {checked}: not feasible: {} fails first at t = {:.3} s",
+                    v.condition, v.t
+                );
+            }
+        }
+        if self.worst_residual > 1e-6 {
+            let _ = writeln!(
+                out,
+                "warning: the motion is produced only approximately (residual up to {:.3e})",
+                self.worst_residual
+            );
+        }
+        let _ = writeln!(
+            out,
+            "\nwrote {}",
+            self.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")
+        );
+        out
+    }
+}
+
+/// `motion.csv` and the SVG figures; returns the files written.
+fn write_outputs(
+    folder: &Path,
+    coordinates: &[&str],
+    actuators: &[&str],
+    scenario: &Scenario,
+    instants: &[Instant],
+    samples: &[ContactSample],
+) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(folder)
+        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+    let moving: Vec<usize> = scenario
+        .coordinates
+        .keys()
+        .filter_map(|name| coordinates.iter().position(|c| c == name))
+        .collect();
+    let mut csv = String::from("t_s");
+    for &i in &moving {
+        let _ = write!(csv, ",{}_deg", coordinates[i]);
+    }
+    csv.push_str(",N,F,M,F_over_N,M_over_N");
+    for a in actuators {
+        let _ = write!(csv, ",{a}_nm");
+    }
+    csv.push('\n');
+    for (instant, sample) in instants.iter().zip(samples) {
+        let _ = write!(csv, "{}", instant.t);
+        for &i in &moving {
+            let _ = write!(csv, ",{}", instant.state.q[i].to_degrees());
+        }
+        let moment = sample.moment.unwrap_or(f64::NAN);
+        let _ = write!(
+            csv,
+            ",{},{},{},{},{}",
+            sample.normal,
+            sample.tangential,
+            moment,
+            sample.tangential / sample.normal,
+            moment / sample.normal
+        );
+        for torque in &instant.loads.torques {
+            let _ = write!(csv, ",{torque}");
+        }
+        csv.push('\n');
+    }
+    // Plots thin the 1 ms samples to about 2,000 points; the CSV has them all.
+    let stride = (instants.len() / 2000).max(1);
+    let points = |f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
+        (0..instants.len()).step_by(stride).map(|k| (instants[k].t, f(k))).collect()
+    };
+    let angles: Vec<Series<'_>> = moving
+        .iter()
+        .map(|&i| Series {
+            name: coordinates[i],
+            points: points(&|k| instants[k].state.q[i].to_degrees()),
+        })
+        .collect();
+    let normal = vec![Series { name: "N", points: points(&|k| samples[k].normal) }];
+    let mut ratios = vec![Series {
+        name: "F/N",
+        points: points(&|k| samples[k].tangential / samples[k].normal),
+    }];
+    if samples.iter().any(|s| s.moment.is_some()) {
+        ratios.push(Series {
+            name: "M/N (m)",
+            points: points(&|k| samples[k].moment.unwrap_or(f64::NAN) / samples[k].normal),
+        });
+    }
+    let files = [
+        ("motion.csv", csv),
+        ("fig2_angles.svg", line_chart("Fig. 2: link angles", "t, s", "angle, degrees", &angles)),
+        (
+            "fig2_normal_force.svg",
+            line_chart("Fig. 2: normal force on the foot", "t, s", "N, newtons", &normal),
+        ),
+        (
+            "fig3_ratios.svg",
+            line_chart(
+                "Fig. 3: friction force and moment over the normal force",
+                "t, s",
+                "ratio (M/N in metres)",
+                &ratios,
+            ),
+        ),
+    ];
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let path = folder.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
+}
