@@ -73,6 +73,12 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Reproduce the papers' headline results: tables and figures into a report.
+    Reproduce {
+        /// The output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
     /// Check a programme motion against lift-off, slipping and tipping (paper A's conditions),
     /// with the friction and foot length it needs; writes CSV and SVG figures.
     Feasibility {
@@ -111,6 +117,7 @@ fn main() -> ExitCode {
                 DeriveFormat::Rust => commands::derive::Output::Rust,
             },
         ),
+        Command::Reproduce { out } => commands::reproduce::run(&out),
         Command::Feasibility { model, scenario, out, json } => {
             commands::feasibility::run(&model, scenario.as_deref(), out.as_deref(), json)
         }

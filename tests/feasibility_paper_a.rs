@@ -89,3 +89,20 @@ fn a_scenario_naming_an_unknown_coordinate_is_an_error() {
     assert!(String::from_utf8_lossy(&output.stderr).contains("`phi9` is not a coordinate"));
     let _ = std::fs::remove_file(&file);
 }
+
+#[test]
+fn reproduce_writes_the_report_with_paper_a_table_and_figures() {
+    let out = std::env::temp_dir().join(format!("exo-reproduce-{}", std::process::id()));
+    let output = Command::new(env!("CARGO_BIN_EXE_exo"))
+        .args(["reproduce", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("exo runs");
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let report = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    assert!(report.contains("| required a = max abs(M)/N | a > 16.5 cm (Fig. 3) |"), "{report}");
+    assert!(report.contains("![Fig. 3: F/N and M/N](paper_a/fig3_ratios.svg)"));
+    assert!(out.join("paper_a/fig3_ratios.svg").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}

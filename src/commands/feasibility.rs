@@ -21,6 +21,28 @@ pub fn run(
     out: Option<&Path>,
     json: bool,
 ) -> Result<(), Failure> {
+    let analysis = analyse(path, scenario_file, out, json)?;
+    if json {
+        output(&format!("{}\n", serde_json::to_string_pretty(&analysis.json).unwrap_or_default()));
+    } else {
+        output(&analysis.text);
+    }
+    Ok(())
+}
+
+/// What a feasibility run found: the report as text (a Markdown table) and as JSON.
+pub struct Analysis {
+    pub text: String,
+    pub json: Value,
+}
+
+/// Runs the scenario on the model and writes the CSV and figures into `out`.
+pub fn analyse(
+    path: &Path,
+    scenario_file: Option<&Path>,
+    out: Option<&Path>,
+    json: bool,
+) -> Result<Analysis, Failure> {
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let usage = |message: String| Failure::Usage { message, json };
     let dynamics = crate::generated_model::for_file(&model).map_err(usage)?;
@@ -116,15 +138,7 @@ pub fn run(
         files,
         worst_residual,
     };
-    if json {
-        output(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&summary.to_json(&scenario)).unwrap_or_default()
-        ));
-    } else {
-        output(&summary.to_text(&model.name, &scenario));
-    }
-    Ok(())
+    Ok(Analysis { text: summary.to_text(&model.name, &scenario), json: summary.to_json(&scenario) })
 }
 
 struct Summary<'a> {

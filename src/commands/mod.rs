@@ -4,3 +4,4 @@ pub mod check;
 pub mod derive;
 pub mod eval;
 pub mod feasibility;
+pub mod reproduce;
