@@ -69,6 +69,9 @@ enum Command {
         /// Parameter values instead of the file's.
         #[arg(long, value_name = "NAME=VALUE,...")]
         params: Option<String>,
+        /// With --phase: the torques that keep the contacts feasible here, as G·u <= g.
+        #[arg(long)]
+        torque_limits: bool,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -121,17 +124,20 @@ fn main() -> ExitCode {
         Command::Feasibility { model, scenario, out, json } => {
             commands::feasibility::run(&model, scenario.as_deref(), out.as_deref(), json)
         }
-        Command::Eval { model, phase, q, qd, qdd, params, json } => commands::eval::run(
-            &model,
-            &commands::eval::Request {
-                phase: phase.as_deref(),
-                q: q.as_deref(),
-                qd: qd.as_deref(),
-                qdd: qdd.as_deref(),
-                params: params.as_deref(),
-                json,
-            },
-        ),
+        Command::Eval { model, phase, q, qd, qdd, params, torque_limits, json } => {
+            commands::eval::run(
+                &model,
+                &commands::eval::Request {
+                    phase: phase.as_deref(),
+                    q: q.as_deref(),
+                    qd: qd.as_deref(),
+                    qdd: qdd.as_deref(),
+                    params: params.as_deref(),
+                    torque_limits,
+                    json,
+                },
+            )
+        }
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

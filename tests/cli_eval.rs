@@ -72,3 +72,35 @@ fn derive_prints_the_generated_module() {
     );
     assert!(text.contains("pub fn mass_matrix("));
 }
+
+#[test]
+fn torque_limits_upright_at_rest_bound_the_ankle_torque_by_the_foot() {
+    // Upright and at rest with the foot held, the friction moment is the ankle torque
+    // (M_TP = M1) and N is the weight whatever the torques: |M1| <= a·N = 0.1·56·9.81.
+    let output = exo(&[
+        "eval",
+        "model-spec/models/garcia2023_exoskeleton.yaml",
+        "--phase",
+        "stance",
+        "--q",
+        "phi1=pi/2,phi2=pi/2,phi3=pi/2",
+        "--torque-limits",
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let limits = json(&output)["torque_limits"].as_array().expect("limits").clone();
+    let find = |condition: &str| {
+        limits
+            .iter()
+            .find(|l| l["condition"] == condition)
+            .unwrap_or_else(|| panic!("no `{condition}`"))
+            .clone()
+    };
+    let tipping = find("floor: M <= a*N");
+    assert!((tipping["bound"].as_f64().unwrap() - 0.1 * 56.0 * 9.81).abs() < 1e-9);
+    assert!((tipping["coefficients"]["M1"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert!(tipping["coefficients"]["M2"].as_f64().unwrap().abs() < 1e-12);
+    let lift_off = find("floor: N >= 0");
+    assert!((lift_off["bound"].as_f64().unwrap() - 56.0 * 9.81).abs() < 1e-9);
+    assert_eq!(limits.len(), 5);
+}

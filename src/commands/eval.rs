@@ -19,6 +19,8 @@ pub struct Request<'a> {
     pub qd: Option<&'a str>,
     pub qdd: Option<&'a str>,
     pub params: Option<&'a str>,
+    /// Also print the torques that keep the phase's contacts feasible, as G·u ≤ g.
+    pub torque_limits: bool,
     pub json: bool,
 }
 
@@ -46,7 +48,13 @@ pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {
             dynamics.set_parameter(&a.name, a.value).map_err(|e| usage(e.to_string()))?;
         }
     }
-    let evaluation = evaluate(dynamics.as_ref(), request.phase, &q, &qd, &qdd).map_err(usage)?;
+    let mut evaluation =
+        evaluate(dynamics.as_ref(), request.phase, &q, &qd, &qdd).map_err(usage)?;
+    if request.torque_limits {
+        let phase = request.phase.ok_or_else(|| usage("--torque-limits needs --phase".into()))?;
+        evaluation.limits =
+            torque_limits(dynamics.as_ref(), &model, phase, &q, &qd).map_err(usage)?;
+    }
     if json {
         output(&format!(
             "{}\n",
@@ -68,6 +76,8 @@ struct Evaluation {
     kinetic_energy: f64,
     potential_energy: f64,
     phase: Option<PhaseEvaluation>,
+    /// Rows of G·u ≤ g: (contact and condition, coefficient per actuator, bound).
+    limits: Vec<(String, Vec<f64>, f64)>,
 }
 
 struct PhaseEvaluation {
@@ -101,6 +111,7 @@ fn evaluate(
         kinetic_energy: d.kinetic_energy(q, qd).map_err(text)?,
         potential_energy: d.potential_energy(q).map_err(text)?,
         phase,
+        limits: Vec::new(),
     };
     let finite = evaluation.mass_matrix.iter().chain(evaluation.bias.iter()).all(|v| v.is_finite());
     if !finite {
@@ -135,6 +146,72 @@ fn evaluate_phase(
     })
 }
 
+/// The torques for which every contact of the phase stays feasible at (q, q̇): its reactions
+/// depend on the torques affinely (the phase's system with the torques as inputs), so
+/// N ≥ 0, |F| ≤ f·N and |M| ≤ a·N are linear inequalities G·u ≤ g. The friction coefficient
+/// and half-length are the contact's, with the current parameter values.
+fn torque_limits(
+    d: &dyn Dynamics,
+    model: &model_spec::Model,
+    phase: &str,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<Vec<(String, Vec<f64>, f64)>, String> {
+    use runtime::linear_response::{AffineResponse, ContactRows, contact_limits};
+    let info = d
+        .phases()
+        .into_iter()
+        .find(|p| p.name == phase)
+        .ok_or_else(|| format!("--phase: no phase `{phase}`"))?;
+    let (a, b) = d.mixed_system(phase, q, qd).map_err(|e| e.to_string())?;
+    let (n, actuators) = (q.len(), d.actuators().len());
+    let inputs: Vec<usize> = (n..n + actuators).collect();
+    let response =
+        AffineResponse::new(&a, &b, &inputs).map_err(|e| format!("--torque-limits: {e}"))?;
+    let value = |expr: &model_spec::expr::Expr| expr.eval(&|name| d.parameter(name)).ok();
+    let mut rows = Vec::new();
+    for contact in &model.contacts {
+        let column =
+            |name: &str| info.reactions.iter().position(|r| *r == name).map(|i| n + actuators + i);
+        let (Some(tangential), Some(normal)) =
+            (column(&contact.tangential), column(&contact.normal))
+        else {
+            continue;
+        };
+        let (moment, half_length) = match &contact.kind {
+            model_spec::model::ContactKind::Flat { moment, half_length } => {
+                (column(moment), value(half_length))
+            }
+            model_spec::model::ContactKind::Point => (None, None),
+        };
+        let row = |c: usize| response.row_of(c).ok_or("a reaction column is an input".to_string());
+        let contact_rows = ContactRows {
+            tangential: row(tangential)?,
+            normal: row(normal)?,
+            moment: moment.map(row).transpose()?,
+        };
+        let friction = contact.friction.as_ref().and_then(value);
+        let limits = contact_limits(
+            &response,
+            contact_rows,
+            friction.unwrap_or(0.0),
+            half_length.unwrap_or(0.0),
+        );
+        for (i, name) in limits.names.iter().enumerate() {
+            // Without a friction coefficient only the normal force is bounded.
+            if friction.is_none() && name.contains('F') {
+                continue;
+            }
+            rows.push((
+                format!("{}: {name}", contact.name),
+                limits.matrix.row(i).iter().copied().collect(),
+                limits.bound[i],
+            ));
+        }
+    }
+    Ok(rows)
+}
+
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
     (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect()
 }
@@ -162,6 +239,22 @@ impl Evaluation {
             map.insert("torques".into(), Value::Object(named(&phase.torques)));
             map.insert("closed_form".into(), json!(phase.closed_form));
             map.insert("residual".into(), json!(phase.residual));
+        }
+        if let (false, Value::Object(map)) = (self.limits.is_empty(), &mut object) {
+            let limits: Vec<Value> = self
+                .limits
+                .iter()
+                .map(|(condition, g, bound)| {
+                    let coefficients: Map<String, Value> = d
+                        .actuators()
+                        .iter()
+                        .zip(g)
+                        .map(|(a, v)| (a.to_string(), json!(v)))
+                        .collect();
+                    json!({"condition": condition, "coefficients": coefficients, "bound": bound})
+                })
+                .collect();
+            map.insert("torque_limits".into(), Value::Array(limits));
         }
         object
     }
@@ -206,6 +299,14 @@ impl Evaluation {
                     "  residual {:.3e} (large: the accelerations break the constraints or need forces no actuator gives)",
                     phase.residual
                 );
+            }
+        }
+        if !self.limits.is_empty() {
+            let _ = writeln!(out, "\ntorques keeping the contacts feasible (G·u <= g):");
+            for (condition, g, bound) in &self.limits {
+                let terms: Vec<String> =
+                    d.actuators().iter().zip(g).map(|(a, v)| format!("{v:+.5}*{a}")).collect();
+                let _ = writeln!(out, "  {condition:<16} {} <= {bound:.5}", terms.join(" "));
             }
         }
         out
