@@ -36,7 +36,22 @@ pub fn loads(
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<Loads, InverseDynamicsError> {
-    let closed = d.phases().iter().any(|p| p.name == phase && p.closed_form);
+    loads_with(d, phase, has_closed_form(d, phase), q, qd, qdd)
+}
+
+fn has_closed_form(d: &dyn Dynamics, phase: &str) -> bool {
+    d.phases().iter().any(|p| p.name == phase && p.closed_form)
+}
+
+/// [`loads`] with the phase's kind already known (looked up once per motion, not per instant).
+fn loads_with(
+    d: &dyn Dynamics,
+    phase: &str,
+    closed: bool,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Result<Loads, InverseDynamicsError> {
     let result = if closed {
         let (reactions, torques) = d.closed_form(phase, q, qd, qdd)?;
         Loads {
@@ -80,15 +95,17 @@ pub fn along_motion(
     steps: usize,
 ) -> Result<Vec<Instant>, InverseDynamicsError> {
     let mut instants = Vec::with_capacity(steps + 1);
+    let closed = has_closed_form(d, phase);
     for k in 0..=steps {
         let t = duration * k as f64 / steps.max(1) as f64;
         let state = motion.at(t);
-        let loads = loads(d, phase, &state.q, &state.qd, &state.qdd).map_err(|e| match e {
-            InverseDynamicsError::Unsolvable { reason, .. } => {
-                InverseDynamicsError::Unsolvable { t, reason }
-            }
-            other => other,
-        })?;
+        let loads =
+            loads_with(d, phase, closed, &state.q, &state.qd, &state.qdd).map_err(|e| match e {
+                InverseDynamicsError::Unsolvable { reason, .. } => {
+                    InverseDynamicsError::Unsolvable { t, reason }
+                }
+                other => other,
+            })?;
         if !loads.torques.iter().chain(&loads.reactions).all(|v| v.is_finite()) {
             return Err(InverseDynamicsError::NotFinite { t });
         }

@@ -1,0 +1,56 @@
+//! Paper A's whole scenario (20 s at 1 ms: 20,001 instants of inverse dynamics through the
+//! generated closed form, then the conditions (8)), the way `exo feasibility` runs it.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use runtime::dynamics::Dynamics;
+use runtime::feasibility::{ContactSample, assess};
+use runtime::inverse_dynamics::along_motion;
+use runtime::motion::{Law, ProgrammeMotion};
+use std::hint::black_box;
+
+fn paper_a_motion() -> ProgrammeMotion {
+    let approach = |from: f64| Law::ExponentialApproach {
+        start: from.to_radians(),
+        target: 90f64.to_radians(),
+        rate: 0.5,
+    };
+    ProgrammeMotion {
+        laws: vec![
+            Law::Held(0.0),
+            Law::Held(0.0),
+            Law::Held(0.0),
+            approach(82.0),
+            approach(80.0),
+            approach(78.0),
+        ],
+    }
+}
+
+fn benchmarks(c: &mut Criterion) {
+    let model = generated::garcia2023_exoskeleton::Model::default();
+    let motion = paper_a_motion();
+    c.bench_function("paper A scenario: 20 s at 1 ms, inverse dynamics + conditions (8)", |b| {
+        b.iter(|| {
+            let instants =
+                along_motion(&model as &dyn Dynamics, "stance", black_box(&motion), 20.0, 20_000)
+                    .expect("runs");
+            let samples: Vec<ContactSample> = instants
+                .iter()
+                .map(|i| ContactSample {
+                    t: i.t,
+                    tangential: i.loads.reactions[0],
+                    normal: i.loads.reactions[1],
+                    moment: Some(i.loads.reactions[2]),
+                })
+                .collect();
+            assess(&samples, Some(0.5), Some(0.1)).expect("assesses")
+        })
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20);
+    targets = benchmarks
+}
+criterion_main!(benches);
