@@ -31,16 +31,18 @@ fn benchmarks(c: &mut Criterion) {
     let motion = paper_a_motion();
     c.bench_function("paper A scenario: 20 s at 1 ms, inverse dynamics + conditions (8)", |b| {
         b.iter(|| {
-            let instants =
+            let trajectory =
                 along_motion(&model as &dyn Dynamics, "stance", black_box(&motion), 20.0, 20_000)
                     .expect("runs");
-            let samples: Vec<ContactSample> = instants
-                .iter()
-                .map(|i| ContactSample {
-                    t: i.t,
-                    tangential: i.loads.reactions[0],
-                    normal: i.loads.reactions[1],
-                    moment: Some(i.loads.reactions[2]),
+            let samples: Vec<ContactSample> = (0..trajectory.len())
+                .map(|k| {
+                    let r = trajectory.reactions(k);
+                    ContactSample {
+                        t: trajectory.times[k],
+                        tangential: r[0],
+                        normal: r[1],
+                        moment: Some(r[2]),
+                    }
                 })
                 .collect();
             assess(&samples, Some(0.5), Some(0.1)).expect("assesses")

@@ -122,6 +122,26 @@ macro_rules! model_dynamics {
                     _ => Err(no_closed_form(phase)),
                 }
             }
+            fn closed_form_into(&self, phase: &str, q: &[f64], qd: &[f64], qdd: &[f64], reactions: &mut [f64], torques: &mut [f64]) -> Result<(), $crate::runtime::dynamics::DynamicsError> {
+                let q = $crate::runtime::dynamics::fixed::<N>(NAME, "q", q)?;
+                let qd = $crate::runtime::dynamics::fixed::<N>(NAME, "qd", qd)?;
+                let qdd = $crate::runtime::dynamics::fixed::<N>(NAME, "qdd", qdd)?;
+                // A model without closed-form phases reads none of them.
+                let _ = (q, qd, qdd, &reactions, &torques);
+                match phase {
+                    $($closed_name => {
+                        let r = $closed::reactions(&self.params, q, qd, qdd);
+                        let u = $closed::torques(&self.params, q, qd, qdd);
+                        let (Some(r_out), Some(u_out)) = (reactions.get_mut(..r.len()), torques.get_mut(..u.len())) else {
+                            return Err($crate::runtime::dynamics::DynamicsError::WrongLength { model: NAME, what: "the output slices", expected: r.len() + u.len(), found: reactions.len() + torques.len() });
+                        };
+                        r_out.copy_from_slice(&r);
+                        u_out.copy_from_slice(&u);
+                        Ok(())
+                    })*
+                    _ => Err(no_closed_form(phase)),
+                }
+            }
         }
 
         const PHASE_NAMES: &[&str] = &[$($phase_name),*];

@@ -75,6 +75,17 @@ pub trait Dynamics: Send + Sync {
         qd: &[f64],
         qdd: &[f64],
     ) -> Result<(DVector<f64>, DVector<f64>), DynamicsError>;
+    /// [`Dynamics::closed_form`] into caller-owned slices (no allocation: the hot loop of a
+    /// motion study).
+    fn closed_form_into(
+        &self,
+        phase: &str,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        reactions: &mut [f64],
+        torques: &mut [f64],
+    ) -> Result<(), DynamicsError>;
 }
 
 /// A slice as a fixed-size array, or the error that names what was wrong.

@@ -4,7 +4,7 @@
 //! be produced); and the same along a programme motion.
 
 use crate::dynamics::{Dynamics, DynamicsError};
-use crate::motion::{MotionState, ProgrammeMotion};
+use crate::motion::ProgrammeMotion;
 use nalgebra::DVector;
 use thiserror::Error;
 
@@ -78,38 +78,111 @@ fn loads_with(
     Ok(result)
 }
 
-/// The state and loads at one instant of a motion.
+/// A motion with its loads, instant by instant, stored as flat arrays (one allocation per
+/// quantity rather than per instant).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Instant {
-    pub t: f64,
-    pub state: MotionState,
-    pub loads: Loads,
+pub struct Trajectory {
+    pub times: Vec<f64>,
+    coordinates: usize,
+    actuators: usize,
+    reaction_count: usize,
+    positions: Vec<f64>,
+    rates: Vec<f64>,
+    accelerations: Vec<f64>,
+    torque_values: Vec<f64>,
+    reaction_values: Vec<f64>,
+    residuals: Vec<f64>,
 }
 
-/// Inverse dynamics at `steps + 1` instants from 0 to `duration`.
+impl Trajectory {
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+    pub fn q(&self, k: usize) -> &[f64] {
+        &self.positions[k * self.coordinates..(k + 1) * self.coordinates]
+    }
+    pub fn qd(&self, k: usize) -> &[f64] {
+        &self.rates[k * self.coordinates..(k + 1) * self.coordinates]
+    }
+    pub fn qdd(&self, k: usize) -> &[f64] {
+        &self.accelerations[k * self.coordinates..(k + 1) * self.coordinates]
+    }
+    pub fn torques(&self, k: usize) -> &[f64] {
+        &self.torque_values[k * self.actuators..(k + 1) * self.actuators]
+    }
+    pub fn reactions(&self, k: usize) -> &[f64] {
+        &self.reaction_values[k * self.reaction_count..(k + 1) * self.reaction_count]
+    }
+    /// The largest least-squares residual along the motion (0 in closed form).
+    pub fn worst_residual(&self) -> f64 {
+        self.residuals.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// Inverse dynamics at `steps + 1` instants from 0 to `duration`. A phase with closed-form
+/// reactions runs without allocating per instant.
 pub fn along_motion(
     d: &dyn Dynamics,
     phase: &str,
     motion: &ProgrammeMotion,
     duration: f64,
     steps: usize,
-) -> Result<Vec<Instant>, InverseDynamicsError> {
-    let mut instants = Vec::with_capacity(steps + 1);
-    let closed = has_closed_form(d, phase);
-    for k in 0..=steps {
+) -> Result<Trajectory, InverseDynamicsError> {
+    let info = d.phases().into_iter().find(|p| p.name == phase);
+    let closed = info.as_ref().is_some_and(|p| p.closed_form);
+    let (n, actuators) = (motion.laws.len(), d.actuators().len());
+    let reaction_count = info.as_ref().map_or(0, |p| p.reactions.len());
+    let count = steps + 1;
+    let mut trajectory = Trajectory {
+        times: Vec::with_capacity(count),
+        coordinates: n,
+        actuators,
+        reaction_count,
+        positions: vec![0.0; n * count],
+        rates: vec![0.0; n * count],
+        accelerations: vec![0.0; n * count],
+        torque_values: vec![0.0; actuators * count],
+        reaction_values: vec![0.0; reaction_count * count],
+        residuals: vec![0.0; count],
+    };
+    for k in 0..count {
         let t = duration * k as f64 / steps.max(1) as f64;
-        let state = motion.at(t);
-        let loads =
-            loads_with(d, phase, closed, &state.q, &state.qd, &state.qdd).map_err(|e| match e {
+        trajectory.times.push(t);
+        let span = k * n..(k + 1) * n;
+        motion.at_into(
+            t,
+            &mut trajectory.positions[span.clone()],
+            &mut trajectory.rates[span.clone()],
+            &mut trajectory.accelerations[span.clone()],
+        );
+        let (q, qd, qdd) = (
+            &trajectory.positions[span.clone()],
+            &trajectory.rates[span.clone()],
+            &trajectory.accelerations[span],
+        );
+        let torques = &mut trajectory.torque_values[k * actuators..(k + 1) * actuators];
+        let reactions =
+            &mut trajectory.reaction_values[k * reaction_count..(k + 1) * reaction_count];
+        if closed {
+            d.closed_form_into(phase, q, qd, qdd, reactions, torques)?;
+        } else {
+            let loads = loads_with(d, phase, false, q, qd, qdd).map_err(|e| match e {
                 InverseDynamicsError::Unsolvable { reason, .. } => {
                     InverseDynamicsError::Unsolvable { t, reason }
                 }
                 other => other,
             })?;
-        if !loads.torques.iter().chain(&loads.reactions).all(|v| v.is_finite()) {
+            torques.copy_from_slice(&loads.torques[..actuators.min(loads.torques.len())]);
+            reactions
+                .copy_from_slice(&loads.reactions[..reaction_count.min(loads.reactions.len())]);
+            trajectory.residuals[k] = loads.residual;
+        }
+        if !trajectory.torques(k).iter().chain(trajectory.reactions(k)).all(|v| v.is_finite()) {
             return Err(InverseDynamicsError::NotFinite { t });
         }
-        instants.push(Instant { t, state, loads });
     }
-    Ok(instants)
+    Ok(trajectory)
 }

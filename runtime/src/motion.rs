@@ -41,15 +41,18 @@ pub struct ProgrammeMotion {
 
 impl ProgrammeMotion {
     pub fn at(&self, t: f64) -> MotionState {
-        let mut state =
-            MotionState { q: Vec::with_capacity(self.laws.len()), qd: Vec::new(), qdd: Vec::new() };
-        for law in &self.laws {
-            let (q, qd, qdd) = law.at(t);
-            state.q.push(q);
-            state.qd.push(qd);
-            state.qdd.push(qdd);
-        }
+        let n = self.laws.len();
+        let mut state = MotionState { q: vec![0.0; n], qd: vec![0.0; n], qdd: vec![0.0; n] };
+        self.at_into(t, &mut state.q, &mut state.qd, &mut state.qdd);
         state
+    }
+
+    /// [`ProgrammeMotion::at`] into caller-owned slices (as many as there are laws).
+    pub fn at_into(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
+        let n = self.laws.len().min(q.len()).min(qd.len()).min(qdd.len());
+        for (k, law) in self.laws.iter().enumerate().take(n) {
+            (q[k], qd[k], qdd[k]) = law.at(t);
+        }
     }
 }
 

@@ -10,7 +10,7 @@ use crate::scenario::{PAPER_A, Scenario, constant};
 use model_spec::model::ContactKind;
 use model_spec::{ParameterValues, load_file};
 use runtime::feasibility::{ContactSample, Feasibility, assess};
-use runtime::inverse_dynamics::{Instant, along_motion};
+use runtime::inverse_dynamics::{Trajectory, along_motion};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -103,16 +103,18 @@ pub fn analyse(
         (None, ContactKind::Point) => None,
     };
     let motion = scenario.motion(dynamics.coordinates()).map_err(usage)?;
-    let instants =
+    let trajectory =
         along_motion(dynamics.as_ref(), phase.name, &motion, scenario.duration_s, scenario.steps())
             .map_err(|e| usage(e.to_string()))?;
-    let samples: Vec<ContactSample> = instants
-        .iter()
-        .map(|i| ContactSample {
-            t: i.t,
-            normal: i.loads.reactions[normal],
-            tangential: i.loads.reactions[tangential],
-            moment: moment.map(|m| i.loads.reactions[m]),
+    let samples: Vec<ContactSample> = (0..trajectory.len())
+        .map(|k| {
+            let reactions = trajectory.reactions(k);
+            ContactSample {
+                t: trajectory.times[k],
+                normal: reactions[normal],
+                tangential: reactions[tangential],
+                moment: moment.map(|m| reactions[m]),
+            }
         })
         .collect();
     let report = assess(&samples, friction, half_length).map_err(|e| usage(e.to_string()))?;
@@ -124,16 +126,16 @@ pub fn analyse(
         dynamics.coordinates(),
         dynamics.actuators(),
         &scenario,
-        &instants,
+        &trajectory,
         &samples,
     )
     .map_err(usage)?;
-    let worst_residual = instants.iter().map(|i| i.loads.residual).fold(0.0, f64::max);
+    let worst_residual = trajectory.worst_residual();
     let summary = Summary {
         report,
         friction,
         half_length,
-        instants: &instants,
+        trajectory: &trajectory,
         actuators: dynamics.actuators(),
         files,
         worst_residual,
@@ -145,7 +147,7 @@ struct Summary<'a> {
     report: Feasibility,
     friction: Option<f64>,
     half_length: Option<f64>,
-    instants: &'a [Instant],
+    trajectory: &'a Trajectory,
     actuators: &'a [&'static str],
     files: Vec<PathBuf>,
     worst_residual: f64,
@@ -153,7 +155,7 @@ struct Summary<'a> {
 
 impl Summary<'_> {
     fn torques_at_start(&self) -> Vec<(&'static str, f64)> {
-        self.actuators.iter().copied().zip(self.instants[0].loads.torques.iter().copied()).collect()
+        self.actuators.iter().copied().zip(self.trajectory.torques(0).iter().copied()).collect()
     }
 
     fn to_json(&self, scenario: &Scenario) -> Value {
@@ -268,7 +270,7 @@ fn write_outputs(
     coordinates: &[&str],
     actuators: &[&str],
     scenario: &Scenario,
-    instants: &[Instant],
+    trajectory: &Trajectory,
     samples: &[ContactSample],
 ) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(folder)
@@ -287,10 +289,10 @@ fn write_outputs(
         let _ = write!(csv, ",{a}_nm");
     }
     csv.push('\n');
-    for (instant, sample) in instants.iter().zip(samples) {
-        let _ = write!(csv, "{}", instant.t);
+    for (k, sample) in samples.iter().enumerate() {
+        let _ = write!(csv, "{}", trajectory.times[k]);
         for &i in &moving {
-            let _ = write!(csv, ",{}", instant.state.q[i].to_degrees());
+            let _ = write!(csv, ",{}", trajectory.q(k)[i].to_degrees());
         }
         let moment = sample.moment.unwrap_or(f64::NAN);
         let _ = write!(
@@ -302,21 +304,21 @@ fn write_outputs(
             sample.tangential / sample.normal,
             moment / sample.normal
         );
-        for torque in &instant.loads.torques {
+        for torque in trajectory.torques(k) {
             let _ = write!(csv, ",{torque}");
         }
         csv.push('\n');
     }
     // Plots thin the 1 ms samples to about 2,000 points; the CSV has them all.
-    let stride = (instants.len() / 2000).max(1);
+    let stride = (trajectory.len() / 2000).max(1);
     let points = |f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
-        (0..instants.len()).step_by(stride).map(|k| (instants[k].t, f(k))).collect()
+        (0..trajectory.len()).step_by(stride).map(|k| (trajectory.times[k], f(k))).collect()
     };
     let angles: Vec<Series<'_>> = moving
         .iter()
         .map(|&i| Series {
             name: coordinates[i],
-            points: points(&|k| instants[k].state.q[i].to_degrees()),
+            points: points(&|k| trajectory.q(k)[i].to_degrees()),
         })
         .collect();
     let normal = vec![Series { name: "N", points: points(&|k| samples[k].normal) }];
