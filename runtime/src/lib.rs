@@ -9,6 +9,7 @@ pub mod integrate;
 pub mod inverse_dynamics;
 pub mod linear_response;
 pub mod motion;
+pub mod simulate;
 
 /// Re-exported so that generated code names the same nalgebra types.
 pub use nalgebra;
