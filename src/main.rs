@@ -76,6 +76,27 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The friction and foot length a motion needs, over a grid of approach rates and initial
+    /// deviations, in parallel; CSV and SVG into the output folder.
+    Sweep {
+        /// The model file (YAML).
+        model: PathBuf,
+        /// The scenario; paper A's by default for its model.
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Approach rates λ, FROM:TO:COUNT (1/s).
+        #[arg(long, default_value = "0.1:2:100")]
+        rates: String,
+        /// Scalings of the initial deviation from the target, FROM:TO:COUNT.
+        #[arg(long, default_value = "0.1:2:100")]
+        deviations: String,
+        /// Where to write (default out/sweep/<model>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// Reproduce the papers' headline results: tables and figures into a report.
     Reproduce {
         /// The output folder.
@@ -121,6 +142,14 @@ fn main() -> ExitCode {
             },
         ),
         Command::Reproduce { out } => commands::reproduce::run(&out),
+        Command::Sweep { model, scenario, rates, deviations, out, json } => commands::sweep::run(
+            &model,
+            scenario.as_deref(),
+            &rates,
+            &deviations,
+            out.as_deref(),
+            json,
+        ),
         Command::Feasibility { model, scenario, out, json } => {
             commands::feasibility::run(&model, scenario.as_deref(), out.as_deref(), json)
         }

@@ -94,6 +94,24 @@ impl Scenario {
         Ok(ProgrammeMotion { laws })
     }
 
+    /// The motion with every approach law's rate set to `rate` and its initial deviation from
+    /// the target scaled by `deviation` (1 keeps the scenario's start).
+    pub fn varied_motion(
+        &self,
+        coordinates: &[&str],
+        rate: f64,
+        deviation: f64,
+    ) -> Result<ProgrammeMotion, String> {
+        let mut motion = self.motion(coordinates)?;
+        for law in &mut motion.laws {
+            if let Law::ExponentialApproach { start, target, rate: law_rate } = law {
+                *start = *target - deviation * (*target - *start);
+                *law_rate = rate;
+            }
+        }
+        Ok(motion)
+    }
+
     pub fn steps(&self) -> usize {
         (self.duration_s / self.step_s).round().max(1.0) as usize
     }

@@ -106,3 +106,35 @@ fn reproduce_writes_the_report_with_paper_a_table_and_figures() {
     assert!(out.join("paper_a/fig3_ratios.svg").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn a_one_point_sweep_at_the_papers_rate_and_start_agrees_with_the_feasibility_run() {
+    let out = std::env::temp_dir().join(format!("exo-sweep-{}", std::process::id()));
+    let run = |args: &[&str]| -> Value {
+        let output = Command::new(env!("CARGO_BIN_EXE_exo"))
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("exo runs");
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        serde_json::from_slice(&output.stdout).expect("JSON")
+    };
+    let model = "model-spec/models/garcia2023_exoskeleton.yaml";
+    let sweep = run(&["sweep", model, "--rates", "0.5:0.5:1", "--deviations", "1:1:1", "--json"]);
+    let single = run(&["feasibility", model, "--json"]);
+    let point = &sweep["grid"][0];
+    for key in
+        ["required_friction_coefficient", "required_half_foot_length_m", "min_normal_force_n"]
+    {
+        assert_eq!(point[key].as_f64(), single[key].as_f64(), "{key}");
+    }
+    // A larger initial deviation needs a longer foot.
+    let wider = run(&["sweep", model, "--rates", "0.5:0.5:1", "--deviations", "2:2:1", "--json"]);
+    assert!(
+        wider["grid"][0]["required_half_foot_length_m"].as_f64()
+            > single["required_half_foot_length_m"].as_f64()
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -5,3 +5,4 @@ pub mod derive;
 pub mod eval;
 pub mod feasibility;
 pub mod reproduce;
+pub mod sweep;

@@ -1,0 +1,227 @@
+//! `exo sweep MODEL.yaml [--scenario FILE] [--rates FROM:TO:COUNT] [--deviations FROM:TO:COUNT]
+//! [--out DIR] [--json]`: the friction coefficient and half foot length a programme motion
+//! needs, over a grid of approach rates λ and scalings of the initial deviation (1 is the
+//! scenario's own start). Scenarios run in parallel (rayon) with a progress bar; the grid is
+//! written as CSV and drawn as SVG.
+
+use crate::plot::{Series, line_chart};
+use crate::report::{Failure, output};
+use crate::scenario::{PAPER_A, Scenario};
+use indicatif::{ProgressBar, ProgressStyle};
+use model_spec::load_file;
+use rayon::prelude::*;
+use runtime::feasibility::{ContactSample, assess};
+use runtime::inverse_dynamics::along_motion;
+use serde_json::json;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// `FROM:TO:COUNT` as evenly spaced values.
+fn grid(flag: &str, text: &str) -> Result<Vec<f64>, String> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let [from, to, count] = parts.as_slice() else {
+        return Err(format!("{flag}: `{text}` is not FROM:TO:COUNT"));
+    };
+    let value = |t: &str| crate::scenario::constant(t, flag);
+    let (from, to) = (value(from)?, value(to)?);
+    let count: usize = count
+        .trim()
+        .parse()
+        .map_err(|_| format!("{flag}: `{count}` is not a whole number of points"))?;
+    if count == 0 || count > 10_000 || !(from > 0.0 && to >= from) {
+        return Err(format!("{flag}: needs 0 < FROM <= TO and 1 to 10,000 points, got {text}"));
+    }
+    Ok((0..count)
+        .map(|k| if count == 1 { from } else { from + (to - from) * k as f64 / (count - 1) as f64 })
+        .collect())
+}
+
+/// One grid point's result.
+struct Point {
+    rate: f64,
+    deviation: f64,
+    friction: f64,
+    half_length: f64,
+    min_normal: f64,
+}
+
+pub fn run(
+    path: &Path,
+    scenario_file: Option<&Path>,
+    rates: &str,
+    deviations: &str,
+    out: Option<&Path>,
+    json: bool,
+) -> Result<(), Failure> {
+    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
+    let usage = |message: String| Failure::Usage { message, json };
+    let dynamics = crate::generated_model::for_file(&model).map_err(usage)?;
+    let scenario = match scenario_file {
+        Some(file) => {
+            let text = std::fs::read_to_string(file)
+                .map_err(|e| usage(format!("cannot read {}: {e}", file.display())))?;
+            Scenario::parse(&text, &file.display().to_string()).map_err(usage)?
+        }
+        None if model.name == "garcia2023_exoskeleton" => {
+            Scenario::parse(PAPER_A, "paper A's scenario").map_err(usage)?
+        }
+        None => {
+            return Err(usage(format!(
+                "model `{}` has no default scenario: give one with --scenario FILE",
+                model.name
+            )));
+        }
+    };
+    let (rates, deviations) =
+        (grid("--rates", rates).map_err(usage)?, grid("--deviations", deviations).map_err(usage)?);
+    let phase = dynamics
+        .phases()
+        .into_iter()
+        .find(|p| p.name == scenario.phase)
+        .ok_or_else(|| usage(format!("no phase `{}`", scenario.phase)))?;
+    let contact = model
+        .contacts
+        .iter()
+        .find(|c| c.name == scenario.contact)
+        .ok_or_else(|| usage(format!("no contact `{}`", scenario.contact)))?;
+    let row = |name: &str| phase.reactions.iter().position(|r| *r == name);
+    let (Some(tangential), Some(normal)) = (row(&contact.tangential), row(&contact.normal)) else {
+        return Err(usage(format!(
+            "contact `{}` is not active in phase `{}`",
+            contact.name, phase.name
+        )));
+    };
+    let moment = match &contact.kind {
+        model_spec::model::ContactKind::Flat { moment, .. } => row(moment),
+        model_spec::model::ContactKind::Point => None,
+    };
+    let cases: Vec<(f64, f64)> =
+        rates.iter().flat_map(|&r| deviations.iter().map(move |&s| (r, s))).collect();
+    let bar = ProgressBar::new(cases.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} scenarios, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let coordinates = dynamics.coordinates();
+    let points: Vec<Point> = cases
+        .par_iter()
+        .map(|&(rate, deviation)| {
+            let motion = scenario.varied_motion(coordinates, rate, deviation)?;
+            let trajectory = along_motion(
+                dynamics.as_ref(),
+                phase.name,
+                &motion,
+                scenario.duration_s,
+                scenario.steps(),
+            )
+            .map_err(|e| e.to_string())?;
+            let samples: Vec<ContactSample> = (0..trajectory.len())
+                .map(|k| {
+                    let r = trajectory.reactions(k);
+                    ContactSample {
+                        t: trajectory.times[k],
+                        normal: r[normal],
+                        tangential: r[tangential],
+                        moment: moment.map(|m| r[m]),
+                    }
+                })
+                .collect();
+            let report = assess(&samples, None, None)
+                .map_err(|e| format!("λ = {rate}, deviation × {deviation}: {e}"))?;
+            bar.inc(1);
+            Ok(Point {
+                rate,
+                deviation,
+                friction: report.required_friction.value,
+                half_length: report.required_half_length.map_or(f64::NAN, |a| a.value),
+                min_normal: report.min_normal_force.value,
+            })
+        })
+        .collect::<Result<_, String>>()
+        .map_err(usage)?;
+    bar.finish_and_clear();
+    let folder = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("out").join("sweep").join(&model.name));
+    let files = write(&folder, &points, &deviations).map_err(usage)?;
+    let worst = |f: fn(&Point) -> f64| points.iter().map(f).fold(f64::MIN, f64::max);
+    if json {
+        let grid: Vec<_> = points.iter().map(|p| json!({"rate": p.rate, "deviation": p.deviation, "required_friction_coefficient": p.friction, "required_half_foot_length_m": p.half_length, "min_normal_force_n": p.min_normal})).collect();
+        output(&format!("{}\n", json!({"scenarios": points.len(), "grid": grid, "files": files})));
+    } else {
+        output(&format!(
+            "{} scenarios ({} rates x {} deviation scales): required f up to {:.5}, required a up to {:.2} cm\nwrote {}\n",
+            points.len(),
+            rates.len(),
+            deviations.len(),
+            worst(|p| p.friction),
+            worst(|p| p.half_length) * 100.0,
+            files.join(", ")
+        ));
+    }
+    Ok(())
+}
+
+fn write(folder: &Path, points: &[Point], deviations: &[f64]) -> Result<Vec<String>, String> {
+    std::fs::create_dir_all(folder)
+        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+    let mut csv = String::from(
+        "rate_per_s,deviation_scale,required_friction,required_half_length_m,min_normal_force_n\n",
+    );
+    for p in points {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{}",
+            p.rate, p.deviation, p.friction, p.half_length, p.min_normal
+        );
+    }
+    // A line per deviation scale (at most six, evenly picked), against the rate.
+    let picks: Vec<f64> = if deviations.len() <= 6 {
+        deviations.to_vec()
+    } else {
+        (0..6).map(|k| deviations[k * (deviations.len() - 1) / 5]).collect()
+    };
+    let labels: Vec<String> = picks.iter().map(|s| format!("deviation × {s:.2}")).collect();
+    let series = |value: fn(&Point) -> f64| -> Vec<Series<'_>> {
+        picks
+            .iter()
+            .zip(&labels)
+            .map(|(s, label)| Series {
+                name: label,
+                points: points
+                    .iter()
+                    .filter(|p| p.deviation == *s)
+                    .map(|p| (p.rate, value(p)))
+                    .collect(),
+            })
+            .collect()
+    };
+    let files = [
+        ("sweep.csv", csv),
+        (
+            "required_half_length.svg",
+            line_chart(
+                "Required half foot length max |M|/N",
+                "approach rate λ, 1/s",
+                "a, m",
+                &series(|p| p.half_length),
+            ),
+        ),
+        (
+            "required_friction.svg",
+            line_chart(
+                "Required friction coefficient max |F|/N",
+                "approach rate λ, 1/s",
+                "f",
+                &series(|p| p.friction),
+            ),
+        ),
+    ];
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let path = folder.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(path.display().to_string());
+    }
+    Ok(written)
+}
