@@ -9,8 +9,10 @@ fn emitted(name: &str) -> String {
         .join(format!("{name}.yaml"));
     let model = model_spec::load_file(&path).expect("loads");
     let derivation = codegen::mechanics::derive(&model).expect("derives");
-    codegen::emit::emit_model(&model, &derivation, &model.source.path, &model.source.text)
-        .expect("emits")
+    // The path as the build script names it, relative to the workspace, so that the snapshot
+    // does not depend on where the checkout is.
+    let relative = format!("model-spec/models/{name}.yaml");
+    codegen::emit::emit_model(&model, &derivation, &relative, &model.source.text).expect("emits")
 }
 
 #[test]
