@@ -3,8 +3,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use runtime::dynamics::Dynamics;
-use runtime::feasibility::{ContactSample, assess};
-use runtime::inverse_dynamics::along_motion;
+use runtime::feasibility::{Assessor, ContactSample, assess};
+use runtime::inverse_dynamics::{Outputs, along_motion, for_each_instant};
 use runtime::motion::{Law, ProgrammeMotion};
 use std::hint::black_box;
 
@@ -29,25 +29,59 @@ fn paper_a_motion() -> ProgrammeMotion {
 fn benchmarks(c: &mut Criterion) {
     let model = generated::garcia2023_exoskeleton::Model::default();
     let motion = paper_a_motion();
-    c.bench_function("paper A scenario: 20 s at 1 ms, inverse dynamics + conditions (8)", |b| {
-        b.iter(|| {
-            let trajectory =
-                along_motion(&model as &dyn Dynamics, "stance", black_box(&motion), 20.0, 20_000)
-                    .expect("runs");
-            let samples: Vec<ContactSample> = (0..trajectory.len())
-                .map(|k| {
-                    let r = trajectory.reactions(k);
-                    ContactSample {
-                        t: trajectory.times[k],
-                        tangential: r[0],
-                        normal: r[1],
-                        moment: Some(r[2]),
-                    }
-                })
-                .collect();
-            assess(&samples, Some(0.5), Some(0.1)).expect("assesses")
-        })
-    });
+    c.bench_function(
+        "paper A scenario, streamed: 20 s at 1 ms, inverse dynamics + conditions (8)",
+        |b| {
+            b.iter(|| {
+                let mut assessor = Assessor::new(Some(0.5), Some(0.1));
+                for_each_instant(
+                    &model as &dyn Dynamics,
+                    "stance",
+                    black_box(&motion),
+                    20.0,
+                    20_000,
+                    Outputs::ReactionsAndTorques,
+                    |t, _, _, r| {
+                        let _ = assessor.push(&ContactSample {
+                            t,
+                            tangential: r[0],
+                            normal: r[1],
+                            moment: Some(r[2]),
+                        });
+                    },
+                )
+                .expect("runs");
+                assessor.finish().expect("assesses")
+            })
+        },
+    );
+    c.bench_function(
+        "paper A scenario, stored: 20 s at 1 ms, inverse dynamics + conditions (8)",
+        |b| {
+            b.iter(|| {
+                let trajectory = along_motion(
+                    &model as &dyn Dynamics,
+                    "stance",
+                    black_box(&motion),
+                    20.0,
+                    20_000,
+                )
+                .expect("runs");
+                let samples: Vec<ContactSample> = (0..trajectory.len())
+                    .map(|k| {
+                        let r = trajectory.reactions(k);
+                        ContactSample {
+                            t: trajectory.times[k],
+                            tangential: r[0],
+                            normal: r[1],
+                            moment: Some(r[2]),
+                        }
+                    })
+                    .collect();
+                assess(&samples, Some(0.5), Some(0.1)).expect("assesses")
+            })
+        },
+    );
 }
 
 criterion_group! {

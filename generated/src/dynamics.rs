@@ -131,12 +131,18 @@ macro_rules! model_dynamics {
                 match phase {
                     $($closed_name => {
                         let r = $closed::reactions(&self.params, q, qd, qdd);
-                        let u = $closed::torques(&self.params, q, qd, qdd);
-                        let (Some(r_out), Some(u_out)) = (reactions.get_mut(..r.len()), torques.get_mut(..u.len())) else {
-                            return Err($crate::runtime::dynamics::DynamicsError::WrongLength { model: NAME, what: "the output slices", expected: r.len() + u.len(), found: reactions.len() + torques.len() });
+                        let Some(r_out) = reactions.get_mut(..r.len()) else {
+                            return Err($crate::runtime::dynamics::DynamicsError::WrongLength { model: NAME, what: "the reaction slice", expected: r.len(), found: reactions.len() });
                         };
                         r_out.copy_from_slice(&r);
-                        u_out.copy_from_slice(&u);
+                        // An empty torque slice asks for the reactions only.
+                        if !torques.is_empty() {
+                            let u = $closed::torques(&self.params, q, qd, qdd);
+                            let Some(u_out) = torques.get_mut(..u.len()) else {
+                                return Err($crate::runtime::dynamics::DynamicsError::WrongLength { model: NAME, what: "the torque slice", expected: u.len(), found: torques.len() });
+                            };
+                            u_out.copy_from_slice(&u);
+                        }
                         Ok(())
                     })*
                     _ => Err(no_closed_form(phase)),

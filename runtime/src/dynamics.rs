@@ -76,7 +76,7 @@ pub trait Dynamics: Send + Sync {
         qdd: &[f64],
     ) -> Result<(DVector<f64>, DVector<f64>), DynamicsError>;
     /// [`Dynamics::closed_form`] into caller-owned slices (no allocation: the hot loop of a
-    /// motion study).
+    /// motion study). An empty `torques` asks for the reactions only.
     fn closed_form_into(
         &self,
         phase: &str,

@@ -57,12 +57,27 @@ pub fn assess(
     friction: Option<f64>,
     half_length: Option<f64>,
 ) -> Result<Feasibility, FeasibilityError> {
-    let first = samples.first().ok_or(FeasibilityError::Empty)?;
-    let mut min_normal = AtInstant { value: first.normal, t: first.t };
-    let mut required_friction = AtInstant { value: 0.0, t: first.t };
-    let mut required_half_length: Option<AtInstant> = None;
-    let mut first_violation = None;
-    for s in samples {
+    let mut assessor = Assessor::new(friction, half_length);
+    for sample in samples {
+        assessor.push(sample)?;
+    }
+    assessor.finish()
+}
+
+/// [`assess`] one sample at a time, for motions too long (or too many) to store.
+#[derive(Debug, Clone)]
+pub struct Assessor {
+    friction: Option<f64>,
+    half_length: Option<f64>,
+    report: Option<Feasibility>,
+}
+
+impl Assessor {
+    pub fn new(friction: Option<f64>, half_length: Option<f64>) -> Assessor {
+        Assessor { friction, half_length, report: None }
+    }
+
+    pub fn push(&mut self, s: &ContactSample) -> Result<(), FeasibilityError> {
         let finite =
             s.normal.is_finite() && s.tangential.is_finite() && s.moment.is_none_or(f64::is_finite);
         if !finite {
@@ -71,33 +86,41 @@ pub fn assess(
         if s.normal <= 0.0 {
             return Err(FeasibilityError::LiftOff { t: s.t, normal: s.normal });
         }
-        if s.normal < min_normal.value {
-            min_normal = AtInstant { value: s.normal, t: s.t };
+        let report = self.report.get_or_insert(Feasibility {
+            min_normal_force: AtInstant { value: s.normal, t: s.t },
+            required_friction: AtInstant { value: 0.0, t: s.t },
+            required_half_length: None,
+            first_violation: None,
+        });
+        if s.normal < report.min_normal_force.value {
+            report.min_normal_force = AtInstant { value: s.normal, t: s.t };
         }
         let friction_ratio = s.tangential.abs() / s.normal;
-        if friction_ratio > required_friction.value {
-            required_friction = AtInstant { value: friction_ratio, t: s.t };
+        if friction_ratio > report.required_friction.value {
+            report.required_friction = AtInstant { value: friction_ratio, t: s.t };
         }
         if let Some(moment) = s.moment {
             let length_ratio = moment.abs() / s.normal;
-            if required_half_length.is_none_or(|r| length_ratio > r.value) {
-                required_half_length = Some(AtInstant { value: length_ratio, t: s.t });
+            if report.required_half_length.is_none_or(|r| length_ratio > r.value) {
+                report.required_half_length = Some(AtInstant { value: length_ratio, t: s.t });
             }
-            if first_violation.is_none() && half_length.is_some_and(|a| length_ratio > a) {
-                first_violation =
+            if report.first_violation.is_none()
+                && self.half_length.is_some_and(|a| length_ratio > a)
+            {
+                report.first_violation =
                     Some(Violation { t: s.t, condition: "|M| <= a*N (the foot tips)" });
             }
         }
-        if first_violation.is_none() && friction.is_some_and(|f| friction_ratio > f) {
-            first_violation = Some(Violation { t: s.t, condition: "|F| <= f*N (the foot slips)" });
+        if report.first_violation.is_none() && self.friction.is_some_and(|f| friction_ratio > f) {
+            report.first_violation =
+                Some(Violation { t: s.t, condition: "|F| <= f*N (the foot slips)" });
         }
+        Ok(())
     }
-    Ok(Feasibility {
-        min_normal_force: min_normal,
-        required_friction,
-        required_half_length,
-        first_violation,
-    })
+
+    pub fn finish(self) -> Result<Feasibility, FeasibilityError> {
+        self.report.ok_or(FeasibilityError::Empty)
+    }
 }
 
 #[cfg(test)]

@@ -122,6 +122,58 @@ impl Trajectory {
     }
 }
 
+/// What [`for_each_instant`] computes besides the reactions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outputs {
+    ReactionsAndTorques,
+    /// Skips the torques where the closed form allows (a sweep needs only the reactions).
+    ReactionsOnly,
+}
+
+/// Calls `visit(t, q, torques, reactions)` at `steps + 1` instants from 0 to `duration`, with
+/// buffers reused from one instant to the next: nothing is stored, nothing allocated per
+/// instant in closed form (the loop of a sweep over many motions). With
+/// [`Outputs::ReactionsOnly`] on a closed-form phase, `torques` is empty.
+pub fn for_each_instant(
+    d: &dyn Dynamics,
+    phase: &str,
+    motion: &ProgrammeMotion,
+    duration: f64,
+    steps: usize,
+    outputs: Outputs,
+    mut visit: impl FnMut(f64, &[f64], &[f64], &[f64]),
+) -> Result<(), InverseDynamicsError> {
+    let info = d.phases().into_iter().find(|p| p.name == phase);
+    let closed = info.as_ref().is_some_and(|p| p.closed_form);
+    let (n, actuators) = (motion.laws.len(), d.actuators().len());
+    let reaction_count = info.as_ref().map_or(0, |p| p.reactions.len());
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let torque_count = if closed && outputs == Outputs::ReactionsOnly { 0 } else { actuators };
+    let (mut torques, mut reactions) = (vec![0.0; torque_count], vec![0.0; reaction_count]);
+    for k in 0..=steps {
+        let t = duration * k as f64 / steps.max(1) as f64;
+        motion.at_into(t, &mut q, &mut qd, &mut qdd);
+        if closed {
+            d.closed_form_into(phase, &q, &qd, &qdd, &mut reactions, &mut torques)?;
+        } else {
+            let loads = loads_with(d, phase, false, &q, &qd, &qdd).map_err(|e| match e {
+                InverseDynamicsError::Unsolvable { reason, .. } => {
+                    InverseDynamicsError::Unsolvable { t, reason }
+                }
+                other => other,
+            })?;
+            torques.copy_from_slice(&loads.torques[..torque_count.min(loads.torques.len())]);
+            reactions
+                .copy_from_slice(&loads.reactions[..reaction_count.min(loads.reactions.len())]);
+        }
+        if !torques.iter().chain(&reactions).all(|v| v.is_finite()) {
+            return Err(InverseDynamicsError::NotFinite { t });
+        }
+        visit(t, &q, &torques, &reactions);
+    }
+    Ok(())
+}
+
 /// Inverse dynamics at `steps + 1` instants from 0 to `duration`. A phase with closed-form
 /// reactions runs without allocating per instant.
 pub fn along_motion(

@@ -10,8 +10,8 @@ use crate::scenario::{PAPER_A, Scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 use model_spec::load_file;
 use rayon::prelude::*;
-use runtime::feasibility::{ContactSample, assess};
-use runtime::inverse_dynamics::along_motion;
+use runtime::feasibility::{Assessor, ContactSample};
+use runtime::inverse_dynamics::{Outputs, for_each_instant};
 use serde_json::json;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -107,27 +107,37 @@ pub fn run(
         .par_iter()
         .map(|&(rate, deviation)| {
             let motion = scenario.varied_motion(coordinates, rate, deviation)?;
-            let trajectory = along_motion(
+            let mut assessor = Assessor::new(None, None);
+            let mut failure = None;
+            for_each_instant(
                 dynamics.as_ref(),
                 phase.name,
                 &motion,
                 scenario.duration_s,
                 scenario.steps(),
-            )
-            .map_err(|e| e.to_string())?;
-            let samples: Vec<ContactSample> = (0..trajectory.len())
-                .map(|k| {
-                    let r = trajectory.reactions(k);
-                    ContactSample {
-                        t: trajectory.times[k],
+                Outputs::ReactionsOnly,
+                |t, _, _, r| {
+                    let sample = ContactSample {
+                        t,
                         normal: r[normal],
                         tangential: r[tangential],
                         moment: moment.map(|m| r[m]),
+                    };
+                    if failure.is_none()
+                        && let Err(error) = assessor.push(&sample)
+                    {
+                        failure = Some(error);
                     }
-                })
-                .collect();
-            let report = assess(&samples, None, None)
-                .map_err(|e| format!("λ = {rate}, deviation × {deviation}: {e}"))?;
+                },
+            )
+            .map_err(|e| e.to_string())?;
+            let describe = |e: runtime::feasibility::FeasibilityError| {
+                format!("λ = {rate}, deviation × {deviation}: {e}")
+            };
+            if let Some(error) = failure {
+                return Err(describe(error));
+            }
+            let report = assessor.finish().map_err(describe)?;
             bar.inc(1);
             Ok(Point {
                 rate,
