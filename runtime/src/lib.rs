@@ -10,6 +10,7 @@ pub mod inverse_dynamics;
 pub mod linear_response;
 pub mod motion;
 pub mod simulate;
+pub mod sweep;
 
 /// Re-exported so that generated code names the same nalgebra types.
 pub use nalgebra;

@@ -1,7 +1,7 @@
 //! `exo sweep MODEL.yaml [--scenario FILE] [--rates FROM:TO:COUNT] [--deviations FROM:TO:COUNT]
 //! [--out DIR] [--json]`: the friction coefficient and half foot length a programme motion
 //! needs, over a grid of approach rates λ and scalings of the initial deviation (1 is the
-//! scenario's own start). Scenarios run in parallel (rayon) with a progress bar; the grid is
+//! scenario's own start). Scenarios run in parallel (`runtime::sweep`) with a progress bar; the grid is
 //! written as CSV and drawn as SVG.
 
 use crate::plot::{Series, line_chart};
@@ -9,9 +9,7 @@ use crate::report::{Failure, output};
 use crate::scenario::{PAPER_A, Scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 use model_spec::load_file;
-use rayon::prelude::*;
-use runtime::feasibility::{Assessor, ContactSample};
-use runtime::inverse_dynamics::{Outputs, for_each_instant};
+use runtime::sweep::{ContactColumns, Study, sweep};
 use serde_json::json;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -103,52 +101,29 @@ pub fn run(
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let coordinates = dynamics.coordinates();
+    let study = Study {
+        phase: phase.name,
+        duration: scenario.duration_s,
+        steps: scenario.steps(),
+        contact: ContactColumns { tangential, normal, moment },
+    };
+    let motion_of = |index: usize| {
+        let (rate, deviation) = cases[index];
+        scenario.varied_motion(coordinates, rate, deviation)
+    };
+    let results =
+        sweep(dynamics.as_ref(), &study, cases.len(), &motion_of, &|| bar.inc(1)).map_err(usage)?;
     let points: Vec<Point> = cases
-        .par_iter()
-        .map(|&(rate, deviation)| {
-            let motion = scenario.varied_motion(coordinates, rate, deviation)?;
-            let mut assessor = Assessor::new(None, None);
-            let mut failure = None;
-            for_each_instant(
-                dynamics.as_ref(),
-                phase.name,
-                &motion,
-                scenario.duration_s,
-                scenario.steps(),
-                Outputs::ReactionsOnly,
-                |t, _, _, r| {
-                    let sample = ContactSample {
-                        t,
-                        normal: r[normal],
-                        tangential: r[tangential],
-                        moment: moment.map(|m| r[m]),
-                    };
-                    if failure.is_none()
-                        && let Err(error) = assessor.push(&sample)
-                    {
-                        failure = Some(error);
-                    }
-                },
-            )
-            .map_err(|e| e.to_string())?;
-            let describe = |e: runtime::feasibility::FeasibilityError| {
-                format!("λ = {rate}, deviation × {deviation}: {e}")
-            };
-            if let Some(error) = failure {
-                return Err(describe(error));
-            }
-            let report = assessor.finish().map_err(describe)?;
-            bar.inc(1);
-            Ok(Point {
-                rate,
-                deviation,
-                friction: report.required_friction.value,
-                half_length: report.required_half_length.map_or(f64::NAN, |a| a.value),
-                min_normal: report.min_normal_force.value,
-            })
+        .iter()
+        .zip(results)
+        .map(|(&(rate, deviation), report)| Point {
+            rate,
+            deviation,
+            friction: report.required_friction.value,
+            half_length: report.required_half_length.map_or(f64::NAN, |a| a.value),
+            min_normal: report.min_normal_force.value,
         })
-        .collect::<Result<_, String>>()
-        .map_err(usage)?;
+        .collect();
     bar.finish_and_clear();
     let folder = out
         .map(Path::to_path_buf)
