@@ -123,3 +123,61 @@ pub fn constant(text: &str, what: &str) -> Result<f64, String> {
         format!("scenario: the value `{text}` for `{what}` is not a constant: {}", d.message)
     })
 }
+
+/// A scenario bound to a model: read from its file (or the model's default), with the phase
+/// it runs in and where its contact's reactions are among the phase's.
+pub struct Bound<'m> {
+    pub scenario: Scenario,
+    pub phase: runtime::dynamics::PhaseInfo,
+    pub contact: &'m model_spec::model::Contact,
+    pub columns: runtime::sweep::ContactColumns,
+}
+
+/// Reads the scenario (`file`, or the model's default) and checks it against the model.
+pub fn bind<'m>(
+    model: &'m model_spec::Model,
+    dynamics: &dyn runtime::dynamics::Dynamics,
+    file: Option<&std::path::Path>,
+) -> Result<Bound<'m>, String> {
+    let scenario = match file {
+        Some(file) => {
+            let text = std::fs::read_to_string(file)
+                .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+            Scenario::parse(&text, &file.display().to_string())?
+        }
+        None if model.name == "garcia2023_exoskeleton" => {
+            Scenario::parse(PAPER_A, "model-spec/scenarios/garcia2023_figs2_3.yaml")?
+        }
+        None => {
+            return Err(format!(
+                "model `{}` has no default scenario: give one with --scenario FILE (see model-spec/scenarios/)",
+                model.name
+            ));
+        }
+    };
+    if let Some(expected) = &scenario.model
+        && expected != &model.name
+    {
+        return Err(format!("the scenario is for model `{expected}`, not `{}`", model.name));
+    }
+    let phase =
+        dynamics.phases().into_iter().find(|p| p.name == scenario.phase).ok_or_else(|| {
+            format!("scenario: model `{}` has no phase `{}`", model.name, scenario.phase)
+        })?;
+    let contact = model.contacts.iter().find(|c| c.name == scenario.contact).ok_or_else(|| {
+        format!("scenario: model `{}` has no contact `{}`", model.name, scenario.contact)
+    })?;
+    let row = |name: &str| phase.reactions.iter().position(|r| *r == name);
+    let (Some(tangential), Some(normal)) = (row(&contact.tangential), row(&contact.normal)) else {
+        return Err(format!(
+            "scenario: contact `{}` is not active in phase `{}`",
+            contact.name, phase.name
+        ));
+    };
+    let moment = match &contact.kind {
+        model_spec::model::ContactKind::Flat { moment, .. } => row(moment),
+        model_spec::model::ContactKind::Point => None,
+    };
+    let columns = runtime::sweep::ContactColumns { tangential, normal, moment };
+    Ok(Bound { scenario, phase, contact, columns })
+}

@@ -1,21 +1,8 @@
 //! `exo check` as a user runs it: summaries, `--json` keys, and errors with exit code 1.
 
-use serde_json::Value;
-use std::process::{Command, Output};
+mod support;
 
-fn exo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_exo"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the exo binary runs")
-}
-
-fn json(output: &Output) -> Value {
-    serde_json::from_slice(&output.stdout)
-        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&output.stdout)))
-}
+use support::cli::{exo, json};
 
 #[test]
 fn check_json_has_the_public_keys() {

@@ -1,21 +1,8 @@
 //! `exo eval` and `exo derive --format rust` as a user runs them.
 
-use serde_json::Value;
-use std::process::{Command, Output};
+mod support;
 
-fn exo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_exo"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("exo runs")
-}
-
-fn json(output: &Output) -> Value {
-    serde_json::from_slice(&output.stdout)
-        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&output.stdout)))
-}
+use support::cli::{exo, json};
 
 #[test]
 fn eval_upright_at_rest_gives_the_weight_as_normal_force() {

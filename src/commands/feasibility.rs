@@ -6,7 +6,7 @@
 
 use crate::plot::{Series, line_chart};
 use crate::report::{Failure, output};
-use crate::scenario::{PAPER_A, Scenario, constant};
+use crate::scenario::{Scenario, constant};
 use model_spec::model::ContactKind;
 use model_spec::{ParameterValues, load_file};
 use runtime::feasibility::{ContactSample, Feasibility, assess};
@@ -46,46 +46,10 @@ pub fn analyse(
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let usage = |message: String| Failure::Usage { message, json };
     let dynamics = crate::generated_model::for_file(&model).map_err(usage)?;
-    let scenario = match scenario_file {
-        Some(file) => {
-            let text = std::fs::read_to_string(file)
-                .map_err(|e| usage(format!("cannot read {}: {e}", file.display())))?;
-            Scenario::parse(&text, &file.display().to_string()).map_err(usage)?
-        }
-        None if model.name == "garcia2023_exoskeleton" => {
-            Scenario::parse(PAPER_A, "model-spec/scenarios/garcia2023_figs2_3.yaml")
-                .map_err(usage)?
-        }
-        None => {
-            return Err(usage(format!(
-                "model `{}` has no default scenario: give one with --scenario FILE (see model-spec/scenarios/)",
-                model.name
-            )));
-        }
-    };
-    if let Some(expected) = &scenario.model
-        && expected != &model.name
-    {
-        return Err(usage(format!("the scenario is for model `{expected}`, not `{}`", model.name)));
-    }
-    let phase =
-        dynamics.phases().into_iter().find(|p| p.name == scenario.phase).ok_or_else(|| {
-            usage(format!("scenario: model `{}` has no phase `{}`", model.name, scenario.phase))
-        })?;
-    let contact = model.contacts.iter().find(|c| c.name == scenario.contact).ok_or_else(|| {
-        usage(format!("scenario: model `{}` has no contact `{}`", model.name, scenario.contact))
-    })?;
-    let row = |name: &str| phase.reactions.iter().position(|r| *r == name);
-    let (Some(tangential), Some(normal)) = (row(&contact.tangential), row(&contact.normal)) else {
-        return Err(usage(format!(
-            "scenario: contact `{}` is not active in phase `{}`",
-            contact.name, phase.name
-        )));
-    };
-    let moment = match &contact.kind {
-        ContactKind::Flat { moment, .. } => row(moment),
-        ContactKind::Point => None,
-    };
+    let bound = crate::scenario::bind(&model, dynamics.as_ref(), scenario_file).map_err(usage)?;
+    let (scenario, phase, contact) = (&bound.scenario, &bound.phase, bound.contact);
+    let (tangential, normal, moment) =
+        (bound.columns.tangential, bound.columns.normal, bound.columns.moment);
     // The friction coefficient and half-length to check: the scenario's, else the model's.
     let values = ParameterValues::new(&model, &[]).map_err(|errors| {
         usage(errors.iter().map(|d| d.message.clone()).collect::<Vec<_>>().join("; "))
@@ -125,7 +89,7 @@ pub fn analyse(
         &folder,
         dynamics.coordinates(),
         dynamics.actuators(),
-        &scenario,
+        scenario,
         &trajectory,
         &samples,
     )
@@ -140,7 +104,7 @@ pub fn analyse(
         files,
         worst_residual,
     };
-    Ok(Analysis { text: summary.to_text(&model.name, &scenario), json: summary.to_json(&scenario) })
+    Ok(Analysis { text: summary.to_text(&model.name, scenario), json: summary.to_json(scenario) })
 }
 
 struct Summary<'a> {

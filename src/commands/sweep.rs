@@ -6,10 +6,9 @@
 
 use crate::plot::{Series, line_chart};
 use crate::report::{Failure, output};
-use crate::scenario::{PAPER_A, Scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 use model_spec::load_file;
-use runtime::sweep::{ContactColumns, Study, sweep};
+use runtime::sweep::{Study, sweep};
 use serde_json::json;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -54,45 +53,10 @@ pub fn run(
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let usage = |message: String| Failure::Usage { message, json };
     let dynamics = crate::generated_model::for_file(&model).map_err(usage)?;
-    let scenario = match scenario_file {
-        Some(file) => {
-            let text = std::fs::read_to_string(file)
-                .map_err(|e| usage(format!("cannot read {}: {e}", file.display())))?;
-            Scenario::parse(&text, &file.display().to_string()).map_err(usage)?
-        }
-        None if model.name == "garcia2023_exoskeleton" => {
-            Scenario::parse(PAPER_A, "paper A's scenario").map_err(usage)?
-        }
-        None => {
-            return Err(usage(format!(
-                "model `{}` has no default scenario: give one with --scenario FILE",
-                model.name
-            )));
-        }
-    };
+    let bound = crate::scenario::bind(&model, dynamics.as_ref(), scenario_file).map_err(usage)?;
+    let (scenario, phase) = (&bound.scenario, &bound.phase);
     let (rates, deviations) =
         (grid("--rates", rates).map_err(usage)?, grid("--deviations", deviations).map_err(usage)?);
-    let phase = dynamics
-        .phases()
-        .into_iter()
-        .find(|p| p.name == scenario.phase)
-        .ok_or_else(|| usage(format!("no phase `{}`", scenario.phase)))?;
-    let contact = model
-        .contacts
-        .iter()
-        .find(|c| c.name == scenario.contact)
-        .ok_or_else(|| usage(format!("no contact `{}`", scenario.contact)))?;
-    let row = |name: &str| phase.reactions.iter().position(|r| *r == name);
-    let (Some(tangential), Some(normal)) = (row(&contact.tangential), row(&contact.normal)) else {
-        return Err(usage(format!(
-            "contact `{}` is not active in phase `{}`",
-            contact.name, phase.name
-        )));
-    };
-    let moment = match &contact.kind {
-        model_spec::model::ContactKind::Flat { moment, .. } => row(moment),
-        model_spec::model::ContactKind::Point => None,
-    };
     let cases: Vec<(f64, f64)> =
         rates.iter().flat_map(|&r| deviations.iter().map(move |&s| (r, s))).collect();
     let bar = ProgressBar::new(cases.len() as u64);
@@ -105,7 +69,7 @@ pub fn run(
         phase: phase.name,
         duration: scenario.duration_s,
         steps: scenario.steps(),
-        contact: ContactColumns { tangential, normal, moment },
+        contact: bound.columns,
     };
     let motion_of = |index: usize| {
         let (rate, deviation) = cases[index];

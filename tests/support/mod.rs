@@ -1,4 +1,5 @@
 //! Shared by the workspace tests: an independent numerical route to a model's dynamics.
 
+pub mod cli;
 pub mod recursive;
 pub mod reference;
