@@ -4,35 +4,19 @@
 //! generated closed form, then the conditions (8), streamed and stored (as `exo feasibility`
 //! runs it).
 
+#[path = "../tests/support/paper_a.rs"]
+mod paper_a;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use runtime::dynamics::Dynamics;
 use runtime::feasibility::{Assessor, ContactSample, assess};
 use runtime::inverse_dynamics::{Outputs, along_motion, for_each_instant};
-use runtime::motion::{Law, ProgrammeMotion};
 use runtime::sweep::{ContactColumns, Study, sweep};
 use std::hint::black_box;
 
-fn paper_a_motion() -> ProgrammeMotion {
-    let approach = |from: f64| Law::ExponentialApproach {
-        start: from.to_radians(),
-        target: 90f64.to_radians(),
-        rate: 0.5,
-    };
-    ProgrammeMotion {
-        laws: vec![
-            Law::Held(0.0),
-            Law::Held(0.0),
-            Law::Held(0.0),
-            approach(82.0),
-            approach(80.0),
-            approach(78.0),
-        ],
-    }
-}
-
 fn benchmarks(c: &mut Criterion) {
     let model = generated::garcia2023_exoskeleton::Model::default();
-    let motion = paper_a_motion();
+    let motion = paper_a::motion(0.5, 1.0);
     c.bench_function(
         "paper A scenario, streamed: 20 s at 1 ms, inverse dynamics + conditions (8)",
         |b| {
@@ -88,28 +72,6 @@ fn benchmarks(c: &mut Criterion) {
     );
 }
 
-/// Paper A's motion with approach rate `rate` and the initial deviation scaled by `scale`.
-fn varied(rate: f64, scale: f64) -> ProgrammeMotion {
-    let approach = |from: f64| {
-        let target = 90f64.to_radians();
-        Law::ExponentialApproach {
-            start: target - scale * (target - from.to_radians()),
-            target,
-            rate,
-        }
-    };
-    ProgrammeMotion {
-        laws: vec![
-            Law::Held(0.0),
-            Law::Held(0.0),
-            Law::Held(0.0),
-            approach(82.0),
-            approach(80.0),
-            approach(78.0),
-        ],
-    }
-}
-
 /// The default `exo sweep`: 100 rates × 100 deviation scales, each 20 s at 1 ms, on all cores.
 fn sweep_benchmark(c: &mut Criterion) {
     let model = generated::garcia2023_exoskeleton::Model::default();
@@ -120,7 +82,7 @@ fn sweep_benchmark(c: &mut Criterion) {
         contact: ContactColumns { tangential: 0, normal: 1, moment: Some(2) },
     };
     let grid = |k: usize| 0.1 + 1.9 * k as f64 / 99.0;
-    let motion_of = |index: usize| Ok(varied(grid(index / 100), grid(index % 100)));
+    let motion_of = |index: usize| Ok(paper_a::motion(grid(index / 100), grid(index % 100)));
     c.bench_function("paper A sweep: 10,000 scenarios of 20 s at 1 ms", |b| {
         b.iter(|| {
             sweep(&model as &dyn Dynamics, &study, 10_000, &motion_of, &|| {})

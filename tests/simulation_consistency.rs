@@ -2,34 +2,18 @@
 //! programme motion, integrated both with fixed-step RK4 and adaptive Dormand–Prince, gives the
 //! same reactions as the inverse computation along the programme (and keeps the foot still).
 
+mod support;
+
 use runtime::dynamics::Dynamics;
 use runtime::integrate::Tolerances;
 use runtime::inverse_dynamics::loads;
-use runtime::motion::{Law, ProgrammeMotion};
 use runtime::simulate::{ComputedTorque, Stepping, simulate};
-
-fn paper_a_motion() -> ProgrammeMotion {
-    let approach = |from: f64| Law::ExponentialApproach {
-        start: from.to_radians(),
-        target: 90f64.to_radians(),
-        rate: 0.5,
-    };
-    ProgrammeMotion {
-        laws: vec![
-            Law::Held(0.0),
-            Law::Held(0.0),
-            Law::Held(0.0),
-            approach(82.0),
-            approach(80.0),
-            approach(78.0),
-        ],
-    }
-}
+use support::paper_a;
 
 fn check(stepping: Stepping, what: &str) {
     let model = generated::garcia2023_exoskeleton::Model::default();
     let d: &dyn Dynamics = &model;
-    let motion = paper_a_motion();
+    let motion = paper_a::motion(0.5, 1.0);
     let controller = ComputedTorque { motion: &motion, stiffness: 25.0, damping: 10.0 };
     let start = motion.at(0.0);
     let samples =
