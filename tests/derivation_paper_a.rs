@@ -3,14 +3,14 @@
 //! term (the difference is exactly zero in the symbolic engine), with the corrections of
 //! `shared/PAPERS.md`; where the paper's print is wrong, the test shows by how much.
 
-use codegen::mechanics::{Derivation, derive};
-use codegen::symbolic::{Expr, LinearForm, Rational};
-use std::path::Path;
+mod support;
+
+use codegen::mechanics::Derivation;
+use codegen::symbolic::Expr;
+use support::papers::Symbols;
 
 fn derivation() -> Derivation {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("model-spec/models/garcia2023_exoskeleton.yaml");
-    derive(&model_spec::load_file(&path).expect("paper A loads")).expect("paper A derives")
+    support::papers::derivation("garcia2023_exoskeleton.yaml")
 }
 
 /// The paper's symbols and lumped parameters (eq. 2), written in the model's base parameters.
@@ -20,26 +20,19 @@ struct Paper<'d> {
 
 impl Paper<'_> {
     fn s(&self, name: &str) -> Expr {
-        Expr::symbol(
-            self.d.symbols.symbols.by_name(name).unwrap_or_else(|| panic!("symbol {name}")),
-        )
+        self.symbols().s(name)
     }
     fn n(&self, numerator: i64, denominator: i64) -> Expr {
         Expr::rational(numerator, denominator).expect("a rational")
     }
-    fn angle(&self, terms: &[(&str, i64)]) -> LinearForm {
-        let symbols = &self.d.symbols.symbols;
-        terms.iter().fold(LinearForm::zero(), |sum, (name, k)| {
-            let atom = LinearForm::angle(symbols.by_name(name).expect("angle"), symbols)
-                .expect("an angle atom");
-            sum + atom.scaled(&Rational::from(*k))
-        })
+    fn symbols(&self) -> Symbols<'_> {
+        Symbols { d: self.d }
     }
     fn sin(&self, terms: &[(&str, i64)]) -> Expr {
-        Expr::sin_of(&self.angle(terms))
+        self.symbols().sin(terms)
     }
     fn cos(&self, terms: &[(&str, i64)]) -> Expr {
-        Expr::cos_of(&self.angle(terms))
+        self.symbols().cos(terms)
     }
     fn m_s(&self) -> Expr {
         self.s("m0") + self.n(2, 1) * self.s("m1") + self.s("m")
@@ -130,22 +123,7 @@ fn generalized_forces(d: &Derivation) -> Vec<Expr> {
 fn generalized_forces_equal_eq_4() {
     let d = derivation();
     let p = Paper { d: &d };
-    let g = p.s("g");
-    let (m1, m, l, h) = (p.s("m1"), p.s("m"), p.s("l"), p.s("h"));
-    let expected = [
-        p.s("F_TP"),
-        p.s("N") - (p.s("m0") + p.n(2, 1) * &m1 + &m) * &g,
-        p.s("M_TP") - p.s("M1"),
-        p.s("M1")
-            - p.s("M2")
-            - &m1 * &g * p.n(3, 2) * &l * p.cos(&[("phi1", 1)])
-            - &m * &g * &l * p.cos(&[("phi1", 1)]),
-        p.s("M2")
-            - p.s("M3")
-            - &m1 * &g * p.n(1, 2) * &l * p.cos(&[("phi2", 1)])
-            - &m * &g * &l * p.cos(&[("phi2", 1)]),
-        p.s("M3") - &m * &g * &h * p.cos(&[("phi3", 1)]),
-    ];
+    let expected = eq_4(&p);
     for (i, (ours, paper)) in generalized_forces(&d).iter().zip(&expected).enumerate() {
         assert_zero(ours - paper, &d, &format!("Q[{i}]"));
     }
@@ -165,7 +143,7 @@ fn eq_5(p: &Paper<'_>, printed: bool) -> Vec<Expr> {
     let cos_diff = |j: usize, i: usize| p.cos(&[(&phi(j), 1), (&phi(i), -1)]);
     let g = p.s("g");
     let (m1, m) = (p.s("m1"), p.s("m"));
-    let q = generalized_forces_paper(p);
+    let q = eq_4(p);
     let row1 = p.i_1s() * acc(1)
         + &half * p.mu1() * (-(&xdd * sin(1)) + &ydd * cos(1))
         + &half * p.gamma12() * (acc(2) * cos_diff(2, 1) - rate2(2) * sin_diff(2, 1))
@@ -196,14 +174,14 @@ fn eq_5(p: &Paper<'_>, printed: bool) -> Vec<Expr> {
     vec![row_x, row_y, row_0, row1, row2, row3]
 }
 
-/// Eq. (4) written out once more for eq. (5)'s right-hand sides.
-fn generalized_forces_paper(p: &Paper<'_>) -> Vec<Expr> {
+/// Eq. (4), in the order of q: Q_x0, Q_y0, Q_phi0, Q_phi1, Q_phi2, Q_phi3.
+fn eq_4(p: &Paper<'_>) -> Vec<Expr> {
     let g = p.s("g");
     let (m1, m, l, h) = (p.s("m1"), p.s("m"), p.s("l"), p.s("h"));
     vec![
         p.s("F_TP"),
-        Expr::zero(),
-        Expr::zero(),
+        p.s("N") - (p.s("m0") + p.n(2, 1) * &m1 + &m) * &g,
+        p.s("M_TP") - p.s("M1"),
         p.s("M1")
             - p.s("M2")
             - &m1 * &g * p.n(3, 2) * &l * p.cos(&[("phi1", 1)])

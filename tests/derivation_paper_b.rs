@@ -2,14 +2,14 @@
 //! the paper's eqs. (1)–(6) term by term, in double support (both feet held, both ankle
 //! springs acting), with the paper's lumped parameters written in the model's parameters.
 
-use codegen::mechanics::{Derivation, derive};
-use codegen::symbolic::{Expr, LinearForm, Rational};
-use std::path::Path;
+mod support;
+
+use codegen::mechanics::Derivation;
+use codegen::symbolic::{Expr, Rational};
+use support::papers::Symbols;
 
 fn derivation() -> Derivation {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("model-spec/models/lavrovsky2014_biped.yaml");
-    derive(&model_spec::load_file(&path).expect("paper B loads")).expect("paper B derives")
+    support::papers::derivation("lavrovsky2014_biped.yaml")
 }
 
 struct Paper<'d> {
@@ -18,26 +18,19 @@ struct Paper<'d> {
 
 impl Paper<'_> {
     fn s(&self, name: &str) -> Expr {
-        Expr::symbol(
-            self.d.symbols.symbols.by_name(name).unwrap_or_else(|| panic!("symbol {name}")),
-        )
+        self.symbols().s(name)
     }
     fn n(&self, value: i64) -> Expr {
         Expr::integer(value)
     }
-    fn angle(&self, terms: &[(&str, i64)]) -> LinearForm {
-        let symbols = &self.d.symbols.symbols;
-        terms.iter().fold(LinearForm::zero(), |sum, (name, k)| {
-            sum + LinearForm::angle(symbols.by_name(name).expect("angle"), symbols)
-                .expect("angle atom")
-                .scaled(&Rational::from(*k))
-        })
+    fn symbols(&self) -> Symbols<'_> {
+        Symbols { d: self.d }
     }
     fn sin(&self, terms: &[(&str, i64)]) -> Expr {
-        Expr::sin_of(&self.angle(terms))
+        self.symbols().sin(terms)
     }
     fn cos(&self, terms: &[(&str, i64)]) -> Expr {
-        Expr::cos_of(&self.angle(terms))
+        self.symbols().cos(terms)
     }
     fn sq(&self, e: Expr) -> Expr {
         e.pow(2).expect("a square")

@@ -2,5 +2,6 @@
 
 pub mod cli;
 pub mod paper_a;
+pub mod papers;
 pub mod recursive;
 pub mod reference;
