@@ -15,32 +15,34 @@ use model_spec::chain::{AngleStyle, chain_model};
 use recursive::Chain;
 use std::hint::black_box;
 
-fn counts(links: usize, style: AngleStyle) -> Option<(usize, usize, usize)> {
+/// Flops of `mass_matrix`, `bias` and `mass_matrix_and_bias`, and the sin_cos calls of one.
+fn counts(links: usize, style: AngleStyle) -> Option<(usize, usize, usize, usize)> {
     let text = chain_model(links, style);
     let model = model_spec::load_str(&text, "chain.yaml").ok()?;
     let derivation = codegen::mechanics::derive(&model).ok()?;
     let table = codegen::emit::operation_counts(&model, &derivation).ok()?;
-    let find = |name: &str| table.iter().find(|(f, _)| f == name).map(|(_, c)| *c);
-    let (m, b) = (find("mass_matrix")?, find("bias")?);
-    Some((
-        m.additions + m.multiplications,
-        b.additions + b.multiplications,
-        m.sin_cos_calls.max(b.sin_cos_calls),
-    ))
+    let flops = |name: &str| {
+        table
+            .iter()
+            .find(|(f, _)| f == name)
+            .map(|(_, c)| (c.additions + c.multiplications, c.sin_cos_calls))
+    };
+    let ((m, trig), (b, _), (both, _)) =
+        (flops("mass_matrix")?, flops("bias")?, flops("mass_matrix_and_bias")?);
+    Some((m, b, both, trig))
 }
 
 fn print_operation_counts() {
-    println!("| chain | n | mass_matrix flops | CRBA 4n²+10n | bias flops | sin_cos calls |");
-    println!("| --- | ---: | ---: | ---: | ---: | ---: |");
+    println!(
+        "| chain | n | mass_matrix flops | CRBA 4n²+10n | bias flops | mass_matrix_and_bias flops | sin_cos calls |"
+    );
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
     for style in [AngleStyle::Absolute, AngleStyle::Relative] {
         for links in [2, 4, 8, 12, 16, 20] {
-            if style == AngleStyle::Relative && links > 12 {
-                continue;
-            }
             let n = links + 2;
-            if let Some((m, b, trig)) = counts(links, style) {
+            if let Some((m, b, both, trig)) = counts(links, style) {
                 println!(
-                    "| {} | {links} | {m} | {} | {b} | {trig} |",
+                    "| {} | {links} | {m} | {} | {b} | {both} | {trig} |",
                     style.name(),
                     4 * n * n + 10 * n
                 );
@@ -58,6 +60,9 @@ macro_rules! papers {
         $c.bench_function(concat!(stringify!($model), ": generated mass_matrix + bias"), |b| {
             b.iter(|| (model::mass_matrix(black_box(&p), black_box(&q)), model::bias(black_box(&p), black_box(&q), black_box(&qd))))
         });
+        $c.bench_function(concat!(stringify!($model), ": generated mass_matrix_and_bias"), |b| {
+            b.iter(|| model::mass_matrix_and_bias(black_box(&p), black_box(&q), black_box(&qd)))
+        });
     })*};
 }
 
@@ -70,8 +75,11 @@ macro_rules! chains {
         let chain = Chain::like_model($links, $style);
         let zero = vec![0.0; model::N];
         let label = format!("{} n={}", $style.name(), $links);
-        $group.bench_with_input(BenchmarkId::new("generated", &label), &(), |b, _| {
+        $group.bench_with_input(BenchmarkId::new("generated, two calls", &label), &(), |b, _| {
             b.iter(|| (model::mass_matrix(black_box(&p), black_box(&q)), model::bias(black_box(&p), black_box(&q), black_box(&qd))))
+        });
+        $group.bench_with_input(BenchmarkId::new("generated, one call", &label), &(), |b, _| {
+            b.iter(|| model::mass_matrix_and_bias(black_box(&p), black_box(&q), black_box(&qd)))
         });
         $group.bench_with_input(BenchmarkId::new("recursive (CRBA + RNEA)", &label), &(), |b, _| {
             b.iter(|| (chain.mass_matrix(black_box(&q)), chain.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&zero))))
@@ -93,8 +101,10 @@ fn benchmarks(c: &mut Criterion) {
         (chain20_absolute, 20, AngleStyle::Absolute),
         (chain2_relative, 2, AngleStyle::Relative),
         (chain4_relative, 4, AngleStyle::Relative),
-        (chain6_relative, 6, AngleStyle::Relative),
-        (chain8_relative, 8, AngleStyle::Relative)
+        (chain8_relative, 8, AngleStyle::Relative),
+        (chain12_relative, 12, AngleStyle::Relative),
+        (chain16_relative, 16, AngleStyle::Relative),
+        (chain20_relative, 20, AngleStyle::Relative)
     );
     group.finish();
 }

@@ -54,9 +54,7 @@ fn main() {
     }
 }
 
-/// The n-link chains of the benchmarks (feature `chains`): absolute angles up to 20 links,
-/// relative angles up to 8 (beyond that the flattened equations run to megabytes of code,
-/// whose operation counts the benchmark reports without compiling them).
+/// The n-link chains of the benchmarks (feature `chains`), in both angle styles.
 fn write_chains(out_dir: &Path) {
     let mut index = String::from(
         "/// The benchmark chains, generated like the model files.\npub mod chains {\n",
@@ -78,7 +76,7 @@ fn write_chains(out_dir: &Path) {
     write(out_dir, None, "chains.rs", &index);
 }
 
-const CHAINS: [(usize, AngleStyle); 10] = [
+const CHAINS: [(usize, AngleStyle); 12] = [
     (2, AngleStyle::Absolute),
     (4, AngleStyle::Absolute),
     (8, AngleStyle::Absolute),
@@ -87,8 +85,10 @@ const CHAINS: [(usize, AngleStyle); 10] = [
     (20, AngleStyle::Absolute),
     (2, AngleStyle::Relative),
     (4, AngleStyle::Relative),
-    (6, AngleStyle::Relative),
     (8, AngleStyle::Relative),
+    (12, AngleStyle::Relative),
+    (16, AngleStyle::Relative),
+    (20, AngleStyle::Relative),
 ];
 
 /// The model files, sorted by name, as paths relative to the workspace root.

@@ -33,7 +33,7 @@ pub(crate) enum Array {
 }
 
 impl Array {
-    fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Array::Q => "q",
             Array::Qd => "qd",
@@ -41,7 +41,7 @@ impl Array {
         }
     }
 
-    fn doc(self) -> &'static str {
+    pub(crate) fn doc(self) -> &'static str {
         match self {
             Array::Q => "coordinates",
             Array::Qd => "rates",
@@ -66,7 +66,7 @@ pub(crate) enum Shape {
 }
 
 /// A function to generate.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub(crate) struct Function<'e> {
     /// The name, and the path used in operation counts and errors (`stance::mixed_system`).
     pub(crate) name: &'static str,

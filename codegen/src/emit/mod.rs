@@ -31,6 +31,7 @@
 //! identifiers only after [`names`] has checked them; a construct the generated code cannot
 //! express is an [`EmitError`].
 
+mod absolute;
 mod arith;
 mod coefficients;
 mod constants;

@@ -7,6 +7,7 @@ use model_spec::Model;
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
+use super::absolute::absolute_items;
 use super::arith::Counts;
 use super::coefficients::Coefficients;
 use super::constants::{counts_table, model_constants};
@@ -43,8 +44,7 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
 
     let free = &derivation.free;
     let (n, na, ns) = (s.coordinates.len(), s.actuators.len(), s.springs.len());
-    let bias: Vec<Expr> =
-        free.velocity_bias.iter().zip(&free.gravity_bias).map(|(v, g)| v + g).collect();
+    let bias = sum(&free.velocity_bias, &free.gravity_bias);
     let points = points(model, derivation)?;
     let springs: Vec<Expr> = model
         .springs
@@ -57,43 +57,39 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
         })
         .collect::<Result<_, _>>()?;
     let np = points.names.len();
+    let dynamics = Dynamics {
+        mass_matrix: &free.mass_matrix,
+        velocity_bias: &free.velocity_bias,
+        gravity_bias: &free.gravity_bias,
+        bias: &bias,
+        kinetic_energy: &derivation.kinetic_energy,
+        potential_energy: &derivation.potential_energy,
+    };
+    let mut items = Vec::new();
+    match &derivation.absolute {
+        None => {
+            for function in &dynamics.functions(n) {
+                items.push(context.function(function)?);
+            }
+        }
+        Some(absolute) => {
+            let equations = &absolute.equations;
+            let absolute_bias = sum(&equations.velocity_bias, &equations.gravity_bias);
+            let in_absolute_angles = Dynamics {
+                mass_matrix: &equations.mass_matrix,
+                velocity_bias: &equations.velocity_bias,
+                gravity_bias: &equations.gravity_bias,
+                bias: &absolute_bias,
+                kinetic_energy: &absolute.kinetic_energy,
+                potential_energy: &absolute.potential_energy,
+            };
+            let generated =
+                absolute_items(&mut context, absolute, &in_absolute_angles.functions(n))?;
+            items.extend(generated.wrappers);
+            items.push(generated.module);
+        }
+    }
     let functions = [
-        Function {
-            name: "mass_matrix",
-            path: "mass_matrix".into(),
-            doc: vec!["The mass matrix M(q), both triangles.".into()],
-            arrays: &[Array::Q],
-            shape: Shape::Matrix(n, n),
-            outputs: free.mass_matrix.iter().flatten().collect(),
-        },
-        Function {
-            name: "velocity_bias",
-            path: "velocity_bias".into(),
-            doc: vec!["The velocity bias h_v(q, q̇): Coriolis and centrifugal terms.".into()],
-            arrays: &[Array::Q, Array::Qd],
-            shape: Shape::Vector(n),
-            outputs: free.velocity_bias.iter().collect(),
-        },
-        Function {
-            name: "gravity_bias",
-            path: "gravity_bias".into(),
-            doc: vec!["The gravity bias h_g(q) = ∂V/∂q.".into()],
-            arrays: &[Array::Q],
-            shape: Shape::Vector(n),
-            outputs: free.gravity_bias.iter().collect(),
-        },
-        Function {
-            name: "bias",
-            path: "bias".into(),
-            doc: vec![
-                "h(q, q̇) = h_v + h_g, in one pass: the free equations are \
-                 M(q)·q̈ + h(q, q̇) = B·u + Q_springs."
-                    .into(),
-            ],
-            arrays: &[Array::Q, Array::Qd],
-            shape: Shape::Vector(n),
-            outputs: bias.iter().collect(),
-        },
         Function {
             name: "input_map",
             path: "input_map".into(),
@@ -105,22 +101,6 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
             arrays: &[Array::Q],
             shape: Shape::Matrix(n, na),
             outputs: free.input_map.iter().flatten().collect(),
-        },
-        Function {
-            name: "kinetic_energy",
-            path: "kinetic_energy".into(),
-            doc: vec!["The kinetic energy T(q, q̇).".into()],
-            arrays: &[Array::Q, Array::Qd],
-            shape: Shape::Scalar,
-            outputs: vec![&derivation.kinetic_energy],
-        },
-        Function {
-            name: "potential_energy",
-            path: "potential_energy".into(),
-            doc: vec!["The potential energy V(q) of gravity.".into()],
-            arrays: &[Array::Q],
-            shape: Shape::Scalar,
-            outputs: vec![&derivation.potential_energy],
         },
         Function {
             name: "point_positions",
@@ -147,7 +127,6 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
             outputs: springs.iter().collect(),
         },
     ];
-    let mut items = Vec::new();
     for function in &functions {
         items.push(context.function(function)?);
     }
@@ -171,4 +150,93 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
         },
         counts: context.counts,
     })
+}
+
+/// h = h_v + h_g, entry by entry.
+fn sum(velocity_bias: &[Expr], gravity_bias: &[Expr]) -> Vec<Expr> {
+    velocity_bias.iter().zip(gravity_bias).map(|(v, g)| v + g).collect()
+}
+
+/// The free-mechanism equations the dynamics functions are made of, in the model's
+/// coordinates or in absolute angles.
+struct Dynamics<'e> {
+    mass_matrix: &'e [Vec<Expr>],
+    velocity_bias: &'e [Expr],
+    gravity_bias: &'e [Expr],
+    bias: &'e [Expr],
+    kinetic_energy: &'e Expr,
+    potential_energy: &'e Expr,
+}
+
+impl<'e> Dynamics<'e> {
+    /// `mass_matrix`, the biases, `mass_matrix_and_bias` and the energies, for n coordinates.
+    fn functions(&self, n: usize) -> Vec<Function<'e>> {
+        let mass_matrix: Vec<&'e Expr> = self.mass_matrix.iter().flatten().collect();
+        vec![
+            Function {
+                name: "mass_matrix",
+                path: "mass_matrix".into(),
+                doc: vec!["The mass matrix M(q), both triangles.".into()],
+                arrays: &[Array::Q],
+                shape: Shape::Matrix(n, n),
+                outputs: mass_matrix.clone(),
+            },
+            Function {
+                name: "velocity_bias",
+                path: "velocity_bias".into(),
+                doc: vec!["The velocity bias h_v(q, q̇): Coriolis and centrifugal terms.".into()],
+                arrays: &[Array::Q, Array::Qd],
+                shape: Shape::Vector(n),
+                outputs: self.velocity_bias.iter().collect(),
+            },
+            Function {
+                name: "gravity_bias",
+                path: "gravity_bias".into(),
+                doc: vec!["The gravity bias h_g(q) = ∂V/∂q.".into()],
+                arrays: &[Array::Q],
+                shape: Shape::Vector(n),
+                outputs: self.gravity_bias.iter().collect(),
+            },
+            Function {
+                name: "bias",
+                path: "bias".into(),
+                doc: vec![
+                    "h(q, q̇) = h_v + h_g, in one pass: the free equations are \
+                     M(q)·q̈ + h(q, q̇) = B·u + Q_springs."
+                        .into(),
+                ],
+                arrays: &[Array::Q, Array::Qd],
+                shape: Shape::Vector(n),
+                outputs: self.bias.iter().collect(),
+            },
+            Function {
+                name: "mass_matrix_and_bias",
+                path: "mass_matrix_and_bias".into(),
+                doc: vec![
+                    "(M(q), h(q, q̇)) in one call, sharing the sines, cosines and products: \
+                     what a controller or a forward-dynamics step needs."
+                        .into(),
+                ],
+                arrays: &[Array::Q, Array::Qd],
+                shape: Shape::System { rows: n, columns: n },
+                outputs: mass_matrix.into_iter().chain(self.bias).collect(),
+            },
+            Function {
+                name: "kinetic_energy",
+                path: "kinetic_energy".into(),
+                doc: vec!["The kinetic energy T(q, q̇).".into()],
+                arrays: &[Array::Q, Array::Qd],
+                shape: Shape::Scalar,
+                outputs: vec![self.kinetic_energy],
+            },
+            Function {
+                name: "potential_energy",
+                path: "potential_energy".into(),
+                doc: vec!["The potential energy V(q) of gravity.".into()],
+                arrays: &[Array::Q],
+                shape: Shape::Scalar,
+                outputs: vec![self.potential_energy],
+            },
+        ]
+    }
 }

@@ -3,7 +3,7 @@
 
 use super::kinematics::{BodyMotion, Point2, at, vector, velocity};
 use super::lower::ModelSymbols;
-use crate::symbolic::Expr;
+use crate::symbolic::{Expr, SymbolicError};
 use model_spec::Diagnostic;
 use model_spec::model::{Attachment, Model};
 use rayon::prelude::*;
@@ -96,31 +96,53 @@ pub fn free_equations(
     energies: &Energies,
 ) -> Result<FreeEquations, Diagnostic> {
     let n = s.coordinates.len();
+    let rows = lagrange_rows(s, energies).map_err(|e| at(e, model.bodies[0].span))?;
+    let columns: Vec<Vec<Expr>> =
+        model.actuators.iter().map(|a| torque_direction(&a.between, s, motions)).collect();
+    let input_map =
+        (0..n).map(|i| columns.iter().map(|column| column[i].clone()).collect()).collect();
+    Ok(FreeEquations {
+        mass_matrix: rows.mass_matrix,
+        velocity_bias: rows.velocity_bias,
+        gravity_bias: rows.gravity_bias,
+        input_map,
+    })
+}
+
+/// The left-hand side of the Lagrange equations in the coordinates of `s`:
+/// M·q̈ + h_v + h_g = d/dt ∂T/∂q̇ − ∂T/∂q + ∂V/∂q.
+#[derive(Debug, Clone)]
+pub struct LagrangeRows {
+    pub mass_matrix: Vec<Vec<Expr>>,
+    pub velocity_bias: Vec<Expr>,
+    pub gravity_bias: Vec<Expr>,
+}
+
+/// [`LagrangeRows`] of the energies in the coordinates, rates and accelerations of `s`.
+pub fn lagrange_rows(s: &ModelSymbols, energies: &Energies) -> Result<LagrangeRows, SymbolicError> {
+    let n = s.coordinates.len();
     // One row per coordinate, each on its own (in parallel), collected in coordinate order.
     let rows: Vec<(Vec<Expr>, Expr, Expr)> = (0..n)
         .into_par_iter()
         .map(|i| {
             let momentum = energies.kinetic.diff(s.velocities[i]);
             let masses: Vec<Expr> = s.velocities.iter().map(|&rate| momentum.diff(rate)).collect();
-            let rate_of_momentum =
-                momentum.time_derivative(&s.symbols).map_err(|e| at(e, model.bodies[0].span))?;
+            let rate_of_momentum = momentum.time_derivative(&s.symbols)?;
             // The q̈ terms of d/dt ∂T/∂q̇ are M·q̈; what is left, less ∂T/∂q, is h_v.
             let velocity_bias = rate_of_momentum.constant_in(&s.accelerations)
                 - energies.kinetic.diff(s.coordinates[i]);
             Ok((masses, velocity_bias, energies.potential.diff(s.coordinates[i])))
         })
-        .collect::<Result<_, Diagnostic>>()?;
-    let mut mass_matrix = Vec::with_capacity(n);
-    let mut velocity_bias = Vec::with_capacity(n);
-    let mut gravity_bias = Vec::with_capacity(n);
+        .collect::<Result<_, SymbolicError>>()?;
+    let mut equations = LagrangeRows {
+        mass_matrix: Vec::with_capacity(n),
+        velocity_bias: Vec::with_capacity(n),
+        gravity_bias: Vec::with_capacity(n),
+    };
     for (masses, velocity, gravity) in rows {
-        mass_matrix.push(masses);
-        velocity_bias.push(velocity);
-        gravity_bias.push(gravity);
+        equations.mass_matrix.push(masses);
+        equations.velocity_bias.push(velocity);
+        equations.gravity_bias.push(gravity);
     }
-    let columns: Vec<Vec<Expr>> =
-        model.actuators.iter().map(|a| torque_direction(&a.between, s, motions)).collect();
-    let input_map =
-        (0..n).map(|i| columns.iter().map(|column| column[i].clone()).collect()).collect();
-    Ok(FreeEquations { mass_matrix, velocity_bias, gravity_bias, input_map })
+    Ok(equations)
 }

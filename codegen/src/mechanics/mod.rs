@@ -7,6 +7,7 @@
 //! reactions where the contacts fix coordinates ([`reactions`]) and the mixed
 //! inverse-dynamics system ([`inverse_dynamics`]). [`print`] writes all of it as text or LaTeX.
 
+pub mod absolute_angles;
 pub mod constraints;
 pub mod inverse_dynamics;
 pub mod kinematics;
@@ -16,6 +17,7 @@ pub mod lower;
 pub mod print;
 pub mod reactions;
 
+use absolute_angles::AbsoluteAngles;
 use constraints::PhaseEquations;
 use inverse_dynamics::MixedSystem;
 use kinematics::BodyMotion;
@@ -33,6 +35,9 @@ pub struct Derivation {
     pub kinetic_energy: crate::symbolic::Expr,
     pub potential_energy: crate::symbolic::Expr,
     pub free: FreeEquations,
+    /// The free equations in absolute body angles, where the model's angles are sums of
+    /// coordinates (the generated code evaluates these and maps them to the coordinates).
+    pub absolute: Option<AbsoluteAngles>,
     pub phases: Vec<DerivedPhase>,
 }
 
@@ -51,6 +56,7 @@ pub fn derive(model: &Model) -> Result<Derivation, Diagnostic> {
     let bodies = kinematics::body_motions(model, &symbols)?;
     let energies = lagrange::energies(model, &symbols, &bodies)?;
     let free = lagrange::free_equations(model, &symbols, &bodies, &energies)?;
+    let absolute = absolute_angles::absolute_angles(model, &symbols, &bodies)?;
     let phase_equations = constraints::phase_equations(model, &symbols, &bodies)?;
     let mut phases = Vec::with_capacity(phase_equations.len());
     for equations in phase_equations {
@@ -67,6 +73,7 @@ pub fn derive(model: &Model) -> Result<Derivation, Diagnostic> {
         kinetic_energy: energies.kinetic,
         potential_energy: energies.potential,
         free,
+        absolute,
         phases,
     })
 }

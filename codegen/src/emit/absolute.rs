@@ -1,0 +1,274 @@
+//! The free-mechanism functions of a model in relative angles, evaluated in absolute angles.
+//!
+//! For such a model ([`AbsoluteAngles`]) the module gets a submodule `absolute_angles` with
+//! the mass matrix, biases and energies of the same mechanism in p = A·q (each angle
+//! coordinate's place taken by its body's absolute angle), and three small functions for
+//! the constant change of coordinates: `angles` (p = A·q, also ṗ = A·q̇),
+//! `forces_to_coordinates` (v ← Aᵀ·v) and `matrix_to_coordinates` (M ← Aᵀ·M·A). The
+//! module's own `mass_matrix`, `bias`, … are then thin wrappers: map the state, call the
+//! absolute-angle function, map the result. A is a forest of steps θ_j = θ_parent ± q_j, so
+//! each map costs one addition per step (per row and column for the matrix): O(n) for
+//! vectors and O(n²) for M, against entries of O(n²) terms each in the relative form.
+
+use std::collections::BTreeMap;
+
+use proc_macro2::{Literal, TokenStream};
+use quote::quote;
+
+use super::arith::Counts;
+use super::coefficients::Coefficients;
+use super::constants::doc_lines;
+use super::error::EmitError;
+use super::function::{Context, Function, Shape};
+use super::names::{identifier, local};
+use crate::mechanics::absolute_angles::{AbsoluteAngles, AngleStep};
+
+/// The name of the submodule.
+const MODULE: &str = "absolute_angles";
+
+/// The submodule's items, and the wrappers that replace `functions` in the model module.
+pub(crate) struct AbsoluteItems {
+    pub(crate) module: TokenStream,
+    pub(crate) wrappers: Vec<TokenStream>,
+}
+
+/// The submodule with `functions` (built from the absolute-angle equations) and the
+/// wrappers of the same names; operation counts of both go into `context`.
+pub(crate) fn absolute_items(
+    context: &mut Context<'_>,
+    absolute: &AbsoluteAngles,
+    functions: &[Function<'_>],
+) -> Result<AbsoluteItems, EmitError> {
+    for &theta in &absolute.symbols.coordinates {
+        let name = absolute.symbols.symbols.name(theta).unwrap_or("?");
+        identifier(name, "an absolute angle (a body name followed by `_angle`)")?;
+    }
+    let n = context.n;
+    let change = Change { steps: &absolute.steps, n };
+    // The absolute-angle functions share the model's coefficient fields.
+    let coefficients =
+        std::mem::replace(&mut context.coefficients, Coefficients::new(BTreeMap::new()));
+    let mut inner = Context::new(&absolute.symbols, coefficients);
+    let mut items = change.items();
+    let mut inner_counts = Vec::with_capacity(functions.len());
+    for function in functions {
+        let mut doc = function.doc.clone();
+        doc.push(String::new());
+        doc.push(
+            "Here `q` holds the absolute coordinates p (see [`angles`]) and `qd` their rates ṗ."
+                .into(),
+        );
+        let inner_function =
+            Function { path: format!("{MODULE}::{}", function.name), doc, ..function.clone() };
+        items.push(inner.function(&inner_function)?);
+        inner_counts.push(inner.counts.last().map(|(_, counts)| *counts).unwrap_or_default());
+    }
+    context.coefficients = inner.coefficients;
+    context.counts.append(&mut inner.counts);
+    let module = local(MODULE);
+    let doc = doc_lines(&[
+        "The mass matrix, biases and energies in absolute coordinates p = A·q: the model's \
+         coordinates with each angle coordinate's place taken by the absolute angle of the \
+         body it turns. The functions of the same names in the parent module map q to p, \
+         call these and map the result back (M_q = Aᵀ·M_p·A, h_q = Aᵀ·h_p), which is exact \
+         because A is constant; in p the bodies couple pairwise, so the equations are short."
+            .into(),
+        String::new(),
+        format!("p, in the order of `q`: {}.", coordinate_list(absolute)),
+    ]);
+    let module_tokens = quote! {
+        #doc
+        pub mod #module {
+            use super::Params;
+
+            #(#items)*
+        }
+    };
+    let mut wrappers = Vec::with_capacity(functions.len());
+    for (function, counts) in functions.iter().zip(inner_counts) {
+        let (tokens, wrapper_counts) = change.wrapper(function, counts);
+        context.counts.push((function.path.clone(), wrapper_counts));
+        wrappers.push(tokens);
+    }
+    Ok(AbsoluteItems { module: module_tokens, wrappers })
+}
+
+/// `x`, `link1_angle`, … for the submodule's doc.
+fn coordinate_list(absolute: &AbsoluteAngles) -> String {
+    let symbols = &absolute.symbols.symbols;
+    absolute
+        .symbols
+        .coordinates
+        .iter()
+        .map(|&p| format!("`{}`", symbols.name(p).unwrap_or("?")))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The change of coordinates p = A·q as emitted code.
+struct Change<'s> {
+    steps: &'s [AngleStep],
+    n: usize,
+}
+
+impl Change<'_> {
+    /// Additions per mapped vector: one per step with a parent.
+    fn additions(&self) -> usize {
+        self.steps.iter().filter(|step| step.parent.is_some()).count()
+    }
+
+    /// `angles`, `forces_to_coordinates` and `matrix_to_coordinates`.
+    fn items(&self) -> Vec<TokenStream> {
+        let n = Literal::usize_unsuffixed(self.n);
+        let index = |i: usize| Literal::usize_unsuffixed(i);
+        let forward = self.steps.iter().map(|step| {
+            let j = index(step.coordinate);
+            match (step.parent.map(index), step.negated) {
+                (Some(parent), false) => quote!(theta[#j] += theta[#parent];),
+                (Some(parent), true) => quote!(theta[#j] = theta[#parent] - theta[#j];),
+                (None, true) => quote!(theta[#j] = -theta[#j];),
+                (None, false) => quote!(),
+            }
+        });
+        let carried: Vec<(Literal, Literal)> = self
+            .steps
+            .iter()
+            .rev()
+            .filter_map(|step| Some((index(step.parent?), index(step.coordinate))))
+            .collect();
+        let negated: Vec<Literal> = self
+            .steps
+            .iter()
+            .filter(|step| step.negated)
+            .map(|step| index(step.coordinate))
+            .collect();
+        let vector_sums = carried.iter().map(|(parent, j)| quote!(v[#parent] += v[#j];));
+        let vector_signs = negated.iter().map(|j| quote!(v[#j] = -v[#j];));
+        let row_sums = carried.iter().map(|(parent, j)| {
+            quote! {
+                let row = m[#j];
+                for (sum, value) in m[#parent].iter_mut().zip(row) {
+                    *sum += value;
+                }
+            }
+        });
+        let row_signs = negated.iter().map(|j| {
+            quote! {
+                for value in m[#j].iter_mut() {
+                    *value = -*value;
+                }
+            }
+        });
+        vec![
+            quote! {
+                /// p = A·q: each absolute angle is its parent body's plus (or minus) one
+                /// coordinate. The same map takes rates q̇ to ṗ.
+                #[inline]
+                pub fn angles(q: &[f64; #n]) -> [f64; #n] {
+                    let mut theta = *q;
+                    #(#forward)*
+                    theta
+                }
+            },
+            quote! {
+                /// v ← Aᵀ·v: generalized forces of the absolute coordinates as generalized
+                /// forces of the model's coordinates (each angle collects the forces of the
+                /// angles beyond it).
+                #[inline]
+                pub fn forces_to_coordinates(v: &mut [f64; #n]) {
+                    #(#vector_sums)*
+                    #(#vector_signs)*
+                }
+            },
+            quote! {
+                /// m ← Aᵀ·m·A: a mass matrix of the absolute coordinates as the mass matrix
+                /// of the model's coordinates (rows, then columns, as for forces).
+                #[inline]
+                pub fn matrix_to_coordinates(m: &mut [[f64; #n]; #n]) {
+                    for row in m.iter_mut() {
+                        forces_to_coordinates(row);
+                    }
+                    #(#row_sums)*
+                    #(#row_signs)*
+                }
+            },
+        ]
+    }
+
+    /// The model-module function `function`: map the state, call the absolute-angle one, map
+    /// the result; and its operation counts, those of the call included.
+    fn wrapper(&self, function: &Function<'_>, inner: Counts) -> (TokenStream, Counts) {
+        let module = local(MODULE);
+        let name = local(function.name);
+        let n = Literal::usize_unsuffixed(self.n);
+        let mut counts = inner;
+        counts.additions += self.additions() * function.arrays.len();
+        let arguments = function.arrays.iter().map(|array| {
+            let array = local(array.name());
+            quote!(&#module::angles(#array))
+        });
+        let call = quote!(#module::#name(p, #(#arguments),*));
+        let (output, body) = match function.shape {
+            Shape::Matrix(..) => {
+                counts.additions += 2 * self.n * self.additions();
+                (
+                    quote!([[f64; #n]; #n]),
+                    quote! {
+                        let mut m = #call;
+                        #module::matrix_to_coordinates(&mut m);
+                        m
+                    },
+                )
+            }
+            Shape::Vector(_) => {
+                counts.additions += self.additions();
+                (
+                    quote!([f64; #n]),
+                    quote! {
+                        let mut v = #call;
+                        #module::forces_to_coordinates(&mut v);
+                        v
+                    },
+                )
+            }
+            Shape::System { .. } => {
+                counts.additions += (2 * self.n + 1) * self.additions();
+                (
+                    quote!(([[f64; #n]; #n], [f64; #n])),
+                    quote! {
+                        let (mut m, mut v) = #call;
+                        #module::matrix_to_coordinates(&mut m);
+                        #module::forces_to_coordinates(&mut v);
+                        (m, v)
+                    },
+                )
+            }
+            Shape::Scalar => (quote!(f64), call),
+        };
+        let mut doc = function.doc.clone();
+        doc.push(String::new());
+        doc.push(format!(
+            "Evaluated in absolute angles ([`{MODULE}::{}`]) and mapped to the coordinates.",
+            function.name
+        ));
+        let inputs: Vec<String> = function
+            .arrays
+            .iter()
+            .map(|array| format!("`{}` the {}", array.name(), array.doc()))
+            .collect();
+        doc.push(String::new());
+        doc.push(format!("Arguments: `p` the parameters, {}.", inputs.join(", ")));
+        let doc = doc_lines(&doc);
+        let arrays = function.arrays.iter().map(|array| {
+            let array = local(array.name());
+            quote!(#array: &[f64; #n])
+        });
+        let tokens = quote! {
+            #doc
+            pub fn #name(p: &Params, #(#arrays),*) -> #output {
+                #body
+            }
+        };
+        (tokens, counts)
+    }
+}
