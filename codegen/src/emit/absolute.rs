@@ -20,6 +20,7 @@ use super::coefficients::Coefficients;
 use super::constants::doc_lines;
 use super::error::EmitError;
 use super::function::{Context, Function, Shape};
+use super::module::Dynamics;
 use super::names::{identifier, local};
 use crate::mechanics::absolute_angles::{AbsoluteAngles, AngleStep};
 
@@ -32,12 +33,12 @@ pub(crate) struct AbsoluteItems {
     pub(crate) wrappers: Vec<TokenStream>,
 }
 
-/// The submodule with `functions` (built from the absolute-angle equations) and the
+/// The submodule with the functions of `dynamics` (the absolute-angle equations) and the
 /// wrappers of the same names; operation counts of both go into `context`.
 pub(crate) fn absolute_items(
     context: &mut Context<'_>,
     absolute: &AbsoluteAngles,
-    functions: &[Function<'_>],
+    dynamics: &Dynamics<'_>,
 ) -> Result<AbsoluteItems, EmitError> {
     for &theta in &absolute.symbols.coordinates {
         let name = absolute.symbols.symbols.name(theta).unwrap_or("?");
@@ -48,10 +49,11 @@ pub(crate) fn absolute_items(
     // The absolute-angle functions share the model's coefficient fields.
     let coefficients =
         std::mem::replace(&mut context.coefficients, Coefficients::new(BTreeMap::new()));
-    let mut inner = Context::new(&absolute.symbols, coefficients);
+    let mut inner = Context::new(&absolute.sweep.symbols, coefficients);
+    let functions = dynamics.functions(&mut inner)?;
     let mut items = change.items();
     let mut inner_counts = Vec::with_capacity(functions.len());
-    for function in functions {
+    for function in &functions {
         let mut doc = function.doc.clone();
         doc.push(String::new());
         doc.push(

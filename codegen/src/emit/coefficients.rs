@@ -21,7 +21,7 @@ pub(crate) enum Coefficient {
 }
 
 /// The coefficient table, in order of first use (so numbering is deterministic).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub(crate) struct Coefficients {
     /// The prefix of the field names: `k`, unless a parameter is called `k_<digits>`.
     prefix: String,

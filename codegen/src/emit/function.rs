@@ -75,6 +75,9 @@ pub(crate) struct Function<'e> {
     pub(crate) arrays: &'static [Array],
     pub(crate) shape: Shape,
     pub(crate) outputs: Vec<&'e Expr>,
+    /// Intermediate values `(symbol, value)`, bound in this order before the outputs; a
+    /// value and the outputs may read the symbols of earlier steps.
+    pub(crate) steps: &'e [(SymbolId, Expr)],
 }
 
 /// What every function of a model shares: the symbols, the coefficient table, the counts.
@@ -112,6 +115,18 @@ impl<'a> Context<'a> {
             counts: Vec::new(),
             variables,
         }
+    }
+
+    /// What one call of `function` would cost, leaving no trace (no coefficient fields, no
+    /// counts): to choose between two forms of the same function.
+    pub(crate) fn trial(&mut self, function: &Function<'_>) -> Result<Counts, EmitError> {
+        let coefficients = self.coefficients.clone();
+        let recorded = self.counts.len();
+        let result = self.function(function);
+        let counts = self.counts.get(recorded).map(|(_, counts)| *counts).unwrap_or_default();
+        self.coefficients = coefficients;
+        self.counts.truncate(recorded);
+        result.map(|_| counts)
     }
 
     /// The function item; its operation counts are recorded in [`Context::counts`].
@@ -165,6 +180,8 @@ struct Body<'c, 'a> {
     trig: TrigTable,
     /// Monomials bound to a `let`.
     monomials: BTreeMap<Monomial, Ident>,
+    /// The `let` of each step's symbol.
+    locals: BTreeMap<SymbolId, Ident>,
     /// Each distinct output (up to sign) and its split form.
     distinct: Vec<(Expr, Vec<Group>)>,
     index: BTreeMap<Expr, usize>,
@@ -183,16 +200,26 @@ impl<'c, 'a> Body<'c, 'a> {
             index.insert(canonical.clone(), distinct.len());
             distinct.push((canonical, groups));
         }
+        let mut names = LocalNames::new(&["p", "q", "qd", "qdd"]);
+        let mut locals = BTreeMap::new();
+        let mut steps = Vec::with_capacity(function.steps.len());
+        for (symbol, value) in function.steps {
+            let name = context.symbols.symbols.name(*symbol).unwrap_or("step");
+            locals.insert(*symbol, names.fresh(name));
+            steps.push((*symbol, split(value, context.symbols, &function.path)?));
+        }
         let mut trigs: BTreeSet<Trig> = BTreeSet::new();
         let mut monomial_uses: BTreeMap<Monomial, usize> = BTreeMap::new();
-        for (_, groups) in &distinct {
+        for groups in steps.iter().map(|(_, groups)| groups).chain(distinct.iter().map(|(_, g)| g))
+        {
             for (monomial, items) in groups {
-                context.check_monomial(monomial, function)?;
-                *monomial_uses.entry(monomial.clone()).or_default() += 1;
+                context.check_monomial(monomial, function, &locals)?;
+                if !monomial.factors().iter().any(|(atom, _)| locals.contains_key(atom)) {
+                    *monomial_uses.entry(monomial.clone()).or_default() += 1;
+                }
                 trigs.extend(items.iter().map(|(trig, _)| trig.clone()));
             }
         }
-        let mut names = LocalNames::new(&["p", "q", "qd", "qdd"]);
         let trig = TrigTable::build(&trigs, &context.coordinates, &mut names, &function.path)?;
         let mut body = Body {
             context,
@@ -202,17 +229,24 @@ impl<'c, 'a> Body<'c, 'a> {
             counts: trig.counts,
             trig,
             monomials: BTreeMap::new(),
+            locals,
             distinct,
             index,
         };
         for (monomial, uses) in monomial_uses {
             if uses > 1 && degree(&monomial) > 1 {
-                let name = body.names.fresh(&body.context.monomial_name(&monomial));
-                let value = body.context.monomial_product(&monomial);
+                let name = body.names.fresh(&body.context.monomial_name(&monomial, &body.locals));
+                let value = body.context.monomial_product(&monomial, &body.locals);
                 body.counts += value.counts();
                 body.statements.push(quote!(let #name = #value;));
                 body.monomials.insert(monomial, name);
             }
+        }
+        for (symbol, groups) in &steps {
+            let node = body.node(groups)?;
+            body.counts += node.counts();
+            let name = &body.locals[symbol];
+            body.statements.push(quote!(let #name = #node;));
         }
         Ok(body)
     }
@@ -231,7 +265,8 @@ impl<'c, 'a> Body<'c, 'a> {
         }
         let mut values: Vec<Node> = Vec::with_capacity(self.distinct.len());
         for i in 0..self.distinct.len() {
-            let node = self.output_node(i)?;
+            let groups = self.distinct[i].1.clone();
+            let node = self.node(&groups)?;
             // Counted once: a value used twice is bound, and a trivial one costs nothing.
             self.counts += node.counts();
             if uses[i] > 1 && !is_trivial(&node) {
@@ -258,11 +293,10 @@ impl<'c, 'a> Body<'c, 'a> {
         Ok(arrange(function.shape, &entries))
     }
 
-    /// Σ over monomials m · Σ ±K·t for one distinct output.
-    fn output_node(&mut self, i: usize) -> Result<Node, EmitError> {
-        let groups = self.distinct[i].1.clone();
+    /// Σ over monomials m · Σ ±K·t: a distinct output or a step.
+    fn node(&mut self, groups: &[Group]) -> Result<Node, EmitError> {
         let mut terms: Vec<(bool, Node)> = Vec::new();
-        for (monomial, items) in &groups {
+        for (monomial, items) in groups {
             // Each item is ±(coefficient field)·(trig value), either factor possibly absent.
             let mut inner: Vec<(bool, Vec<Node>)> = Vec::with_capacity(items.len());
             for (trig, coefficient) in items {
@@ -289,7 +323,7 @@ impl<'c, 'a> Body<'c, 'a> {
             }
             let rates = match self.monomials.get(monomial) {
                 Some(name) => Node::atom(name),
-                None => self.context.monomial_product(monomial),
+                None => self.context.monomial_product(monomial, &self.locals),
             };
             // m·(−a − b) is written −m·(a + b).
             let all_negative = inner.iter().all(|(negative, _)| *negative);
@@ -310,17 +344,19 @@ impl<'c, 'a> Body<'c, 'a> {
 }
 
 impl Context<'_> {
-    /// Every atom of a run-time monomial must be an argument of the function, with a
-    /// positive power.
+    /// Every atom of a run-time monomial must be an argument of the function or a step's
+    /// symbol, with a positive power.
     fn check_monomial(
         &self,
         monomial: &Monomial,
         function: &Function<'_>,
+        locals: &BTreeMap<SymbolId, Ident>,
     ) -> Result<(), EmitError> {
         for &(atom, exponent) in monomial.factors() {
             let symbol = || self.symbols.symbols.name(atom).unwrap_or("?").to_string();
             match self.variables.get(&atom) {
                 Some((array, _)) if function.arrays.contains(array) => {}
+                _ if locals.contains_key(&atom) => {}
                 _ => {
                     let kind = self
                         .symbols
@@ -346,29 +382,37 @@ impl Context<'_> {
         Ok(())
     }
 
-    /// `qd[3] * qd[4]`: the monomial as a product of array elements.
-    fn monomial_product(&self, monomial: &Monomial) -> Node {
+    /// `qd[3] * qd[4]`: the monomial as a product of array elements and steps' values.
+    fn monomial_product(&self, monomial: &Monomial, locals: &BTreeMap<SymbolId, Ident>) -> Node {
         let mut factors = Vec::new();
         for &(atom, exponent) in monomial.factors() {
-            if let Some(&(array, index)) = self.variables.get(&atom) {
-                let array = local(array.name());
-                let index = Literal::usize_unsuffixed(index);
-                for _ in 0..exponent {
-                    factors.push(Node::atom(quote!(#array[#index])));
+            let factor = match (self.variables.get(&atom), locals.get(&atom)) {
+                (Some(&(array, index)), _) => {
+                    let array = local(array.name());
+                    let index = Literal::usize_unsuffixed(index);
+                    Node::atom(quote!(#array[#index]))
                 }
+                (None, Some(name)) => Node::atom(name),
+                (None, None) => continue,
+            };
+            for _ in 0..exponent {
+                factors.push(factor.clone());
             }
         }
         Node::product(factors)
     }
 
     /// `qd3_qd4`, `qd3_qd3`: the name of a monomial's `let`.
-    fn monomial_name(&self, monomial: &Monomial) -> String {
+    fn monomial_name(&self, monomial: &Monomial, locals: &BTreeMap<SymbolId, Ident>) -> String {
         let mut parts = Vec::new();
         for &(atom, exponent) in monomial.factors() {
-            if let Some(&(array, index)) = self.variables.get(&atom) {
-                for _ in 0..exponent {
-                    parts.push(format!("{}{index}", array.name()));
-                }
+            let part = match (self.variables.get(&atom), locals.get(&atom)) {
+                (Some(&(array, index)), _) => format!("{}{index}", array.name()),
+                (None, Some(name)) => name.to_string(),
+                (None, None) => continue,
+            };
+            for _ in 0..exponent {
+                parts.push(part.clone());
             }
         }
         parts.join("_")

@@ -18,7 +18,9 @@ use super::params;
 use super::phase::phase_module;
 use super::points::points;
 use crate::mechanics::Derivation;
+use crate::mechanics::newton_euler::Sweep;
 use crate::symbolic::Expr;
+use crate::symbolic::SymbolId;
 
 /// The tokens of a module and the operation counts of its functions.
 pub(crate) struct Generated {
@@ -36,7 +38,8 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
         .collect::<Result<_, _>>()?;
     let by_symbol: BTreeMap<_, _> =
         s.parameters.iter().copied().zip(fields.iter().cloned()).collect();
-    let mut context = Context::new(s, Coefficients::new(by_symbol));
+    // The sweep's symbols are the model's plus those of its steps.
+    let mut context = Context::new(&derivation.sweep.symbols, Coefficients::new(by_symbol));
     for coordinate in &model.coordinates {
         // Coordinate names become parts of local names (`s_phi1`).
         identifier(&coordinate.name, "the coordinate")?;
@@ -44,7 +47,6 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
 
     let free = &derivation.free;
     let (n, na, ns) = (s.coordinates.len(), s.actuators.len(), s.springs.len());
-    let bias = sum(&free.velocity_bias, &free.gravity_bias);
     let points = points(model, derivation)?;
     let springs: Vec<Expr> = model
         .springs
@@ -61,30 +63,30 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
         mass_matrix: &free.mass_matrix,
         velocity_bias: &free.velocity_bias,
         gravity_bias: &free.gravity_bias,
-        bias: &bias,
+        bias: sum(&free.velocity_bias, &free.gravity_bias),
+        sweep: &derivation.sweep,
         kinetic_energy: &derivation.kinetic_energy,
         potential_energy: &derivation.potential_energy,
     };
     let mut items = Vec::new();
     match &derivation.absolute {
         None => {
-            for function in &dynamics.functions(n) {
+            for function in &dynamics.functions(&mut context)? {
                 items.push(context.function(function)?);
             }
         }
         Some(absolute) => {
             let equations = &absolute.equations;
-            let absolute_bias = sum(&equations.velocity_bias, &equations.gravity_bias);
             let in_absolute_angles = Dynamics {
                 mass_matrix: &equations.mass_matrix,
                 velocity_bias: &equations.velocity_bias,
                 gravity_bias: &equations.gravity_bias,
-                bias: &absolute_bias,
+                bias: sum(&equations.velocity_bias, &equations.gravity_bias),
+                sweep: &absolute.sweep,
                 kinetic_energy: &absolute.kinetic_energy,
                 potential_energy: &absolute.potential_energy,
             };
-            let generated =
-                absolute_items(&mut context, absolute, &in_absolute_angles.functions(n))?;
+            let generated = absolute_items(&mut context, absolute, &in_absolute_angles)?;
             items.extend(generated.wrappers);
             items.push(generated.module);
         }
@@ -101,6 +103,7 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
             arrays: &[Array::Q],
             shape: Shape::Matrix(n, na),
             outputs: free.input_map.iter().flatten().collect(),
+            steps: &[],
         },
         Function {
             name: "point_positions",
@@ -109,6 +112,7 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
             arrays: &[Array::Q],
             shape: Shape::Matrix(np, 2),
             outputs: points.positions.iter().collect(),
+            steps: &[],
         },
         Function {
             name: "point_velocities",
@@ -117,6 +121,7 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
             arrays: &[Array::Q, Array::Qd],
             shape: Shape::Matrix(np, 2),
             outputs: points.velocities.iter().collect(),
+            steps: &[],
         },
         Function {
             name: "spring_torques",
@@ -125,6 +130,7 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
             arrays: &[Array::Q, Array::Qd],
             shape: Shape::Vector(ns),
             outputs: springs.iter().collect(),
+            steps: &[],
         },
     ];
     for function in &functions {
@@ -152,27 +158,37 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
     })
 }
 
-/// h = h_v + h_g, entry by entry.
-fn sum(velocity_bias: &[Expr], gravity_bias: &[Expr]) -> Vec<Expr> {
-    velocity_bias.iter().zip(gravity_bias).map(|(v, g)| v + g).collect()
-}
-
 /// The free-mechanism equations the dynamics functions are made of, in the model's
 /// coordinates or in absolute angles.
-struct Dynamics<'e> {
-    mass_matrix: &'e [Vec<Expr>],
-    velocity_bias: &'e [Expr],
-    gravity_bias: &'e [Expr],
-    bias: &'e [Expr],
-    kinetic_energy: &'e Expr,
-    potential_energy: &'e Expr,
+pub(crate) struct Dynamics<'e> {
+    pub(crate) mass_matrix: &'e [Vec<Expr>],
+    pub(crate) velocity_bias: &'e [Expr],
+    pub(crate) gravity_bias: &'e [Expr],
+    /// h = h_v + h_g from the Lagrange equations.
+    pub(crate) bias: Vec<Expr>,
+    /// The same h as a Newton–Euler sweep.
+    pub(crate) sweep: &'e Sweep,
+    pub(crate) kinetic_energy: &'e Expr,
+    pub(crate) potential_energy: &'e Expr,
 }
 
 impl<'e> Dynamics<'e> {
-    /// `mass_matrix`, the biases, `mass_matrix_and_bias` and the energies, for n coordinates.
-    fn functions(&self, n: usize) -> Vec<Function<'e>> {
+    /// `mass_matrix`, the biases, `mass_matrix_and_bias` and the energies, for n coordinates,
+    /// with h in whichever form, Lagrange or Newton–Euler, costs fewer operations (the sweep
+    /// is O(n) but has a constant overhead that small models do not repay).
+    pub(crate) fn functions(
+        &'e self,
+        context: &mut Context<'_>,
+    ) -> Result<Vec<Function<'e>>, EmitError> {
+        let n = context.n;
+        let flops = |counts: Counts| counts.additions + counts.multiplications;
+        let sweep = flops(context.trial(&self.bias_function(n, true))?);
+        let lagrange = flops(context.trial(&self.bias_function(n, false))?);
+        let use_sweep = sweep < lagrange;
+        let (outputs, steps): (&'e [Expr], &'e [(SymbolId, Expr)]) =
+            if use_sweep { (&self.sweep.bias, &self.sweep.steps) } else { (&self.bias, &[]) };
         let mass_matrix: Vec<&'e Expr> = self.mass_matrix.iter().flatten().collect();
-        vec![
+        Ok(vec![
             Function {
                 name: "mass_matrix",
                 path: "mass_matrix".into(),
@@ -180,6 +196,7 @@ impl<'e> Dynamics<'e> {
                 arrays: &[Array::Q],
                 shape: Shape::Matrix(n, n),
                 outputs: mass_matrix.clone(),
+                steps: &[],
             },
             Function {
                 name: "velocity_bias",
@@ -188,6 +205,7 @@ impl<'e> Dynamics<'e> {
                 arrays: &[Array::Q, Array::Qd],
                 shape: Shape::Vector(n),
                 outputs: self.velocity_bias.iter().collect(),
+                steps: &[],
             },
             Function {
                 name: "gravity_bias",
@@ -196,19 +214,9 @@ impl<'e> Dynamics<'e> {
                 arrays: &[Array::Q],
                 shape: Shape::Vector(n),
                 outputs: self.gravity_bias.iter().collect(),
+                steps: &[],
             },
-            Function {
-                name: "bias",
-                path: "bias".into(),
-                doc: vec![
-                    "h(q, q̇) = h_v + h_g, in one pass: the free equations are \
-                     M(q)·q̈ + h(q, q̇) = B·u + Q_springs."
-                        .into(),
-                ],
-                arrays: &[Array::Q, Array::Qd],
-                shape: Shape::Vector(n),
-                outputs: self.bias.iter().collect(),
-            },
+            self.bias_function(n, use_sweep),
             Function {
                 name: "mass_matrix_and_bias",
                 path: "mass_matrix_and_bias".into(),
@@ -219,7 +227,8 @@ impl<'e> Dynamics<'e> {
                 ],
                 arrays: &[Array::Q, Array::Qd],
                 shape: Shape::System { rows: n, columns: n },
-                outputs: mass_matrix.into_iter().chain(self.bias).collect(),
+                outputs: mass_matrix.into_iter().chain(outputs).collect(),
+                steps,
             },
             Function {
                 name: "kinetic_energy",
@@ -228,6 +237,7 @@ impl<'e> Dynamics<'e> {
                 arrays: &[Array::Q, Array::Qd],
                 shape: Shape::Scalar,
                 outputs: vec![self.kinetic_energy],
+                steps: &[],
             },
             Function {
                 name: "potential_energy",
@@ -236,7 +246,43 @@ impl<'e> Dynamics<'e> {
                 arrays: &[Array::Q],
                 shape: Shape::Scalar,
                 outputs: vec![self.potential_energy],
+                steps: &[],
             },
-        ]
+        ])
     }
+
+    /// `bias`, as a sweep or as the Lagrange h.
+    fn bias_function(&'e self, n: usize, sweep: bool) -> Function<'e> {
+        let mut doc = vec![
+            "h(q, q̇) = h_v + h_g: the free equations are M(q)·q̈ + h(q, q̇) = B·u + Q_springs."
+                .to_string(),
+        ];
+        if sweep {
+            doc.push(String::new());
+            doc.push(
+                "Computed by a Newton–Euler sweep over the bodies, O(n): `a_…` are the \
+                 accelerations of the body origins with q̈ = 0, `f_…` the forces m·(a − g) of \
+                 the masses, `joint_…` the forces the joints carry."
+                    .into(),
+            );
+        }
+        Function {
+            name: "bias",
+            path: "bias".into(),
+            doc,
+            arrays: &[Array::Q, Array::Qd],
+            shape: Shape::Vector(n),
+            outputs: if sweep {
+                self.sweep.bias.iter().collect()
+            } else {
+                self.bias.iter().collect()
+            },
+            steps: if sweep { &self.sweep.steps } else { &[] },
+        }
+    }
+}
+
+/// h = h_v + h_g, entry by entry.
+fn sum(velocity_bias: &[Expr], gravity_bias: &[Expr]) -> Vec<Expr> {
+    velocity_bias.iter().zip(gravity_bias).map(|(v, g)| v + g).collect()
 }

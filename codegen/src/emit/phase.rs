@@ -80,6 +80,7 @@ pub(crate) fn phase_module(
             arrays: &[Array::Q],
             shape: Shape::Matrix(m, n),
             outputs: jacobian,
+            steps: &[],
         },
         Function {
             name: "constraint_bias",
@@ -88,6 +89,7 @@ pub(crate) fn phase_module(
             arrays: &[Array::Q, Array::Qd],
             shape: Shape::Vector(m),
             outputs: bias,
+            steps: &[],
         },
         Function {
             name: "spring_forces",
@@ -96,6 +98,7 @@ pub(crate) fn phase_module(
             arrays: &[Array::Q, Array::Qd],
             shape: Shape::Vector(n),
             outputs: equations.spring_forces.iter().collect(),
+            steps: &[],
         },
         Function {
             name: "mixed_system",
@@ -110,6 +113,7 @@ pub(crate) fn phase_module(
             arrays: &[Array::Q, Array::Qd],
             shape: Shape::System { rows: n + m, columns: n + actuators + m },
             outputs: system,
+            steps: &[],
         },
     ];
     for function in &functions {
@@ -180,6 +184,7 @@ fn closed_form_items(
             arrays: &[Array::Q, Array::Qd, Array::Qdd],
             shape: Shape::Vector(closed.reactions.len()),
             outputs: reactions,
+            steps: &[],
         },
         Function {
             name: "torques",
@@ -192,6 +197,7 @@ fn closed_form_items(
             arrays: &[Array::Q, Array::Qd, Array::Qdd],
             shape: Shape::Vector(actuators),
             outputs: torques,
+            steps: &[],
         },
     ];
     let mut items = vec![quote! {

@@ -16,9 +16,10 @@
 //! the absolute angle that coordinate j adds to its parent body's. Models whose body angles
 //! are single coordinates already (both papers') have no such form and need none.
 
-use super::kinematics::{BodyMotion, angular_velocity, velocity};
+use super::kinematics::{self, BodyMotion, angular_velocity, velocity};
 use super::lagrange::{Energies, LagrangeRows, energies, lagrange_rows};
 use super::lower::ModelSymbols;
+use super::newton_euler::{self, Sweep};
 use crate::symbolic::{Expr, LinearForm, Rational, SymbolId, SymbolKind, SymbolicError};
 use model_spec::Diagnostic;
 use model_spec::model::Model;
@@ -43,6 +44,8 @@ pub struct AbsoluteAngles {
     pub kinetic_energy: Expr,
     pub potential_energy: Expr,
     pub equations: LagrangeRows,
+    /// h_p as a Newton–Euler sweep in p.
+    pub sweep: Sweep,
 }
 
 /// The absolute-angle form, if the body angles are sums of coordinates that a forest of
@@ -129,12 +132,19 @@ pub fn absolute_angles(
         potential: substitute(&computed.potential).map_err(at)?,
     };
     let equations = lagrange_rows(&symbols, &energies).map_err(at)?;
+    let mut point_positions = Vec::with_capacity(model.point_masses.len());
+    for position in kinematics::point_positions(model, &symbols, &absolute_motions)? {
+        point_positions
+            .push([substitute(&position[0]).map_err(at)?, substitute(&position[1]).map_err(at)?]);
+    }
+    let sweep = newton_euler::sweep(model, &symbols, &absolute_motions, &point_positions)?;
     Ok(Some(AbsoluteAngles {
         symbols,
         steps,
         kinetic_energy: energies.kinetic,
         potential_energy: energies.potential,
         equations,
+        sweep,
     }))
 }
 

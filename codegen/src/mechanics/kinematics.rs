@@ -61,6 +61,19 @@ pub fn body_motions(model: &Model, s: &ModelSymbols) -> Result<Vec<BodyMotion>, 
     Ok(motions)
 }
 
+/// The world position of every point mass, in the model's order.
+pub fn point_positions(
+    model: &Model,
+    s: &ModelSymbols,
+    motions: &[BodyMotion],
+) -> Result<Vec<Point2>, Diagnostic> {
+    model
+        .point_masses
+        .iter()
+        .map(|point| Ok(motions[point.body.0].world(&vector(s, &point.position)?)))
+        .collect()
+}
+
 /// A model 2-vector lowered to expressions.
 pub fn vector(s: &ModelSymbols, v: &Vector) -> Result<Point2, Diagnostic> {
     Ok([s.expr(&v[0])?, s.expr(&v[1])?])

@@ -14,6 +14,7 @@ pub mod kinematics;
 pub mod lagrange;
 mod linear;
 pub mod lower;
+pub mod newton_euler;
 pub mod print;
 pub mod reactions;
 
@@ -24,6 +25,7 @@ use kinematics::BodyMotion;
 use lagrange::FreeEquations;
 use lower::ModelSymbols;
 use model_spec::{Diagnostic, Model};
+use newton_euler::Sweep;
 use reactions::{ClosedForm, NoClosedForm};
 
 /// Everything derived from one model.
@@ -35,6 +37,8 @@ pub struct Derivation {
     pub kinetic_energy: crate::symbolic::Expr,
     pub potential_energy: crate::symbolic::Expr,
     pub free: FreeEquations,
+    /// h = h_v + h_g as a Newton–Euler sweep (what the generated code evaluates).
+    pub sweep: Sweep,
     /// The free equations in absolute body angles, where the model's angles are sums of
     /// coordinates (the generated code evaluates these and maps them to the coordinates).
     pub absolute: Option<AbsoluteAngles>,
@@ -56,6 +60,8 @@ pub fn derive(model: &Model) -> Result<Derivation, Diagnostic> {
     let bodies = kinematics::body_motions(model, &symbols)?;
     let energies = lagrange::energies(model, &symbols, &bodies)?;
     let free = lagrange::free_equations(model, &symbols, &bodies, &energies)?;
+    let point_positions = kinematics::point_positions(model, &symbols, &bodies)?;
+    let sweep = newton_euler::sweep(model, &symbols, &bodies, &point_positions)?;
     let absolute = absolute_angles::absolute_angles(model, &symbols, &bodies)?;
     let phase_equations = constraints::phase_equations(model, &symbols, &bodies)?;
     let mut phases = Vec::with_capacity(phase_equations.len());
@@ -73,6 +79,7 @@ pub fn derive(model: &Model) -> Result<Derivation, Diagnostic> {
         kinetic_energy: energies.kinetic,
         potential_energy: energies.potential,
         free,
+        sweep,
         absolute,
         phases,
     })
