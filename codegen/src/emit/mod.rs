@@ -16,6 +16,13 @@
 //!   sine and cosine from those by the angle-sum identities ([`trig`]).
 //! - Products of rates that occur more than once, and outputs that occur more than once up to
 //!   sign (both triangles of M), are computed once per call ([`function`]).
+//! - A model whose body angles are sums of coordinates is evaluated in absolute angles and
+//!   mapped back by the constant change of coordinates ([`absolute`]): O(n²) for M instead of
+//!   O(n⁴) terms.
+//! - The bias is emitted as the derivation's Newton–Euler sweep (`let`s of intermediate
+//!   accelerations and forces, O(n)) when that costs fewer operations than the Lagrange form,
+//!   which is decided by emitting both ([`function::Context::trial`]).
+//! - `mass_matrix_and_bias` gives both in one call, sharing the trig values and products.
 //!
 //! [`operation_counts`] reports what one call of each function costs; the same table is
 //! written into the module as `OPERATION_COUNTS`.

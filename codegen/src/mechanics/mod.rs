@@ -6,6 +6,9 @@
 //! constraints J(q), J̇·q̇ and reactions with Q = Jᵀλ ([`constraints`]), the closed-form
 //! reactions where the contacts fix coordinates ([`reactions`]) and the mixed
 //! inverse-dynamics system ([`inverse_dynamics`]). [`print`] writes all of it as text or LaTeX.
+//! For the generated code it also gives the bias as a Newton–Euler sweep ([`newton_euler`])
+//! and, where body angles are sums of coordinates, the equations in absolute angles
+//! ([`absolute_angles`]).
 
 pub mod absolute_angles;
 pub mod constraints;
