@@ -6,8 +6,7 @@
 
 use codegen::emit::emit_model;
 use codegen::mechanics::derive;
-use codegen::symbolic::{Expr, SymbolId};
-use model_spec::ParameterValues;
+use codegen::symbolic::Expr;
 use model_spec::chain::{AngleStyle, chain_model};
 
 #[path = "support/compiled.rs"]
@@ -34,7 +33,6 @@ fn assert_chain_agrees_with_lagrange(style: AngleStyle, expected_in_source: &[&s
     let n = model.coordinates.len();
     let states = compiled::random_states(n, 10, 0xc4a1_2f0e);
     let printed = compiled::run_calls(&model.name, &source, &CALLS, &states);
-    let mut lines = printed.iter();
 
     let s = &derivation.symbols;
     let free = &derivation.free;
@@ -50,21 +48,7 @@ fn assert_chain_agrees_with_lagrange(style: AngleStyle, expected_in_source: &[&s
         vec![&derivation.kinetic_energy],
         vec![&derivation.potential_energy],
     ];
-    let parameters = ParameterValues::new(&model, &[]).expect("parameter values");
-    for [q, qd] in &states {
-        let mut values = vec![0.0; s.symbols.len()];
-        for (i, &id) in s.parameters.iter().enumerate() {
-            values[id.index()] = parameters.as_slice()[i];
-        }
-        for i in 0..n {
-            values[s.coordinates[i].index()] = q[i];
-            values[s.velocities[i].index()] = qd[i];
-        }
-        let value = |id: SymbolId| values[id.index()];
-        for (call, exprs) in CALLS.iter().zip(&expected) {
-            compiled::assert_line_is(call, lines.next().expect("a printed line"), exprs, &value);
-        }
-    }
+    compiled::assert_lines_are(&model, s, &printed, &CALLS, &expected, &states);
 }
 
 #[test]

@@ -8,8 +8,8 @@
 use codegen::emit::emit_model;
 use codegen::mechanics::derive;
 use codegen::mechanics::kinematics::{vector, velocity};
-use codegen::symbolic::{Expr, SymbolId};
-use model_spec::{ParameterValues, load_file};
+use codegen::symbolic::Expr;
+use model_spec::load_file;
 use std::path::Path;
 
 #[path = "support/compiled.rs"]
@@ -52,10 +52,8 @@ fn edge_cases_compile_without_warnings_and_agree_with_the_derivation() {
     let n = model.coordinates.len();
     let states = compiled::random_states(n, STATES, 0x0edd_ca5e);
     let printed = compiled::run_calls("edge-cases", &source, &CALLS, &states);
-    let mut lines = printed.iter();
 
     let s = &derivation.symbols;
-    let parameters = ParameterValues::new(&model, &[]).expect("parameter values");
     let free = &derivation.free;
     let bias: Vec<Expr> =
         free.velocity_bias.iter().zip(&free.gravity_bias).map(|(v, h)| v + h).collect();
@@ -91,18 +89,5 @@ fn edge_cases_compile_without_warnings_and_agree_with_the_derivation() {
         held.equations.spring_forces.iter().collect(),
         system,
     ];
-    for [q, qd] in &states {
-        let mut values = vec![0.0; s.symbols.len()];
-        for (i, &id) in s.parameters.iter().enumerate() {
-            values[id.index()] = parameters.as_slice()[i];
-        }
-        for i in 0..n {
-            values[s.coordinates[i].index()] = q[i];
-            values[s.velocities[i].index()] = qd[i];
-        }
-        let value = |id: SymbolId| values[id.index()];
-        for (call, exprs) in CALLS.iter().zip(&expected) {
-            compiled::assert_line_is(call, lines.next().expect("a printed line"), exprs, &value);
-        }
-    }
+    compiled::assert_lines_are(&model, s, &printed, &CALLS, &expected, &states);
 }

@@ -3,7 +3,9 @@
 
 #![allow(dead_code)]
 
+use codegen::mechanics::lower::ModelSymbols;
 use codegen::symbolic::{Expr, SymbolId};
+use model_spec::{Model, ParameterValues};
 use std::fmt::Write;
 use std::path::PathBuf;
 use std::process::Command;
@@ -65,8 +67,36 @@ pub fn run_calls(
     String::from_utf8_lossy(&run.stdout).lines().map(str::to_string).collect()
 }
 
+/// The printed lines (`calls` in order, state after state) hold the values of `expected`
+/// (one list of expressions per call) at each state, with the model's default parameters.
+pub fn assert_lines_are(
+    model: &Model,
+    s: &ModelSymbols,
+    printed: &[String],
+    calls: &[&str],
+    expected: &[Vec<&Expr>],
+    states: &[[Vec<f64>; 2]],
+) {
+    let parameters = ParameterValues::new(model, &[]).expect("parameter values");
+    let mut lines = printed.iter();
+    for [q, qd] in states {
+        let mut values = vec![0.0; s.symbols.len()];
+        for (&id, value) in s.parameters.iter().zip(parameters.as_slice()) {
+            values[id.index()] = *value;
+        }
+        for (i, (&coordinate, &rate)) in s.coordinates.iter().zip(&s.velocities).enumerate() {
+            values[coordinate.index()] = q[i];
+            values[rate.index()] = qd[i];
+        }
+        let value = |id: SymbolId| values[id.index()];
+        for (call, exprs) in calls.iter().zip(expected) {
+            assert_line_is(call, lines.next().expect("a printed line"), exprs, &value);
+        }
+    }
+}
+
 /// A printed line holds the values of `exprs` at `value`, to 1e-12 of the largest term.
-pub fn assert_line_is(call: &str, line: &str, exprs: &[&Expr], value: &impl Fn(SymbolId) -> f64) {
+fn assert_line_is(call: &str, line: &str, exprs: &[&Expr], value: &impl Fn(SymbolId) -> f64) {
     let got: Vec<f64> = line
         .split(|c: char| "[](), ".contains(c))
         .filter(|part| !part.is_empty())
