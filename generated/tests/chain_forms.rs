@@ -36,8 +36,7 @@ fn assert_chain_agrees_with_lagrange(style: AngleStyle, expected_in_source: &[&s
 
     let s = &derivation.symbols;
     let free = &derivation.free;
-    let bias: Vec<Expr> =
-        free.velocity_bias.iter().zip(&free.gravity_bias).map(|(v, h)| v + h).collect();
+    let bias = free.bias();
     let mass_matrix: Vec<&Expr> = free.mass_matrix.iter().flatten().collect();
     let expected: [Vec<&Expr>; 7] = [
         mass_matrix.clone(),

@@ -55,8 +55,7 @@ fn edge_cases_compile_without_warnings_and_agree_with_the_derivation() {
 
     let s = &derivation.symbols;
     let free = &derivation.free;
-    let bias: Vec<Expr> =
-        free.velocity_bias.iter().zip(&free.gravity_bias).map(|(v, h)| v + h).collect();
+    let bias = free.bias();
     let mut positions = Vec::new();
     for (body, motion) in model.bodies.iter().zip(&derivation.bodies) {
         for point in &body.points {

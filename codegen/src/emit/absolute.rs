@@ -27,7 +27,7 @@ use crate::mechanics::absolute_angles::{AbsoluteAngles, AngleStep};
 /// The name of the submodule.
 const MODULE: &str = "absolute_angles";
 
-/// The submodule's items, and the wrappers that replace `functions` in the model module.
+/// The submodule's items, and the wrappers that stand for its functions in the model module.
 pub(crate) struct AbsoluteItems {
     pub(crate) module: TokenStream,
     pub(crate) wrappers: Vec<TokenStream>,

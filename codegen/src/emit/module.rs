@@ -63,7 +63,7 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
         mass_matrix: &free.mass_matrix,
         velocity_bias: &free.velocity_bias,
         gravity_bias: &free.gravity_bias,
-        bias: sum(&free.velocity_bias, &free.gravity_bias),
+        bias: free.bias(),
         sweep: &derivation.sweep,
         kinetic_energy: &derivation.kinetic_energy,
         potential_energy: &derivation.potential_energy,
@@ -81,7 +81,7 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
                 mass_matrix: &equations.mass_matrix,
                 velocity_bias: &equations.velocity_bias,
                 gravity_bias: &equations.gravity_bias,
-                bias: sum(&equations.velocity_bias, &equations.gravity_bias),
+                bias: equations.bias(),
                 sweep: &absolute.sweep,
                 kinetic_energy: &absolute.kinetic_energy,
                 potential_energy: &absolute.potential_energy,
@@ -280,9 +280,4 @@ impl<'e> Dynamics<'e> {
             steps: if sweep { &self.sweep.steps } else { &[] },
         }
     }
-}
-
-/// h = h_v + h_g, entry by entry.
-fn sum(velocity_bias: &[Expr], gravity_bias: &[Expr]) -> Vec<Expr> {
-    velocity_bias.iter().zip(gravity_bias).map(|(v, g)| v + g).collect()
 }

@@ -88,6 +88,24 @@ pub struct FreeEquations {
     pub input_map: Vec<Vec<Expr>>,
 }
 
+impl FreeEquations {
+    /// h = h_v + h_g.
+    pub fn bias(&self) -> Vec<Expr> {
+        total_bias(&self.velocity_bias, &self.gravity_bias)
+    }
+}
+
+impl LagrangeRows {
+    /// h = h_v + h_g.
+    pub fn bias(&self) -> Vec<Expr> {
+        total_bias(&self.velocity_bias, &self.gravity_bias)
+    }
+}
+
+fn total_bias(velocity_bias: &[Expr], gravity_bias: &[Expr]) -> Vec<Expr> {
+    velocity_bias.iter().zip(gravity_bias).map(|(v, g)| v + g).collect()
+}
+
 /// d/dt ∂T/∂q̇ − ∂T/∂q + ∂V/∂q, split into M·q̈ + h_v + h_g.
 pub fn free_equations(
     model: &Model,

@@ -225,9 +225,7 @@ mod tests {
 
     fn assert_sweep_is_the_lagrange_bias(text: &str) {
         let derivation = derivation(text);
-        let free = &derivation.free;
-        let lagrange = free.velocity_bias.iter().zip(&free.gravity_bias).map(|(v, g)| v + g);
-        assert_sweep_is(&derivation.sweep, lagrange.collect());
+        assert_sweep_is(&derivation.sweep, derivation.free.bias());
     }
 
     #[test]
@@ -254,9 +252,6 @@ mod tests {
         let derivation =
             derivation(include_str!("../../../model-spec/models/knee_ankle_orthosis.yaml"));
         let absolute = derivation.absolute.expect("the orthosis has relative angles");
-        let equations = &absolute.equations;
-        let lagrange =
-            equations.velocity_bias.iter().zip(&equations.gravity_bias).map(|(v, g)| v + g);
-        assert_sweep_is(&absolute.sweep, lagrange.collect());
+        assert_sweep_is(&absolute.sweep, absolute.equations.bias());
     }
 }
