@@ -136,3 +136,23 @@ fn the_interface_rejects_wrong_lengths_and_unknown_names() {
         "a refused value changes nothing"
     );
 }
+
+#[test]
+fn set_parameter_refuses_non_positive_masses_and_lengths() {
+    use runtime::dynamics::DynamicsError;
+    let (_, mut dynamics) = model_of("lavrovsky2014_biped");
+    // −1 kg for the human thigh leaves the thigh's total m_a = −1 + 2.5 kg positive and every
+    // value finite, so only the positivity rule of `exo check` refuses it.
+    assert!(matches!(
+        dynamics.set_parameter("m_thigh_human", -1.0),
+        Err(DynamicsError::NonPositive { name: "m_thigh_human", .. })
+    ));
+    assert!(matches!(
+        dynamics.set_parameter("thigh_length", 0.0),
+        Err(DynamicsError::NonPositive { name: "thigh_length", .. })
+    ));
+    // Refused values change nothing; an allowed one still goes through.
+    assert!((dynamics.parameter("m_thigh_human").unwrap() - 9.0).abs() < 1e-12);
+    dynamics.set_parameter("m_thigh_human", 8.0).expect("a positive mass");
+    assert!((dynamics.parameter("m_a").unwrap() - 10.5).abs() < 1e-12);
+}

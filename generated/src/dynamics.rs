@@ -66,6 +66,9 @@ macro_rules! model_dynamics {
                 if !params.is_finite() {
                     return Err($crate::runtime::dynamics::DynamicsError::NotFinite { model: NAME });
                 }
+                if let Some(name) = params.first_non_positive() {
+                    return Err($crate::runtime::dynamics::DynamicsError::NonPositive { model: NAME, name });
+                }
                 self.given = given;
                 self.params = params;
                 Ok(())

@@ -333,11 +333,7 @@ impl Checker<'_> {
         for p in &model.parameters {
             let Some(id) = model.parameter(&p.name) else { continue };
             let value = values.get(id);
-            let kind = match p.unit.as_deref() {
-                Some("kg") => "a mass",
-                Some("m") => "a length",
-                _ => continue,
-            };
+            let Some(kind) = p.positive_kind() else { continue };
             if value <= 0.0 {
                 self.diagnostics.push(
                     Diagnostic::new(ErrorKind::NonPositive, p.span, format!("parameter `{}` is {kind} and must be positive, but is {}{suffix}", p.name, show(value)))

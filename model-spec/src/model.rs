@@ -79,6 +79,18 @@ pub struct Parameter {
     pub doc: Option<String>,
 }
 
+impl Parameter {
+    /// "a mass" (unit kg) or "a length" (unit m): what the parameter is when its value must
+    /// be positive; `None` for other units.
+    pub fn positive_kind(&self) -> Option<&'static str> {
+        match self.unit.as_deref() {
+            Some("kg") => Some("a mass"),
+            Some("m") => Some("a length"),
+            _ => None,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum ParameterDefinition {
     /// A number given in the file (the default of the generated `Params`).

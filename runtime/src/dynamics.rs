@@ -35,6 +35,8 @@ pub enum DynamicsError {
         "the parameters of model `{model}` give a non-finite value (check divisions and square roots in derived parameters)"
     )]
     NotFinite { model: &'static str },
+    #[error("parameter `{name}` of model `{model}` is a mass or a length and must be positive")]
+    NonPositive { model: &'static str, name: &'static str },
 }
 
 /// A model's equations of motion: M(q)·q̈ + h(q, q̇) = B(q)·u + Q_springs + Jᵀλ per phase.
@@ -49,7 +51,9 @@ pub trait Dynamics: Send + Sync {
     fn phases(&self) -> Vec<PhaseInfo>;
     /// A given or derived parameter's current value.
     fn parameter(&self, name: &str) -> Option<f64>;
-    /// Sets a given parameter; derived parameters and coefficients are recomputed.
+    /// Sets a given parameter; derived parameters and coefficients are recomputed. A value
+    /// that makes a mass or a length (given or derived) non-positive, or any value
+    /// non-finite, is refused and the model is left as it was.
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), DynamicsError>;
     fn mass_matrix(&self, q: &[f64]) -> Result<DMatrix<f64>, DynamicsError>;
     /// h = h_v + h_g.

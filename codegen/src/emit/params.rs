@@ -45,6 +45,8 @@ struct Parameter<'m> {
     field: Ident,
     doc: String,
     definition: &'m ParameterDefinition,
+    /// Whether the value must be positive (a mass or a length).
+    positive: bool,
 }
 
 /// The parameter items. `symbols` and `fields` are the parameters' symbols and field names
@@ -67,6 +69,7 @@ pub(crate) fn items(
             field: field.clone(),
             doc: parameter_doc(p),
             definition: &p.definition,
+            positive: p.positive_kind().is_some(),
         })
         .collect();
     let given: Vec<&Parameter<'_>> = parameters
@@ -317,6 +320,25 @@ fn params_items(
     } else {
         quote!(#(self.#field_names.is_finite())&&*)
     };
+    let positive: Vec<(&str, &Ident)> =
+        parameters.iter().filter(|p| p.positive).map(|p| (p.name, &p.field)).collect();
+    let (positive_names, positive_fields): (Vec<&str>, Vec<&Ident>) = positive.into_iter().unzip();
+    let non_positive = if positive_names.is_empty() {
+        quote!(
+            pub fn first_non_positive(&self) -> Option<&'static str> {
+                None
+            }
+        )
+    } else {
+        quote! {
+            pub fn first_non_positive(&self) -> Option<&'static str> {
+                #(if self.#positive_fields <= 0.0 {
+                    return Some(#positive_names);
+                })*
+                None
+            }
+        }
+    };
     Ok(quote! {
         /// Everything the equations read, computed once from [`Given`]: the given values, the
         /// derived parameters and the parameter-only coefficients of the equations.
@@ -352,6 +374,11 @@ fn params_items(
             pub fn is_finite(&self) -> bool {
                 #finite
             }
+
+            /// The first mass or length (unit kg or m, given or derived) that is zero or
+            /// negative, which `exo check` refuses in a model file (NaN is for
+            /// [`Params::is_finite`] to catch).
+            #non_positive
         }
     })
 }
