@@ -146,6 +146,22 @@ impl Change<'_> {
             .collect();
         let vector_sums = carried.iter().map(|(parent, j)| quote!(v[#parent] += v[#j];));
         let vector_signs = negated.iter().map(|j| quote!(v[#j] = -v[#j];));
+        // Columns first, one step at a time across all rows: the rows are independent, so
+        // the additions of a step overlap instead of forming one long chain per row.
+        let column_sums = carried.iter().map(|(parent, j)| {
+            quote! {
+                for row in m.iter_mut() {
+                    row[#parent] += row[#j];
+                }
+            }
+        });
+        let column_signs = negated.iter().map(|j| {
+            quote! {
+                for row in m.iter_mut() {
+                    row[#j] = -row[#j];
+                }
+            }
+        });
         let row_sums = carried.iter().map(|(parent, j)| {
             quote! {
                 let row = m[#j];
@@ -184,12 +200,12 @@ impl Change<'_> {
             },
             quote! {
                 /// m ← Aᵀ·m·A: a mass matrix of the absolute coordinates as the mass matrix
-                /// of the model's coordinates (rows, then columns, as for forces).
+                /// of the model's coordinates (the steps of `forces_to_coordinates` on the
+                /// columns, then on the rows).
                 #[inline]
                 pub fn matrix_to_coordinates(m: &mut [[f64; #n]; #n]) {
-                    for row in m.iter_mut() {
-                        forces_to_coordinates(row);
-                    }
+                    #(#column_sums)*
+                    #(#column_signs)*
                     #(#row_sums)*
                     #(#row_signs)*
                 }
