@@ -1,8 +1,9 @@
 //! The two faster forms of the generated dynamics, compiled and evaluated against the
 //! Lagrange equations in the model's own coordinates: an 8-link chain in absolute angles
 //! (bias as a Newton–Euler sweep) and the same chain in relative angles (everything
-//! evaluated in absolute angles and mapped back by p = A·q, plus the sweep). The chains are
-//! not part of the `generated` crate by default, so the test compiles them on their own.
+//! evaluated in absolute angles and mapped back by p = A·q inside each function, plus the
+//! sweep; and the absolute-angle functions mapped by the module's public maps). The chains
+//! are not part of the `generated` crate by default, so the test compiles them on their own.
 
 use codegen::emit::emit_model;
 use codegen::mechanics::derive;
@@ -12,7 +13,7 @@ use model_spec::chain::{AngleStyle, chain_model};
 #[path = "support/compiled.rs"]
 mod compiled;
 
-const CALLS: [&str; 7] = [
+const CALLS: &[&str] = &[
     "mass_matrix(&p, &q)",
     "velocity_bias(&p, &q, &qd)",
     "gravity_bias(&p, &q)",
@@ -20,6 +21,16 @@ const CALLS: [&str; 7] = [
     "mass_matrix_and_bias(&p, &q, &qd)",
     "kinetic_energy(&p, &q, &qd)",
     "potential_energy(&p, &q)",
+];
+
+/// The absolute-angle functions mapped by the module's public maps, for the relative chain:
+/// the same M and h as the functions that map inside themselves.
+const MAPPED_CALLS: &[&str] = &[
+    "{ let mut m = model::absolute_angles::mass_matrix(&p, &model::absolute_angles::angles(&q)); \
+     model::absolute_angles::matrix_to_coordinates(&mut m); m }",
+    "{ let (a, ad) = (model::absolute_angles::angles(&q), model::absolute_angles::angles(&qd)); \
+     let mut v = model::absolute_angles::bias(&p, &a, &ad); \
+     model::absolute_angles::forces_to_coordinates(&mut v); v }",
 ];
 
 fn assert_chain_agrees_with_lagrange(style: AngleStyle, expected_in_source: &[&str]) {
@@ -32,22 +43,29 @@ fn assert_chain_agrees_with_lagrange(style: AngleStyle, expected_in_source: &[&s
     }
     let n = model.coordinates.len();
     let states = compiled::random_states(n, 10, 0xc4a1_2f0e);
-    let printed = compiled::run_calls(&model.name, &source, &CALLS, &states);
+    let mut calls = CALLS.to_vec();
+    if style == AngleStyle::Relative {
+        calls.extend(MAPPED_CALLS);
+    }
+    let printed = compiled::run_calls(&model.name, &source, &calls, &states);
 
     let s = &derivation.symbols;
     let free = &derivation.free;
     let bias = free.bias();
     let mass_matrix: Vec<&Expr> = free.mass_matrix.iter().flatten().collect();
-    let expected: [Vec<&Expr>; 7] = [
+    let mut expected: Vec<Vec<&Expr>> = vec![
         mass_matrix.clone(),
         free.velocity_bias.iter().collect(),
         free.gravity_bias.iter().collect(),
         bias.iter().collect(),
-        mass_matrix.into_iter().chain(&bias).collect(),
+        mass_matrix.iter().copied().chain(&bias).collect(),
         vec![&derivation.kinetic_energy],
         vec![&derivation.potential_energy],
     ];
-    compiled::assert_lines_are(&model, s, &printed, &CALLS, &expected, &states);
+    if style == AngleStyle::Relative {
+        expected.extend([mass_matrix, bias.iter().collect()]);
+    }
+    compiled::assert_lines_are(&model, s, &printed, &calls, &expected, &states);
 }
 
 #[test]
@@ -59,6 +77,6 @@ fn absolute_angle_chain_with_a_newton_euler_bias_agrees_with_lagrange() {
 fn relative_angle_chain_evaluated_in_absolute_angles_agrees_with_lagrange() {
     assert_chain_agrees_with_lagrange(
         AngleStyle::Relative,
-        &["absolute_angles::matrix_to_coordinates(&mut m)", "let joint_link1_x"],
+        &["let q = &absolute_angles::angles(q);", "let m_2_2 =", "let joint_link1_x"],
     );
 }

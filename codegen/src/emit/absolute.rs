@@ -18,6 +18,7 @@ use quote::quote;
 use super::arith::Counts;
 use super::coefficients::Coefficients;
 use super::constants::doc_lines;
+use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
 use super::function::{Context, Function, Shape};
 use super::module::Dynamics;
@@ -52,7 +53,8 @@ pub(crate) fn absolute_items(
     let mut inner = Context::new(&absolute.sweep.symbols, coefficients);
     let functions = dynamics.functions(&mut inner)?;
     let mut items = change.items();
-    let mut inner_counts = Vec::with_capacity(functions.len());
+    let map = CoordinateMap { module: MODULE, steps: &absolute.steps };
+    let mut wrappers = Vec::with_capacity(functions.len());
     for function in &functions {
         let mut doc = function.doc.clone();
         doc.push(String::new());
@@ -63,7 +65,27 @@ pub(crate) fn absolute_items(
         let inner_function =
             Function { path: format!("{MODULE}::{}", function.name), doc, ..function.clone() };
         items.push(inner.function(&inner_function)?);
-        inner_counts.push(inner.counts.last().map(|(_, counts)| *counts).unwrap_or_default());
+        let inner_counts = inner.counts.last().map(|(_, counts)| *counts).unwrap_or_default();
+        if function.shape == Shape::Scalar {
+            let (tokens, counts) = change.scalar_wrapper(function, inner_counts);
+            inner.counts.push((function.path.clone(), counts));
+            wrappers.push(tokens);
+        } else {
+            let mut doc = function.doc.clone();
+            doc.push(String::new());
+            let back = match function.shape {
+                Shape::Matrix(..) => "M_q = Aᵀ·M_p·A, on the lower triangle",
+                Shape::System { .. } => "M_q = Aᵀ·M_p·A, on the lower triangle, and h_q = Aᵀ·h_p",
+                _ => "h_q = Aᵀ·h_p",
+            };
+            doc.push(format!(
+                "The expressions of [`{MODULE}::{}`] in the same body, with the arguments \
+                 mapped to p first and the result mapped back ({back}).",
+                function.name
+            ));
+            let mapped = Function { doc, ..function.clone() };
+            wrappers.push(inner.function_mapped(&mapped, Some(map))?);
+        }
     }
     context.coefficients = inner.coefficients;
     context.counts.append(&mut inner.counts);
@@ -86,12 +108,6 @@ pub(crate) fn absolute_items(
             #(#items)*
         }
     };
-    let mut wrappers = Vec::with_capacity(functions.len());
-    for (function, counts) in functions.iter().zip(inner_counts) {
-        let (tokens, wrapper_counts) = change.wrapper(function, counts);
-        context.counts.push((function.path.clone(), wrapper_counts));
-        wrappers.push(tokens);
-    }
     Ok(AbsoluteItems { module: module_tokens, wrappers })
 }
 
@@ -213,9 +229,10 @@ impl Change<'_> {
         ]
     }
 
-    /// The model-module function `function`: map the state, call the absolute-angle one, map
-    /// the result; and its operation counts, those of the call included.
-    fn wrapper(&self, function: &Function<'_>, inner: Counts) -> (TokenStream, Counts) {
+    /// The model-module energy `function`: map the state and call the absolute-angle one
+    /// (an energy is a scalar, so nothing maps back); and its operation counts, those of the
+    /// call included.
+    fn scalar_wrapper(&self, function: &Function<'_>, inner: Counts) -> (TokenStream, Counts) {
         let module = local(MODULE);
         let name = local(function.name);
         let n = Literal::usize_unsuffixed(self.n);
@@ -225,48 +242,10 @@ impl Change<'_> {
             let array = local(array.name());
             quote!(&#module::angles(#array))
         });
-        let call = quote!(#module::#name(p, #(#arguments),*));
-        let (output, body) = match function.shape {
-            Shape::Matrix(..) => {
-                counts.additions += 2 * self.n * self.additions();
-                (
-                    quote!([[f64; #n]; #n]),
-                    quote! {
-                        let mut m = #call;
-                        #module::matrix_to_coordinates(&mut m);
-                        m
-                    },
-                )
-            }
-            Shape::Vector(_) => {
-                counts.additions += self.additions();
-                (
-                    quote!([f64; #n]),
-                    quote! {
-                        let mut v = #call;
-                        #module::forces_to_coordinates(&mut v);
-                        v
-                    },
-                )
-            }
-            Shape::System { .. } => {
-                counts.additions += (2 * self.n + 1) * self.additions();
-                (
-                    quote!(([[f64; #n]; #n], [f64; #n])),
-                    quote! {
-                        let (mut m, mut v) = #call;
-                        #module::matrix_to_coordinates(&mut m);
-                        #module::forces_to_coordinates(&mut v);
-                        (m, v)
-                    },
-                )
-            }
-            Shape::Scalar => (quote!(f64), call),
-        };
         let mut doc = function.doc.clone();
         doc.push(String::new());
         doc.push(format!(
-            "Evaluated in absolute angles ([`{MODULE}::{}`]) and mapped to the coordinates.",
+            "Evaluated at the absolute angles p = A·q ([`{MODULE}::{}`]).",
             function.name
         ));
         let inputs: Vec<String> = function
@@ -283,8 +262,8 @@ impl Change<'_> {
         });
         let tokens = quote! {
             #doc
-            pub fn #name(p: &Params, #(#arrays),*) -> #output {
-                #body
+            pub fn #name(p: &Params, #(#arrays),*) -> f64 {
+                #module::#name(p, #(#arguments),*)
             }
         };
         (tokens, counts)

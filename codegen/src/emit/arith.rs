@@ -141,6 +141,15 @@ impl Node {
         Node::Method { receiver: Box::new(self), method }
     }
 
+    /// A value cheaper to repeat than to bind: a variable, a field, a literal, or its negation.
+    pub(crate) fn is_trivial(&self) -> bool {
+        match self {
+            Node::Atom(_) | Node::Literal(_) => true,
+            Node::Negative(inner) => inner.is_trivial(),
+            _ => false,
+        }
+    }
+
     /// `-self`, without double negation.
     pub(crate) fn negated(self) -> Node {
         match self {

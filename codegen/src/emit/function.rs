@@ -14,6 +14,7 @@ use quote::quote;
 
 use super::arith::{Counts, Node};
 use super::coefficients::{Coefficient, Coefficients};
+use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
 use super::names::{LocalNames, local};
 use super::split::{Group, split};
@@ -131,11 +132,29 @@ impl<'a> Context<'a> {
 
     /// The function item; its operation counts are recorded in [`Context::counts`].
     pub(crate) fn function(&mut self, function: &Function<'_>) -> Result<TokenStream, EmitError> {
+        self.function_mapped(function, None)
+    }
+
+    /// The function item for expressions in the absolute coordinates p = A·q when `map` is
+    /// given: it takes the model's coordinates, maps them to p first and its results back.
+    pub(crate) fn function_mapped(
+        &mut self,
+        function: &Function<'_>,
+        map: Option<CoordinateMap<'_>>,
+    ) -> Result<TokenStream, EmitError> {
         let (block, counts, snake_case) = {
             let mut body = Body::new(self, function)?;
-            let returned = body.returned(function)?;
+            let returned = body.returned(function, map)?;
+            let prologue = map.map(|map| map.prologue(function.arrays));
+            if let Some(map) = map {
+                body.counts.additions += map.prologue_additions(function.arrays);
+            }
             let statements = &body.statements;
-            (quote!({ #(#statements)* #returned }), body.counts, body.names.all_snake_case())
+            (
+                quote!({ #prologue #(#statements)* #returned }),
+                body.counts,
+                body.names.all_snake_case(),
+            )
         };
         let used = identifiers(&block);
         let argument = |name: &str| {
@@ -251,8 +270,14 @@ impl<'c, 'a> Body<'c, 'a> {
         Ok(body)
     }
 
-    /// The returned value: shared outputs bound first, then the array (or scalar).
-    fn returned(&mut self, function: &Function<'_>) -> Result<TokenStream, EmitError> {
+    /// The returned value: shared outputs bound first, then the array (or scalar), mapped to
+    /// the model's coordinates by `map` if given (every output then gets a `let`, because the
+    /// map reads it more than once).
+    fn returned(
+        &mut self,
+        function: &Function<'_>,
+        map: Option<CoordinateMap<'_>>,
+    ) -> Result<TokenStream, EmitError> {
         let mut uses = vec![0usize; self.distinct.len()];
         let mut first_position = vec![0usize; self.distinct.len()];
         for (position, output) in function.outputs.iter().enumerate() {
@@ -269,7 +294,7 @@ impl<'c, 'a> Body<'c, 'a> {
             let node = self.node(&groups)?;
             // Counted once: a value used twice is bound, and a trivial one costs nothing.
             self.counts += node.counts();
-            if uses[i] > 1 && !is_trivial(&node) {
+            if (uses[i] > 1 || map.is_some()) && !node.is_trivial() {
                 let name = self.names.fresh(&entry_name(function.shape, first_position[i]));
                 self.statements.push(quote!(let #name = #node;));
                 values.push(Node::atom(name));
@@ -277,20 +302,50 @@ impl<'c, 'a> Body<'c, 'a> {
                 values.push(node);
             }
         }
-        let entries: Vec<TokenStream> = function
+        let mut entries: Vec<Node> = function
             .outputs
             .iter()
             .map(|output| {
                 let (negative, canonical) = canonical(output);
                 // A sign is distributed into a sum rather than written before parentheses.
-                let value = match self.index.get(&canonical) {
+                match self.index.get(&canonical) {
                     Some(&i) => Node::sum(vec![(negative, values[i].clone())]),
                     None => Node::Literal(0.0),
-                };
-                quote!(#value)
+                }
             })
             .collect();
+        if let Some(map) = map {
+            entries = self.mapped(function.shape, entries, map);
+        }
+        let entries: Vec<TokenStream> = entries.iter().map(|entry| quote!(#entry)).collect();
         Ok(arrange(function.shape, &entries))
+    }
+
+    /// The entries of a matrix, vector or system in p mapped to the model's coordinates.
+    fn mapped(
+        &mut self,
+        shape: Shape,
+        mut entries: Vec<Node>,
+        map: CoordinateMap<'_>,
+    ) -> Vec<Node> {
+        let (names, statements, counts) = (&mut self.names, &mut self.statements, &mut self.counts);
+        let mut bind = |base: String, node: Node| {
+            *counts += node.counts();
+            let name = names.fresh(&base);
+            statements.push(quote!(let #name = #node;));
+            Node::atom(name)
+        };
+        match shape {
+            Shape::Scalar => entries,
+            Shape::Vector(_) => map.vector(entries, &mut bind),
+            Shape::Matrix(n, _) => map.matrix(n, entries, &mut bind),
+            Shape::System { rows, .. } => {
+                let rhs = entries.split_off(rows * rows);
+                let mut mapped = map.matrix(rows, entries, &mut bind);
+                mapped.extend(map.vector(rhs, &mut bind));
+                mapped
+            }
+        }
     }
 
     /// Σ over monomials m · Σ ±K·t: a distinct output or a step.
@@ -427,15 +482,6 @@ fn canonical(output: &Expr) -> (bool, Expr) {
 
 fn degree(monomial: &Monomial) -> i64 {
     monomial.factors().iter().map(|&(_, exponent)| i64::from(exponent)).sum()
-}
-
-/// A value cheaper to repeat than to bind: a variable, a field, a literal, or its negation.
-fn is_trivial(node: &Node) -> bool {
-    match node {
-        Node::Atom(_) | Node::Literal(_) => true,
-        Node::Negative(inner) => is_trivial(inner),
-        _ => false,
-    }
 }
 
 /// The name of a bound output after the first place it appears: `e_3_4` for row 3,

@@ -18,7 +18,8 @@
 //!   sign (both triangles of M), are computed once per call ([`function`]).
 //! - A model whose body angles are sums of coordinates is evaluated in absolute angles and
 //!   mapped back by the constant change of coordinates ([`absolute`]): O(n²) for M instead of
-//!   O(n⁴) terms.
+//!   O(n⁴) terms. The map is written into each function as `let`s on the entries, one
+//!   addition per step and entry of M's lower triangle ([`coordinate_map`]).
 //! - The bias is emitted as the derivation's Newton–Euler sweep (`let`s of intermediate
 //!   accelerations and forces, O(n)) when that costs fewer operations than the Lagrange form,
 //!   which is decided by emitting both ([`function::Context::trial`]).
@@ -42,6 +43,7 @@ mod absolute;
 mod arith;
 mod coefficients;
 mod constants;
+mod coordinate_map;
 mod error;
 mod function;
 mod module;

@@ -37,8 +37,8 @@ pub fn random_states(n: usize, count: usize, seed: u64) -> Vec<[Vec<f64>; 2]> {
         .collect()
 }
 
-/// Compiles `source` as module `model` of a program that prints each of `calls` (with
-/// arguments `p`, `q`, `qd`) at every state, with `-D warnings` and clippy's lints, runs it
+/// Compiles `source` as module `model` of a program that prints each of `calls` (functions of
+/// `model` with arguments `p`, `q`, `qd`, or blocks that name `model::` themselves) at every state, with `-D warnings` and clippy's lints, runs it
 /// and returns its lines: the calls in order, state after state.
 pub fn run_calls(
     name: &str,
@@ -129,7 +129,9 @@ fn program(calls: &[&str], states: &[[Vec<f64>; 2]]) -> String {
     for [q, qd] in states {
         let _ = writeln!(text, "    let (q, qd) = ({}, {});", array(q), array(qd));
         for call in calls {
-            let _ = writeln!(text, "    println!(\"{{:?}}\", model::{call});");
+            // A block is printed as written; a call is one of the module's functions.
+            let path = if call.starts_with('{') { "" } else { "model::" };
+            let _ = writeln!(text, "    println!(\"{{:?}}\", {path}{call});");
         }
     }
     text.push_str("}\n");
