@@ -2,7 +2,13 @@
 //! run: both papers' models, and planar n-link chains against a recursive Newton–Euler pass
 //! (bias) plus a composite-rigid-body mass matrix (`tests/support/recursive.rs`). Before the
 //! timed runs it prints the generated code's operation counts against n, with the
-//! composite-rigid-body algorithm's 4n² + 10n flops for scale.
+//! composite-rigid-body algorithm's 4n² + 10n flops for scale, then the chains' speed-ups
+//! measured in interleaved pairs (below), then criterion's timings.
+//!
+//! Why pairs: this machine is shared, and its speed drifts by tens of percent within a
+//! minute, which criterion's separate runs of the two sides turn into noise in the ratio.
+//! Timing a batch of generated calls right before a batch of recursive ones, many times over,
+//! and taking the median of the ratios cancels the drift.
 //!
 //! Run with `cargo bench --features chain-benchmarks --bench generated_code` (the feature
 //! generates the chains into the `generated` crate).
@@ -14,6 +20,61 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use model_spec::chain::{AngleStyle, chain_model};
 use recursive::Chain;
 use std::hint::black_box;
+use std::time::Instant;
+
+/// Pairs of batches per chain, and calls per batch.
+const PAIRS: usize = 201;
+const CALLS_PER_BATCH: usize = 500;
+
+/// One chain's interleaved timing: medians per call, and the ratios' median and 10th and
+/// 90th percentiles.
+struct Paired {
+    label: String,
+    generated_ns: f64,
+    recursive_ns: f64,
+    speed_up: [f64; 3],
+}
+
+fn paired(label: String, mut generated: impl FnMut(), mut recursive: impl FnMut()) -> Paired {
+    fn batch(call: &mut impl FnMut()) -> f64 {
+        let start = Instant::now();
+        for _ in 0..CALLS_PER_BATCH {
+            call();
+        }
+        start.elapsed().as_secs_f64() * 1e9 / CALLS_PER_BATCH as f64
+    }
+    let (mut generated_ns, mut recursive_ns, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..PAIRS {
+        let (g, r) = (batch(&mut generated), batch(&mut recursive));
+        generated_ns.push(g);
+        recursive_ns.push(r);
+        ratios.push(r / g);
+    }
+    let quantile = |values: &mut Vec<f64>, q: f64| {
+        values.sort_by(f64::total_cmp);
+        values[((values.len() - 1) as f64 * q).round() as usize]
+    };
+    Paired {
+        label,
+        generated_ns: quantile(&mut generated_ns, 0.5),
+        recursive_ns: quantile(&mut recursive_ns, 0.5),
+        speed_up: [0.5, 0.1, 0.9].map(|q| quantile(&mut ratios, q)),
+    }
+}
+
+fn print_paired(rows: &[Paired]) {
+    println!(
+        "| chain | generated mass_matrix_and_bias | recursive CRBA + RNEA | speed-up (median of pairs) | 10th–90th percentile |"
+    );
+    println!("| --- | ---: | ---: | ---: | ---: |");
+    for row in rows {
+        let [median, low, high] = row.speed_up;
+        println!(
+            "| {} | {:.0} ns | {:.0} ns | {median:.1}× | {low:.1}–{high:.1}× |",
+            row.label, row.generated_ns, row.recursive_ns
+        );
+    }
+}
 
 /// Flops of `mass_matrix`, `bias` and `mass_matrix_and_bias`, and the sin_cos calls of one.
 fn counts(links: usize, style: AngleStyle) -> Option<(usize, usize, usize, usize)> {
@@ -67,7 +128,7 @@ macro_rules! papers {
 }
 
 macro_rules! chains {
-    ($group:expr, $(($module:ident, $links:expr, $style:expr)),*) => {$({
+    ($group:expr, $rows:expr, $(($module:ident, $links:expr, $style:expr)),*) => {$({
         use generated::chains::$module as model;
         let p = model::Params::default();
         let q: [f64; model::N] = std::array::from_fn(|i| 0.3 + 0.1 * i as f64);
@@ -75,6 +136,11 @@ macro_rules! chains {
         let chain = Chain::like_model($links, $style);
         let zero = vec![0.0; model::N];
         let label = format!("{} n={}", $style.name(), $links);
+        $rows.push(paired(
+            label.clone(),
+            || { black_box(model::mass_matrix_and_bias(black_box(&p), black_box(&q), black_box(&qd))); },
+            || { black_box((chain.mass_matrix(black_box(&q)), chain.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&zero)))); },
+        ));
         $group.bench_with_input(BenchmarkId::new("generated, two calls", &label), &(), |b, _| {
             b.iter(|| (model::mass_matrix(black_box(&p), black_box(&q)), model::bias(black_box(&p), black_box(&q), black_box(&qd))))
         });
@@ -91,8 +157,10 @@ fn benchmarks(c: &mut Criterion) {
     print_operation_counts();
     papers!(c, garcia2023_exoskeleton, lavrovsky2014_biped);
     let mut group = c.benchmark_group("chain mass_matrix + bias per call");
+    let mut rows = Vec::new();
     chains!(
         group,
+        rows,
         (chain2_absolute, 2, AngleStyle::Absolute),
         (chain4_absolute, 4, AngleStyle::Absolute),
         (chain8_absolute, 8, AngleStyle::Absolute),
@@ -107,6 +175,7 @@ fn benchmarks(c: &mut Criterion) {
         (chain20_relative, 20, AngleStyle::Relative)
     );
     group.finish();
+    print_paired(&rows);
 }
 
 criterion_group!(benches, benchmarks);

@@ -1,13 +1,30 @@
 //! Recursive numerical dynamics of the planar n-link chains of `model_spec::chain`: a
 //! recursive Newton–Euler pass for M·q̈ + h (O(n)) and a composite-rigid-body mass matrix
 //! (O(n²)), written directly from the chain's geometry. The benchmarks time them next to the
-//! generated code; `recursive_chain.rs` checks them against the exact reference.
+//! generated code; `recursive_chain.rs` checks them against the exact reference. Each pass
+//! computes its sines and cosines first with the generated code's kernel, four angles per
+//! call, so that trig costs both sides of the comparison the same.
 
 #![allow(dead_code)]
 // The matrix formulas read best with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
 use model_spec::chain::AngleStyle;
+
+#[path = "../../codegen/src/emit/sin_cos_batch.rs"]
+mod sin_cos_batch;
+
+/// (sin θ, cos θ) of every angle, by the generated code's kernel in batches of four.
+fn sines_and_cosines(angles: &[f64]) -> Vec<(f64, f64)> {
+    let mut values = Vec::with_capacity(angles.len());
+    for chunk in angles.chunks(4) {
+        let mut four = [0.0; 4];
+        four[..chunk.len()].copy_from_slice(chunk);
+        let (sines, cosines) = sin_cos_batch::sin_cos_batch(four);
+        values.extend(sines.into_iter().zip(cosines).take(chunk.len()));
+    }
+    values
+}
 
 /// Link k: mass, length, central inertia; the centre of mass is at mid-length.
 #[derive(Debug, Clone)]
@@ -67,8 +84,9 @@ impl Chain {
         let mut joint = [qdd[0], qdd[1]];
         let mut force = vec![[0.0; 2]; n];
         let mut axes = vec![([0.0; 2], [0.0; 2]); n];
+        let trig = sines_and_cosines(&theta);
         for k in 0..n {
-            let (s, c) = theta[k].sin_cos();
+            let (s, c) = trig[k];
             let (along, normal) = ([c, s], [-s, c]);
             axes[k] = (along, normal);
             let half = 0.5 * self.lengths[k];
@@ -117,7 +135,7 @@ impl Chain {
         let mut m = vec![vec![0.0; size]; size];
         m[0][0] = beyond[0];
         m[1][1] = beyond[0];
-        let trig: Vec<(f64, f64)> = theta.iter().map(|t| t.sin_cos()).collect();
+        let trig = sines_and_cosines(&theta);
         for i in 0..n {
             m[0][2 + i] = -moment[i] * trig[i].0;
             m[1][2 + i] = moment[i] * trig[i].1;

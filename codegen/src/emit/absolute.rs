@@ -21,6 +21,7 @@ use super::constants::doc_lines;
 use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
 use super::function::{Context, Function, Shape};
+use super::kernel::kernel_import;
 use super::module::Dynamics;
 use super::names::{identifier, local};
 use crate::mechanics::absolute_angles::{AbsoluteAngles, AngleStep};
@@ -100,10 +101,12 @@ pub(crate) fn absolute_items(
         String::new(),
         format!("p, in the order of `q`: {}.", coordinate_list(absolute)),
     ]);
+    let kernel = kernel_import(&items);
     let module_tokens = quote! {
         #doc
         pub mod #module {
             use super::Params;
+            #kernel
 
             #(#items)*
         }

@@ -545,7 +545,7 @@ fn arrange(shape: Shape, entries: &[TokenStream]) -> TokenStream {
 
 /// Every identifier in a token stream except field and method names (to see which
 /// arguments a body reads: a parameter field `p.q` is not a use of `q`).
-fn identifiers(tokens: &TokenStream) -> BTreeSet<String> {
+pub(crate) fn identifiers(tokens: &TokenStream) -> BTreeSet<String> {
     let mut found = BTreeSet::new();
     let mut stack: Vec<TokenStream> = vec![tokens.clone()];
     while let Some(stream) = stack.pop() {

@@ -12,8 +12,10 @@
 //!   products on every call. Coefficients are hash-consed over the whole model (up to sign),
 //!   so equal ones share a field ([`coefficients`]). Trig arguments that mix coordinates with
 //!   parameters or π are opened by the angle-sum identities first ([`split`]).
-//! - Each function calls `sin_cos` once per angle coordinate it uses and builds every other
-//!   sine and cosine from those by the angle-sum identities ([`trig`]).
+//! - Each function evaluates the sines and cosines of the angle coordinates it uses in one
+//!   call of `sin_cos_batch`, a branch-free kernel the compiler vectorizes, copied into the
+//!   module ([`kernel`]), and builds every other sine and cosine from those by the angle-sum
+//!   identities ([`trig`]).
 //! - Products of rates that occur more than once, and outputs that occur more than once up to
 //!   sign (both triangles of M), are computed once per call ([`function`]).
 //! - A model whose body angles are sums of coordinates is evaluated in absolute angles and
@@ -46,6 +48,7 @@ mod constants;
 mod coordinate_map;
 mod error;
 mod function;
+mod kernel;
 mod module;
 mod names;
 mod params;

@@ -13,6 +13,7 @@ use super::coefficients::Coefficients;
 use super::constants::{counts_table, model_constants};
 use super::error::EmitError;
 use super::function::{Array, Context, Function, Shape};
+use super::kernel::kernel_item;
 use super::names::identifier;
 use super::params;
 use super::phase::phase_module;
@@ -146,10 +147,12 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
     let describe = |expr: &Expr| expr.to_text(&s.symbols);
     let parameters = params::items(model, &s.parameters, &fields, &context.coefficients, describe)?;
     let table = counts_table(&context.counts);
+    let kernel = kernel_item(&[&items[..], &phases[..]].concat())?;
     Ok(Generated {
         tokens: quote! {
             #constants
             #parameters
+            #kernel
             #(#items)*
             #(#phases)*
             #table

@@ -10,6 +10,7 @@ use quote::quote;
 use super::constants::{doc_lines, names_const};
 use super::error::EmitError;
 use super::function::{Array, Context, Function, Shape};
+use super::kernel::kernel_import;
 use super::names::{identifier, is_snake_case};
 use super::params::sentence;
 use crate::mechanics::DerivedPhase;
@@ -138,11 +139,13 @@ pub(crate) fn phase_module(
     }
     let doc = doc_lines(&doc);
     let allow = (!is_snake_case(&phase.name)).then(|| quote!(#[allow(non_snake_case)]));
+    let kernel = kernel_import(&items);
     Ok(quote! {
         #doc
         #allow
         pub mod #module {
             use super::Params;
+            #kernel
 
             #(#items)*
         }

@@ -1,5 +1,6 @@
-//! The sines and cosines one generated function needs, computed with one `sin_cos` (or
-//! `sin`, `cos`) call per angle coordinate and the angle-sum identities for everything else.
+//! The sines and cosines one generated function needs: those of the angle coordinates by one
+//! call of the batched kernel `sin_cos_batch` (one `sin_cos`, `sin` or `cos` call when there
+//! is a single angle), and everything else by the angle-sum identities.
 //!
 //! Every trig argument of the function is a linear form in angle coordinates. Per coordinate
 //! the function uses one base angle, the coordinate times the greatest common divisor of its
@@ -21,7 +22,8 @@ use quote::quote;
 
 use super::arith::{Counts, Method, Node};
 use super::error::EmitError;
-use super::names::LocalNames;
+use super::kernel;
+use super::names::{LocalNames, local};
 use crate::symbolic::{LinearForm, Rational, SymbolId, Trig};
 
 /// How the emitter refers to the coordinates: index into `q` and name, by symbol.
@@ -95,13 +97,23 @@ impl TrigTable {
         let mut idents: BTreeMap<Combination, (Option<Ident>, Option<Ident>)> = BTreeMap::new();
         let mut ordered: Vec<(&Combination, &(Need, Recipe))> = recipes.iter().collect();
         ordered.sort_by_key(|(combination, _)| (norm(combination), (*combination).clone()));
-        for (combination, (need, recipe)) in ordered {
+        // The base angles first: their values exist before any angle sum reads them.
+        let (bases, sums): (Vec<_>, Vec<_>) =
+            ordered.into_iter().partition(|(_, (_, recipe))| matches!(recipe, Recipe::Base));
+        let mut base_values = Vec::with_capacity(bases.len());
+        for (combination, (need, recipe)) in bases.into_iter().chain(sums) {
             let name = form_name(combination, &units, coordinates);
             let sin = need.sin.then(|| names.fresh(&format!("s_{name}")));
             let cos = need.cos.then(|| names.fresh(&format!("c_{name}")));
             match recipe {
-                Recipe::Base => table.push_base(combination, &units, &sin, &cos, function)?,
+                Recipe::Base => {
+                    if let Some(&(index, _)) = combination.first() {
+                        let angle = angle_node(index, units.get(&index), function)?;
+                        base_values.push((angle, sin.clone(), cos.clone()));
+                    }
+                }
                 Recipe::Sum { first, second } => {
+                    table.push_bases(std::mem::take(&mut base_values));
                     let part = |(negative, combination): &(bool, Combination)| {
                         let (s, c) = idents.get(combination).cloned().unwrap_or_default();
                         (*negative, s, c)
@@ -111,6 +123,7 @@ impl TrigTable {
             }
             idents.insert(combination.clone(), (sin, cos));
         }
+        table.push_bases(base_values);
         for (trig, negated, combination) in lookup {
             let (sin, cos) = idents.get(&combination).cloned().unwrap_or_default();
             let ident = match trig {
@@ -129,37 +142,45 @@ impl TrigTable {
         self.values.get(trig)
     }
 
-    fn push_base(
-        &mut self,
-        combination: &Combination,
-        units: &BTreeMap<usize, Rational>,
-        sin: &Option<Ident>,
-        cos: &Option<Ident>,
-        function: &str,
-    ) -> Result<(), EmitError> {
-        let Some(&(index, _)) = combination.first() else { return Ok(()) };
-        let angle = angle_node(index, units.get(&index), function)?;
-        let (call, statement) = match (sin, cos) {
-            (Some(s), Some(c)) => {
-                let call = angle.method(Method::SinCos);
-                let statement = quote!(let (#s, #c) = #call;);
-                (call, statement)
-            }
-            (Some(s), None) => {
-                let call = angle.method(Method::Sin);
-                let statement = quote!(let #s = #call;);
-                (call, statement)
-            }
-            (None, Some(c)) => {
-                let call = angle.method(Method::Cos);
-                let statement = quote!(let #c = #call;);
-                (call, statement)
-            }
-            (None, None) => return Ok(()),
+    /// The sines and cosines of the base angles: one `sin_cos` (or `sin`, `cos`) call for a
+    /// single angle, one call of the batched kernel for several (see `sin_cos_batch.rs`).
+    fn push_bases(&mut self, bases: Vec<(Node, Option<Ident>, Option<Ident>)>) {
+        let bases: Vec<_> =
+            bases.into_iter().filter(|(_, sin, cos)| sin.is_some() || cos.is_some()).collect();
+        self.counts.sin_cos_calls += bases.len();
+        if let [(angle, sin, cos)] = bases.as_slice() {
+            let call = |method| angle.clone().method(method);
+            self.statements.push(match (sin, cos) {
+                (Some(s), Some(c)) => {
+                    let call = call(Method::SinCos);
+                    quote!(let (#s, #c) = #call;)
+                }
+                (Some(s), None) => {
+                    let call = call(Method::Sin);
+                    quote!(let #s = #call;)
+                }
+                (_, Some(c)) => {
+                    let call = call(Method::Cos);
+                    quote!(let #c = #call;)
+                }
+                (None, None) => quote!(),
+            });
+            return;
+        }
+        if bases.is_empty() {
+            return;
+        }
+        let pattern = |name: &Option<Ident>| match name {
+            Some(name) => quote!(#name),
+            None => quote!(_),
         };
-        self.counts += call.counts();
-        self.statements.push(statement);
-        Ok(())
+        let sines = bases.iter().map(|(_, sin, _)| pattern(sin));
+        let cosines = bases.iter().map(|(_, _, cos)| pattern(cos));
+        let angles = bases.iter().map(|(angle, _, _)| angle);
+        let kernel = local(kernel::NAME);
+        self.statements.push(quote! {
+            let ([#(#sines),*], [#(#cosines),*]) = #kernel([#(#angles),*]);
+        });
     }
 
     fn push_sum(
