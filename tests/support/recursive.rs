@@ -2,7 +2,7 @@
 //! recursive Newton–Euler pass for M·q̈ + h (O(n)) and a composite-rigid-body mass matrix
 //! (O(n²)), written directly from the chain's geometry. The benchmarks time them next to the
 //! generated code; `recursive_chain.rs` checks them against the exact reference. Each pass
-//! computes its sines and cosines first with the generated code's kernel, four angles per
+//! computes its sines and cosines first with the generated code's kernel, eight angles per
 //! call, so that trig costs both sides of the comparison the same.
 
 #![allow(dead_code)]
@@ -14,13 +14,14 @@ use model_spec::chain::AngleStyle;
 #[path = "../../codegen/src/emit/sin_cos_batch.rs"]
 mod sin_cos_batch;
 
-/// (sin θ, cos θ) of every angle, by the generated code's kernel in batches of four.
+/// (sin θ, cos θ) of every angle, by the generated code's kernel in batches of eight (its
+/// width).
 fn sines_and_cosines(angles: &[f64]) -> Vec<(f64, f64)> {
     let mut values = Vec::with_capacity(angles.len());
-    for chunk in angles.chunks(4) {
-        let mut four = [0.0; 4];
-        four[..chunk.len()].copy_from_slice(chunk);
-        let (sines, cosines) = sin_cos_batch::sin_cos_batch(four);
+    for chunk in angles.chunks(8) {
+        let eight: [f64; 8] =
+            std::array::from_fn(|lane| chunk.get(lane).map_or(0.0, |angle| *angle));
+        let (sines, cosines) = sin_cos_batch::sin_cos_batch(eight);
         values.extend(sines.into_iter().zip(cosines).take(chunk.len()));
     }
     values

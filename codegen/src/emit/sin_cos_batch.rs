@@ -45,11 +45,11 @@ pub fn sin_cos_batch<const K: usize>(angles: [f64; K]) -> ([f64; K], [f64; K]) {
     const C4: f64 = -2.7557314351390663e-7;
     const C5: f64 = 2.087572321298175e-9;
     const C6: f64 = -1.1359647557788195e-11;
-    /// fdlibm's sine and cosine of four angles within the range.
+    /// fdlibm's sine and cosine of eight angles within the range.
     #[inline(always)]
-    fn sin_cos_4(angles: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        let mut sines = [0.0; 4];
-        let mut cosines = [0.0; 4];
+    fn sin_cos_8(angles: [f64; 8]) -> ([f64; 8], [f64; 8]) {
+        let mut sines = [0.0; 8];
+        let mut cosines = [0.0; 8];
         for ((angle, sine), cosine) in angles.iter().zip(&mut sines).zip(&mut cosines) {
             let shifted = angle * std::f64::consts::FRAC_2_PI + ROUND;
             let k = shifted - ROUND;
@@ -81,17 +81,19 @@ pub fn sin_cos_batch<const K: usize>(angles: [f64; K]) -> ([f64; K], [f64; K]) {
         }
         return (sines, cosines);
     }
-    // Four at a time, a fixed shape the compiler vectorizes the same way for every K; the
-    // lanes are read straight from the angles, so that no scalar store feeds a vector load.
-    let chunks = angles.chunks_exact(4).zip(sines.chunks_exact_mut(4));
-    for ((angles, sines), cosines) in chunks.zip(cosines.chunks_exact_mut(4)) {
-        let (four_sines, four_cosines) = sin_cos_4([angles[0], angles[1], angles[2], angles[3]]);
-        sines.copy_from_slice(&four_sines);
-        cosines.copy_from_slice(&four_cosines);
+    // Eight at a time, a fixed shape the compiler vectorizes and interleaves the same way for
+    // every K (four measured up to 1.6 times slower for some K); the lanes are read straight
+    // from the angles, so that no scalar store feeds a vector load.
+    let chunks = angles.chunks_exact(8).zip(sines.chunks_exact_mut(8));
+    for ((angles, sines), cosines) in chunks.zip(cosines.chunks_exact_mut(8)) {
+        let eight = std::array::from_fn(|lane| angles[lane]);
+        let (eight_sines, eight_cosines) = sin_cos_8(eight);
+        sines.copy_from_slice(&eight_sines);
+        cosines.copy_from_slice(&eight_cosines);
     }
-    let done = K - K % 4;
+    let done = K - K % 8;
     let rest = std::array::from_fn(|lane| angles.get(done + lane).map_or(0.0, |angle| *angle));
-    let (rest_sines, rest_cosines) = sin_cos_4(rest);
+    let (rest_sines, rest_cosines) = sin_cos_8(rest);
     let rest = rest_sines.iter().zip(&rest_cosines);
     for ((sine, cosine), (s, c)) in sines[done..].iter_mut().zip(&mut cosines[done..]).zip(rest) {
         (*sine, *cosine) = (*s, *c);
