@@ -27,8 +27,7 @@ fn simulate(mut dynamics: Box<dyn Dynamics>) {
         + dynamics.potential_energy(&state[..n]).expect("V").abs();
     let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), String> {
         let (q, qd) = (&y[..n], &y[n..]);
-        let mass = dynamics.mass_matrix(q).map_err(|e| e.to_string())?;
-        let bias = dynamics.bias(q, qd).map_err(|e| e.to_string())?;
+        let (mass, bias) = dynamics.mass_matrix_and_bias(q, qd).map_err(|e| e.to_string())?;
         let qdd = mass.lu().solve(&(-bias)).ok_or("singular mass matrix")?;
         dy[..n].copy_from_slice(qd);
         dy[n..].copy_from_slice(DVector::as_slice(&qdd));

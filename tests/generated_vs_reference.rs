@@ -54,7 +54,7 @@ fn every_generated_model_matches_the_reference_at_1000_states() {
             Reference::new(&model, ParameterValues::new(&model, &[]).expect("parameters"));
         let n = model.coordinates.len();
         let mut random = Random(0x5EED ^ n as u64);
-        let mut worst = (0.0f64, 0.0f64);
+        let mut worst = (0.0f64, 0.0f64, 0.0f64);
         for _ in 0..1000 {
             let q: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
             let qd: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
@@ -71,13 +71,27 @@ fn every_generated_model_matches_the_reference_at_1000_states() {
             let equations: Vec<f64> = (0..n)
                 .map(|i| (0..n).map(|j| mass[(i, j)] * qdd[j]).sum::<f64>() + bias[i])
                 .collect();
-            worst.1 = worst.1.max(relative_error(&equations, &reference.equations(&q, &qd, &qdd)));
+            let exact_equations = reference.equations(&q, &qd, &qdd);
+            worst.1 = worst.1.max(relative_error(&equations, &exact_equations));
+            // The one-call form, which shares the trig values, against the same reference.
+            let (mass, bias) =
+                dynamics.mass_matrix_and_bias(&q, &qd).expect("mass matrix and bias");
+            let ours: Vec<f64> = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| mass[(i, j)])
+                .collect();
+            worst.2 = worst.2.max(relative_error(&ours, &flat));
+            let equations: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|j| mass[(i, j)] * qdd[j]).sum::<f64>() + bias[i])
+                .collect();
+            worst.2 = worst.2.max(relative_error(&equations, &exact_equations));
         }
         assert!(
-            worst.0 < 1e-9 && worst.1 < 1e-9,
-            "{name}: worst relative error M {:e}, M·q̈ + h {:e}",
+            worst.0 < 1e-9 && worst.1 < 1e-9 && worst.2 < 1e-9,
+            "{name}: worst relative error M {:e}, M·q̈ + h {:e}, mass_matrix_and_bias {:e}",
             worst.0,
-            worst.1
+            worst.1,
+            worst.2
         );
     }
 }

@@ -81,6 +81,11 @@ macro_rules! model_dynamics {
                 let (q, qd) = ($crate::runtime::dynamics::fixed::<N>(NAME, "q", q)?, $crate::runtime::dynamics::fixed::<N>(NAME, "qd", qd)?);
                 Ok($crate::runtime::nalgebra::DVector::from_row_slice(&bias(&self.params, q, qd)))
             }
+            fn mass_matrix_and_bias(&self, q: &[f64], qd: &[f64]) -> Result<($crate::runtime::nalgebra::DMatrix<f64>, $crate::runtime::nalgebra::DVector<f64>), $crate::runtime::dynamics::DynamicsError> {
+                let (q, qd) = ($crate::runtime::dynamics::fixed::<N>(NAME, "q", q)?, $crate::runtime::dynamics::fixed::<N>(NAME, "qd", qd)?);
+                let (mass, bias) = mass_matrix_and_bias(&self.params, q, qd);
+                Ok(($crate::runtime::dynamics::matrix(&mass), $crate::runtime::nalgebra::DVector::from_row_slice(&bias)))
+            }
             fn velocity_bias(&self, q: &[f64], qd: &[f64]) -> Result<$crate::runtime::nalgebra::DVector<f64>, $crate::runtime::dynamics::DynamicsError> {
                 let (q, qd) = ($crate::runtime::dynamics::fixed::<N>(NAME, "q", q)?, $crate::runtime::dynamics::fixed::<N>(NAME, "qd", qd)?);
                 Ok($crate::runtime::nalgebra::DVector::from_row_slice(&velocity_bias(&self.params, q, qd)))

@@ -58,6 +58,13 @@ pub trait Dynamics: Send + Sync {
     fn mass_matrix(&self, q: &[f64]) -> Result<DMatrix<f64>, DynamicsError>;
     /// h = h_v + h_g.
     fn bias(&self, q: &[f64], qd: &[f64]) -> Result<DVector<f64>, DynamicsError>;
+    /// (M(q), h(q, q̇)) from one generated call that shares the sines, cosines and products of
+    /// the state: what a forward-dynamics step needs.
+    fn mass_matrix_and_bias(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+    ) -> Result<(DMatrix<f64>, DVector<f64>), DynamicsError>;
     fn velocity_bias(&self, q: &[f64], qd: &[f64]) -> Result<DVector<f64>, DynamicsError>;
     fn gravity_bias(&self, q: &[f64]) -> Result<DVector<f64>, DynamicsError>;
     fn input_map(&self, q: &[f64]) -> Result<DMatrix<f64>, DynamicsError>;
