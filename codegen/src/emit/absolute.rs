@@ -5,10 +5,12 @@
 //! coordinate's place taken by its body's absolute angle), and three small functions for
 //! the constant change of coordinates: `angles` (p = A·q, also ṗ = A·q̇),
 //! `forces_to_coordinates` (v ← Aᵀ·v) and `matrix_to_coordinates` (M ← Aᵀ·M·A). The
-//! module's own `mass_matrix`, `bias`, … are then thin wrappers: map the state, call the
-//! absolute-angle function, map the result. A is a forest of steps θ_j = θ_parent ± q_j, so
-//! each map costs one addition per step (per row and column for the matrix): O(n) for
-//! vectors and O(n²) for M, against entries of O(n²) terms each in the relative form.
+//! module's own `mass_matrix`, biases and `mass_matrix_and_bias` have the absolute-angle
+//! expressions in their own body, with the state mapped to p first and the result mapped back
+//! by `let`s on the entries ([`super::coordinate_map`]); the energies call the absolute-angle
+//! ones. A is a forest of steps θ_j = θ_parent ± q_j, so each map costs one addition per step
+//! (per entry of the lower triangle for the matrix): O(n) for vectors and O(n²) for M, against
+//! entries of O(n²) terms each in the relative form.
 
 use std::collections::BTreeMap;
 
@@ -29,7 +31,7 @@ use crate::mechanics::absolute_angles::{AbsoluteAngles, AngleStep};
 /// The name of the submodule.
 const MODULE: &str = "absolute_angles";
 
-/// The submodule's items, and the wrappers that stand for its functions in the model module.
+/// The submodule's items, and the functions that stand for them in the model module.
 pub(crate) struct AbsoluteItems {
     pub(crate) module: TokenStream,
     pub(crate) wrappers: Vec<TokenStream>,

@@ -10,7 +10,8 @@ use super::error::EmitError;
 
 /// How many floating-point operations a piece of generated code performs. Negations are
 /// sign flips and are not counted; divisions count as multiplications; every call of
-/// `sin`, `cos` or `sin_cos` counts once.
+/// `sin`, `cos` or `sin_cos` counts once in `sin_cos_calls`, and so does every angle of a
+/// `sin_cos_batch` call.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Counts {
     pub additions: usize,
