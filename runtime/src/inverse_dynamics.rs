@@ -122,6 +122,46 @@ impl Trajectory {
     }
 }
 
+/// One instant of a motion in a phase, closed-form or not.
+struct PhaseInstant<'d> {
+    d: &'d dyn Dynamics,
+    phase: &'d str,
+    closed: bool,
+    t: f64,
+}
+
+impl PhaseInstant<'_> {
+    /// The reactions and torques at (q, q̇, q̈) into caller-owned slices (as many torques as
+    /// `torques` holds), and the residual of the solve (zero in closed form); errors name `t`.
+    fn loads_into(
+        &self,
+        [q, qd, qdd]: [&[f64]; 3],
+        reactions: &mut [f64],
+        torques: &mut [f64],
+    ) -> Result<f64, InverseDynamicsError> {
+        let PhaseInstant { d, phase, closed, t } = *self;
+        let residual = if closed {
+            d.closed_form_into(phase, q, qd, qdd, reactions, torques)?;
+            0.0
+        } else {
+            let loads = loads_with(d, phase, false, q, qd, qdd).map_err(|e| match e {
+                InverseDynamicsError::Unsolvable { reason, .. } => {
+                    InverseDynamicsError::Unsolvable { t, reason }
+                }
+                other => other,
+            })?;
+            torques.copy_from_slice(&loads.torques[..torques.len().min(loads.torques.len())]);
+            reactions
+                .copy_from_slice(&loads.reactions[..reactions.len().min(loads.reactions.len())]);
+            loads.residual
+        };
+        if !torques.iter().chain(reactions.iter()).all(|v| v.is_finite()) {
+            return Err(InverseDynamicsError::NotFinite { t });
+        }
+        Ok(residual)
+    }
+}
+
 /// What [`for_each_instant`] computes besides the reactions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Outputs {
@@ -153,22 +193,8 @@ pub fn for_each_instant(
     for k in 0..=steps {
         let t = duration * k as f64 / steps.max(1) as f64;
         motion.at_into(t, &mut q, &mut qd, &mut qdd);
-        if closed {
-            d.closed_form_into(phase, &q, &qd, &qdd, &mut reactions, &mut torques)?;
-        } else {
-            let loads = loads_with(d, phase, false, &q, &qd, &qdd).map_err(|e| match e {
-                InverseDynamicsError::Unsolvable { reason, .. } => {
-                    InverseDynamicsError::Unsolvable { t, reason }
-                }
-                other => other,
-            })?;
-            torques.copy_from_slice(&loads.torques[..torque_count.min(loads.torques.len())]);
-            reactions
-                .copy_from_slice(&loads.reactions[..reaction_count.min(loads.reactions.len())]);
-        }
-        if !torques.iter().chain(&reactions).all(|v| v.is_finite()) {
-            return Err(InverseDynamicsError::NotFinite { t });
-        }
+        let instant = PhaseInstant { d, phase, closed, t };
+        instant.loads_into([&q, &qd, &qdd], &mut reactions, &mut torques)?;
         visit(t, &q, &torques, &reactions);
     }
     Ok(())
@@ -218,23 +244,8 @@ pub fn along_motion(
         let torques = &mut trajectory.torque_values[k * actuators..(k + 1) * actuators];
         let reactions =
             &mut trajectory.reaction_values[k * reaction_count..(k + 1) * reaction_count];
-        if closed {
-            d.closed_form_into(phase, q, qd, qdd, reactions, torques)?;
-        } else {
-            let loads = loads_with(d, phase, false, q, qd, qdd).map_err(|e| match e {
-                InverseDynamicsError::Unsolvable { reason, .. } => {
-                    InverseDynamicsError::Unsolvable { t, reason }
-                }
-                other => other,
-            })?;
-            torques.copy_from_slice(&loads.torques[..actuators.min(loads.torques.len())]);
-            reactions
-                .copy_from_slice(&loads.reactions[..reaction_count.min(loads.reactions.len())]);
-            trajectory.residuals[k] = loads.residual;
-        }
-        if !trajectory.torques(k).iter().chain(trajectory.reactions(k)).all(|v| v.is_finite()) {
-            return Err(InverseDynamicsError::NotFinite { t });
-        }
+        let instant = PhaseInstant { d, phase, closed, t };
+        trajectory.residuals[k] = instant.loads_into([q, qd, qdd], reactions, torques)?;
     }
     Ok(trajectory)
 }
