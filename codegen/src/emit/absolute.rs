@@ -12,51 +12,52 @@
 //! (per entry of the lower triangle for the matrix): O(n) for vectors and O(n²) for M, against
 //! entries of O(n²) terms each in the relative form.
 
-use std::collections::BTreeMap;
-
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
-use super::arith::Counts;
 use super::coefficients::Coefficients;
 use super::constants::doc_lines;
 use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
-use super::function::{Context, Function, Shape};
+use super::function::{Body, Context, Function, FunctionIr};
 use super::kernel::kernel_import;
 use super::module::Dynamics;
 use super::names::{identifier, local};
+use super::program::{ABSOLUTE_MODULE as MODULE, Naming, Shape};
 use crate::mechanics::absolute_angles::{AbsoluteAngles, AngleStep};
 
-/// The name of the submodule.
-const MODULE: &str = "absolute_angles";
-
-/// The submodule's items, and the functions that stand for them in the model module.
-pub(crate) struct AbsoluteItems {
-    pub(crate) module: TokenStream,
-    pub(crate) wrappers: Vec<TokenStream>,
+/// The functions of a model in relative angles: those of the `absolute_angles` submodule
+/// (in p) and those of the same names in the model module (in q).
+#[derive(Debug, Clone)]
+pub(crate) struct AbsoluteFunctions {
+    pub(crate) steps: Vec<AngleStep>,
+    /// The absolute-angle equations, in p.
+    pub(crate) inner: Vec<FunctionIr>,
+    /// The model module's functions of the same names: the inner expressions with the state
+    /// mapped to p and the result mapped back, or a call of the inner energy.
+    pub(crate) wrappers: Vec<FunctionIr>,
+    /// `x`, `link1_angle`, …: the absolute coordinates, for the submodule's doc.
+    coordinates: String,
 }
 
-/// The submodule with the functions of `dynamics` (the absolute-angle equations) and the
-/// wrappers of the same names; operation counts of both go into `context`.
-pub(crate) fn absolute_items(
+/// The functions of `dynamics` (the absolute-angle equations) and their wrappers; operation
+/// counts of both go into `context`.
+pub(crate) fn absolute_functions(
     context: &mut Context<'_>,
     absolute: &AbsoluteAngles,
     dynamics: &Dynamics<'_>,
-) -> Result<AbsoluteItems, EmitError> {
+) -> Result<AbsoluteFunctions, EmitError> {
     for &theta in &absolute.symbols.coordinates {
         let name = absolute.symbols.symbols.name(theta).unwrap_or("?");
         identifier(name, "an absolute angle (a body name followed by `_angle`)")?;
     }
-    let n = context.n;
-    let change = Change { steps: &absolute.steps, n };
+    let change = Change { steps: &absolute.steps, n: context.n };
     // The absolute-angle functions share the model's coefficient fields.
-    let coefficients =
-        std::mem::replace(&mut context.coefficients, Coefficients::new(BTreeMap::new()));
+    let coefficients = std::mem::replace(&mut context.coefficients, Coefficients::new(&[], &[]));
     let mut inner = Context::new(&absolute.sweep.symbols, coefficients);
     let functions = dynamics.functions(&mut inner)?;
-    let mut items = change.items();
-    let map = CoordinateMap { module: MODULE, steps: &absolute.steps };
+    let map = CoordinateMap { steps: &absolute.steps };
+    let mut inner_functions = Vec::with_capacity(functions.len());
     let mut wrappers = Vec::with_capacity(functions.len());
     for function in &functions {
         let mut doc = function.doc.clone();
@@ -67,12 +68,25 @@ pub(crate) fn absolute_items(
         );
         let inner_function =
             Function { path: format!("{MODULE}::{}", function.name), doc, ..function.clone() };
-        items.push(inner.function(&inner_function)?);
-        let inner_counts = inner.counts.last().map(|(_, counts)| *counts).unwrap_or_default();
+        inner_functions.push(inner.function(&inner_function)?);
+        let mut inner_counts = inner.counts.last().map(|(_, counts)| *counts).unwrap_or_default();
         if function.shape == Shape::Scalar {
-            let (tokens, counts) = change.scalar_wrapper(function, inner_counts);
-            inner.counts.push((function.path.clone(), counts));
-            wrappers.push(tokens);
+            inner_counts.additions += change.additions() * function.arrays.len();
+            inner.counts.push((function.path.clone(), inner_counts));
+            let mut doc = function.doc.clone();
+            doc.push(String::new());
+            doc.push(format!(
+                "Evaluated at the absolute angles p = A·q ([`{MODULE}::{}`]).",
+                function.name
+            ));
+            wrappers.push(FunctionIr {
+                name: function.name,
+                path: function.path.clone(),
+                doc,
+                arrays: function.arrays,
+                shape: function.shape,
+                body: Body::InAbsoluteAngles,
+            });
         } else {
             let mut doc = function.doc.clone();
             doc.push(String::new());
@@ -92,28 +106,73 @@ pub(crate) fn absolute_items(
     }
     context.coefficients = inner.coefficients;
     context.counts.append(&mut inner.counts);
-    let module = local(MODULE);
-    let doc = doc_lines(&[
-        "The mass matrix, biases and energies in absolute coordinates p = A·q: the model's \
-         coordinates with each angle coordinate's place taken by the absolute angle of the \
-         body it turns. The functions of the same names in the parent module map q to p, \
-         call these and map the result back (M_q = Aᵀ·M_p·A, h_q = Aᵀ·h_p), which is exact \
-         because A is constant; in p the bodies couple pairwise, so the equations are short."
-            .into(),
-        String::new(),
-        format!("p, in the order of `q`: {}.", coordinate_list(absolute)),
-    ]);
-    let kernel = kernel_import(&items);
-    let module_tokens = quote! {
-        #doc
-        pub mod #module {
-            use super::Params;
-            #kernel
+    Ok(AbsoluteFunctions {
+        steps: absolute.steps.clone(),
+        inner: inner_functions,
+        wrappers,
+        coordinates: coordinate_list(absolute),
+    })
+}
 
-            #(#items)*
+impl AbsoluteFunctions {
+    /// The `absolute_angles` submodule: the change of coordinates and the functions in p.
+    pub(crate) fn module(&self, naming: &Naming<'_>, n: usize) -> TokenStream {
+        let change = Change { steps: &self.steps, n };
+        let mut items = change.items();
+        items.extend(self.inner.iter().map(|function| function.item(naming, n)));
+        let module = local(MODULE);
+        let doc = doc_lines(&[
+            "The mass matrix, biases and energies in absolute coordinates p = A·q: the model's \
+             coordinates with each angle coordinate's place taken by the absolute angle of the \
+             body it turns. The functions of the same names in the parent module map q to p, \
+             call these and map the result back (M_q = Aᵀ·M_p·A, h_q = Aᵀ·h_p), which is exact \
+             because A is constant; in p the bodies couple pairwise, so the equations are short."
+                .into(),
+            String::new(),
+            format!("p, in the order of `q`: {}.", self.coordinates),
+        ]);
+        let kernel = kernel_import(&items);
+        quote! {
+            #doc
+            pub mod #module {
+                use super::Params;
+                #kernel
+
+                #(#items)*
+            }
         }
-    };
-    Ok(AbsoluteItems { module: module_tokens, wrappers })
+    }
+}
+
+/// A model-module energy: map the state and call the absolute-angle one (an energy is a
+/// scalar, so nothing maps back).
+pub(crate) fn delegate_item(function: &FunctionIr, n: usize) -> TokenStream {
+    let module = local(MODULE);
+    let name = local(function.name);
+    let size = Literal::usize_unsuffixed(n);
+    let arguments = function.arrays.iter().map(|array| {
+        let array = local(array.name());
+        quote!(&#module::angles(#array))
+    });
+    let mut doc = function.doc.clone();
+    let inputs: Vec<String> = function
+        .arrays
+        .iter()
+        .map(|array| format!("`{}` the {}", array.name(), array.doc()))
+        .collect();
+    doc.push(String::new());
+    doc.push(format!("Arguments: `p` the parameters, {}.", inputs.join(", ")));
+    let doc = doc_lines(&doc);
+    let arrays = function.arrays.iter().map(|array| {
+        let array = local(array.name());
+        quote!(#array: &[f64; #size])
+    });
+    quote! {
+        #doc
+        pub fn #name(p: &Params, #(#arrays),*) -> f64 {
+            #module::#name(p, #(#arguments),*)
+        }
+    }
 }
 
 /// `x`, `link1_angle`, … for the submodule's doc.
@@ -232,45 +291,5 @@ impl Change<'_> {
                 }
             },
         ]
-    }
-
-    /// The model-module energy `function`: map the state and call the absolute-angle one
-    /// (an energy is a scalar, so nothing maps back); and its operation counts, those of the
-    /// call included.
-    fn scalar_wrapper(&self, function: &Function<'_>, inner: Counts) -> (TokenStream, Counts) {
-        let module = local(MODULE);
-        let name = local(function.name);
-        let n = Literal::usize_unsuffixed(self.n);
-        let mut counts = inner;
-        counts.additions += self.additions() * function.arrays.len();
-        let arguments = function.arrays.iter().map(|array| {
-            let array = local(array.name());
-            quote!(&#module::angles(#array))
-        });
-        let mut doc = function.doc.clone();
-        doc.push(String::new());
-        doc.push(format!(
-            "Evaluated at the absolute angles p = A·q ([`{MODULE}::{}`]).",
-            function.name
-        ));
-        let inputs: Vec<String> = function
-            .arrays
-            .iter()
-            .map(|array| format!("`{}` the {}", array.name(), array.doc()))
-            .collect();
-        doc.push(String::new());
-        doc.push(format!("Arguments: `p` the parameters, {}.", inputs.join(", ")));
-        let doc = doc_lines(&doc);
-        let arrays = function.arrays.iter().map(|array| {
-            let array = local(array.name());
-            quote!(#array: &[f64; #n])
-        });
-        let tokens = quote! {
-            #doc
-            pub fn #name(p: &Params, #(#arrays),*) -> f64 {
-                #module::#name(p, #(#arguments),*)
-            }
-        };
-        (tokens, counts)
     }
 }

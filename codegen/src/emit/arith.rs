@@ -1,12 +1,14 @@
-//! Floating-point arithmetic as a small tree, turned into tokens with exactly the
-//! parentheses precedence needs (token streams do not carry grouping, and rustc warns on
-//! unnecessary parentheses), and counted: the operation counts are read off the same tree
-//! that is printed.
+//! Floating-point arithmetic as a small tree over typed operands ([`Operand`]): turned into
+//! tokens with exactly the parentheses precedence needs (token streams do not carry grouping,
+//! and rustc warns on unnecessary parentheses), counted (the operation counts are read off the
+//! same tree that is printed), and lowered to the interpreter's instructions, which evaluate
+//! it in the order the printed Rust does.
 
 use proc_macro2::{Literal, TokenStream};
 use quote::{ToTokens, quote};
 
 use super::error::EmitError;
+use super::program::{Naming, Operand};
 
 /// How many floating-point operations a piece of generated code performs. Negations are
 /// sign flips and are not counted; divisions count as multiplications; every call of
@@ -32,8 +34,8 @@ impl std::ops::AddAssign for Counts {
 pub(crate) enum Node {
     /// A finite, non-negative literal (signs are [`Node::Negative`] or sum signs).
     Literal(f64),
-    /// Something that needs no parentheses: a variable, `p.k_3`, `q[3]`, a path.
-    Atom(TokenStream),
+    /// A value read as it is (needs no parentheses): a local, `p.k_3`, `q[3]`, π.
+    Read(Operand),
     /// `±a ± b ± …`: (negative, term).
     Sum(Vec<(bool, Node)>),
     /// `a * b * …`.
@@ -80,8 +82,8 @@ impl Node {
         Ok(if value.is_sign_negative() && value != 0.0 { literal.negated() } else { literal })
     }
 
-    pub(crate) fn atom(tokens: impl ToTokens) -> Node {
-        Node::Atom(tokens.into_token_stream())
+    pub(crate) fn read(operand: Operand) -> Node {
+        Node::Read(operand)
     }
 
     /// `Σ ±terms`, flattening nested sums; an empty sum is `0.0`, and a sum that starts with
@@ -145,7 +147,7 @@ impl Node {
     /// A value cheaper to repeat than to bind: a variable, a field, a literal, or its negation.
     pub(crate) fn is_trivial(&self) -> bool {
         match self {
-            Node::Atom(_) | Node::Literal(_) => true,
+            Node::Read(_) | Node::Literal(_) => true,
             Node::Negative(inner) => inner.is_trivial(),
             _ => false,
         }
@@ -168,7 +170,7 @@ impl Node {
 
     fn count_into(&self, counts: &mut Counts) {
         match self {
-            Node::Literal(_) | Node::Atom(_) => {}
+            Node::Literal(_) | Node::Read(_) => {}
             Node::Sum(terms) => {
                 counts.additions += terms.len() - 1;
                 terms.iter().for_each(|(_, term)| term.count_into(counts));
@@ -203,7 +205,7 @@ impl Node {
     pub(crate) fn has_near_constant(&self) -> bool {
         match self {
             Node::Literal(value) => is_near_constant(*value),
-            Node::Atom(_) => false,
+            Node::Read(_) => false,
             Node::Sum(terms) => terms.iter().any(|(_, term)| term.has_near_constant()),
             Node::Product(factors) => factors.iter().any(Node::has_near_constant),
             Node::Quotient(numerator, denominator) => {
@@ -222,7 +224,7 @@ impl Node {
     fn is_constant(&self) -> bool {
         match self {
             Node::Literal(_) => true,
-            Node::Atom(_) => false,
+            Node::Read(_) => false,
             Node::Sum(terms) => terms.iter().all(|(_, term)| term.is_constant()),
             Node::Product(factors) => factors.iter().all(Node::is_constant),
             Node::Quotient(numerator, denominator) => {
@@ -241,30 +243,56 @@ impl Node {
 
     fn level(&self) -> Level {
         match self {
-            Node::Literal(_) | Node::Atom(_) | Node::Method { .. } => Level::Postfix,
+            Node::Literal(_) | Node::Read(_) | Node::Method { .. } => Level::Postfix,
             Node::Sum(_) => Level::Sum,
             Node::Product(_) | Node::Quotient(..) => Level::Product,
             Node::Negative(_) => Level::Unary,
         }
     }
 
+    /// The tokens, with operands spelled by `naming`.
+    pub(crate) fn tokens(&self, naming: &Naming<'_>) -> TokenStream {
+        self.write(Level::Any, false, naming)
+    }
+
+    /// Every operand the tree reads, in reading order.
+    pub(crate) fn operands(&self, found: &mut Vec<Operand>) {
+        match self {
+            Node::Literal(_) => {}
+            Node::Read(operand) => found.push(*operand),
+            Node::Sum(terms) => terms.iter().for_each(|(_, term)| term.operands(found)),
+            Node::Product(factors) => factors.iter().for_each(|factor| factor.operands(found)),
+            Node::Quotient(numerator, denominator) => {
+                numerator.operands(found);
+                denominator.operands(found);
+            }
+            Node::Negative(inner) => inner.operands(found),
+            Node::Method { receiver, method } => {
+                receiver.operands(found);
+                if let Method::Powf(exponent) = method {
+                    exponent.operands(found);
+                }
+            }
+        }
+    }
+
     /// The tokens, parenthesised if this node binds more loosely than `context` requires.
-    fn write(&self, context: Level, suffixed: bool) -> TokenStream {
-        let inner = self.write_bare(suffixed);
+    fn write(&self, context: Level, suffixed: bool, naming: &Naming<'_>) -> TokenStream {
+        let inner = self.write_bare(suffixed, naming);
         if self.level() < context { quote!((#inner)) } else { inner }
     }
 
-    fn write_bare(&self, suffixed: bool) -> TokenStream {
+    fn write_bare(&self, suffixed: bool, naming: &Naming<'_>) -> TokenStream {
         match self {
             Node::Literal(value) => {
                 let literal = float_literal(*value, suffixed);
                 quote!(#literal)
             }
-            Node::Atom(tokens) => tokens.clone(),
+            Node::Read(operand) => naming.operand(*operand),
             Node::Sum(terms) => {
                 let mut tokens = TokenStream::new();
                 for (index, (negative, term)) in terms.iter().enumerate() {
-                    let written = term.write(Level::Product, suffixed);
+                    let written = term.write(Level::Product, suffixed, naming);
                     tokens.extend(match (index, negative) {
                         (0, false) => written,
                         (0, true) => quote!(-#written),
@@ -280,21 +308,22 @@ impl Node {
                     if index > 0 {
                         tokens.extend(quote!(*));
                     }
-                    tokens.extend(factor.write(Level::Unary, suffixed));
+                    tokens.extend(factor.write(Level::Unary, suffixed, naming));
                 }
                 tokens
             }
             Node::Quotient(numerator, denominator) => {
-                let top = numerator.write(Level::Product, suffixed);
-                let bottom = denominator.write(Level::Unary, suffixed);
+                let top = numerator.write(Level::Product, suffixed, naming);
+                let bottom = denominator.write(Level::Unary, suffixed, naming);
                 quote!(#top / #bottom)
             }
             Node::Negative(inner) => {
-                let written = inner.write(Level::Unary, suffixed);
+                let written = inner.write(Level::Unary, suffixed, naming);
                 quote!(-#written)
             }
             Node::Method { receiver, method } => {
-                let receiver = receiver.write(Level::Postfix, suffixed || receiver.is_constant());
+                let receiver =
+                    receiver.write(Level::Postfix, suffixed || receiver.is_constant(), naming);
                 match method {
                     Method::Sin => quote!(#receiver.sin()),
                     Method::Cos => quote!(#receiver.cos()),
@@ -305,18 +334,12 @@ impl Node {
                         quote!(#receiver.powi(#power))
                     }
                     Method::Powf(exponent) => {
-                        let exponent = exponent.write(Level::Any, suffixed);
+                        let exponent = exponent.write(Level::Any, suffixed, naming);
                         quote!(#receiver.powf(#exponent))
                     }
                 }
             }
         }
-    }
-}
-
-impl ToTokens for Node {
-    fn to_tokens(&self, tokens: &mut TokenStream) {
-        tokens.extend(self.write(Level::Any, false));
     }
 }
 

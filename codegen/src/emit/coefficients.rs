@@ -6,9 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use proc_macro2::Ident;
-
-use super::names::local;
+use super::program::Operand;
 use crate::symbolic::{Expr, SymbolId, Trig};
 
 /// How an output term refers to its coefficient.
@@ -16,8 +14,9 @@ use crate::symbolic::{Expr, SymbolId, Trig};
 pub(crate) enum Coefficient {
     /// The coefficient is ±1: nothing to multiply by.
     One,
-    /// `p.<field>`: a parameter or a precomputed `k_<n>`.
-    Field(Ident),
+    /// `p.<field>`: a parameter ([`Operand::Parameter`]) or a precomputed `k_<n>`
+    /// ([`Operand::Coefficient`]).
+    Field(Operand),
 }
 
 /// The coefficient table, in order of first use (so numbering is deterministic).
@@ -27,15 +26,16 @@ pub(crate) struct Coefficients {
     prefix: String,
     index: BTreeMap<Expr, usize>,
     entries: Vec<Expr>,
-    /// Parameter symbols and their `Params` field names.
-    parameters: BTreeMap<SymbolId, Ident>,
+    /// Parameter symbols and their places in the model file.
+    parameters: BTreeMap<SymbolId, usize>,
 }
 
 impl Coefficients {
-    /// A table for a model whose parameters have these symbols and field names.
-    pub(crate) fn new(parameters: BTreeMap<SymbolId, Ident>) -> Self {
-        let names: Vec<String> = parameters.values().map(|name| name.to_string()).collect();
-        let prefix = field_prefix(&names);
+    /// A table for a model whose parameters have these symbols and names (in model order).
+    pub(crate) fn new(symbols: &[SymbolId], names: &[String]) -> Self {
+        let parameters =
+            symbols.iter().enumerate().map(|(index, &symbol)| (symbol, index)).collect();
+        let prefix = field_prefix(names);
         Coefficients { prefix, index: BTreeMap::new(), entries: Vec::new(), parameters }
     }
 
@@ -46,28 +46,29 @@ impl Coefficients {
         if canonical.as_rational().is_some_and(|value| value.is_one()) {
             return (negative, Coefficient::One);
         }
-        if let Some(field) = self.parameter_field(&canonical) {
-            return (negative, Coefficient::Field(field));
+        if let Some(index) = self.parameter_field(&canonical) {
+            return (negative, Coefficient::Field(Operand::Parameter(index)));
         }
         let next = self.entries.len();
         let number = *self.index.entry(canonical.clone()).or_insert(next);
         if number == next {
             self.entries.push(canonical);
         }
-        (negative, Coefficient::Field(self.field_name(number)))
+        (negative, Coefficient::Field(Operand::Coefficient(number)))
     }
 
-    /// The precomputed coefficients with their field names, in field order.
-    pub(crate) fn fields(&self) -> impl Iterator<Item = (Ident, &Expr)> + '_ {
-        self.entries.iter().enumerate().map(|(number, expr)| (self.field_name(number), expr))
+    /// The precomputed coefficients, in field order (`k_0`, `k_1`, …).
+    pub(crate) fn entries(&self) -> &[Expr] {
+        &self.entries
     }
 
-    fn field_name(&self, number: usize) -> Ident {
-        local(&format!("{}_{number}", self.prefix))
+    /// The prefix of the field names (`k` for `k_0`).
+    pub(crate) fn prefix(&self) -> &str {
+        &self.prefix
     }
 
-    /// The field of a coefficient that is exactly one parameter.
-    fn parameter_field(&self, coefficient: &Expr) -> Option<Ident> {
+    /// The parameter a coefficient is exactly.
+    fn parameter_field(&self, coefficient: &Expr) -> Option<usize> {
         let [term] = coefficient.terms() else { return None };
         let [(atom, 1)] = term.monomial().factors() else { return None };
         if !term.coefficient().is_one() || term.trig() != &Trig::One {

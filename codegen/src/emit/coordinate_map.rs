@@ -11,34 +11,18 @@
 //! stay zero without an addition, so sparse mass matrices (floating bases, trees) map for
 //! less.
 
-use proc_macro2::TokenStream;
-use quote::quote;
-
 use super::arith::Node;
-use super::function::Array;
-use super::names::local;
+use super::program::Array;
 use crate::mechanics::absolute_angles::AngleStep;
 
-/// The change of coordinates p = A·q, for functions whose expressions are in p.
+/// The change of coordinates p = A·q, for functions whose expressions are in p (their
+/// programs start with [`super::program::Statement::AbsoluteAngles`] for each argument).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct CoordinateMap<'s> {
-    /// The submodule that holds `angles` (p from q).
-    pub(crate) module: &'static str,
     pub(crate) steps: &'s [AngleStep],
 }
 
 impl CoordinateMap<'_> {
-    /// `let q = &absolute_angles::angles(q);` for each argument array: the body reads p where
-    /// it reads `q` (and ṗ where it reads `qd`).
-    pub(crate) fn prologue(&self, arrays: &[Array]) -> TokenStream {
-        let module = local(self.module);
-        let bindings = arrays.iter().map(|array| {
-            let name = local(array.name());
-            quote!(let #name = &#module::angles(#name);)
-        });
-        quote!(#(#bindings)*)
-    }
-
     /// The additions of the prologue: one per step with a parent, per argument array.
     pub(crate) fn prologue_additions(&self, arrays: &[Array]) -> usize {
         arrays.len() * self.steps.iter().filter(|step| step.parent.is_some()).count()
@@ -171,9 +155,10 @@ fn signed(entry: Option<Node>, negated: bool) -> Node {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::emit::program::{Local, Operand};
 
-    /// Evaluates the map on numbers: each entry an atom whose name is its value's index, each
-    /// bound sum recorded, then everything computed back from the records.
+    /// Evaluates the map on numbers: each entry a local whose number is its value's index,
+    /// each bound sum recorded, then everything computed back from the records.
     fn evaluate(
         map: &CoordinateMap<'_>,
         n: usize,
@@ -181,7 +166,7 @@ mod tests {
         vector: &[f64],
     ) -> (Vec<f64>, Vec<f64>) {
         let mut values: Vec<f64> = matrix.iter().chain(vector).copied().collect();
-        let atom = |index: usize| Node::atom(local(&format!("x{index}")));
+        let atom = |index: usize| Node::read(Operand::Local(Local(index as u32)));
         let mut bind = |_: String, node: Node| {
             let value = value_of(&node, &values);
             values.push(value);
@@ -195,14 +180,11 @@ mod tests {
         (read(mapped_matrix), read(mapped_vector))
     }
 
-    /// The value of a sum or product of atoms `x<k>` (the only shapes the map builds).
+    /// The value of a sum or product of locals (the only shapes the map builds).
     fn value_of(node: &Node, values: &[f64]) -> f64 {
         match node {
             Node::Literal(value) => *value,
-            Node::Atom(tokens) => {
-                let name = tokens.to_string();
-                values[name.trim_start_matches('x').parse::<usize>().expect("an atom x<k>")]
-            }
+            Node::Read(Operand::Local(Local(index))) => values[*index as usize],
             Node::Sum(terms) => terms
                 .iter()
                 .map(|(negative, term)| if *negative { -1.0 } else { 1.0 } * value_of(term, values))
@@ -245,7 +227,7 @@ mod tests {
             AngleStep { coordinate: 4, parent: Some(3), negated: false },
         ];
         let n = 6;
-        let map = CoordinateMap { module: "absolute_angles", steps: &steps };
+        let map = CoordinateMap { steps: &steps };
         // A symmetric M with one zero pair, and a vector.
         let mut m = vec![0.0; n * n];
         for i in 0..n {

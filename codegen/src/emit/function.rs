@@ -1,4 +1,5 @@
-//! One generated function: from output expressions to a flat Rust function.
+//! One generated function: from output expressions to its [`Program`] (the flat instruction
+//! list both backends read) and, for the Rust backend, the function item.
 //!
 //! Each output is written as Σ over monomials m of m · Σ ±K·t, where K is a precomputed
 //! coefficient field of `Params` ([`Coefficients`]), t a trig value of coordinates from the
@@ -9,7 +10,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use proc_macro2::{Ident, Literal, TokenStream, TokenTree};
+use proc_macro2::{Literal, TokenStream, TokenTree};
 use quote::quote;
 
 use super::arith::{Counts, Node};
@@ -17,6 +18,7 @@ use super::coefficients::{Coefficient, Coefficients};
 use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
 use super::names::{LocalNames, local};
+use super::program::{Array, Local, Naming, Operand, Program, Shape, Statement};
 use super::split::{Group, split};
 use super::trig::{Coordinates, TrigTable};
 use crate::mechanics::lower::ModelSymbols;
@@ -24,47 +26,6 @@ use crate::symbolic::{Expr, Monomial, SymbolId, Trig};
 
 /// The largest power of a coordinate or rate that is written out as repeated products.
 const MAX_POWER: i32 = 16;
-
-/// The state arrays a generated function can take, in argument order after `p`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub(crate) enum Array {
-    Q,
-    Qd,
-    Qdd,
-}
-
-impl Array {
-    pub(crate) fn name(self) -> &'static str {
-        match self {
-            Array::Q => "q",
-            Array::Qd => "qd",
-            Array::Qdd => "qdd",
-        }
-    }
-
-    pub(crate) fn doc(self) -> &'static str {
-        match self {
-            Array::Q => "coordinates",
-            Array::Qd => "rates",
-            Array::Qdd => "accelerations",
-        }
-    }
-}
-
-/// What a function returns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Shape {
-    Scalar,
-    Vector(usize),
-    /// Rows, columns; outputs row by row.
-    Matrix(usize, usize),
-    /// A matrix and a right-hand side with one entry per row: the matrix row by row, then
-    /// the right-hand side.
-    System {
-        rows: usize,
-        columns: usize,
-    },
-}
 
 /// A function to generate.
 #[derive(Debug, Clone)]
@@ -79,6 +40,66 @@ pub(crate) struct Function<'e> {
     /// Intermediate values `(symbol, value)`, bound in this order before the outputs; a
     /// value and the outputs may read the symbols of earlier steps.
     pub(crate) steps: &'e [(SymbolId, Expr)],
+}
+
+/// A generated function: its signature and what its body computes.
+#[derive(Debug, Clone)]
+pub(crate) struct FunctionIr {
+    pub(crate) name: &'static str,
+    pub(crate) path: String,
+    pub(crate) doc: Vec<String>,
+    pub(crate) arrays: &'static [Array],
+    pub(crate) shape: Shape,
+    pub(crate) body: Body,
+}
+
+/// How a function computes its value.
+#[derive(Debug, Clone)]
+pub(crate) enum Body {
+    Program(Program),
+    /// The function of the same name in `absolute_angles`, called with the arrays mapped to
+    /// absolute coordinates (the energies of a relative-angle model, scalars that need no
+    /// map back).
+    InAbsoluteAngles,
+}
+
+impl FunctionIr {
+    /// The function item, operands spelled by `naming`.
+    pub(crate) fn item(&self, naming: &Naming<'_>, n: usize) -> TokenStream {
+        let Body::Program(program) = &self.body else {
+            return super::absolute::delegate_item(self, n);
+        };
+        let reads = program.reads();
+        let argument = |name: &str, used: bool| {
+            local(&if used { name.to_string() } else { format!("_{name}") })
+        };
+        let p = argument("p", reads.parameters);
+        let size = Literal::usize_unsuffixed(n);
+        let arrays = self.arrays.iter().map(|array| {
+            let name = argument(array.name(), reads.arrays.contains(array));
+            quote!(#name: &[f64; #size])
+        });
+        let output = shape_type(self.shape);
+        let name = local(self.name);
+        let mut doc = self.doc.clone();
+        let inputs: Vec<String> = self
+            .arrays
+            .iter()
+            .map(|array| format!("`{}` the {}", array.name(), array.doc()))
+            .collect();
+        if !inputs.is_empty() {
+            doc.push(String::new());
+            doc.push(format!("Arguments: `p` the parameters, {}.", inputs.join(", ")));
+        }
+        let doc = doc.iter().map(|line| format!(" {line}"));
+        let allow = (!program.all_snake_case()).then(|| quote!(#[allow(non_snake_case)]));
+        let block = program.block(naming, self.shape);
+        quote! {
+            #(#[doc = #doc])*
+            #allow
+            pub fn #name(#p: &Params, #(#arrays),*) -> #output #block
+        }
+    }
 }
 
 /// What every function of a model shares: the symbols, the coefficient table, the counts.
@@ -130,84 +151,66 @@ impl<'a> Context<'a> {
         result.map(|_| counts)
     }
 
-    /// The function item; its operation counts are recorded in [`Context::counts`].
-    pub(crate) fn function(&mut self, function: &Function<'_>) -> Result<TokenStream, EmitError> {
+    /// The function; its operation counts are recorded in [`Context::counts`].
+    pub(crate) fn function(&mut self, function: &Function<'_>) -> Result<FunctionIr, EmitError> {
         self.function_mapped(function, None)
     }
 
-    /// The function item for expressions in the absolute coordinates p = A·q when `map` is
-    /// given: it takes the model's coordinates, maps them to p first and its results back.
+    /// The function for expressions in the absolute coordinates p = A·q when `map` is given:
+    /// it takes the model's coordinates, maps them to p first and its results back.
     pub(crate) fn function_mapped(
         &mut self,
         function: &Function<'_>,
         map: Option<CoordinateMap<'_>>,
-    ) -> Result<TokenStream, EmitError> {
-        let (block, counts, snake_case) = {
-            let mut body = Body::new(self, function)?;
-            let returned = body.returned(function, map)?;
-            let prologue = map.map(|map| map.prologue(function.arrays));
-            if let Some(map) = map {
-                body.counts.additions += map.prologue_additions(function.arrays);
-            }
-            let statements = &body.statements;
-            (
-                quote!({ #prologue #(#statements)* #returned }),
-                body.counts,
-                body.names.all_snake_case(),
-            )
-        };
-        let used = identifiers(&block);
-        let argument = |name: &str| {
-            local(&if used.contains(name) { name.to_string() } else { format!("_{name}") })
-        };
-        let p = argument("p");
-        let n = Literal::usize_unsuffixed(self.n);
-        let arrays = function.arrays.iter().map(|array| {
-            let name = argument(array.name());
-            quote!(#name: &[f64; #n])
-        });
-        let output = shape_type(function.shape);
-        let name = local(function.name);
-        let mut doc = function.doc.clone();
-        let inputs: Vec<String> = function
-            .arrays
-            .iter()
-            .map(|array| format!("`{}` the {}", array.name(), array.doc()))
-            .collect();
-        if !inputs.is_empty() {
-            doc.push(String::new());
-            doc.push(format!("Arguments: `p` the parameters, {}.", inputs.join(", ")));
+    ) -> Result<FunctionIr, EmitError> {
+        let mut body = Builder::new(self, function, map)?;
+        body.returned(function, map)?;
+        if let Some(map) = map {
+            body.counts.additions += map.prologue_additions(function.arrays);
         }
-        let doc = doc.iter().map(|line| format!(" {line}"));
-        let allow = (!snake_case).then(|| quote!(#[allow(non_snake_case)]));
+        let counts = body.counts;
+        let program = body.program;
         self.counts.push((function.path.clone(), counts));
-        Ok(quote! {
-            #(#[doc = #doc])*
-            #allow
-            pub fn #name(#p: &Params, #(#arrays),*) -> #output #block
+        Ok(FunctionIr {
+            name: function.name,
+            path: function.path.clone(),
+            doc: function.doc.clone(),
+            arrays: function.arrays,
+            shape: function.shape,
+            body: Body::Program(program),
         })
     }
 }
 
-/// The statements of a function body as they are built.
-struct Body<'c, 'a> {
+/// A program as it is built.
+struct Builder<'c, 'a> {
     context: &'c mut Context<'a>,
     path: String,
     names: LocalNames,
-    statements: Vec<TokenStream>,
+    program: Program,
     counts: Counts,
     trig: TrigTable,
     /// Monomials bound to a `let`.
-    monomials: BTreeMap<Monomial, Ident>,
+    monomials: BTreeMap<Monomial, Local>,
     /// The `let` of each step's symbol.
-    locals: BTreeMap<SymbolId, Ident>,
+    locals: BTreeMap<SymbolId, Local>,
     /// Each distinct output (up to sign) and its split form.
     distinct: Vec<(Expr, Vec<Group>)>,
     index: BTreeMap<Expr, usize>,
 }
 
-impl<'c, 'a> Body<'c, 'a> {
-    fn new(context: &'c mut Context<'a>, function: &Function<'_>) -> Result<Self, EmitError> {
+/// A fresh local named after `base` (made unique among the function's names).
+pub(crate) fn fresh(program: &mut Program, names: &mut LocalNames, base: &str) -> Local {
+    program.locals.push(names.fresh(base));
+    Local(program.locals.len() as u32 - 1)
+}
+
+impl<'c, 'a> Builder<'c, 'a> {
+    fn new(
+        context: &'c mut Context<'a>,
+        function: &Function<'_>,
+        map: Option<CoordinateMap<'_>>,
+    ) -> Result<Self, EmitError> {
         let mut index: BTreeMap<Expr, usize> = BTreeMap::new();
         let mut distinct: Vec<(Expr, Vec<Group>)> = Vec::new();
         for output in &function.outputs {
@@ -220,11 +223,17 @@ impl<'c, 'a> Body<'c, 'a> {
             distinct.push((canonical, groups));
         }
         let mut names = LocalNames::new(&["p", "q", "qd", "qdd"]);
+        let mut program = Program::default();
+        if map.is_some() {
+            program
+                .statements
+                .extend(function.arrays.iter().map(|&a| Statement::AbsoluteAngles(a)));
+        }
         let mut locals = BTreeMap::new();
         let mut steps = Vec::with_capacity(function.steps.len());
         for (symbol, value) in function.steps {
             let name = context.symbols.symbols.name(*symbol).unwrap_or("step");
-            locals.insert(*symbol, names.fresh(name));
+            locals.insert(*symbol, fresh(&mut program, &mut names, name));
             steps.push((*symbol, split(value, context.symbols, &function.path)?));
         }
         let mut trigs: BTreeSet<Trig> = BTreeSet::new();
@@ -239,12 +248,18 @@ impl<'c, 'a> Body<'c, 'a> {
                 trigs.extend(items.iter().map(|(trig, _)| trig.clone()));
             }
         }
-        let trig = TrigTable::build(&trigs, &context.coordinates, &mut names, &function.path)?;
-        let mut body = Body {
+        let trig = TrigTable::build(
+            &trigs,
+            &context.coordinates,
+            &mut program,
+            &mut names,
+            &function.path,
+        )?;
+        let mut body = Builder {
             context,
             path: function.path.clone(),
             names,
-            statements: trig.statements.clone(),
+            program,
             counts: trig.counts,
             trig,
             monomials: BTreeMap::new(),
@@ -254,30 +269,31 @@ impl<'c, 'a> Body<'c, 'a> {
         };
         for (monomial, uses) in monomial_uses {
             if uses > 1 && degree(&monomial) > 1 {
-                let name = body.names.fresh(&body.context.monomial_name(&monomial, &body.locals));
+                let base = body.context.monomial_name(&monomial, &body.locals, &body.program);
+                let name = fresh(&mut body.program, &mut body.names, &base);
                 let value = body.context.monomial_product(&monomial, &body.locals);
                 body.counts += value.counts();
-                body.statements.push(quote!(let #name = #value;));
+                body.program.statements.push(Statement::Let(name, value));
                 body.monomials.insert(monomial, name);
             }
         }
         for (symbol, groups) in &steps {
             let node = body.node(groups)?;
             body.counts += node.counts();
-            let name = &body.locals[symbol];
-            body.statements.push(quote!(let #name = #node;));
+            let name = body.locals[symbol];
+            body.program.statements.push(Statement::Let(name, node));
         }
         Ok(body)
     }
 
-    /// The returned value: shared outputs bound first, then the array (or scalar), mapped to
-    /// the model's coordinates by `map` if given (every output then gets a `let`, because the
+    /// The outputs: shared ones bound first, then the entries (or the scalar), mapped to the
+    /// model's coordinates by `map` if given (every output then gets a `let`, because the
     /// map reads it more than once).
     fn returned(
         &mut self,
         function: &Function<'_>,
         map: Option<CoordinateMap<'_>>,
-    ) -> Result<TokenStream, EmitError> {
+    ) -> Result<(), EmitError> {
         let mut uses = vec![0usize; self.distinct.len()];
         let mut first_position = vec![0usize; self.distinct.len()];
         for (position, output) in function.outputs.iter().enumerate() {
@@ -295,9 +311,10 @@ impl<'c, 'a> Body<'c, 'a> {
             // Counted once: a value used twice is bound, and a trivial one costs nothing.
             self.counts += node.counts();
             if (uses[i] > 1 || map.is_some()) && !node.is_trivial() {
-                let name = self.names.fresh(&entry_name(function.shape, first_position[i]));
-                self.statements.push(quote!(let #name = #node;));
-                values.push(Node::atom(name));
+                let base = entry_name(function.shape, first_position[i]);
+                let name = fresh(&mut self.program, &mut self.names, &base);
+                self.program.statements.push(Statement::Let(name, node));
+                values.push(Node::read(Operand::Local(name)));
             } else {
                 values.push(node);
             }
@@ -317,8 +334,8 @@ impl<'c, 'a> Body<'c, 'a> {
         if let Some(map) = map {
             entries = self.mapped(function.shape, entries, map);
         }
-        let entries: Vec<TokenStream> = entries.iter().map(|entry| quote!(#entry)).collect();
-        Ok(arrange(function.shape, &entries))
+        self.program.outputs = entries;
+        Ok(())
     }
 
     /// The entries of a matrix, vector or system in p mapped to the model's coordinates.
@@ -328,12 +345,12 @@ impl<'c, 'a> Body<'c, 'a> {
         mut entries: Vec<Node>,
         map: CoordinateMap<'_>,
     ) -> Vec<Node> {
-        let (names, statements, counts) = (&mut self.names, &mut self.statements, &mut self.counts);
+        let (names, program, counts) = (&mut self.names, &mut self.program, &mut self.counts);
         let mut bind = |base: String, node: Node| {
             *counts += node.counts();
-            let name = names.fresh(&base);
-            statements.push(quote!(let #name = #node;));
-            Node::atom(name)
+            let name = fresh(program, names, &base);
+            program.statements.push(Statement::Let(name, node));
+            Node::read(Operand::Local(name))
         };
         match shape {
             Shape::Scalar => entries,
@@ -358,17 +375,17 @@ impl<'c, 'a> Body<'c, 'a> {
                 let (mut negative, coefficient) = self.context.coefficients.intern(coefficient);
                 let mut factors = Vec::with_capacity(2);
                 if let Coefficient::Field(field) = coefficient {
-                    factors.push(Node::atom(quote!(p.#field)));
+                    factors.push(Node::read(field));
                 }
                 if trig != &Trig::One {
-                    let (negated, ident) = self.trig.get(trig).cloned().ok_or_else(|| {
+                    let (negated, value) = self.trig.get(trig).copied().ok_or_else(|| {
                         EmitError::UnsupportedAngle {
                             function: self.path.clone(),
                             angle: format!("{trig:?}"),
                         }
                     })?;
                     negative ^= negated;
-                    factors.push(Node::atom(ident));
+                    factors.push(Node::read(Operand::Local(value)));
                 }
                 inner.push((negative, factors));
             }
@@ -377,7 +394,7 @@ impl<'c, 'a> Body<'c, 'a> {
                 continue;
             }
             let rates = match self.monomials.get(monomial) {
-                Some(name) => Node::atom(name),
+                Some(name) => Node::read(Operand::Local(*name)),
                 None => self.context.monomial_product(monomial, &self.locals),
             };
             // m·(−a − b) is written −m·(a + b).
@@ -405,7 +422,7 @@ impl Context<'_> {
         &self,
         monomial: &Monomial,
         function: &Function<'_>,
-        locals: &BTreeMap<SymbolId, Ident>,
+        locals: &BTreeMap<SymbolId, Local>,
     ) -> Result<(), EmitError> {
         for &(atom, exponent) in monomial.factors() {
             let symbol = || self.symbols.symbols.name(atom).unwrap_or("?").to_string();
@@ -438,16 +455,12 @@ impl Context<'_> {
     }
 
     /// `qd[3] * qd[4]`: the monomial as a product of array elements and steps' values.
-    fn monomial_product(&self, monomial: &Monomial, locals: &BTreeMap<SymbolId, Ident>) -> Node {
+    fn monomial_product(&self, monomial: &Monomial, locals: &BTreeMap<SymbolId, Local>) -> Node {
         let mut factors = Vec::new();
         for &(atom, exponent) in monomial.factors() {
             let factor = match (self.variables.get(&atom), locals.get(&atom)) {
-                (Some(&(array, index)), _) => {
-                    let array = local(array.name());
-                    let index = Literal::usize_unsuffixed(index);
-                    Node::atom(quote!(#array[#index]))
-                }
-                (None, Some(name)) => Node::atom(name),
+                (Some(&(array, index)), _) => Node::read(Operand::Input(array, index)),
+                (None, Some(name)) => Node::read(Operand::Local(*name)),
                 (None, None) => continue,
             };
             for _ in 0..exponent {
@@ -458,12 +471,17 @@ impl Context<'_> {
     }
 
     /// `qd3_qd4`, `qd3_qd3`: the name of a monomial's `let`.
-    fn monomial_name(&self, monomial: &Monomial, locals: &BTreeMap<SymbolId, Ident>) -> String {
+    fn monomial_name(
+        &self,
+        monomial: &Monomial,
+        locals: &BTreeMap<SymbolId, Local>,
+        program: &Program,
+    ) -> String {
         let mut parts = Vec::new();
         for &(atom, exponent) in monomial.factors() {
             let part = match (self.variables.get(&atom), locals.get(&atom)) {
                 (Some(&(array, index)), _) => format!("{}{index}", array.name()),
-                (None, Some(name)) => name.to_string(),
+                (None, Some(name)) => program.name(*name).to_string(),
                 (None, None) => continue,
             };
             for _ in 0..exponent {
@@ -517,28 +535,6 @@ fn shape_type(shape: Shape) -> TokenStream {
         Shape::System { rows, columns } => {
             let (rows, columns) = (size(rows), size(columns));
             quote!(([[f64; #columns]; #rows], [f64; #rows]))
-        }
-    }
-}
-
-/// The entries laid out in the shape.
-fn arrange(shape: Shape, entries: &[TokenStream]) -> TokenStream {
-    // Row by row; a matrix without columns is still `rows` empty rows.
-    let matrix = |rows: usize, columns: usize, entries: &[TokenStream]| {
-        let rows = (0..rows).map(|row| {
-            let row = entries.get(row * columns..(row + 1) * columns).unwrap_or_default();
-            quote!([#(#row),*])
-        });
-        quote!([#(#rows),*])
-    };
-    match shape {
-        Shape::Scalar => entries.first().cloned().unwrap_or_else(|| quote!(0.0)),
-        Shape::Vector(_) => quote!([#(#entries),*]),
-        Shape::Matrix(rows, columns) => matrix(rows, columns, entries),
-        Shape::System { rows, columns } => {
-            let (matrix_entries, rhs) = entries.split_at((rows * columns).min(entries.len()));
-            let matrix = matrix(rows, columns, matrix_entries);
-            quote!((#matrix, [#(#rhs),*]))
         }
     }
 }

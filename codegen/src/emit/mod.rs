@@ -54,6 +54,7 @@ mod names;
 mod params;
 mod phase;
 mod points;
+mod program;
 mod split;
 mod trig;
 

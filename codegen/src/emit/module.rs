@@ -1,27 +1,61 @@
 //! A whole generated module: constants, parameter types, the free-mechanism functions, one
 //! submodule per phase, and the operation-count table, in that order.
 
-use std::collections::BTreeMap;
-
 use model_spec::Model;
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
-use super::absolute::absolute_items;
+use super::absolute::{AbsoluteFunctions, absolute_functions};
 use super::arith::Counts;
 use super::coefficients::Coefficients;
 use super::constants::{counts_table, model_constants};
 use super::error::EmitError;
-use super::function::{Array, Context, Function, Shape};
+use super::function::{Context, Function, FunctionIr};
 use super::kernel::kernel_item;
 use super::names::identifier;
 use super::params;
-use super::phase::phase_module;
+use super::phase::{PhaseIr, phase_ir};
 use super::points::points;
+use super::program::{Array, Naming, Program, Shape};
 use crate::mechanics::Derivation;
 use crate::mechanics::newton_euler::Sweep;
 use crate::symbolic::Expr;
 use crate::symbolic::SymbolId;
+
+/// Everything a generated module computes, as programs: what the Rust printer prints and
+/// the interpreter runs.
+#[derive(Debug, Clone)]
+pub(crate) struct ModuleIr {
+    /// Mass matrix, biases, energies: in the model's coordinates, or (relative angles)
+    /// evaluated in absolute ones.
+    pub(crate) dynamics: DynamicsIr,
+    /// `input_map`, `point_positions`, `point_velocities`, `spring_torques`.
+    pub(crate) functions: Vec<FunctionIr>,
+    pub(crate) phases: Vec<PhaseIr>,
+    /// `Params` from `Given`.
+    pub(crate) params: Program,
+    pub(crate) coefficients: Coefficients,
+    /// The `Params` field of each parameter.
+    pub(crate) fields: Vec<Ident>,
+    pub(crate) points: Vec<String>,
+    pub(crate) counts: Vec<(String, Counts)>,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) enum DynamicsIr {
+    Direct(Vec<FunctionIr>),
+    InAbsoluteAngles(AbsoluteFunctions),
+}
+
+impl DynamicsIr {
+    /// The model module's functions (for absolute angles, the wrappers).
+    pub(crate) fn functions(&self) -> &[FunctionIr] {
+        match self {
+            DynamicsIr::Direct(functions) => functions,
+            DynamicsIr::InAbsoluteAngles(absolute) => &absolute.wrappers,
+        }
+    }
+}
 
 /// The tokens of a module and the operation counts of its functions.
 pub(crate) struct Generated {
@@ -30,6 +64,12 @@ pub(crate) struct Generated {
 }
 
 pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generated, EmitError> {
+    let ir = build(model, derivation)?;
+    Ok(Generated { tokens: print(model, derivation, &ir)?, counts: ir.counts })
+}
+
+/// The programs of every function of the module.
+pub(crate) fn build(model: &Model, derivation: &Derivation) -> Result<ModuleIr, EmitError> {
     identifier(&model.name, "the model name")?;
     let s = &derivation.symbols;
     let fields: Vec<Ident> = model
@@ -37,10 +77,10 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
         .iter()
         .map(|p| identifier(&p.name, "the parameter"))
         .collect::<Result<_, _>>()?;
-    let by_symbol: BTreeMap<_, _> =
-        s.parameters.iter().copied().zip(fields.iter().cloned()).collect();
+    let names: Vec<String> = model.parameters.iter().map(|p| p.name.clone()).collect();
     // The sweep's symbols are the model's plus those of its steps.
-    let mut context = Context::new(&derivation.sweep.symbols, Coefficients::new(by_symbol));
+    let mut context =
+        Context::new(&derivation.sweep.symbols, Coefficients::new(&s.parameters, &names));
     for coordinate in &model.coordinates {
         // Coordinate names become parts of local names (`s_phi1`).
         identifier(&coordinate.name, "the coordinate")?;
@@ -60,7 +100,7 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
         })
         .collect::<Result<_, _>>()?;
     let np = points.names.len();
-    let dynamics = Dynamics {
+    let in_coordinates = Dynamics {
         mass_matrix: &free.mass_matrix,
         velocity_bias: &free.velocity_bias,
         gravity_bias: &free.gravity_bias,
@@ -69,12 +109,13 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
         kinetic_energy: &derivation.kinetic_energy,
         potential_energy: &derivation.potential_energy,
     };
-    let mut items = Vec::new();
-    match &derivation.absolute {
+    let dynamics = match &derivation.absolute {
         None => {
-            for function in &dynamics.functions(&mut context)? {
-                items.push(context.function(function)?);
+            let mut functions = Vec::new();
+            for function in &in_coordinates.functions(&mut context)? {
+                functions.push(context.function(function)?);
             }
+            DynamicsIr::Direct(functions)
         }
         Some(absolute) => {
             let equations = &absolute.equations;
@@ -87,12 +128,14 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
                 kinetic_energy: &absolute.kinetic_energy,
                 potential_energy: &absolute.potential_energy,
             };
-            let generated = absolute_items(&mut context, absolute, &in_absolute_angles)?;
-            items.extend(generated.wrappers);
-            items.push(generated.module);
+            DynamicsIr::InAbsoluteAngles(absolute_functions(
+                &mut context,
+                absolute,
+                &in_absolute_angles,
+            )?)
         }
-    }
-    let functions = [
+    };
+    let specifications = [
         Function {
             name: "input_map",
             path: "input_map".into(),
@@ -134,30 +177,59 @@ pub(crate) fn generate(model: &Model, derivation: &Derivation) -> Result<Generat
             steps: &[],
         },
     ];
-    for function in &functions {
-        items.push(context.function(function)?);
+    let mut functions = Vec::with_capacity(specifications.len());
+    for function in &specifications {
+        functions.push(context.function(function)?);
     }
     let mut phases = Vec::new();
     for (phase, derived) in model.phases.iter().zip(&derivation.phases) {
         let contacts: Vec<&str> =
             phase.contacts.iter().map(|id| model.contacts[id.0].name.as_str()).collect();
-        phases.push(phase_module(&mut context, phase, &contacts, derived, na)?);
+        phases.push(phase_ir(&mut context, phase, &contacts, derived, na)?);
     }
-    let constants = model_constants(model, &points.names);
-    let describe = |expr: &Expr| expr.to_text(&s.symbols);
-    let parameters = params::items(model, &s.parameters, &fields, &context.coefficients, describe)?;
-    let table = counts_table(&context.counts);
-    let kernel = kernel_item(&[&items[..], &phases[..]].concat())?;
-    Ok(Generated {
-        tokens: quote! {
-            #constants
-            #parameters
-            #kernel
-            #(#items)*
-            #(#phases)*
-            #table
-        },
+    let params = params::params_program(model, &s.parameters, &fields, &context.coefficients)?;
+    Ok(ModuleIr {
+        dynamics,
+        functions,
+        phases,
+        params,
+        coefficients: context.coefficients,
+        fields,
+        points: points.names,
         counts: context.counts,
+    })
+}
+
+/// The module's items, in order: constants, parameter types, the kernel, the functions, the
+/// phases and the operation counts.
+fn print(model: &Model, derivation: &Derivation, ir: &ModuleIr) -> Result<TokenStream, EmitError> {
+    let s = &derivation.symbols;
+    let n = s.coordinates.len();
+    let naming = Naming {
+        parameters: &ir.fields,
+        coefficient_prefix: ir.coefficients.prefix(),
+        locals: &[],
+    };
+    let mut items: Vec<TokenStream> =
+        ir.dynamics.functions().iter().map(|function| function.item(&naming, n)).collect();
+    if let DynamicsIr::InAbsoluteAngles(absolute) = &ir.dynamics {
+        items.push(absolute.module(&naming, n));
+    }
+    items.extend(ir.functions.iter().map(|function| function.item(&naming, n)));
+    let phases: Vec<TokenStream> = ir.phases.iter().map(|phase| phase.module(&naming, n)).collect();
+    let constants = model_constants(model, &ir.points);
+    let describe = |expr: &Expr| expr.to_text(&s.symbols);
+    let parameters =
+        params::items(model, &s.parameters, &ir.fields, &ir.coefficients, &ir.params, describe)?;
+    let table = counts_table(&ir.counts);
+    let kernel = kernel_item(&[&items[..], &phases[..]].concat())?;
+    Ok(quote! {
+        #constants
+        #parameters
+        #kernel
+        #(#items)*
+        #(#phases)*
+        #table
     })
 }
 

@@ -75,11 +75,6 @@ impl LocalNames {
         self.taken.insert(name.clone());
         local(&name)
     }
-
-    /// Whether any handed-out name would trip `non_snake_case`.
-    pub(crate) fn all_snake_case(&self) -> bool {
-        self.taken.iter().all(|name| is_snake_case(name))
-    }
 }
 
 #[cfg(test)]

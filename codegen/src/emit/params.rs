@@ -16,7 +16,9 @@ use quote::quote;
 use super::arith::{Method, Node};
 use super::coefficients::Coefficients;
 use super::error::EmitError;
+use super::function::fresh;
 use super::names::{LocalNames, is_snake_case};
+use super::program::{Local, Naming, Operand, Program, Statement, coefficient_field};
 use crate::symbolic::{Expr, LinearForm, Rational, SymbolId, Trig};
 
 /// Names of the module's items, which a local binding must not shadow (`let N = …` with a
@@ -50,15 +52,30 @@ struct Parameter<'m> {
 }
 
 /// The parameter items. `symbols` and `fields` are the parameters' symbols and field names
-/// in model order; `coefficients` must be complete (every function already emitted).
+/// in model order; `coefficients` must be complete (every function already emitted) and
+/// `program` be [`params_program`]'s for them.
 pub(crate) fn items(
     model: &Model,
     symbols: &[SymbolId],
     fields: &[Ident],
     coefficients: &Coefficients,
+    program: &Program,
     describe: impl Fn(&Expr) -> String,
 ) -> Result<TokenStream, EmitError> {
-    let parameters: Vec<Parameter<'_>> = model
+    let parameters = parameters(model, symbols, fields);
+    let given: Vec<&Parameter<'_>> = parameters
+        .iter()
+        .filter(|p| matches!(p.definition, ParameterDefinition::Value(_)))
+        .collect();
+    let error = unknown_parameter();
+    let given_items = given_items(&given)?;
+    let params_items = params_items(&parameters, program, coefficients, describe)?;
+    Ok(quote!(#error #given_items #params_items))
+}
+
+/// The model's parameters with what the emitter needs of each.
+fn parameters<'m>(model: &'m Model, symbols: &[SymbolId], fields: &[Ident]) -> Vec<Parameter<'m>> {
+    model
         .parameters
         .iter()
         .zip(symbols)
@@ -71,15 +88,7 @@ pub(crate) fn items(
             definition: &p.definition,
             positive: p.positive_kind().is_some(),
         })
-        .collect();
-    let given: Vec<&Parameter<'_>> = parameters
-        .iter()
-        .filter(|p| matches!(p.definition, ParameterDefinition::Value(_)))
-        .collect();
-    let error = unknown_parameter();
-    let given_items = given_items(&given)?;
-    let params_items = params_items(&parameters, coefficients, describe)?;
-    Ok(quote!(#error #given_items #params_items))
+        .collect()
 }
 
 fn parameter_doc(p: &model_spec::model::Parameter) -> String {
@@ -148,6 +157,9 @@ fn given_items(given: &[&Parameter<'_>]) -> Result<TokenStream, EmitError> {
             values.push(Node::number(*value, &format!("the value of `{}`", p.name))?);
         }
     }
+    let near_constant = values.iter().any(Node::has_near_constant);
+    let values: Vec<TokenStream> =
+        values.iter().map(|value| value.tokens(&Naming::CONSTANTS)).collect();
     let allow = allow_non_snake_case(&names);
     let all_zero =
         given.iter().all(|p| matches!(p.definition, ParameterDefinition::Value(v) if *v == 0.0));
@@ -156,10 +168,7 @@ fn given_items(given: &[&Parameter<'_>]) -> Result<TokenStream, EmitError> {
         (quote!(Default,), quote!())
     } else {
         // The numbers are the model file's, and one may happen to be close to π or e.
-        let approx = values
-            .iter()
-            .any(Node::has_near_constant)
-            .then(|| quote!(#[allow(clippy::approx_constant)]));
+        let approx = near_constant.then(|| quote!(#[allow(clippy::approx_constant)]));
         let default_impl = quote! {
             impl Default for Given {
                 /// The values written in the model file.
@@ -227,64 +236,102 @@ fn given_items(given: &[&Parameter<'_>]) -> Result<TokenStream, EmitError> {
     })
 }
 
-fn params_items(
-    parameters: &[Parameter<'_>],
+/// How `Params` is computed from `Given`: the derived parameters as `let`s in dependency
+/// order, then one output per field of `Params` (the parameters in model order, then the
+/// coefficients), reading [`Operand::Given`] for the given values.
+pub(crate) fn params_program(
+    model: &Model,
+    symbols: &[SymbolId],
+    fields: &[Ident],
     coefficients: &Coefficients,
-    describe: impl Fn(&Expr) -> String,
-) -> Result<TokenStream, EmitError> {
+) -> Result<Program, EmitError> {
+    let parameters = parameters(model, symbols, fields);
+    let mut names = LocalNames::new(&MODULE_ITEMS);
+    let mut program = Program::default();
     // How the body of `From<Given>` reads each parameter: `given.m` or a derived local.
-    let mut locals = LocalNames::new(&MODULE_ITEMS);
     let mut reads: BTreeMap<&str, Node> = BTreeMap::new();
-    let mut derived_locals: BTreeMap<&str, Ident> = BTreeMap::new();
-    for p in parameters {
+    let mut derived_locals: BTreeMap<&str, Local> = BTreeMap::new();
+    for (index, p) in parameters.iter().enumerate() {
         match p.definition {
             ParameterDefinition::Value(_) => {
-                let field = &p.field;
-                reads.insert(p.name, Node::atom(quote!(given.#field)));
+                reads.insert(p.name, Node::read(Operand::Given(index)));
             }
             ParameterDefinition::Derived(_) => {
-                let local = if p.field.to_string().starts_with("r#") {
-                    locals.fresh(&format!("derived_{}", p.name))
+                let base = if p.field.to_string().starts_with("r#") {
+                    format!("derived_{}", p.name)
                 } else {
-                    locals.fresh(p.name)
+                    p.name.to_string()
                 };
-                reads.insert(p.name, Node::atom(&local));
+                let local = fresh(&mut program, &mut names, &base);
+                reads.insert(p.name, Node::read(Operand::Local(local)));
                 derived_locals.insert(p.name, local);
             }
         }
     }
-    let mut statements = Vec::new();
-    let mut near_constant = false;
-    for p in dependency_order(parameters)? {
-        if let (ParameterDefinition::Derived(expr), Some(local)) =
+    for p in dependency_order(&parameters)? {
+        if let (ParameterDefinition::Derived(expr), Some(&local)) =
             (p.definition, derived_locals.get(p.name))
         {
             let value = syntax_node(expr, &reads, p.name)?;
-            near_constant |= value.has_near_constant();
-            statements.push(quote!(let #local = #value;));
+            program.statements.push(Statement::Let(local, value));
         }
     }
     let by_symbol: BTreeMap<SymbolId, Node> = parameters
         .iter()
         .filter_map(|p| reads.get(p.name).map(|read| (p.symbol, read.clone())))
         .collect();
+    program.outputs = parameters.iter().filter_map(|p| reads.get(p.name).cloned()).collect();
+    for (number, expr) in coefficients.entries().iter().enumerate() {
+        let field = coefficient_field(coefficients.prefix(), number).to_string();
+        program.outputs.push(coefficient_node(expr, &by_symbol, &field)?);
+    }
+    Ok(program)
+}
+
+fn params_items(
+    parameters: &[Parameter<'_>],
+    program: &Program,
+    coefficients: &Coefficients,
+    describe: impl Fn(&Expr) -> String,
+) -> Result<TokenStream, EmitError> {
+    let fields: Vec<Ident> = parameters.iter().map(|p| p.field.clone()).collect();
+    let naming = Naming {
+        parameters: &fields,
+        coefficient_prefix: coefficients.prefix(),
+        locals: &program.locals,
+    };
+    let mut near_constant = false;
+    let mut statements = Vec::new();
+    for statement in &program.statements {
+        if let Statement::Let(local, value) = statement {
+            near_constant |= value.has_near_constant();
+            let local = program.name(*local);
+            let value = value.tokens(&naming);
+            statements.push(quote!(let #local = #value;));
+        }
+    }
     let mut field_names: Vec<Ident> = Vec::new();
     let mut field_docs: Vec<String> = Vec::new();
     let mut initialisers: Vec<TokenStream> = Vec::new();
-    for p in parameters {
+    for (p, value) in parameters.iter().zip(&program.outputs) {
         let field = &p.field;
         field_names.push(field.clone());
         field_docs.push(format!(" {}", p.doc));
-        initialisers.push(match derived_locals.get(p.name) {
-            Some(local) if local == field => quote!(#field),
-            Some(local) => quote!(#field: #local),
-            None => quote!(#field: given.#field),
+        initialisers.push(match value {
+            Node::Read(Operand::Local(local)) if program.name(*local) == field => quote!(#field),
+            value => {
+                let value = value.tokens(&naming);
+                quote!(#field: #value)
+            }
         });
     }
-    for (field, expr) in coefficients.fields() {
-        let value = coefficient_node(expr, &by_symbol, &field.to_string())?;
+    for ((number, expr), value) in
+        coefficients.entries().iter().enumerate().zip(&program.outputs[parameters.len()..])
+    {
+        let field = coefficient_field(coefficients.prefix(), number);
         near_constant |= value.has_near_constant();
         field_docs.push(format!(" Precomputed coefficient `{}`.", describe(expr)));
+        let value = value.tokens(&naming);
         initialisers.push(quote!(#field: #value));
         field_names.push(field);
     }
@@ -468,7 +515,7 @@ fn integer_exponent(syntax: &Syntax) -> Option<i32> {
 }
 
 fn pi() -> Node {
-    Node::atom(quote!(core::f64::consts::PI))
+    Node::read(Operand::Pi)
 }
 
 /// A parameter-only coefficient in f64 arithmetic: Σ ±(numbers · powers) / (numbers ·

@@ -4,15 +4,16 @@
 //! reactions and torques.
 
 use model_spec::model::Phase;
-use proc_macro2::{Literal, TokenStream};
+use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
 use super::constants::{doc_lines, names_const};
 use super::error::EmitError;
-use super::function::{Array, Context, Function, Shape};
+use super::function::{Context, Function, FunctionIr};
 use super::kernel::kernel_import;
 use super::names::{identifier, is_snake_case};
 use super::params::sentence;
+use super::program::{Array, Naming, Shape};
 use crate::mechanics::DerivedPhase;
 use crate::mechanics::reactions::ClosedForm;
 use crate::symbolic::{Expr, SymbolId};
@@ -20,14 +21,40 @@ use crate::symbolic::{Expr, SymbolId};
 /// Items a phase module must not be called, because they share its namespace.
 const TYPE_ITEMS: [&str; 3] = ["Given", "Params", "UnknownParameter"];
 
-/// The module of `phase`, whose active contacts are called `contacts`.
-pub(crate) fn phase_module(
+/// One phase's functions and the names behind their indices.
+#[derive(Debug, Clone)]
+pub(crate) struct PhaseIr {
+    pub(crate) name: String,
+    module: Ident,
+    doc: Vec<String>,
+    pub(crate) constraints: Vec<String>,
+    pub(crate) reactions: Vec<String>,
+    pub(crate) springs: Vec<String>,
+    pub(crate) columns: Vec<String>,
+    /// `constraint_jacobian`, `constraint_bias`, `spring_forces`, `mixed_system`.
+    pub(crate) functions: Vec<FunctionIr>,
+    pub(crate) closed_form: Option<ClosedFormIr>,
+}
+
+/// The closed-form reactions and torques of a phase whose contacts hold coordinates.
+#[derive(Debug, Clone)]
+pub(crate) struct ClosedFormIr {
+    /// The coordinates the contacts leave free (indices into q).
+    pub(crate) free: Vec<usize>,
+    /// "`phi0` = 0", … for the doc of `FREE`.
+    held: Vec<String>,
+    /// `reactions`, then `torques`.
+    pub(crate) functions: [FunctionIr; 2],
+}
+
+/// The functions of `phase`, whose active contacts are called `contacts`.
+pub(crate) fn phase_ir(
     context: &mut Context<'_>,
     phase: &Phase,
     contacts: &[&str],
     derived: &DerivedPhase,
     actuators: usize,
-) -> Result<TokenStream, EmitError> {
+) -> Result<PhaseIr, EmitError> {
     let module = identifier(&phase.name, "the phase")?;
     if TYPE_ITEMS.contains(&phase.name.as_str()) {
         return Err(EmitError::DuplicateName { what: "the phase name", name: phase.name.clone() });
@@ -36,44 +63,17 @@ pub(crate) fn phase_module(
     let equations = &derived.equations;
     let m = equations.constraints.len();
     let name_of = |id: SymbolId| context.symbols.symbols.name(id).unwrap_or("?").to_string();
-    let constraint_names: Vec<String> =
-        equations.constraints.iter().map(|c| c.name.clone()).collect();
-    let reaction_names: Vec<String> = equations.reactions().into_iter().map(name_of).collect();
-    let spring_names: Vec<String> = equations.springs.iter().map(|s| name_of(s.symbol)).collect();
-    let column_names: Vec<String> =
-        derived.mixed.columns.iter().map(|(_, id)| name_of(*id)).collect();
+    let constraints: Vec<String> = equations.constraints.iter().map(|c| c.name.clone()).collect();
+    let reactions: Vec<String> = equations.reactions().into_iter().map(name_of).collect();
+    let springs: Vec<String> = equations.springs.iter().map(|s| name_of(s.symbol)).collect();
+    let columns: Vec<String> = derived.mixed.columns.iter().map(|(_, id)| name_of(*id)).collect();
     let path = |name: &str| format!("{}::{name}", phase.name);
-
-    let mut items = vec![
-        names_const(
-            "CONSTRAINTS",
-            &["The scalar constraints of the phase, in the order of the Jacobian's rows.".into()],
-            &constraint_names,
-        ),
-        names_const(
-            "REACTIONS",
-            &["The reaction that holds each constraint, in the same order.".into()],
-            &reaction_names,
-        ),
-        names_const(
-            "ACTIVE_SPRINGS",
-            &["The springs that act in this phase.".into()],
-            &spring_names,
-        ),
-        names_const(
-            "COLUMNS",
-            &["What each column of `mixed_system` multiplies: the accelerations, the actuator \
-               torques, the reactions."
-                .into()],
-            &column_names,
-        ),
-    ];
 
     let jacobian: Vec<&Expr> = equations.constraints.iter().flat_map(|c| &c.jacobian).collect();
     let bias: Vec<&Expr> = equations.constraints.iter().map(|c| &c.bias).collect();
     let system: Vec<&Expr> =
         derived.mixed.matrix.iter().flatten().chain(&derived.mixed.rhs).collect();
-    let functions = [
+    let specifications = [
         Function {
             name: "constraint_jacobian",
             path: path("constraint_jacobian"),
@@ -117,8 +117,9 @@ pub(crate) fn phase_module(
             steps: &[],
         },
     ];
-    for function in &functions {
-        items.push(context.function(function)?);
+    let mut functions = Vec::with_capacity(specifications.len());
+    for function in &specifications {
+        functions.push(context.function(function)?);
     }
     let mut doc = vec![match phase.doc.as_deref() {
         Some(text) => format!("Phase `{}`: {}", phase.name, sentence(text)),
@@ -130,36 +131,93 @@ pub(crate) fn phase_module(
     } else {
         format!("Active contacts: {}.", contacts.join(", "))
     });
-    match &derived.closed_form {
-        Ok(closed) => items.extend(closed_form_items(context, &phase.name, closed, actuators)?),
+    let closed_form = match &derived.closed_form {
+        Ok(closed) => Some(closed_form_ir(context, &phase.name, closed, actuators)?),
         Err(why) => {
             doc.push(String::new());
             doc.push(format!("No closed-form reactions: {why}."));
+            None
         }
-    }
-    let doc = doc_lines(&doc);
-    let allow = (!is_snake_case(&phase.name)).then(|| quote!(#[allow(non_snake_case)]));
-    let kernel = kernel_import(&items);
-    Ok(quote! {
-        #doc
-        #allow
-        pub mod #module {
-            use super::Params;
-            #kernel
-
-            #(#items)*
-        }
+    };
+    Ok(PhaseIr {
+        name: phase.name.clone(),
+        module,
+        doc,
+        constraints,
+        reactions,
+        springs,
+        columns,
+        functions,
+        closed_form,
     })
 }
 
-fn closed_form_items(
+impl PhaseIr {
+    /// The phase submodule (`pub mod stance { … }`).
+    pub(crate) fn module(&self, naming: &Naming<'_>, n: usize) -> TokenStream {
+        let mut items = vec![
+            names_const(
+                "CONSTRAINTS",
+                &["The scalar constraints of the phase, in the order of the Jacobian's rows."
+                    .into()],
+                &self.constraints,
+            ),
+            names_const(
+                "REACTIONS",
+                &["The reaction that holds each constraint, in the same order.".into()],
+                &self.reactions,
+            ),
+            names_const(
+                "ACTIVE_SPRINGS",
+                &["The springs that act in this phase.".into()],
+                &self.springs,
+            ),
+            names_const(
+                "COLUMNS",
+                &["What each column of `mixed_system` multiplies: the accelerations, the \
+                   actuator torques, the reactions."
+                    .into()],
+                &self.columns,
+            ),
+        ];
+        items.extend(self.functions.iter().map(|function| function.item(naming, n)));
+        if let Some(closed) = &self.closed_form {
+            let free = closed.free.iter().map(|&i| Literal::usize_unsuffixed(i));
+            let count = Literal::usize_unsuffixed(closed.free.len());
+            let free_doc = doc_lines(&[
+                "The coordinates the contacts leave free (indices into q); the others are held:"
+                    .into(),
+                format!("{}.", closed.held.join(", ")),
+            ]);
+            items.push(quote! {
+                #free_doc
+                pub const FREE: [usize; #count] = [#(#free),*];
+            });
+            items.extend(closed.functions.iter().map(|function| function.item(naming, n)));
+        }
+        let doc = doc_lines(&self.doc);
+        let allow = (!is_snake_case(&self.name)).then(|| quote!(#[allow(non_snake_case)]));
+        let kernel = kernel_import(&items);
+        let module = &self.module;
+        quote! {
+            #doc
+            #allow
+            pub mod #module {
+                use super::Params;
+                #kernel
+
+                #(#items)*
+            }
+        }
+    }
+}
+
+fn closed_form_ir(
     context: &mut Context<'_>,
     phase: &str,
     closed: &ClosedForm,
     actuators: usize,
-) -> Result<Vec<TokenStream>, EmitError> {
-    let free = closed.free.iter().map(|&i| Literal::usize_unsuffixed(i));
-    let count = Literal::usize_unsuffixed(closed.free.len());
+) -> Result<ClosedFormIr, EmitError> {
     let held: Vec<String> = closed
         .fixed
         .iter()
@@ -168,47 +226,34 @@ fn closed_form_items(
             format!("`{name}` = {}", value.to_text(&context.symbols.symbols))
         })
         .collect();
-    let free_doc = doc_lines(&[
-        "The coordinates the contacts leave free (indices into q); the others are held:".into(),
-        format!("{}.", held.join(", ")),
-    ]);
     let reactions: Vec<&Expr> = closed.reactions.iter().map(|(_, e)| e).collect();
     let torques: Vec<&Expr> = closed.torques.iter().map(|(_, e)| e).collect();
-    let functions = [
-        Function {
-            name: "reactions",
-            path: format!("{phase}::reactions"),
-            doc: vec![
-                "The reactions (in the order of [`REACTIONS`]) that make the contacts hold \
-                 while the free coordinates move with the given rates and accelerations; the \
-                 held coordinates' entries of q, q̇, q̈ are not read."
-                    .into(),
-            ],
-            arrays: &[Array::Q, Array::Qd, Array::Qdd],
-            shape: Shape::Vector(closed.reactions.len()),
-            outputs: reactions,
-            steps: &[],
-        },
-        Function {
-            name: "torques",
-            path: format!("{phase}::torques"),
-            doc: vec![
-                "The actuator torques that produce the given motion of the free coordinates \
-                 (held coordinates as for [`reactions`])."
-                    .into(),
-            ],
-            arrays: &[Array::Q, Array::Qd, Array::Qdd],
-            shape: Shape::Vector(actuators),
-            outputs: torques,
-            steps: &[],
-        },
-    ];
-    let mut items = vec![quote! {
-        #free_doc
-        pub const FREE: [usize; #count] = [#(#free),*];
-    }];
-    for function in &functions {
-        items.push(context.function(function)?);
-    }
-    Ok(items)
+    let reactions = context.function(&Function {
+        name: "reactions",
+        path: format!("{phase}::reactions"),
+        doc: vec![
+            "The reactions (in the order of [`REACTIONS`]) that make the contacts hold \
+             while the free coordinates move with the given rates and accelerations; the \
+             held coordinates' entries of q, q̇, q̈ are not read."
+                .into(),
+        ],
+        arrays: &[Array::Q, Array::Qd, Array::Qdd],
+        shape: Shape::Vector(closed.reactions.len()),
+        outputs: reactions,
+        steps: &[],
+    })?;
+    let torques = context.function(&Function {
+        name: "torques",
+        path: format!("{phase}::torques"),
+        doc: vec![
+            "The actuator torques that produce the given motion of the free coordinates \
+             (held coordinates as for [`reactions`])."
+                .into(),
+        ],
+        arrays: &[Array::Q, Array::Qd, Array::Qdd],
+        shape: Shape::Vector(actuators),
+        outputs: torques,
+        steps: &[],
+    })?;
+    Ok(ClosedFormIr { free: closed.free.clone(), held, functions: [reactions, torques] })
 }

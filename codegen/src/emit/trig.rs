@@ -13,18 +13,16 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
+use super::arith::{Counts, Node};
+use super::error::EmitError;
+use super::function::fresh;
+use super::names::LocalNames;
+use super::program::{Array, Local, Operand, Program, Statement};
+use crate::symbolic::{LinearForm, Rational, SymbolId, Trig};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive};
-use proc_macro2::{Ident, Literal, TokenStream};
-use quote::quote;
-
-use super::arith::{Counts, Method, Node};
-use super::error::EmitError;
-use super::kernel;
-use super::names::{LocalNames, local};
-use crate::symbolic::{LinearForm, Rational, SymbolId, Trig};
 
 /// How the emitter refers to the coordinates: index into `q` and name, by symbol.
 pub(crate) type Coordinates = BTreeMap<SymbolId, (usize, String)>;
@@ -57,19 +55,21 @@ enum Recipe {
     Sum { first: (bool, Combination), second: (bool, Combination) },
 }
 
-/// The trig values of one function: the `let` statements and the name of each value.
+/// The trig values of one function: the local holding each value (its statements are
+/// pushed into the function's program).
 #[derive(Debug, Default)]
 pub(crate) struct TrigTable {
-    pub(crate) statements: Vec<TokenStream>,
     pub(crate) counts: Counts,
-    values: BTreeMap<Trig, (bool, Ident)>,
+    values: BTreeMap<Trig, (bool, Local)>,
 }
 
 impl TrigTable {
-    /// The table for the trig factors `needed` (arguments over angle coordinates only).
+    /// The table for the trig factors `needed` (arguments over angle coordinates only); the
+    /// statements that compute them go to the end of `program`.
     pub(crate) fn build(
         needed: &BTreeSet<Trig>,
         coordinates: &Coordinates,
+        program: &mut Program,
         names: &mut LocalNames,
         function: &str,
     ) -> Result<TrigTable, EmitError> {
@@ -94,7 +94,7 @@ impl TrigTable {
         }
         let recipes = plan(wanted);
         let mut table = TrigTable::default();
-        let mut idents: BTreeMap<Combination, (Option<Ident>, Option<Ident>)> = BTreeMap::new();
+        let mut idents: BTreeMap<Combination, (Option<Local>, Option<Local>)> = BTreeMap::new();
         let mut ordered: Vec<(&Combination, &(Need, Recipe))> = recipes.iter().collect();
         ordered.sort_by_key(|(combination, _)| (norm(combination), (*combination).clone()));
         // The base angles first: their values exist before any angle sum reads them.
@@ -103,29 +103,29 @@ impl TrigTable {
         let mut base_values = Vec::with_capacity(bases.len());
         for (combination, (need, recipe)) in bases.into_iter().chain(sums) {
             let name = form_name(combination, &units, coordinates);
-            let sin = need.sin.then(|| names.fresh(&format!("s_{name}")));
-            let cos = need.cos.then(|| names.fresh(&format!("c_{name}")));
+            let sin = need.sin.then(|| fresh(program, names, &format!("s_{name}")));
+            let cos = need.cos.then(|| fresh(program, names, &format!("c_{name}")));
             match recipe {
                 Recipe::Base => {
                     if let Some(&(index, _)) = combination.first() {
                         let angle = angle_node(index, units.get(&index), function)?;
-                        base_values.push((angle, sin.clone(), cos.clone()));
+                        base_values.push((angle, sin, cos));
                     }
                 }
                 Recipe::Sum { first, second } => {
-                    table.push_bases(std::mem::take(&mut base_values));
+                    table.push_bases(program, std::mem::take(&mut base_values));
                     let part = |(negative, combination): &(bool, Combination)| {
-                        let (s, c) = idents.get(combination).cloned().unwrap_or_default();
+                        let (s, c) = idents.get(combination).copied().unwrap_or_default();
                         (*negative, s, c)
                     };
-                    table.push_sum(part(first), part(second), &sin, &cos, function)?;
+                    table.push_sum(program, part(first), part(second), sin, cos, function)?;
                 }
             }
             idents.insert(combination.clone(), (sin, cos));
         }
-        table.push_bases(base_values);
+        table.push_bases(program, base_values);
         for (trig, negated, combination) in lookup {
-            let (sin, cos) = idents.get(&combination).cloned().unwrap_or_default();
+            let (sin, cos) = idents.get(&combination).copied().unwrap_or_default();
             let ident = match trig {
                 Trig::Sin(_) => sin,
                 _ => cos,
@@ -137,58 +137,39 @@ impl TrigTable {
         Ok(table)
     }
 
-    /// The variable holding `trig` and whether it enters negated.
-    pub(crate) fn get(&self, trig: &Trig) -> Option<&(bool, Ident)> {
+    /// The local holding `trig` and whether it enters negated.
+    pub(crate) fn get(&self, trig: &Trig) -> Option<&(bool, Local)> {
         self.values.get(trig)
     }
 
     /// The sines and cosines of the base angles: one `sin_cos` (or `sin`, `cos`) call for a
     /// single angle, one call of the batched kernel for several (see `sin_cos_batch.rs`).
-    fn push_bases(&mut self, bases: Vec<(Node, Option<Ident>, Option<Ident>)>) {
-        let bases: Vec<_> =
+    fn push_bases(
+        &mut self,
+        program: &mut Program,
+        bases: Vec<(Node, Option<Local>, Option<Local>)>,
+    ) {
+        let mut bases: Vec<_> =
             bases.into_iter().filter(|(_, sin, cos)| sin.is_some() || cos.is_some()).collect();
         self.counts.sin_cos_calls += bases.len();
-        if let [(angle, sin, cos)] = bases.as_slice() {
-            let call = |method| angle.clone().method(method);
-            self.statements.push(match (sin, cos) {
-                (Some(s), Some(c)) => {
-                    let call = call(Method::SinCos);
-                    quote!(let (#s, #c) = #call;)
+        match bases.len() {
+            0 => {}
+            1 => {
+                if let Some((angle, sin, cos)) = bases.pop() {
+                    program.statements.push(Statement::SinCos { angle, sin, cos });
                 }
-                (Some(s), None) => {
-                    let call = call(Method::Sin);
-                    quote!(let #s = #call;)
-                }
-                (_, Some(c)) => {
-                    let call = call(Method::Cos);
-                    quote!(let #c = #call;)
-                }
-                (None, None) => quote!(),
-            });
-            return;
+            }
+            _ => program.statements.push(Statement::SinCosBatch(bases)),
         }
-        if bases.is_empty() {
-            return;
-        }
-        let pattern = |name: &Option<Ident>| match name {
-            Some(name) => quote!(#name),
-            None => quote!(_),
-        };
-        let sines = bases.iter().map(|(_, sin, _)| pattern(sin));
-        let cosines = bases.iter().map(|(_, _, cos)| pattern(cos));
-        let angles = bases.iter().map(|(angle, _, _)| angle);
-        let kernel = local(kernel::NAME);
-        self.statements.push(quote! {
-            let ([#(#sines),*], [#(#cosines),*]) = #kernel([#(#angles),*]);
-        });
     }
 
     fn push_sum(
         &mut self,
-        (first_negative, first_sin, first_cos): (bool, Option<Ident>, Option<Ident>),
-        (second_negative, second_sin, second_cos): (bool, Option<Ident>, Option<Ident>),
-        sin: &Option<Ident>,
-        cos: &Option<Ident>,
+        program: &mut Program,
+        (first_negative, first_sin, first_cos): (bool, Option<Local>, Option<Local>),
+        (second_negative, second_sin, second_cos): (bool, Option<Local>, Option<Local>),
+        sin: Option<Local>,
+        cos: Option<Local>,
         function: &str,
     ) -> Result<(), EmitError> {
         let (Some(sa), Some(ca), Some(sb), Some(cb)) =
@@ -199,24 +180,25 @@ impl TrigTable {
                 angle: "an angle-sum part without both sine and cosine".to_string(),
             });
         };
-        let product = |x: &Ident, y: &Ident| Node::product(vec![Node::atom(x), Node::atom(y)]);
+        let read = |x: Local| Node::read(Operand::Local(x));
+        let product = |x: Local, y: Local| Node::product(vec![read(x), read(y)]);
         // With A = ±Â, B = ±B̂: sin F = ±sin Â cos B̂ ± cos Â sin B̂,
         // cos F = cos Â cos B̂ ∓ sin Â sin B̂ (minus when the signs agree).
         if let Some(s) = sin {
             let value = Node::sum(vec![
-                (first_negative, product(&sa, &cb)),
-                (second_negative, product(&ca, &sb)),
+                (first_negative, product(sa, cb)),
+                (second_negative, product(ca, sb)),
             ]);
             self.counts += value.counts();
-            self.statements.push(quote!(let #s = #value;));
+            program.statements.push(Statement::Let(s, value));
         }
         if let Some(c) = cos {
             let value = Node::sum(vec![
-                (false, product(&ca, &cb)),
-                (first_negative == second_negative, product(&sa, &sb)),
+                (false, product(ca, cb)),
+                (first_negative == second_negative, product(sa, sb)),
             ]);
             self.counts += value.counts();
-            self.statements.push(quote!(let #c = #value;));
+            program.statements.push(Statement::Let(c, value));
         }
         Ok(())
     }
@@ -363,7 +345,7 @@ fn split(
 
 /// `q[i]` times the unit, as a tree.
 fn angle_node(index: usize, unit: Option<&Rational>, function: &str) -> Result<Node, EmitError> {
-    let coordinate = Node::atom(q_element(index));
+    let coordinate = Node::read(Operand::Input(Array::Q, index));
     let Some(unit) = unit.filter(|u| !u.is_one()) else { return Ok(coordinate) };
     let (numerator, denominator) = (unit.numerator(), unit.denominator());
     let what = format!("{function}: the angle unit {unit}");
@@ -374,12 +356,6 @@ fn angle_node(index: usize, unit: Option<&Rational>, function: &str) -> Result<N
         Node::product(vec![number(&numerator)?, coordinate])
     };
     Ok(if denominator.is_one() { scaled } else { Node::quotient(scaled, number(&denominator)?) })
-}
-
-/// `q[i]`.
-pub(crate) fn q_element(index: usize) -> TokenStream {
-    let index = Literal::usize_unsuffixed(index);
-    quote!(q[#index])
 }
 
 /// A readable name for a combination: `phi1`, `phi1_m_phi2`, `2phi1`, `phi1_over_2`.
