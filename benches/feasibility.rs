@@ -2,93 +2,92 @@
 //!
 //! The scenario: 20 s at 1 ms, 20,001 instants of inverse dynamics through the
 //! generated closed form, then the conditions (8), streamed and stored (as `exo feasibility`
-//! runs it).
+//! runs it), through the compiled module and through the interpreter.
 
 #[path = "../tests/support/paper_a.rs"]
 mod paper_a;
 
+use codegen::interpret::Interpreted;
 use criterion::{Criterion, criterion_group, criterion_main};
-use runtime::dynamics::Dynamics;
 use runtime::feasibility::{Assessor, ContactSample, assess};
 use runtime::inverse_dynamics::{Outputs, along_motion, for_each_instant};
-use runtime::sweep::{ContactColumns, Study, sweep};
+use runtime::model::Model;
+use runtime::sweep::{Study, sweep};
 use std::hint::black_box;
 
+/// Paper A's stance phase and its floor contact, as the model declares them.
+fn study(model: &dyn Model) -> Study {
+    let info = model.info();
+    let phase = info.phase("stance").expect("a stance phase");
+    let contact = info.contact("floor").expect("a floor contact");
+    let reactions = info.phase_contact(phase, contact).expect("the floor is held").reactions;
+    Study { phase, duration: 20.0, steps: 20_000, contact: reactions }
+}
+
 fn benchmarks(c: &mut Criterion) {
-    let model = generated::garcia2023_exoskeleton::Model::default();
+    let compiled = generated::garcia2023_exoskeleton::Model::default();
+    let file = model_spec::load_str(paper_a::MODEL, "garcia2023_exoskeleton.yaml").expect("loads");
+    let interpreted = Interpreted::new(&file).expect("interprets");
     let motion = paper_a::motion(0.5, 1.0);
-    c.bench_function(
-        "paper A scenario, streamed: 20 s at 1 ms, inverse dynamics + conditions (8)",
-        |b| {
-            b.iter(|| {
-                let mut assessor = Assessor::new(Some(0.5), Some(0.1));
-                for_each_instant(
-                    &model as &dyn Dynamics,
-                    "stance",
-                    black_box(&motion),
-                    20.0,
-                    20_000,
-                    Outputs::ReactionsAndTorques,
-                    |t, _, _, r| {
-                        let _ = assessor.push(&ContactSample {
-                            t,
-                            tangential: r[0],
-                            normal: r[1],
-                            moment: Some(r[2]),
-                        });
-                    },
-                )
-                .expect("runs");
-                assessor.finish().expect("assesses")
-            })
-        },
-    );
-    c.bench_function(
-        "paper A scenario, stored: 20 s at 1 ms, inverse dynamics + conditions (8)",
-        |b| {
-            b.iter(|| {
-                let trajectory = along_motion(
-                    &model as &dyn Dynamics,
-                    "stance",
-                    black_box(&motion),
-                    20.0,
-                    20_000,
-                )
-                .expect("runs");
-                let samples: Vec<ContactSample> = (0..trajectory.len())
-                    .map(|k| {
-                        let r = trajectory.reactions(k);
-                        ContactSample {
-                            t: trajectory.times[k],
-                            tangential: r[0],
-                            normal: r[1],
-                            moment: Some(r[2]),
-                        }
-                    })
-                    .collect();
-                assess(&samples, Some(0.5), Some(0.1)).expect("assesses")
-            })
-        },
-    );
+    for (backend, model) in [("compiled", &compiled as &dyn Model), ("interpreted", &interpreted)] {
+        let study = study(model);
+        c.bench_function(
+            &format!(
+                "paper A scenario, streamed, {backend}: 20 s at 1 ms, inverse dynamics + conditions (8)"
+            ),
+            |b| {
+                b.iter(|| {
+                    let mut assessor = Assessor::new(Some(0.5), Some(0.1));
+                    for_each_instant(
+                        model,
+                        study.phase,
+                        black_box(&motion),
+                        study.duration,
+                        study.steps,
+                        Outputs::ReactionsAndTorques,
+                        |t, _, _, r| {
+                            let _ = assessor.push(&ContactSample::of(study.contact, t, r));
+                        },
+                    )
+                    .expect("runs");
+                    assessor.finish().expect("assesses")
+                })
+            },
+        );
+        c.bench_function(
+            &format!(
+                "paper A scenario, stored, {backend}: 20 s at 1 ms, inverse dynamics + conditions (8)"
+            ),
+            |b| {
+                b.iter(|| {
+                    let trajectory = along_motion(
+                        model,
+                        study.phase,
+                        black_box(&motion),
+                        study.duration,
+                        study.steps,
+                    )
+                    .expect("runs");
+                    let samples: Vec<ContactSample> = (0..trajectory.len())
+                        .map(|k| {
+                            ContactSample::of(study.contact, trajectory.times[k], trajectory.reactions(k))
+                        })
+                        .collect();
+                    assess(&samples, Some(0.5), Some(0.1)).expect("assesses")
+                })
+            },
+        );
+    }
 }
 
 /// The default `exo sweep`: 100 rates × 100 deviation scales, each 20 s at 1 ms, on all cores.
 fn sweep_benchmark(c: &mut Criterion) {
     let model = generated::garcia2023_exoskeleton::Model::default();
-    let study = Study {
-        phase: "stance",
-        duration: 20.0,
-        steps: 20_000,
-        contact: ContactColumns { tangential: 0, normal: 1, moment: Some(2) },
-    };
+    let study = study(&model);
     let grid = |k: usize| 0.1 + 1.9 * k as f64 / 99.0;
     let motion_of = |index: usize| Ok(paper_a::motion(grid(index / 100), grid(index % 100)));
     c.bench_function("paper A sweep: 10,000 scenarios of 20 s at 1 ms", |b| {
-        b.iter(|| {
-            sweep(&model as &dyn Dynamics, &study, 10_000, &motion_of, &|| {})
-                .expect("sweeps")
-                .len()
-        })
+        b.iter(|| sweep(&model, &study, 10_000, &motion_of, &|| {}).expect("sweeps").len())
     });
 }
 

@@ -5,8 +5,8 @@
 //! with the line they are on; with `--json` they are an `errors` list, and the exit code is 1.
 
 mod assignments;
+mod backend;
 mod commands;
-mod generated_model;
 mod plot;
 mod report;
 mod scenario;
@@ -52,7 +52,7 @@ enum Command {
     /// Evaluate the generated equations at one state: M, h, B, energies, and with --phase
     /// the phase's reactions.
     Eval {
-        /// The model file (YAML); its generated code must be built from this very file.
+        /// The model file (YAML).
         model: PathBuf,
         /// A phase of the model, for its reactions (and torques).
         #[arg(long)]
@@ -75,6 +75,10 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
+        /// Which code evaluates the model: `auto` (compiled when a built module has the file's
+        /// structure, else interpreted), `compiled` or `interpreted`.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: backend::Choice,
     },
     /// The friction and foot length a motion needs, over a grid of approach rates and initial
     /// deviations, in parallel; CSV and SVG into the output folder.
@@ -96,6 +100,10 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
+        /// Which code evaluates the model: `auto` (compiled when a built module has the file's
+        /// structure, else interpreted), `compiled` or `interpreted`.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: backend::Choice,
     },
     /// Reproduce the papers' headline results: tables and figures into a report.
     Reproduce {
@@ -117,6 +125,10 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
+        /// Which code evaluates the model: `auto` (compiled when a built module has the file's
+        /// structure, else interpreted), `compiled` or `interpreted`.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: backend::Choice,
     },
 }
 
@@ -142,18 +154,21 @@ fn main() -> ExitCode {
             },
         ),
         Command::Reproduce { out } => commands::reproduce::run(&out),
-        Command::Sweep { model, scenario, rates, deviations, out, json } => commands::sweep::run(
-            &model,
-            scenario.as_deref(),
-            &rates,
-            &deviations,
-            out.as_deref(),
-            json,
-        ),
-        Command::Feasibility { model, scenario, out, json } => {
-            commands::feasibility::run(&model, scenario.as_deref(), out.as_deref(), json)
+        Command::Sweep { model, scenario, rates, deviations, out, json, backend } => {
+            commands::sweep::run(
+                &model,
+                scenario.as_deref(),
+                &rates,
+                &deviations,
+                out.as_deref(),
+                json,
+                backend,
+            )
         }
-        Command::Eval { model, phase, q, qd, qdd, params, torque_limits, json } => {
+        Command::Feasibility { model, scenario, out, json, backend } => {
+            commands::feasibility::run(&model, scenario.as_deref(), out.as_deref(), json, backend)
+        }
+        Command::Eval { model, phase, q, qd, qdd, params, torque_limits, json, backend } => {
             commands::eval::run(
                 &model,
                 &commands::eval::Request {
@@ -164,6 +179,7 @@ fn main() -> ExitCode {
                     params: params.as_deref(),
                     torque_limits,
                     json,
+                    backend,
                 },
             )
         }

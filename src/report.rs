@@ -25,6 +25,14 @@ pub enum Failure {
 }
 
 impl Failure {
+    /// A model that could not be opened for evaluation.
+    pub fn opening(error: crate::backend::OpenError, json: bool) -> Failure {
+        match error {
+            crate::backend::OpenError::Model(error) => Failure::Model { error, json },
+            crate::backend::OpenError::Usage(message) => Failure::Usage { message, json },
+        }
+    }
+
     pub fn print(&self) {
         match self {
             Failure::Model { error, json: true } => {

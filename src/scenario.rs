@@ -4,6 +4,7 @@
 //! errors with their line.
 
 use model_spec::Span;
+use runtime::model::{ContactId, ContactReactions, Model, PhaseId};
 use runtime::motion::{Law, ProgrammeMotion};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -125,59 +126,45 @@ pub fn constant(text: &str, what: &str) -> Result<f64, String> {
 }
 
 /// A scenario bound to a model: read from its file (or the model's default), with the phase
-/// it runs in and where its contact's reactions are among the phase's.
-pub struct Bound<'m> {
+/// it runs in, its contact, and where the contact's reactions are among the phase's.
+pub struct Bound {
     pub scenario: Scenario,
-    pub phase: runtime::dynamics::PhaseInfo,
-    pub contact: &'m model_spec::model::Contact,
-    pub columns: runtime::sweep::ContactColumns,
+    pub phase: PhaseId,
+    pub contact: ContactId,
+    pub reactions: ContactReactions,
 }
 
 /// Reads the scenario (`file`, or the model's default) and checks it against the model.
-pub fn bind<'m>(
-    model: &'m model_spec::Model,
-    dynamics: &dyn runtime::dynamics::Dynamics,
-    file: Option<&std::path::Path>,
-) -> Result<Bound<'m>, String> {
+pub fn bind(model: &dyn Model, file: Option<&std::path::Path>) -> Result<Bound, String> {
+    let info = model.info();
     let scenario = match file {
         Some(file) => {
             let text = std::fs::read_to_string(file)
                 .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
             Scenario::parse(&text, &file.display().to_string())?
         }
-        None if model.name == "garcia2023_exoskeleton" => {
+        None if info.name == "garcia2023_exoskeleton" => {
             Scenario::parse(PAPER_A, "model-spec/scenarios/garcia2023_figs2_3.yaml")?
         }
         None => {
             return Err(format!(
                 "model `{}` has no default scenario: give one with --scenario FILE (see model-spec/scenarios/)",
-                model.name
+                info.name
             ));
         }
     };
     if let Some(expected) = &scenario.model
-        && expected != &model.name
+        && expected != &info.name
     {
-        return Err(format!("the scenario is for model `{expected}`, not `{}`", model.name));
+        return Err(format!("the scenario is for model `{expected}`, not `{}`", info.name));
     }
-    let phase =
-        dynamics.phases().into_iter().find(|p| p.name == scenario.phase).ok_or_else(|| {
-            format!("scenario: model `{}` has no phase `{}`", model.name, scenario.phase)
-        })?;
-    let contact = model.contacts.iter().find(|c| c.name == scenario.contact).ok_or_else(|| {
-        format!("scenario: model `{}` has no contact `{}`", model.name, scenario.contact)
-    })?;
-    let row = |name: &str| phase.reactions.iter().position(|r| *r == name);
-    let (Some(tangential), Some(normal)) = (row(&contact.tangential), row(&contact.normal)) else {
+    let phase = info.phase(&scenario.phase).map_err(|e| format!("scenario: {e}"))?;
+    let contact = info.contact(&scenario.contact).map_err(|e| format!("scenario: {e}"))?;
+    let Some(active) = info.phase_contact(phase, contact) else {
         return Err(format!(
             "scenario: contact `{}` is not active in phase `{}`",
-            contact.name, phase.name
+            scenario.contact, scenario.phase
         ));
     };
-    let moment = match &contact.kind {
-        model_spec::model::ContactKind::Flat { moment, .. } => row(moment),
-        model_spec::model::ContactKind::Point => None,
-    };
-    let columns = runtime::sweep::ContactColumns { tangential, normal, moment };
-    Ok(Bound { scenario, phase, contact, columns })
+    Ok(Bound { scenario, phase, contact, reactions: active.reactions })
 }

@@ -43,9 +43,13 @@ fn eval_takes_parameters_and_explains_bad_flags() {
     let output = exo(&["eval", "model-spec/models/lavrovsky2014_biped.yaml", "--phase", "hopping"]);
     assert_eq!(output.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&output.stderr).contains("single_support"));
+    // A model file with no compiled code is interpreted, and says so.
     let output = exo(&["eval", "tests/models/fixture_base.yaml"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("interpreted"));
+    let output = exo(&["eval", "tests/models/fixture_base.yaml", "--backend", "compiled"]);
     assert_eq!(output.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&output.stderr).contains("has no generated code"));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("has no compiled code"));
 }
 
 #[test]

@@ -1,20 +1,15 @@
-//! An unactuated, frictionless simulation of every model (floating base, no contact, springs
-//! and dampers off) conserves T + V to 1e-8 relative over 5 s with a tight adaptive
-//! integrator: the generated M(q) and h(q, q̇) are consistent with the generated energies.
+//! An unactuated, frictionless simulation of every model (floating base, no contact, no
+//! applied torques: M(q)·q̈ + h(q, q̇) = 0) conserves T + V to 1e-8 relative over 5 s with a
+//! tight adaptive integrator: the generated M(q) and h(q, q̇) are consistent with the
+//! generated energies.
 
-use runtime::dynamics::Dynamics;
 use runtime::integrate::{Tolerances, dormand_prince};
-use runtime::nalgebra::DVector;
+use runtime::model::Model;
+use runtime::nalgebra::{DMatrix, DVector};
 
-fn simulate(mut dynamics: Box<dyn Dynamics>) {
-    let name = dynamics.name();
-    // Springs and dampers are applied torques, not part of V: switch them off.
-    for parameter in ["k_ankle", "d_ankle", "c"] {
-        if dynamics.parameter(parameter).is_some() {
-            dynamics.set_parameter(parameter, 0.0).expect("a spring parameter");
-        }
-    }
-    let n = dynamics.coordinates().len();
+fn simulate(dynamics: Box<dyn Model>) {
+    let name = dynamics.info().name.clone();
+    let n = dynamics.info().coordinates.len();
     // A tumbling start: every angle and rate non-zero, the base moving.
     let mut state: Vec<f64> = (0..n).map(|i| 0.3 + 0.2 * i as f64).collect();
     state.extend((0..n).map(|i| 0.5 - 0.15 * i as f64));
@@ -25,10 +20,11 @@ fn simulate(mut dynamics: Box<dyn Dynamics>) {
     let start = energy(&state);
     let scale = dynamics.kinetic_energy(&state[..n], &state[n..]).expect("T").abs()
         + dynamics.potential_energy(&state[..n]).expect("V").abs();
+    let (mut mass, mut bias) = (DMatrix::zeros(n, n), DVector::zeros(n));
     let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), String> {
         let (q, qd) = (&y[..n], &y[n..]);
-        let (mass, bias) = dynamics.mass_matrix_and_bias(q, qd).map_err(|e| e.to_string())?;
-        let qdd = mass.lu().solve(&(-bias)).ok_or("singular mass matrix")?;
+        dynamics.mass_matrix_and_bias(q, qd, &mut mass, &mut bias).map_err(|e| e.to_string())?;
+        let qdd = mass.clone().lu().solve(&(-&bias)).ok_or("singular mass matrix")?;
         dy[..n].copy_from_slice(qd);
         dy[n..].copy_from_slice(DVector::as_slice(&qdd));
         Ok(())

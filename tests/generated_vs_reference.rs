@@ -1,4 +1,4 @@
-//! The generated code of every model file (through the runtime's `Dynamics` interface, as
+//! The generated code of every model file (through the runtime's `Model` interface, as
 //! controllers use it) agrees with the independent numeric reference of `support::reference`
 //! at 1,000 random states per model, to 1e-9 relative; and paper A's closed-form reactions and
 //! torques agree with the reference's equations solved by hand for the held foot.
@@ -6,7 +6,7 @@
 mod support;
 
 use model_spec::{ParameterValues, load_file};
-use runtime::dynamics::Dynamics;
+use runtime::model::{Model, ModelError, owned};
 use std::path::Path;
 use support::reference::Reference;
 
@@ -26,13 +26,15 @@ impl Random {
     }
 }
 
-fn model_of(name: &str) -> (model_spec::Model, Box<dyn Dynamics>) {
+fn model_of(name: &str) -> (model_spec::Model, Box<dyn Model>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("model-spec/models")
         .join(format!("{name}.yaml"));
     let model = load_file(&path).expect("model loads");
-    let dynamics =
-        generated::all_models().into_iter().find(|m| m.name() == name).expect("generated module");
+    let dynamics = generated::all_models()
+        .into_iter()
+        .find(|m| m.info().name == name)
+        .expect("generated module");
     (model, dynamics)
 }
 
@@ -43,13 +45,15 @@ fn relative_error(ours: &[f64], reference: &[f64]) -> f64 {
 
 #[test]
 fn every_generated_model_matches_the_reference_at_1000_states() {
-    let names: Vec<&str> = generated::all_models().iter().map(|m| m.name()).collect();
+    let names: Vec<String> =
+        generated::all_models().iter().map(|m| m.info().name.clone()).collect();
     assert!(
-        names.contains(&"knee_ankle_orthosis"),
+        names.iter().any(|name| name == "knee_ankle_orthosis"),
         "the third model went through the same path: {names:?}"
     );
-    for name in names {
+    for name in &names {
         let (model, dynamics) = model_of(name);
+        let dynamics = dynamics.as_ref();
         let reference =
             Reference::new(&model, ParameterValues::new(&model, &[]).expect("parameters"));
         let n = model.coordinates.len();
@@ -59,7 +63,7 @@ fn every_generated_model_matches_the_reference_at_1000_states() {
             let q: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
             let qd: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
             let qdd: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
-            let mass = dynamics.mass_matrix(&q).expect("mass matrix");
+            let mass = owned::mass_matrix(dynamics, &q).expect("mass matrix");
             let exact_mass = reference.mass_matrix(&q);
             let flat: Vec<f64> = exact_mass.iter().flatten().copied().collect();
             let ours: Vec<f64> = (0..n)
@@ -67,15 +71,15 @@ fn every_generated_model_matches_the_reference_at_1000_states() {
                 .map(|(i, j)| mass[(i, j)])
                 .collect();
             worst.0 = worst.0.max(relative_error(&ours, &flat));
-            let bias = dynamics.bias(&q, &qd).expect("bias");
+            let bias = owned::bias(dynamics, &q, &qd).expect("bias");
             let equations: Vec<f64> = (0..n)
                 .map(|i| (0..n).map(|j| mass[(i, j)] * qdd[j]).sum::<f64>() + bias[i])
                 .collect();
             let exact_equations = reference.equations(&q, &qd, &qdd);
             worst.1 = worst.1.max(relative_error(&equations, &exact_equations));
             // The one-call form, which shares the trig values, against the same reference.
-            let (mass, bias) =
-                dynamics.mass_matrix_and_bias(&q, &qd).expect("mass matrix and bias");
+            let (mut mass, mut bias) = (mass, bias);
+            dynamics.mass_matrix_and_bias(&q, &qd, &mut mass, &mut bias).expect("M and h");
             let ours: Vec<f64> = (0..n)
                 .flat_map(|i| (0..n).map(move |j| (i, j)))
                 .map(|(i, j)| mass[(i, j)])
@@ -119,8 +123,9 @@ fn paper_a_closed_form_reactions_match_the_reference_with_the_foot_held() {
         let m2 = e[4] + m3;
         let m1 = e[3] + m2;
         let expected_reactions = [e[0], e[1], e[2] + m1];
+        let stance = dynamics.info().phase("stance").expect("a stance phase");
         let (reactions, torques) =
-            dynamics.closed_form("stance", &q, &qd, &qdd).expect("closed form");
+            owned::closed_form(dynamics.as_ref(), stance, [&q, &qd, &qdd]).expect("closed form");
         let ours: Vec<f64> = reactions.iter().chain(torques.iter()).copied().collect();
         let hand: Vec<f64> = expected_reactions.iter().chain(&[m1, m2, m3]).copied().collect();
         assert!(relative_error(&ours, &hand) < 1e-9, "{ours:?} vs {hand:?}");
@@ -130,43 +135,49 @@ fn paper_a_closed_form_reactions_match_the_reference_with_the_foot_held() {
 #[test]
 fn the_interface_rejects_wrong_lengths_and_unknown_names() {
     let (_, mut dynamics) = model_of("lavrovsky2014_biped");
-    assert!(dynamics.mass_matrix(&[0.0; 3]).unwrap_err().to_string().contains("needs 7"));
-    assert!(
-        dynamics
-            .mixed_system("hopping", &[0.0; 7], &[0.0; 7])
-            .unwrap_err()
-            .to_string()
-            .contains("single_support")
-    );
-    assert!(dynamics.closed_form("single_support", &[0.0; 7], &[0.0; 7], &[0.0; 7]).is_err());
-    assert!(dynamics.set_parameter("m_lod", 50.0).is_err());
-    dynamics.set_parameter("m_load", 50.0).expect("a given parameter");
+    let info = dynamics.info().clone();
+    let error = owned::mass_matrix(dynamics.as_ref(), &[0.0; 3]).unwrap_err();
+    assert!(error.to_string().contains("needs 7"), "{error}");
+    let unknown = info.phase("hopping").unwrap_err().to_string();
+    assert!(unknown.contains("single_support"), "{unknown}");
+    let single = info.phase("single_support").expect("single support");
+    let error = owned::closed_form(dynamics.as_ref(), single, [&[0.0; 7]; 3]).unwrap_err();
+    assert!(matches!(error, ModelError::NoClosedForm { .. }), "{error}");
+    assert!(info.parameter("m_lod").unwrap_err().to_string().contains("m_load"));
+    let load = info.parameter("m_load").expect("a given parameter");
+    dynamics.set_parameter(load, 50.0).expect("a given parameter");
     // M is derived from m_load: 136.4 kg with a 50 kg load.
-    assert!((dynamics.parameter("M").unwrap() - 136.4).abs() < 1e-9);
+    let total = info.parameter("M").expect("M");
+    assert!((dynamics.parameter(total) - 136.4).abs() < 1e-9);
     // m_thigh_human = −2.5 kg makes the thigh's mass m_a zero, and a_star divides by it.
-    assert!(dynamics.set_parameter("m_thigh_human", -2.5).is_err());
+    let thigh = info.parameter("m_thigh_human").expect("thigh");
+    assert!(dynamics.set_parameter(thigh, -2.5).is_err());
+    let thigh_total = info.parameter("m_a").expect("m_a");
     assert!(
-        (dynamics.parameter("m_a").unwrap() - 11.5).abs() < 1e-12,
+        (dynamics.parameter(thigh_total) - 11.5).abs() < 1e-12,
         "a refused value changes nothing"
     );
 }
 
 #[test]
 fn set_parameter_refuses_non_positive_masses_and_lengths() {
-    use runtime::dynamics::DynamicsError;
     let (_, mut dynamics) = model_of("lavrovsky2014_biped");
+    let info = dynamics.info().clone();
+    let id = |name: &str| info.parameter(name).expect("a parameter");
     // −1 kg for the human thigh leaves the thigh's total m_a = −1 + 2.5 kg positive and every
     // value finite, so only the positivity rule of `exo check` refuses it.
-    assert!(matches!(
-        dynamics.set_parameter("m_thigh_human", -1.0),
-        Err(DynamicsError::NonPositive { name: "m_thigh_human", .. })
-    ));
-    assert!(matches!(
-        dynamics.set_parameter("thigh_length", 0.0),
-        Err(DynamicsError::NonPositive { name: "thigh_length", .. })
-    ));
+    let error = dynamics.set_parameter(id("m_thigh_human"), -1.0).unwrap_err();
+    assert!(
+        matches!(&error, ModelError::OutOfRange { what, .. } if what.contains("m_thigh_human")),
+        "{error}"
+    );
+    let error = dynamics.set_parameter(id("thigh_length"), 0.0).unwrap_err();
+    assert!(
+        matches!(&error, ModelError::OutOfRange { what, .. } if what.contains("thigh_length")),
+        "{error}"
+    );
     // Refused values change nothing; an allowed one still goes through.
-    assert!((dynamics.parameter("m_thigh_human").unwrap() - 9.0).abs() < 1e-12);
-    dynamics.set_parameter("m_thigh_human", 8.0).expect("a positive mass");
-    assert!((dynamics.parameter("m_a").unwrap() - 10.5).abs() < 1e-12);
+    assert!((dynamics.parameter(id("m_thigh_human")) - 9.0).abs() < 1e-12);
+    dynamics.set_parameter(id("m_thigh_human"), 8.0).expect("a positive mass");
+    assert!((dynamics.parameter(id("m_a")) - 10.5).abs() < 1e-12);
 }

@@ -4,26 +4,27 @@
 
 mod support;
 
-use runtime::dynamics::Dynamics;
 use runtime::integrate::Tolerances;
 use runtime::inverse_dynamics::loads;
+use runtime::model::Model;
 use runtime::simulate::{ComputedTorque, Stepping, simulate};
 use support::paper_a;
 
 fn check(stepping: Stepping, what: &str) {
     let model = generated::garcia2023_exoskeleton::Model::default();
-    let d: &dyn Dynamics = &model;
+    let d: &dyn Model = &model;
+    let stance = d.info().phase("stance").expect("a stance phase");
     let motion = paper_a::motion(0.5, 1.0);
     let controller = ComputedTorque { motion: &motion, stiffness: 25.0, damping: 10.0 };
     let start = motion.at(0.0);
     let samples =
-        simulate(d, "stance", &controller, &start.q, &start.qd, 3.0, stepping).expect("simulates");
+        simulate(d, stance, &controller, &start.q, &start.qd, 3.0, stepping).expect("simulates");
     assert!(samples.len() > 50, "{what}: {} samples", samples.len());
     let mut worst = 0.0f64;
     for s in &samples {
         let desired = motion.at(s.t);
         let inverse =
-            loads(d, "stance", &desired.q, &desired.qd, &desired.qdd).expect("inverse dynamics");
+            loads(d, stance, &desired.q, &desired.qd, &desired.qdd).expect("inverse dynamics");
         for (ours, expected) in s.reactions.iter().zip(&inverse.reactions) {
             worst = worst.max((ours - expected).abs() / expected.abs().max(1.0));
         }

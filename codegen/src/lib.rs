@@ -6,6 +6,11 @@
 //! mechanics layer derives kinetic energy, Lagrange equations, mass matrices and contact
 //! reactions with it, and the emitter turns the results into Rust code.
 
+mod build;
 pub mod emit;
+pub mod fingerprint;
+pub mod interpret;
 pub mod mechanics;
 pub mod symbolic;
+
+pub use build::{Build, BuildError};

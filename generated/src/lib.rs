@@ -22,12 +22,24 @@
 //! assert_eq!(m[3][4], m[4][3]);
 //! ```
 
-mod dynamics;
-
-/// Re-exported for the `Model` glue of every generated module.
-pub use runtime;
-
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
+/// The compiled model whose structure fingerprint is `structure` (`codegen::fingerprint`),
+/// with its model file's parameter values: the code for a model file that differs from a
+/// built one at most in its numbers.
+pub fn compiled(structure: &str) -> Option<Box<dyn runtime::model::Model>> {
+    all_models().into_iter().find(|model| model.info().structure == structure)
+}
+
+/// The benchmark chains, generated like the model files (feature `chains`).
 #[cfg(feature = "chains")]
-include!(concat!(env!("OUT_DIR"), "/chains.rs"));
+pub mod chains {
+    include!(concat!(env!("OUT_DIR"), "/chains/index.rs"));
+}
+
+/// The emitter's test fixtures (`generated/tests/models/`, 8-link chains in both angle
+/// styles), compiled like the model files so that the workspace's lints check them too.
+#[doc(hidden)]
+pub mod fixtures {
+    include!(concat!(env!("OUT_DIR"), "/fixtures/index.rs"));
+}

@@ -1,82 +1,97 @@
-//! The two faster forms of the generated dynamics, compiled and evaluated against the
-//! Lagrange equations in the model's own coordinates: an 8-link chain in absolute angles
-//! (bias as a Newton–Euler sweep) and the same chain in relative angles (everything
-//! evaluated in absolute angles and mapped back by p = A·q inside each function, plus the
-//! sweep; and the absolute-angle functions mapped by the module's public maps). The chains
-//! are not part of the `generated` crate by default, so the test compiles them on their own.
+//! The two faster forms of the generated dynamics, compiled (`generated::fixtures`) and
+//! evaluated against the Lagrange equations in the model's own coordinates: an 8-link chain
+//! in absolute angles (bias as a Newton–Euler sweep) and the same chain in relative angles
+//! (everything evaluated in absolute angles and mapped back by p = A·q inside each function,
+//! plus the sweep; and the absolute-angle functions mapped by the module's public maps).
 
 use codegen::emit::emit_model;
 use codegen::mechanics::derive;
-use codegen::symbolic::Expr;
+use codegen::symbolic::{Expr, SymbolId};
+use generated::fixtures::chain8_relative::absolute_angles;
 use model_spec::chain::{AngleStyle, chain_model};
+use model_spec::{Model as ModelFile, ParameterValues};
+use runtime::model::{Function, Model};
 
-#[path = "support/compiled.rs"]
-mod compiled;
+#[path = "support/symbolic.rs"]
+mod symbolic;
 
-const CALLS: &[&str] = &[
-    "mass_matrix(&p, &q)",
-    "velocity_bias(&p, &q, &qd)",
-    "gravity_bias(&p, &q)",
-    "bias(&p, &q, &qd)",
-    "mass_matrix_and_bias(&p, &q, &qd)",
-    "kinetic_energy(&p, &q, &qd)",
-    "potential_energy(&p, &q)",
-];
-
-/// The absolute-angle functions mapped by the module's public maps, for the relative chain:
-/// the same M and h as the functions that map inside themselves.
-const MAPPED_CALLS: &[&str] = &[
-    "{ let mut m = model::absolute_angles::mass_matrix(&p, &model::absolute_angles::angles(&q)); \
-     model::absolute_angles::matrix_to_coordinates(&mut m); m }",
-    "{ let (a, ad) = (model::absolute_angles::angles(&q), model::absolute_angles::angles(&qd)); \
-     let mut v = model::absolute_angles::bias(&p, &a, &ad); \
-     model::absolute_angles::forces_to_coordinates(&mut v); v }",
-];
-
-fn assert_chain_agrees_with_lagrange(style: AngleStyle, expected_in_source: &[&str]) {
+fn chain(style: AngleStyle) -> (ModelFile, codegen::mechanics::Derivation, String) {
     let text = chain_model(8, style);
     let model = model_spec::load_str(&text, "chain.yaml").expect("the chain loads");
     let derivation = derive(&model).expect("the chain derives");
     let source = emit_model(&model, &derivation, "chain.yaml", &text).expect("the chain emits");
+    (model, derivation, source)
+}
+
+fn assert_chain_agrees_with_lagrange(
+    style: AngleStyle,
+    compiled: &dyn Model,
+    expected_in_source: &[&str],
+) {
+    let (model, derivation, source) = chain(style);
     for expected in expected_in_source {
         assert!(source.contains(expected), "the source has `{expected}`");
     }
-    let n = model.coordinates.len();
-    let states = compiled::random_states(n, 10, 0xc4a1_2f0e);
-    let mut calls = CALLS.to_vec();
-    if style == AngleStyle::Relative {
-        calls.extend(MAPPED_CALLS);
-    }
-    let printed = compiled::run_calls(&model.name, &source, &calls, &states);
-
-    let s = &derivation.symbols;
     let free = &derivation.free;
     let bias = free.bias();
     let mass_matrix: Vec<&Expr> = free.mass_matrix.iter().flatten().collect();
-    let mut expected: Vec<Vec<&Expr>> = vec![
-        mass_matrix.clone(),
-        free.velocity_bias.iter().collect(),
-        free.gravity_bias.iter().collect(),
-        bias.iter().collect(),
-        mass_matrix.iter().copied().chain(&bias).collect(),
-        vec![&derivation.kinetic_energy],
-        vec![&derivation.potential_energy],
+    let calls = vec![
+        (Function::MassMatrix, mass_matrix.clone()),
+        (Function::VelocityBias, free.velocity_bias.iter().collect()),
+        (Function::GravityBias, free.gravity_bias.iter().collect()),
+        (Function::Bias, bias.iter().collect()),
+        (Function::MassMatrixAndBias, mass_matrix.iter().copied().chain(&bias).collect()),
+        (Function::KineticEnergy, vec![&derivation.kinetic_energy]),
+        (Function::PotentialEnergy, vec![&derivation.potential_energy]),
     ];
-    if style == AngleStyle::Relative {
-        expected.extend([mass_matrix, bias.iter().collect()]);
-    }
-    compiled::assert_lines_are(&model, s, &printed, &calls, &expected, &states);
+    let states = symbolic::random_states(model.coordinates.len(), 10, 0xc4a1_2f0e);
+    symbolic::assert_functions_are(compiled, &model, &derivation.symbols, &calls, &states);
 }
 
 #[test]
 fn absolute_angle_chain_with_a_newton_euler_bias_agrees_with_lagrange() {
-    assert_chain_agrees_with_lagrange(AngleStyle::Absolute, &["let joint_link1_x"]);
+    let compiled = generated::fixtures::chain8_absolute::Model::default();
+    assert_chain_agrees_with_lagrange(AngleStyle::Absolute, &compiled, &["let joint_link1_x"]);
 }
 
 #[test]
 fn relative_angle_chain_evaluated_in_absolute_angles_agrees_with_lagrange() {
+    let compiled = generated::fixtures::chain8_relative::Model::default();
     assert_chain_agrees_with_lagrange(
         AngleStyle::Relative,
+        &compiled,
         &["let q = &absolute_angles::angles(q);", "let m_2_2 =", "let joint_link1_x"],
     );
+}
+
+/// The absolute-angle functions mapped by the module's public maps give the same M and h as
+/// the functions that map inside themselves, and as the Lagrange equations.
+#[test]
+fn absolute_angle_functions_mapped_by_the_public_maps_agree_with_lagrange() {
+    let (model, derivation, _) = chain(AngleStyle::Relative);
+    let s = &derivation.symbols;
+    let parameters = ParameterValues::new(&model, &[]).expect("parameter values");
+    let p = generated::fixtures::chain8_relative::Params::default();
+    let bias = derivation.free.bias();
+    for [q, qd] in symbolic::random_states(model.coordinates.len(), 10, 0x0a55_1e55) {
+        let (q, qd): ([f64; 10], [f64; 10]) =
+            (q.try_into().expect("10 coordinates"), qd.try_into().expect("10 rates"));
+        let mut mass = absolute_angles::mass_matrix(&p, &absolute_angles::angles(&q));
+        absolute_angles::matrix_to_coordinates(&mut mass);
+        let (a, ad) = (absolute_angles::angles(&q), absolute_angles::angles(&qd));
+        let mut h = absolute_angles::bias(&p, &a, &ad);
+        absolute_angles::forces_to_coordinates(&mut h);
+        let mut values = vec![0.0; s.symbols.len()];
+        for (&id, value) in s.parameters.iter().zip(parameters.as_slice()) {
+            values[id.index()] = *value;
+        }
+        for (i, (&coordinate, &rate)) in s.coordinates.iter().zip(&s.velocities).enumerate() {
+            values[coordinate.index()] = q[i];
+            values[rate.index()] = qd[i];
+        }
+        let value = |id: SymbolId| values[id.index()];
+        let mass_exprs: Vec<&Expr> = derivation.free.mass_matrix.iter().flatten().collect();
+        symbolic::assert_values_are("mapped M", mass.as_flattened(), &mass_exprs, &value);
+        symbolic::assert_values_are("mapped h", &h, &bias.iter().collect::<Vec<_>>(), &value);
+    }
 }

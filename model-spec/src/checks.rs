@@ -64,8 +64,9 @@ pub fn check_names(
     checker.diagnostics
 }
 
-/// Physics: derived parameters computable; masses and lengths positive, inertias and friction
-/// not negative, with the file's values and every variant's. Needs a model whose names all
+/// Physics: derived parameters computable; mass and length parameters positive, and every
+/// [`physical_quantities`] entry within its bound, with the file's values and every
+/// variant's. Needs a model whose names all
 /// resolve ([`check_names`] found nothing).
 pub fn check_physics(model: &Model) -> Vec<Diagnostic> {
     let mut checker = Checker { model, inputs: &[], declared: &[], diagnostics: Vec::new() };
@@ -345,27 +346,6 @@ impl Checker<'_> {
                 );
             }
         }
-        let positive =
-            |checker: &mut Self, expr: &Expr, what: String, strictly: bool, kind: ErrorKind| {
-                match expr.eval(&lookup) {
-                    Ok(value) if value > 0.0 || (!strictly && value == 0.0) => {}
-                    Ok(value) => {
-                        let need = if strictly { "positive" } else { "zero or positive" };
-                        checker.diagnostics.push(
-                            Diagnostic::new(
-                                kind,
-                                expr.span,
-                                format!(
-                                    "{what} must be {need}, but `{expr}` is {}{suffix}",
-                                    show(value)
-                                ),
-                            )
-                            .with_hint("check the sign and the parameter values it uses"),
-                        );
-                    }
-                    Err(error) => checker.diagnostics.push(error),
-                }
-            };
         if self.diagnostics.len() > before_parameters {
             // A parameter out of range makes every quantity built from it out of range too.
             return;
@@ -373,52 +353,116 @@ impl Checker<'_> {
         if variant.is_none() {
             self.conventions(values);
         }
-        for body in &model.bodies {
-            positive(
-                self,
-                &body.mass,
-                format!("the mass of body `{}`", body.name),
-                true,
-                ErrorKind::NonPositive,
-            );
-            positive(
-                self,
-                &body.inertia,
-                format!("the inertia of body `{}`", body.name),
-                false,
-                ErrorKind::NegativeInertia,
-            );
-        }
-        for pm in &model.point_masses {
-            positive(
-                self,
-                &pm.mass,
-                format!("the mass of point mass `{}`", pm.name),
-                true,
-                ErrorKind::NonPositive,
-            );
-        }
-        for contact in &model.contacts {
-            if let ContactKind::Flat { half_length, .. } = &contact.kind {
-                positive(
-                    self,
-                    half_length,
-                    format!("the half-length of contact `{}`", contact.name),
-                    true,
-                    ErrorKind::NonPositive,
-                );
-            }
-            if let Some(friction) = &contact.friction {
-                positive(
-                    self,
-                    friction,
-                    format!("the friction coefficient of contact `{}`", contact.name),
-                    false,
-                    ErrorKind::NonPositive,
-                );
+        for quantity in physical_quantities(model) {
+            match quantity.expr.eval(&lookup) {
+                Ok(value) if quantity.bound.admits(value) => {}
+                Ok(value) => self.diagnostics.push(
+                    Diagnostic::new(
+                        quantity.kind,
+                        quantity.expr.span,
+                        format!(
+                            "{} must be {}, but `{}` is {}{suffix}",
+                            quantity.what,
+                            quantity.bound.describe(),
+                            quantity.expr,
+                            show(value)
+                        ),
+                    )
+                    .with_hint("check the sign and the parameter values it uses"),
+                ),
+                Err(error) => self.diagnostics.push(error),
             }
         }
     }
+}
+
+/// A bound a physical quantity must keep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bound {
+    Positive,
+    NonNegative,
+}
+
+impl Bound {
+    pub fn admits(self, value: f64) -> bool {
+        match self {
+            Bound::Positive => value > 0.0,
+            Bound::NonNegative => value >= 0.0,
+        }
+    }
+
+    pub fn describe(self) -> &'static str {
+        match self {
+            Bound::Positive => "positive",
+            Bound::NonNegative => "zero or positive",
+        }
+    }
+}
+
+/// A quantity of the model, computed from its parameters, that must stay physical whatever
+/// values the parameters take (from the file, a variant or an override).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhysicalQuantity<'m> {
+    /// `the mass of body `shin``.
+    pub what: String,
+    pub expr: &'m Expr,
+    pub bound: Bound,
+    /// The error a value out of bounds gets.
+    pub kind: ErrorKind,
+}
+
+/// The one list of physical rules beyond the parameters' own: body masses and inertias
+/// zero or positive (a massless frame is allowed), point masses positive, contact
+/// half-lengths positive and friction coefficients zero or positive; in model order (bodies,
+/// point masses, contacts).
+pub fn physical_quantities(model: &Model) -> Vec<PhysicalQuantity<'_>> {
+    let mut quantities = Vec::new();
+    let mut push = |what: String, expr, bound, kind| {
+        quantities.push(PhysicalQuantity { what, expr, bound, kind });
+    };
+    for body in &model.bodies {
+        let owner = format!("body `{}`", body.name);
+        push(
+            format!("the mass of {owner}"),
+            &body.mass,
+            Bound::NonNegative,
+            ErrorKind::NonPositive,
+        );
+        push(
+            format!("the inertia of {owner}"),
+            &body.inertia,
+            Bound::NonNegative,
+            ErrorKind::NegativeInertia,
+        );
+    }
+    for pm in &model.point_masses {
+        push(
+            format!("the mass of point mass `{}`", pm.name),
+            &pm.mass,
+            Bound::Positive,
+            ErrorKind::NonPositive,
+        );
+    }
+    for contact in &model.contacts {
+        let owner = format!("contact `{}`", contact.name);
+        if let ContactKind::Flat { half_length, .. } = &contact.kind {
+            push(
+                format!("the half-length of {owner}"),
+                half_length,
+                Bound::Positive,
+                ErrorKind::NonPositive,
+            );
+        }
+        if let Some(friction) = &contact.friction {
+            push(
+                format!("the friction coefficient of {owner}"),
+                friction,
+                Bound::NonNegative,
+                ErrorKind::NonPositive,
+            );
+        }
+    }
+    quantities
 }
 
 impl Checker<'_> {

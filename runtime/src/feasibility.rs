@@ -3,6 +3,7 @@
 //! normal force, the friction coefficient and foot half-length the motion requires
 //! (max |F|/N, max |M|/N), when each occurs, and whether given f and a suffice.
 
+use crate::model::ContactReactions;
 use thiserror::Error;
 
 /// The reactions of one contact at one instant.
@@ -13,6 +14,20 @@ pub struct ContactSample {
     pub tangential: f64,
     /// The reaction moment of a flat contact.
     pub moment: Option<f64>,
+}
+
+impl ContactSample {
+    /// The sample of the contact whose reactions are at `contact` among a phase's
+    /// `reactions` (in the order of [`crate::model::PhaseInfo::reactions`]).
+    pub fn of(contact: ContactReactions, t: f64, reactions: &[f64]) -> ContactSample {
+        let at = |k: usize| reactions.get(k).copied().unwrap_or(f64::NAN);
+        ContactSample {
+            t,
+            normal: at(contact.normal),
+            tangential: at(contact.tangential),
+            moment: contact.moment.map(at),
+        }
+    }
 }
 
 /// A value and the instant it occurs.

@@ -3,9 +3,9 @@
 //! every acceleration known (least squares, with the residual saying how well the motion can
 //! be produced); and the same along a programme motion.
 
-use crate::dynamics::{Dynamics, DynamicsError};
+use crate::model::{Model, ModelError, PhaseId};
 use crate::motion::ProgrammeMotion;
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 use thiserror::Error;
 
 /// Torques and reactions at one state.
@@ -21,7 +21,7 @@ pub struct Loads {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum InverseDynamicsError {
     #[error(transparent)]
-    Model(#[from] DynamicsError),
+    Model(#[from] ModelError),
     #[error("the phase's system cannot be solved at t = {t} s: {reason}")]
     Unsolvable { t: f64, reason: String },
     #[error("the torques or reactions are not finite at t = {t} s (a singular pose?)")]
@@ -30,52 +30,101 @@ pub enum InverseDynamicsError {
 
 /// Torques and reactions of `phase` at (q, q̇, q̈).
 pub fn loads(
-    d: &dyn Dynamics,
-    phase: &str,
+    d: &dyn Model,
+    phase: PhaseId,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<Loads, InverseDynamicsError> {
-    loads_with(d, phase, has_closed_form(d, phase), q, qd, qdd)
-}
-
-fn has_closed_form(d: &dyn Dynamics, phase: &str) -> bool {
-    d.phases().iter().any(|p| p.name == phase && p.closed_form)
-}
-
-/// [`loads`] with the phase's kind already known (looked up once per motion, not per instant).
-fn loads_with(
-    d: &dyn Dynamics,
-    phase: &str,
-    closed: bool,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) -> Result<Loads, InverseDynamicsError> {
-    let result = if closed {
-        let (reactions, torques) = d.closed_form(phase, q, qd, qdd)?;
-        Loads {
-            torques: torques.iter().copied().collect(),
-            reactions: reactions.iter().copied().collect(),
-            residual: 0.0,
-        }
-    } else {
-        let (a, b) = d.mixed_system(phase, q, qd)?;
-        let n = q.len();
-        let rhs = b - a.columns(0, n) * DVector::from_row_slice(qdd);
-        let unknowns = a.columns(n, a.ncols() - n).into_owned();
-        let solution = unknowns.clone().svd(true, true).solve(&rhs, 1e-12).map_err(|reason| {
-            InverseDynamicsError::Unsolvable { t: f64::NAN, reason: reason.to_string() }
-        })?;
-        let residual = (&unknowns * &solution - &rhs).norm();
-        let actuators = d.actuators().len();
-        Loads {
-            torques: solution.iter().take(actuators).copied().collect(),
-            reactions: solution.iter().skip(actuators).copied().collect(),
-            residual,
-        }
+    let mut solver = PhaseSolver::new(d, phase)?;
+    let info = d.info();
+    let reactions = info.phase_info(phase).reactions.len();
+    let mut loads = Loads {
+        torques: vec![0.0; info.actuators.len()],
+        reactions: vec![0.0; reactions],
+        residual: 0.0,
     };
-    Ok(result)
+    loads.residual =
+        solver.loads_into(f64::NAN, [q, qd, qdd], &mut loads.reactions, &mut loads.torques)?;
+    Ok(loads)
+}
+
+/// Inverse dynamics of one phase, instant after instant: closed form where the phase has
+/// one (nothing allocated per instant), else the phase's mixed system with every
+/// acceleration known, solved in the least-squares sense, in buffers reused across instants.
+pub struct PhaseSolver<'d> {
+    d: &'d dyn Model,
+    phase: PhaseId,
+    closed: bool,
+    matrix: DMatrix<f64>,
+    rhs: DVector<f64>,
+}
+
+impl<'d> PhaseSolver<'d> {
+    pub fn new(d: &'d dyn Model, phase: PhaseId) -> Result<Self, InverseDynamicsError> {
+        let info = d.info();
+        let Some(phase_info) = info.phases.get(phase.index()) else {
+            return Err(ModelError::ForeignHandle {
+                model: info.name.clone(),
+                what: "phase",
+                count: info.phases.len(),
+            }
+            .into());
+        };
+        let closed = phase_info.closed_form.is_some();
+        let rows = if closed { 0 } else { info.coordinates.len() + phase_info.constraints.len() };
+        let columns = if closed { 0 } else { phase_info.columns.len() };
+        Ok(PhaseSolver {
+            d,
+            phase,
+            closed,
+            matrix: DMatrix::zeros(rows, columns),
+            rhs: DVector::zeros(rows),
+        })
+    }
+
+    /// The reactions and torques at (q, q̇, q̈) into caller-owned slices (`torques` empty:
+    /// reactions only, where the closed form allows), and the residual of the solve (zero
+    /// in closed form); errors name the time `t`.
+    pub fn loads_into(
+        &mut self,
+        t: f64,
+        [q, qd, qdd]: [&[f64]; 3],
+        reactions: &mut [f64],
+        torques: &mut [f64],
+    ) -> Result<f64, InverseDynamicsError> {
+        let residual = if self.closed {
+            self.d.closed_form(self.phase, [q, qd, qdd], reactions, torques)?;
+            0.0
+        } else {
+            self.d.mixed_system(self.phase, q, qd, &mut self.matrix, &mut self.rhs)?;
+            let n = q.len();
+            let rhs = &self.rhs - self.matrix.columns(0, n) * DVector::from_row_slice(qdd);
+            let unknowns = self.matrix.columns(n, self.matrix.ncols() - n).into_owned();
+            let solution =
+                unknowns.clone().svd(true, true).solve(&rhs, 1e-12).map_err(|reason| {
+                    InverseDynamicsError::Unsolvable { t, reason: reason.to_string() }
+                })?;
+            let residual = (&unknowns * &solution - &rhs).norm();
+            let actuators = self.d.info().actuators.len();
+            for (slot, value) in torques.iter_mut().zip(solution.iter().take(actuators)) {
+                *slot = *value;
+            }
+            for (slot, value) in reactions.iter_mut().zip(solution.iter().skip(actuators)) {
+                *slot = *value;
+            }
+            residual
+        };
+        if !torques.iter().chain(reactions.iter()).all(|v| v.is_finite()) {
+            return Err(InverseDynamicsError::NotFinite { t });
+        }
+        Ok(residual)
+    }
+
+    /// Whether the phase has closed-form reactions.
+    pub fn closed_form(&self) -> bool {
+        self.closed
+    }
 }
 
 /// A motion with its loads, instant by instant, stored as flat arrays (one allocation per
@@ -122,46 +171,6 @@ impl Trajectory {
     }
 }
 
-/// One instant of a motion in a phase, closed-form or not.
-struct PhaseInstant<'d> {
-    d: &'d dyn Dynamics,
-    phase: &'d str,
-    closed: bool,
-    t: f64,
-}
-
-impl PhaseInstant<'_> {
-    /// The reactions and torques at (q, q̇, q̈) into caller-owned slices (as many torques as
-    /// `torques` holds), and the residual of the solve (zero in closed form); errors name `t`.
-    fn loads_into(
-        &self,
-        [q, qd, qdd]: [&[f64]; 3],
-        reactions: &mut [f64],
-        torques: &mut [f64],
-    ) -> Result<f64, InverseDynamicsError> {
-        let PhaseInstant { d, phase, closed, t } = *self;
-        let residual = if closed {
-            d.closed_form_into(phase, q, qd, qdd, reactions, torques)?;
-            0.0
-        } else {
-            let loads = loads_with(d, phase, false, q, qd, qdd).map_err(|e| match e {
-                InverseDynamicsError::Unsolvable { reason, .. } => {
-                    InverseDynamicsError::Unsolvable { t, reason }
-                }
-                other => other,
-            })?;
-            torques.copy_from_slice(&loads.torques[..torques.len().min(loads.torques.len())]);
-            reactions
-                .copy_from_slice(&loads.reactions[..reactions.len().min(loads.reactions.len())]);
-            loads.residual
-        };
-        if !torques.iter().chain(reactions.iter()).all(|v| v.is_finite()) {
-            return Err(InverseDynamicsError::NotFinite { t });
-        }
-        Ok(residual)
-    }
-}
-
 /// What [`for_each_instant`] computes besides the reactions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Outputs {
@@ -175,26 +184,26 @@ pub enum Outputs {
 /// instant in closed form (the loop of a sweep over many motions). With
 /// [`Outputs::ReactionsOnly`] on a closed-form phase, `torques` is empty.
 pub fn for_each_instant(
-    d: &dyn Dynamics,
-    phase: &str,
+    d: &dyn Model,
+    phase: PhaseId,
     motion: &ProgrammeMotion,
     duration: f64,
     steps: usize,
     outputs: Outputs,
     mut visit: impl FnMut(f64, &[f64], &[f64], &[f64]),
 ) -> Result<(), InverseDynamicsError> {
-    let info = d.phases().into_iter().find(|p| p.name == phase);
-    let closed = info.as_ref().is_some_and(|p| p.closed_form);
-    let (n, actuators) = (motion.laws.len(), d.actuators().len());
-    let reaction_count = info.as_ref().map_or(0, |p| p.reactions.len());
+    let mut solver = PhaseSolver::new(d, phase)?;
+    let info = d.info();
+    let (n, actuators) = (motion.laws.len(), info.actuators.len());
+    let reaction_count = info.phase_info(phase).reactions.len();
     let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let torque_count = if closed && outputs == Outputs::ReactionsOnly { 0 } else { actuators };
+    let reactions_only = solver.closed_form() && outputs == Outputs::ReactionsOnly;
+    let torque_count = if reactions_only { 0 } else { actuators };
     let (mut torques, mut reactions) = (vec![0.0; torque_count], vec![0.0; reaction_count]);
     for k in 0..=steps {
         let t = duration * k as f64 / steps.max(1) as f64;
         motion.at_into(t, &mut q, &mut qd, &mut qdd);
-        let instant = PhaseInstant { d, phase, closed, t };
-        instant.loads_into([&q, &qd, &qdd], &mut reactions, &mut torques)?;
+        solver.loads_into(t, [&q, &qd, &qdd], &mut reactions, &mut torques)?;
         visit(t, &q, &torques, &reactions);
     }
     Ok(())
@@ -203,16 +212,16 @@ pub fn for_each_instant(
 /// Inverse dynamics at `steps + 1` instants from 0 to `duration`. A phase with closed-form
 /// reactions runs without allocating per instant.
 pub fn along_motion(
-    d: &dyn Dynamics,
-    phase: &str,
+    d: &dyn Model,
+    phase: PhaseId,
     motion: &ProgrammeMotion,
     duration: f64,
     steps: usize,
 ) -> Result<Trajectory, InverseDynamicsError> {
-    let info = d.phases().into_iter().find(|p| p.name == phase);
-    let closed = info.as_ref().is_some_and(|p| p.closed_form);
-    let (n, actuators) = (motion.laws.len(), d.actuators().len());
-    let reaction_count = info.as_ref().map_or(0, |p| p.reactions.len());
+    let mut solver = PhaseSolver::new(d, phase)?;
+    let info = d.info();
+    let (n, actuators) = (motion.laws.len(), info.actuators.len());
+    let reaction_count = info.phase_info(phase).reactions.len();
     let count = steps + 1;
     let mut trajectory = Trajectory {
         times: Vec::with_capacity(count),
@@ -244,8 +253,7 @@ pub fn along_motion(
         let torques = &mut trajectory.torque_values[k * actuators..(k + 1) * actuators];
         let reactions =
             &mut trajectory.reaction_values[k * reaction_count..(k + 1) * reaction_count];
-        let instant = PhaseInstant { d, phase, closed, t };
-        trajectory.residuals[k] = instant.loads_into([q, qd, qdd], reactions, torques)?;
+        trajectory.residuals[k] = solver.loads_into(t, [q, qd, qdd], reactions, torques)?;
     }
     Ok(trajectory)
 }

@@ -3,11 +3,13 @@
 //! motions (paper A's exponential approach law and any user law), [`feasibility`] the contact
 //! conditions along a motion (no lift-off, no slipping, no tipping).
 
-pub mod dynamics;
+pub mod compiled;
 pub mod feasibility;
 pub mod integrate;
 pub mod inverse_dynamics;
+pub mod kernel;
 pub mod linear_response;
+pub mod model;
 pub mod motion;
 pub mod simulate;
 pub mod sweep;

@@ -4,22 +4,22 @@
 //! a programme motion by commanding the inverse dynamics of the desired acceleration plus
 //! proportional–derivative feedback.
 
-use crate::dynamics::Dynamics;
 use crate::integrate::{IntegrationError, Tolerances, dormand_prince, rk4};
 use crate::inverse_dynamics::loads;
 use crate::linear_response::AffineResponse;
+use crate::model::{Model, PhaseId, owned};
 use crate::motion::ProgrammeMotion;
 use nalgebra::DVector;
 
 /// Accelerations and reactions of `phase` at (q, q̇) under torques `u`.
 pub fn forward(
-    d: &dyn Dynamics,
-    phase: &str,
+    d: &dyn Model,
+    phase: PhaseId,
     q: &[f64],
     qd: &[f64],
     u: &[f64],
 ) -> Result<(Vec<f64>, Vec<f64>), String> {
-    let (a, b) = d.mixed_system(phase, q, qd).map_err(|e| e.to_string())?;
+    let (a, b) = owned::mixed_system(d, phase, q, qd).map_err(|e| e.to_string())?;
     let n = q.len();
     let inputs: Vec<usize> = (n..n + u.len()).collect();
     let response = AffineResponse::new(&a, &b, &inputs).map_err(|e| e.to_string())?;
@@ -37,8 +37,8 @@ pub struct ComputedTorque<'a> {
 impl ComputedTorque<'_> {
     pub fn torques(
         &self,
-        d: &dyn Dynamics,
-        phase: &str,
+        d: &dyn Model,
+        phase: PhaseId,
         t: f64,
         q: &[f64],
         qd: &[f64],
@@ -73,8 +73,8 @@ pub struct Sample {
 
 /// Simulates `phase` from (q0, q̇0) for `duration` under the controller.
 pub fn simulate(
-    d: &dyn Dynamics,
-    phase: &str,
+    d: &dyn Model,
+    phase: PhaseId,
     controller: &ComputedTorque<'_>,
     q0: &[f64],
     qd0: &[f64],

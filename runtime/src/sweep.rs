@@ -2,34 +2,27 @@
 //! (`feasibility::Assessor`) streamed along the motion, so that a sweep of thousands of
 //! scenarios stores nothing per instant.
 
-use crate::dynamics::Dynamics;
 use crate::feasibility::{Assessor, ContactSample, Feasibility};
 use crate::inverse_dynamics::{Outputs, for_each_instant};
+use crate::model::{ContactReactions, Model, PhaseId};
 use crate::motion::ProgrammeMotion;
 use rayon::prelude::*;
 
-/// Where a contact's reactions are among the phase's reactions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ContactColumns {
-    pub tangential: usize,
-    pub normal: usize,
-    pub moment: Option<usize>,
-}
-
 /// What every motion of a study shares: the phase, the time span and the contact watched.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Study<'a> {
-    pub phase: &'a str,
+pub struct Study {
+    pub phase: PhaseId,
     pub duration: f64,
     /// Instants are `steps + 1`, from 0 to `duration`.
     pub steps: usize,
-    pub contact: ContactColumns,
+    /// Where the watched contact's reactions are among the phase's.
+    pub contact: ContactReactions,
 }
 
 /// The contact's feasibility along one motion.
 pub fn assess_motion(
-    d: &dyn Dynamics,
-    study: &Study<'_>,
+    d: &dyn Model,
+    study: &Study,
     motion: &ProgrammeMotion,
 ) -> Result<Feasibility, String> {
     let contact = study.contact;
@@ -42,13 +35,8 @@ pub fn assess_motion(
         study.duration,
         study.steps,
         Outputs::ReactionsOnly,
-        |t, _, _, r| {
-            let sample = ContactSample {
-                t,
-                normal: r[contact.normal],
-                tangential: r[contact.tangential],
-                moment: contact.moment.map(|m| r[m]),
-            };
+        |t, _, _, reactions| {
+            let sample = ContactSample::of(contact, t, reactions);
             if failure.is_none()
                 && let Err(error) = assessor.push(&sample)
             {
@@ -66,8 +54,8 @@ pub fn assess_motion(
 /// [`assess_motion`] for `count` motions built by `motion_of(index)`, in parallel; results in
 /// index order. `done` is called once per finished motion (a progress bar).
 pub fn sweep(
-    d: &dyn Dynamics,
-    study: &Study<'_>,
+    d: &dyn Model,
+    study: &Study,
     count: usize,
     motion_of: &(dyn Fn(usize) -> Result<ProgrammeMotion, String> + Sync),
     done: &(dyn Fn() + Sync),

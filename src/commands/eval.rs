@@ -4,9 +4,10 @@
 //! given are 0; parameters not given take the model's values.
 
 use crate::assignments;
+use crate::backend::{Choice, open};
 use crate::report::{Failure, output};
 use model_spec::load_file;
-use runtime::dynamics::Dynamics;
+use runtime::model::{Model, PhaseId, owned};
 use runtime::nalgebra::{DMatrix, DVector};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
@@ -22,14 +23,16 @@ pub struct Request<'a> {
     /// Also print the torques that keep the phase's contacts feasible, as G·u ≤ g.
     pub torque_limits: bool,
     pub json: bool,
+    pub backend: Choice,
 }
 
 pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {
     let json = request.json;
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let usage = |message: String| Failure::Usage { message, json };
-    let mut dynamics = crate::generated_model::for_file(&model).map_err(usage)?;
-    let names: Vec<&str> = dynamics.coordinates().to_vec();
+    let mut dynamics = open(&model, request.backend).map_err(|e| Failure::opening(e, json))?;
+    let info = dynamics.info().clone();
+    let names = info.coordinate_names();
     let vector = |flag: &str, text: Option<&str>| -> Result<Vec<f64>, String> {
         let mut values = vec![0.0; names.len()];
         for a in assignments::parse(flag, text.unwrap_or(""), &names, "coordinate")? {
@@ -43,17 +46,22 @@ pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {
     let qd = vector("--qd", request.qd).map_err(usage)?;
     let qdd = vector("--qdd", request.qdd).map_err(usage)?;
     if let Some(text) = request.params {
-        let parameters: Vec<&str> = dynamics.parameters().to_vec();
-        for a in assignments::parse("--params", text, &parameters, "parameter").map_err(usage)? {
-            dynamics.set_parameter(&a.name, a.value).map_err(|e| usage(e.to_string()))?;
+        let given = info.given_parameter_names();
+        let mut changes = Vec::new();
+        for a in assignments::parse("--params", text, &given, "given parameter").map_err(usage)? {
+            let id = info.parameter(&a.name).map_err(|e| usage(format!("--params: {e}")))?;
+            changes.push((id, a.value));
         }
+        dynamics.set_parameters(&changes).map_err(|e| usage(format!("--params: {e}")))?;
     }
-    let mut evaluation =
-        evaluate(dynamics.as_ref(), request.phase, &q, &qd, &qdd).map_err(usage)?;
+    let phase = match request.phase {
+        None => None,
+        Some(name) => Some(info.phase(name).map_err(|e| usage(format!("--phase: {e}")))?),
+    };
+    let mut evaluation = evaluate(dynamics.as_ref(), phase, &q, &qd, &qdd).map_err(usage)?;
     if request.torque_limits {
-        let phase = request.phase.ok_or_else(|| usage("--torque-limits needs --phase".into()))?;
-        evaluation.limits =
-            torque_limits(dynamics.as_ref(), &model, phase, &q, &qd).map_err(usage)?;
+        let phase = phase.ok_or_else(|| usage("--torque-limits needs --phase".into()))?;
+        evaluation.limits = torque_limits(dynamics.as_ref(), phase, &q, &qd).map_err(usage)?;
     }
     if json {
         output(&format!(
@@ -82,8 +90,8 @@ struct Evaluation {
 
 struct PhaseEvaluation {
     name: String,
-    reactions: Vec<(&'static str, f64)>,
-    torques: Vec<(&'static str, f64)>,
+    reactions: Vec<(String, f64)>,
+    torques: Vec<(String, f64)>,
     /// How well the given accelerations can be produced (0 in closed form); a large value
     /// means they violate the phase's constraints or need forces no actuator gives.
     residual: f64,
@@ -91,23 +99,23 @@ struct PhaseEvaluation {
 }
 
 fn evaluate(
-    d: &dyn Dynamics,
-    phase: Option<&str>,
+    d: &dyn Model,
+    phase: Option<PhaseId>,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<Evaluation, String> {
-    let text = |e: runtime::dynamics::DynamicsError| e.to_string();
+    let text = |e: runtime::model::ModelError| e.to_string();
     let phase = match phase {
         None => None,
-        Some(name) => Some(evaluate_phase(d, name, q, qd, qdd)?),
+        Some(phase) => Some(evaluate_phase(d, phase, q, qd, qdd)?),
     };
     let evaluation = Evaluation {
-        mass_matrix: d.mass_matrix(q).map_err(text)?,
-        bias: d.bias(q, qd).map_err(text)?,
-        velocity_bias: d.velocity_bias(q, qd).map_err(text)?,
-        gravity_bias: d.gravity_bias(q).map_err(text)?,
-        input_map: d.input_map(q).map_err(text)?,
+        mass_matrix: owned::mass_matrix(d, q).map_err(text)?,
+        bias: owned::bias(d, q, qd).map_err(text)?,
+        velocity_bias: owned::velocity_bias(d, q, qd).map_err(text)?,
+        gravity_bias: owned::gravity_bias(d, q).map_err(text)?,
+        input_map: owned::input_map(d, q).map_err(text)?,
         kinetic_energy: d.kinetic_energy(q, qd).map_err(text)?,
         potential_energy: d.potential_energy(q).map_err(text)?,
         phase,
@@ -122,27 +130,22 @@ fn evaluate(
 
 /// The phase's reactions and torques (closed form, or least squares on its system).
 fn evaluate_phase(
-    d: &dyn Dynamics,
-    name: &str,
+    d: &dyn Model,
+    phase: PhaseId,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<PhaseEvaluation, String> {
-    let info = d.phases().into_iter().find(|p| p.name == name).ok_or_else(|| {
-        let known: Vec<&str> = d.phases().iter().map(|p| p.name).collect();
-        format!(
-            "--phase: model `{}` has no phase `{name}`; its phases are: {}",
-            d.name(),
-            known.join(", ")
-        )
-    })?;
-    let loads = runtime::inverse_dynamics::loads(d, name, q, qd, qdd).map_err(|e| e.to_string())?;
+    let info = d.info();
+    let phase_info = info.phase_info(phase);
+    let loads =
+        runtime::inverse_dynamics::loads(d, phase, q, qd, qdd).map_err(|e| e.to_string())?;
     Ok(PhaseEvaluation {
-        name: name.to_string(),
-        reactions: info.reactions.iter().copied().zip(loads.reactions).collect(),
-        torques: d.actuators().iter().copied().zip(loads.torques).collect(),
+        name: phase_info.name.clone(),
+        reactions: phase_info.reactions.iter().cloned().zip(loads.reactions).collect(),
+        torques: info.actuators.iter().cloned().zip(loads.torques).collect(),
         residual: loads.residual,
-        closed_form: info.closed_form,
+        closed_form: phase_info.closed_form.is_some(),
     })
 }
 
@@ -151,61 +154,48 @@ fn evaluate_phase(
 /// N ≥ 0, |F| ≤ f·N and |M| ≤ a·N are linear inequalities G·u ≤ g. The friction coefficient
 /// and half-length are the contact's, with the current parameter values.
 fn torque_limits(
-    d: &dyn Dynamics,
-    model: &model_spec::Model,
-    phase: &str,
+    d: &dyn Model,
+    phase: PhaseId,
     q: &[f64],
     qd: &[f64],
 ) -> Result<Vec<(String, Vec<f64>, f64)>, String> {
     use runtime::linear_response::{AffineResponse, ContactRows, contact_limits};
-    let info = d
-        .phases()
-        .into_iter()
-        .find(|p| p.name == phase)
-        .ok_or_else(|| format!("--phase: no phase `{phase}`"))?;
-    let (a, b) = d.mixed_system(phase, q, qd).map_err(|e| e.to_string())?;
-    let (n, actuators) = (q.len(), d.actuators().len());
+    let info = d.info();
+    let phase_info = info.phase_info(phase);
+    let (a, b) = owned::mixed_system(d, phase, q, qd).map_err(|e| e.to_string())?;
+    let (n, actuators) = (q.len(), info.actuators.len());
     let inputs: Vec<usize> = (n..n + actuators).collect();
     let response =
         AffineResponse::new(&a, &b, &inputs).map_err(|e| format!("--torque-limits: {e}"))?;
-    let value = |expr: &model_spec::expr::Expr| expr.eval(&|name| d.parameter(name)).ok();
+    let first = phase_info.first_reaction_column();
+    let row = |k: usize| {
+        response.row_of(first + k).ok_or_else(|| "a reaction column is an input".to_string())
+    };
     let mut rows = Vec::new();
-    for contact in &model.contacts {
-        let column =
-            |name: &str| info.reactions.iter().position(|r| *r == name).map(|i| n + actuators + i);
-        let (Some(tangential), Some(normal)) =
-            (column(&contact.tangential), column(&contact.normal))
-        else {
-            continue;
-        };
-        let (moment, half_length) = match &contact.kind {
-            model_spec::model::ContactKind::Flat { moment, half_length } => {
-                (column(moment), value(half_length))
-            }
-            model_spec::model::ContactKind::Point => (None, None),
-        };
-        let row = |c: usize| response.row_of(c).ok_or("a reaction column is an input".to_string());
+    for active in &phase_info.contacts {
+        let contact = info.contact_info(active.contact);
+        let reactions = active.reactions;
         let contact_rows = ContactRows {
-            tangential: row(tangential)?,
-            normal: row(normal)?,
-            moment: moment.map(row).transpose()?,
+            tangential: row(reactions.tangential)?,
+            normal: row(reactions.normal)?,
+            moment: reactions.moment.map(row).transpose()?,
         };
-        let friction = contact.friction.as_ref().and_then(value);
-        let limits = contact_limits(
+        let limits = d.contact_limits(active.contact);
+        let conditions = contact_limits(
             &response,
             contact_rows,
-            friction.unwrap_or(0.0),
-            half_length.unwrap_or(0.0),
+            limits.friction.unwrap_or(0.0),
+            limits.half_length.unwrap_or(0.0),
         );
-        for (i, name) in limits.names.iter().enumerate() {
+        for (i, name) in conditions.names.iter().enumerate() {
             // Without a friction coefficient only the normal force is bounded.
-            if friction.is_none() && name.contains('F') {
+            if limits.friction.is_none() && name.contains('F') {
                 continue;
             }
             rows.push((
                 format!("{}: {name}", contact.name),
-                limits.matrix.row(i).iter().copied().collect(),
-                limits.bound[i],
+                conditions.matrix.row(i).iter().copied().collect(),
+                conditions.bound[i],
             ));
         }
     }
@@ -217,11 +207,13 @@ fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 impl Evaluation {
-    fn to_json(&self, d: &dyn Dynamics) -> Value {
+    fn to_json(&self, d: &dyn Model) -> Value {
+        let info = d.info();
         let mut object = json!({
-            "model": d.name(),
-            "coordinates": d.coordinates(),
-            "actuators": d.actuators(),
+            "model": info.name,
+            "backend": d.backend().name(),
+            "coordinates": info.coordinate_names(),
+            "actuators": info.actuators,
             "mass_matrix": rows(&self.mass_matrix),
             "bias": self.bias.iter().collect::<Vec<_>>(),
             "velocity_bias": self.velocity_bias.iter().collect::<Vec<_>>(),
@@ -231,8 +223,8 @@ impl Evaluation {
             "potential_energy_j": self.potential_energy,
         });
         if let (Some(phase), Value::Object(map)) = (&self.phase, &mut object) {
-            let named = |pairs: &[(&str, f64)]| {
-                pairs.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<Map<_, _>>()
+            let named = |pairs: &[(String, f64)]| {
+                pairs.iter().map(|(k, v)| (k.clone(), json!(v))).collect::<Map<_, _>>()
             };
             map.insert("phase".into(), json!(phase.name));
             map.insert("reactions".into(), Value::Object(named(&phase.reactions)));
@@ -245,8 +237,8 @@ impl Evaluation {
                 .limits
                 .iter()
                 .map(|(condition, g, bound)| {
-                    let coefficients: Map<String, Value> = d
-                        .actuators()
+                    let coefficients: Map<String, Value> = info
+                        .actuators
                         .iter()
                         .zip(g)
                         .map(|(a, v)| (a.to_string(), json!(v)))
@@ -259,10 +251,11 @@ impl Evaluation {
         object
     }
 
-    fn to_text(&self, d: &dyn Dynamics) -> String {
+    fn to_text(&self, d: &dyn Model) -> String {
         let mut out = String::new();
-        let names = d.coordinates();
-        let _ = writeln!(out, "model {}, q = ({})", d.name(), names.join(", "));
+        let info = d.info();
+        let names = info.coordinate_names();
+        let _ = writeln!(out, "model {}, q = ({})", info.name, names.join(", "));
         let _ = writeln!(out, "\nmass matrix M(q):");
         for (name, row) in names.iter().zip(self.mass_matrix.row_iter()) {
             let row: Vec<String> = row.iter().map(|v| format!("{v:>11.5}")).collect();
@@ -276,7 +269,7 @@ impl Evaluation {
                 self.bias[i], self.velocity_bias[i], self.gravity_bias[i]
             );
         }
-        let _ = writeln!(out, "\ninput map B(q) (columns {}):", d.actuators().join(", "));
+        let _ = writeln!(out, "\ninput map B(q) (columns {}):", info.actuators.join(", "));
         for (name, row) in names.iter().zip(self.input_map.row_iter()) {
             let row: Vec<String> = row.iter().map(|v| format!("{v:>8.3}")).collect();
             let _ = writeln!(out, "  {name:<8} {}", row.join(" "));
@@ -305,7 +298,7 @@ impl Evaluation {
             let _ = writeln!(out, "\ntorques keeping the contacts feasible (G·u <= g):");
             for (condition, g, bound) in &self.limits {
                 let terms: Vec<String> =
-                    d.actuators().iter().zip(g).map(|(a, v)| format!("{v:+.5}*{a}")).collect();
+                    info.actuators.iter().zip(g).map(|(a, v)| format!("{v:+.5}*{a}")).collect();
                 let _ = writeln!(out, "  {condition:<16} {} <= {bound:.5}", terms.join(" "));
             }
         }

@@ -4,11 +4,11 @@
 //! table of the paper's claims next to the project's numbers, and CSV and SVG files of the
 //! paper's Figs. 2–3 in the output folder.
 
+use crate::backend::{Choice, open};
 use crate::plot::{Series, line_chart};
 use crate::report::{Failure, output};
 use crate::scenario::{Scenario, constant};
-use model_spec::model::ContactKind;
-use model_spec::{ParameterValues, load_file};
+use model_spec::load_file;
 use runtime::feasibility::{ContactSample, Feasibility, assess};
 use runtime::inverse_dynamics::{Trajectory, along_motion};
 use serde_json::{Map, Value, json};
@@ -20,8 +20,10 @@ pub fn run(
     scenario_file: Option<&Path>,
     out: Option<&Path>,
     json: bool,
+    backend: Choice,
 ) -> Result<(), Failure> {
-    let analysis = analyse(path, scenario_file, out, json)?;
+    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
+    let analysis = analyse(&model, scenario_file, out, json, backend)?;
     if json {
         output(&format!("{}\n", serde_json::to_string_pretty(&analysis.json).unwrap_or_default()));
     } else {
@@ -38,71 +40,57 @@ pub struct Analysis {
 
 /// Runs the scenario on the model and writes the CSV and figures into `out`.
 pub fn analyse(
-    path: &Path,
+    model: &model_spec::Model,
     scenario_file: Option<&Path>,
     out: Option<&Path>,
     json: bool,
+    backend: Choice,
 ) -> Result<Analysis, Failure> {
-    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let usage = |message: String| Failure::Usage { message, json };
-    let dynamics = crate::generated_model::for_file(&model).map_err(usage)?;
-    let bound = crate::scenario::bind(&model, dynamics.as_ref(), scenario_file).map_err(usage)?;
-    let (scenario, phase, contact) = (&bound.scenario, &bound.phase, bound.contact);
-    let (tangential, normal, moment) =
-        (bound.columns.tangential, bound.columns.normal, bound.columns.moment);
-    // The friction coefficient and half-length to check: the scenario's, else the model's.
-    let values = ParameterValues::new(&model, &[]).map_err(|errors| {
-        usage(errors.iter().map(|d| d.message.clone()).collect::<Vec<_>>().join("; "))
-    })?;
-    let model_value = |expr: &model_spec::expr::Expr| {
-        expr.eval(&|name| model.parameter(name).map(|id| values.get(id))).ok()
-    };
+    let dynamics = open(model, backend).map_err(|e| Failure::opening(e, json))?;
+    let info = dynamics.info();
+    let bound = crate::scenario::bind(dynamics.as_ref(), scenario_file).map_err(usage)?;
+    let scenario = &bound.scenario;
+    // The friction coefficient and half-length to check: the scenario's, else the contact's.
+    let limits = dynamics.contact_limits(bound.contact);
     let friction = match &scenario.friction {
         Some(text) => Some(constant(text, "friction").map_err(usage)?),
-        None => contact.friction.as_ref().and_then(model_value),
+        None => limits.friction,
     };
-    let half_length = match (&scenario.half_length, &contact.kind) {
-        (Some(text), _) => Some(constant(text, "half_length").map_err(usage)?),
-        (None, ContactKind::Flat { half_length, .. }) => model_value(half_length),
-        (None, ContactKind::Point) => None,
+    let half_length = match &scenario.half_length {
+        Some(text) => Some(constant(text, "half_length").map_err(usage)?),
+        None => limits.half_length,
     };
-    let motion = scenario.motion(dynamics.coordinates()).map_err(usage)?;
-    let trajectory =
-        along_motion(dynamics.as_ref(), phase.name, &motion, scenario.duration_s, scenario.steps())
-            .map_err(|e| usage(e.to_string()))?;
+    let coordinates = info.coordinate_names();
+    let motion = scenario.motion(&coordinates).map_err(usage)?;
+    let trajectory = along_motion(
+        dynamics.as_ref(),
+        bound.phase,
+        &motion,
+        scenario.duration_s,
+        scenario.steps(),
+    )
+    .map_err(|e| usage(e.to_string()))?;
     let samples: Vec<ContactSample> = (0..trajectory.len())
-        .map(|k| {
-            let reactions = trajectory.reactions(k);
-            ContactSample {
-                t: trajectory.times[k],
-                normal: reactions[normal],
-                tangential: reactions[tangential],
-                moment: moment.map(|m| reactions[m]),
-            }
-        })
+        .map(|k| ContactSample::of(bound.reactions, trajectory.times[k], trajectory.reactions(k)))
         .collect();
     let report = assess(&samples, friction, half_length).map_err(|e| usage(e.to_string()))?;
     let folder = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("out").join("feasibility").join(&model.name));
-    let files = write_outputs(
-        &folder,
-        dynamics.coordinates(),
-        dynamics.actuators(),
-        scenario,
-        &trajectory,
-        &samples,
-    )
-    .map_err(usage)?;
+    let actuators: Vec<&str> = info.actuators.iter().map(String::as_str).collect();
+    let files = write_outputs(&folder, &coordinates, &actuators, scenario, &trajectory, &samples)
+        .map_err(usage)?;
     let worst_residual = trajectory.worst_residual();
     let summary = Summary {
         report,
         friction,
         half_length,
         trajectory: &trajectory,
-        actuators: dynamics.actuators(),
+        actuators: &actuators,
         files,
         worst_residual,
+        backend: dynamics.backend().name(),
     };
     Ok(Analysis { text: summary.to_text(&model.name, scenario), json: summary.to_json(scenario) })
 }
@@ -112,13 +100,14 @@ struct Summary<'a> {
     friction: Option<f64>,
     half_length: Option<f64>,
     trajectory: &'a Trajectory,
-    actuators: &'a [&'static str],
+    actuators: &'a [&'a str],
     files: Vec<PathBuf>,
     worst_residual: f64,
+    backend: &'static str,
 }
 
-impl Summary<'_> {
-    fn torques_at_start(&self) -> Vec<(&'static str, f64)> {
+impl<'a> Summary<'a> {
+    fn torques_at_start(&self) -> Vec<(&'a str, f64)> {
         self.actuators.iter().copied().zip(self.trajectory.torques(0).iter().copied()).collect()
     }
 
@@ -147,6 +136,7 @@ impl Summary<'_> {
             "feasible": r.first_violation.is_none(),
             "paper_claims": claims,
             "worst_residual": self.worst_residual,
+            "backend": self.backend,
             "files": self.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
         })
     }

@@ -4,6 +4,7 @@
 //! scenario's own start). Scenarios run in parallel (`runtime::sweep`) with a progress bar; the grid is
 //! written as CSV and drawn as SVG.
 
+use crate::backend::{Choice, open};
 use crate::plot::{Series, line_chart};
 use crate::report::{Failure, output};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -49,12 +50,13 @@ pub fn run(
     deviations: &str,
     out: Option<&Path>,
     json: bool,
+    backend: Choice,
 ) -> Result<(), Failure> {
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let usage = |message: String| Failure::Usage { message, json };
-    let dynamics = crate::generated_model::for_file(&model).map_err(usage)?;
-    let bound = crate::scenario::bind(&model, dynamics.as_ref(), scenario_file).map_err(usage)?;
-    let (scenario, phase) = (&bound.scenario, &bound.phase);
+    let dynamics = open(&model, backend).map_err(|e| Failure::opening(e, json))?;
+    let bound = crate::scenario::bind(dynamics.as_ref(), scenario_file).map_err(usage)?;
+    let scenario = &bound.scenario;
     let (rates, deviations) =
         (grid("--rates", rates).map_err(usage)?, grid("--deviations", deviations).map_err(usage)?);
     let cases: Vec<(f64, f64)> =
@@ -64,16 +66,16 @@ pub fn run(
         ProgressStyle::with_template("{bar:40} {pos}/{len} scenarios, {eta} left")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let coordinates = dynamics.coordinates();
+    let coordinates = dynamics.info().coordinate_names();
     let study = Study {
-        phase: phase.name,
+        phase: bound.phase,
         duration: scenario.duration_s,
         steps: scenario.steps(),
-        contact: bound.columns,
+        contact: bound.reactions,
     };
     let motion_of = |index: usize| {
         let (rate, deviation) = cases[index];
-        scenario.varied_motion(coordinates, rate, deviation)
+        scenario.varied_motion(&coordinates, rate, deviation)
     };
     let results =
         sweep(dynamics.as_ref(), &study, cases.len(), &motion_of, &|| bar.inc(1)).map_err(usage)?;

@@ -6,6 +6,9 @@
 
 use runtime::motion::{Law, ProgrammeMotion};
 
+/// Paper A's model file.
+pub const MODEL: &str = include_str!("../../model-spec/models/garcia2023_exoskeleton.yaml");
+
 pub fn motion(rate: f64, deviation: f64) -> ProgrammeMotion {
     let target = 90f64.to_radians();
     let approach = |from: f64| Law::ExponentialApproach {

@@ -11,9 +11,6 @@
 
 use model_spec::chain::AngleStyle;
 
-#[path = "../../codegen/src/emit/sin_cos_batch.rs"]
-mod sin_cos_batch;
-
 /// (sin θ, cos θ) of every angle, by the generated code's kernel in batches of eight (its
 /// width).
 fn sines_and_cosines(angles: &[f64]) -> Vec<(f64, f64)> {
@@ -21,7 +18,7 @@ fn sines_and_cosines(angles: &[f64]) -> Vec<(f64, f64)> {
     for chunk in angles.chunks(8) {
         let eight: [f64; 8] =
             std::array::from_fn(|lane| chunk.get(lane).map_or(0.0, |angle| *angle));
-        let (sines, cosines) = sin_cos_batch::sin_cos_batch(eight);
+        let (sines, cosines) = runtime::kernel::sin_cos_batch(eight);
         values.extend(sines.into_iter().zip(cosines).take(chunk.len()));
     }
     values

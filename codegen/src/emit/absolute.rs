@@ -20,7 +20,6 @@ use super::constants::doc_lines;
 use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
 use super::function::{Body, Context, Function, FunctionIr};
-use super::kernel::kernel_import;
 use super::module::Dynamics;
 use super::names::{identifier, local};
 use super::program::{ABSOLUTE_MODULE as MODULE, Naming, Shape};
@@ -81,7 +80,6 @@ pub(crate) fn absolute_functions(
             ));
             wrappers.push(FunctionIr {
                 name: function.name,
-                path: function.path.clone(),
                 doc,
                 arrays: function.arrays,
                 shape: function.shape,
@@ -131,12 +129,10 @@ impl AbsoluteFunctions {
             String::new(),
             format!("p, in the order of `q`: {}.", self.coordinates),
         ]);
-        let kernel = kernel_import(&items);
         quote! {
             #doc
             pub mod #module {
                 use super::Params;
-                #kernel
 
                 #(#items)*
             }

@@ -53,7 +53,6 @@ pub(crate) enum Node {
 pub(crate) enum Method {
     Sin,
     Cos,
-    SinCos,
     Sqrt,
     Powi(i32),
     Powf(Box<Node>),
@@ -187,7 +186,7 @@ impl Node {
             Node::Negative(inner) => inner.count_into(counts),
             Node::Method { receiver, method } => {
                 match method {
-                    Method::Sin | Method::Cos | Method::SinCos => counts.sin_cos_calls += 1,
+                    Method::Sin | Method::Cos => counts.sin_cos_calls += 1,
                     Method::Powi(power) => {
                         counts.multiplications += power.unsigned_abs().saturating_sub(1) as usize
                     }
@@ -253,6 +252,12 @@ impl Node {
     /// The tokens, with operands spelled by `naming`.
     pub(crate) fn tokens(&self, naming: &Naming<'_>) -> TokenStream {
         self.write(Level::Any, false, naming)
+    }
+
+    /// `self.sin_cos()`: the one call that returns a pair (a statement, not a tree).
+    pub(crate) fn sin_cos_tokens(&self, naming: &Naming<'_>) -> TokenStream {
+        let receiver = self.write(Level::Postfix, self.is_constant(), naming);
+        quote!(#receiver.sin_cos())
     }
 
     /// Every operand the tree reads, in reading order.
@@ -327,7 +332,6 @@ impl Node {
                 match method {
                     Method::Sin => quote!(#receiver.sin()),
                     Method::Cos => quote!(#receiver.cos()),
-                    Method::SinCos => quote!(#receiver.sin_cos()),
                     Method::Sqrt => quote!(#receiver.sqrt()),
                     Method::Powi(power) => {
                         let power = Literal::i32_unsuffixed(*power);

@@ -10,7 +10,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use proc_macro2::{Literal, TokenStream, TokenTree};
+use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
 use super::arith::{Counts, Node};
@@ -46,7 +46,6 @@ pub(crate) struct Function<'e> {
 #[derive(Debug, Clone)]
 pub(crate) struct FunctionIr {
     pub(crate) name: &'static str,
-    pub(crate) path: String,
     pub(crate) doc: Vec<String>,
     pub(crate) arrays: &'static [Array],
     pub(crate) shape: Shape,
@@ -173,7 +172,6 @@ impl<'a> Context<'a> {
         self.counts.push((function.path.clone(), counts));
         Ok(FunctionIr {
             name: function.name,
-            path: function.path.clone(),
             doc: function.doc.clone(),
             arrays: function.arrays,
             shape: function.shape,
@@ -537,25 +535,4 @@ fn shape_type(shape: Shape) -> TokenStream {
             quote!(([[f64; #columns]; #rows], [f64; #rows]))
         }
     }
-}
-
-/// Every identifier in a token stream except field and method names (to see which
-/// arguments a body reads: a parameter field `p.q` is not a use of `q`).
-pub(crate) fn identifiers(tokens: &TokenStream) -> BTreeSet<String> {
-    let mut found = BTreeSet::new();
-    let mut stack: Vec<TokenStream> = vec![tokens.clone()];
-    while let Some(stream) = stack.pop() {
-        let mut after_dot = false;
-        for token in stream {
-            match &token {
-                TokenTree::Ident(ident) if !after_dot => {
-                    found.insert(ident.to_string());
-                }
-                TokenTree::Group(group) => stack.push(group.stream()),
-                _ => {}
-            }
-            after_dot = matches!(&token, TokenTree::Punct(punct) if punct.as_char() == '.');
-        }
-    }
-    found
 }

@@ -42,19 +42,19 @@
 //! express is an [`EmitError`].
 
 mod absolute;
-mod arith;
+pub(crate) mod arith;
 mod coefficients;
 mod constants;
 mod coordinate_map;
 mod error;
-mod function;
-mod kernel;
-mod module;
+pub(crate) mod function;
+pub(crate) mod interface;
+pub(crate) mod module;
 mod names;
 mod params;
 mod phase;
 mod points;
-mod program;
+pub(crate) mod program;
 mod split;
 mod trig;
 
@@ -91,15 +91,14 @@ pub fn operation_counts(
 }
 
 /// The index of a crate of generated modules: `pub mod <name> { include!(…/<name>.rs); }`
-/// per model, documented with the model's description and file. The modules' files are
-/// expected in `OUT_DIR`.
-pub fn models_index(models: &[(&Model, &Derivation)]) -> Result<String, EmitError> {
+/// per model, documented with the model's description and file, and `all_models()`, every
+/// model behind the runtime's interface. The modules' files are expected in `OUT_DIR`, in
+/// its subfolder `folder` (empty for `OUT_DIR` itself).
+pub fn models_index(models: &[&Model], folder: &std::path::Path) -> Result<String, EmitError> {
     let mut items = Vec::with_capacity(models.len());
     let mut registry = Vec::with_capacity(models.len());
     let mut seen = std::collections::BTreeSet::new();
-    for (model, derivation) in models {
-        let closed_form: Vec<bool> =
-            derivation.phases.iter().map(|p| p.closed_form.is_ok()).collect();
+    for model in models {
         let module = names::identifier(&model.name, "the model name")?;
         if !seen.insert(model.name.as_str()) {
             return Err(EmitError::DuplicateName {
@@ -114,40 +113,24 @@ pub fn models_index(models: &[(&Model, &Derivation)]) -> Result<String, EmitErro
         }
         let doc = constants::doc_lines(&doc);
         let allow = (!names::is_snake_case(&model.name)).then(|| quote!(#[allow(non_snake_case)]));
-        let file = format!("/{}.rs", model.name);
-        let phases = phase_list(model, |_| true)?;
-        let closed = phase_list(model, |index| closed_form[index])?;
+        let file = format!("/{}", folder.join(format!("{}.rs", model.name)).display());
         items.push(quote! {
             #doc
             #allow
             pub mod #module {
                 include!(concat!(env!("OUT_DIR"), #file));
-                crate::model_dynamics!(phases: [#(#phases),*], closed: [#(#closed),*]);
             }
         });
         registry.push(quote!(Box::new(#module::Model::default())));
     }
     items.push(quote! {
-        /// Every generated model behind the runtime's `Dynamics` interface, with the
-        /// parameters of its model file.
-        pub fn all_models() -> Vec<Box<dyn runtime::dynamics::Dynamics>> {
+        /// Every generated model behind the runtime's interface, with the parameters of its
+        /// model file.
+        pub fn all_models() -> Vec<Box<dyn ::runtime::model::Model>> {
             vec![#(#registry),*]
         }
     });
     format(quote!(#(#items)*), "the models index")
-}
-
-/// `(module, "name")` for the phases `keep` selects, as `model_dynamics!` takes them.
-fn phase_list(model: &Model, keep: impl Fn(usize) -> bool) -> Result<Vec<TokenStream>, EmitError> {
-    let mut list = Vec::new();
-    for (index, phase) in model.phases.iter().enumerate() {
-        if keep(index) {
-            let module = names::identifier(&phase.name, "a phase name")?;
-            let name = phase.name.as_str();
-            list.push(quote!((#module, #name)));
-        }
-    }
-    Ok(list)
 }
 
 /// The SHA-256 of a model file's text, in hex.

@@ -10,8 +10,7 @@ use super::arith::Counts;
 use super::coefficients::Coefficients;
 use super::constants::{counts_table, model_constants};
 use super::error::EmitError;
-use super::function::{Context, Function, FunctionIr};
-use super::kernel::kernel_item;
+use super::function::{Body, Context, Function, FunctionIr};
 use super::names::identifier;
 use super::params;
 use super::phase::{PhaseIr, phase_ir};
@@ -34,6 +33,8 @@ pub(crate) struct ModuleIr {
     pub(crate) phases: Vec<PhaseIr>,
     /// `Params` from `Given`.
     pub(crate) params: Program,
+    /// `physical_quantities(p)`: what must stay physical, from `Params`.
+    pub(crate) quantities: FunctionIr,
     pub(crate) coefficients: Coefficients,
     /// The `Params` field of each parameter.
     pub(crate) fields: Vec<Ident>,
@@ -188,11 +189,26 @@ pub(crate) fn build(model: &Model, derivation: &Derivation) -> Result<ModuleIr, 
         phases.push(phase_ir(&mut context, phase, &contacts, derived, na)?);
     }
     let params = params::params_program(model, &s.parameters, &fields, &context.coefficients)?;
+    let quantities = params::quantities_program(model)?;
+    let quantities = FunctionIr {
+        name: "physical_quantities",
+        doc: vec![
+            "The quantities that must stay physical for any parameter values (`exo check` \
+             reports each that does not): body masses and inertias, point masses, contact \
+             half-lengths and friction coefficients, in the order of the model's \
+             description."
+                .into(),
+        ],
+        arrays: &[],
+        shape: Shape::Vector(quantities.outputs.len()),
+        body: Body::Program(quantities),
+    };
     Ok(ModuleIr {
         dynamics,
         functions,
         phases,
         params,
+        quantities,
         coefficients: context.coefficients,
         fields,
         points: points.names,
@@ -200,8 +216,8 @@ pub(crate) fn build(model: &Model, derivation: &Derivation) -> Result<ModuleIr, 
     })
 }
 
-/// The module's items, in order: constants, parameter types, the kernel, the functions, the
-/// phases and the operation counts.
+/// The module's items, in order: constants, parameter types, the functions, the phases and
+/// the operation counts.
 fn print(model: &Model, derivation: &Derivation, ir: &ModuleIr) -> Result<TokenStream, EmitError> {
     let s = &derivation.symbols;
     let n = s.coordinates.len();
@@ -221,15 +237,17 @@ fn print(model: &Model, derivation: &Derivation, ir: &ModuleIr) -> Result<TokenS
     let describe = |expr: &Expr| expr.to_text(&s.symbols);
     let parameters =
         params::items(model, &s.parameters, &ir.fields, &ir.coefficients, &ir.params, describe)?;
+    let quantities = ir.quantities.item(&naming, n);
     let table = counts_table(&ir.counts);
-    let kernel = kernel_item(&[&items[..], &phases[..]].concat())?;
+    let interface = super::interface::items(&super::interface::describe(model, ir), ir);
     Ok(quote! {
         #constants
         #parameters
-        #kernel
+        #quantities
         #(#items)*
         #(#phases)*
         #table
+        #interface
     })
 }
 

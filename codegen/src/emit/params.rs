@@ -23,7 +23,9 @@ use crate::symbolic::{Expr, LinearForm, Rational, SymbolId, Trig};
 
 /// Names of the module's items, which a local binding must not shadow (`let N = …` with a
 /// constant `N` in scope would be a pattern, not a binding).
-const MODULE_ITEMS: [&str; 14] = [
+const MODULE_ITEMS: [&str; 16] = [
+    "Model",
+    "Equations",
     "NAME",
     "N",
     "NA",
@@ -272,7 +274,7 @@ pub(crate) fn params_program(
         if let (ParameterDefinition::Derived(expr), Some(&local)) =
             (p.definition, derived_locals.get(p.name))
         {
-            let value = syntax_node(expr, &reads, p.name)?;
+            let value = syntax_node(expr, &reads, &format!("derived parameter `{}`", p.name))?;
             program.statements.push(Statement::Let(local, value));
         }
     }
@@ -284,6 +286,22 @@ pub(crate) fn params_program(
     for (number, expr) in coefficients.entries().iter().enumerate() {
         let field = coefficient_field(coefficients.prefix(), number).to_string();
         program.outputs.push(coefficient_node(expr, &by_symbol, &field)?);
+    }
+    Ok(program)
+}
+
+/// The model's [`physical_quantities`](model_spec::checks::physical_quantities), computed
+/// from `Params`: the outputs of `physical_quantities(p)`.
+pub(crate) fn quantities_program(model: &Model) -> Result<Program, EmitError> {
+    let reads: BTreeMap<&str, Node> = model
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(index, p)| (p.name.as_str(), Node::read(Operand::Parameter(index))))
+        .collect();
+    let mut program = Program::default();
+    for quantity in model_spec::checks::physical_quantities(model) {
+        program.outputs.push(syntax_node(quantity.expr, &reads, &quantity.what)?);
     }
     Ok(program)
 }
@@ -470,14 +488,14 @@ fn dependency_order<'p, 'm>(
     Ok(ordered)
 }
 
-/// A derived parameter's formula in f64 arithmetic.
+/// A model expression of parameters in f64 arithmetic; `what` names it in errors.
 fn syntax_node(
     syntax: &Syntax,
     reads: &BTreeMap<&str, Node>,
-    parameter: &str,
+    what: &str,
 ) -> Result<Node, EmitError> {
-    let what = || format!("derived parameter `{parameter}`");
-    let node = |inner: &Syntax| syntax_node(inner, reads, parameter);
+    let what = || what.to_string();
+    let node = |inner: &Syntax| syntax_node(inner, reads, &what());
     Ok(match &syntax.kind {
         ExprKind::Number { value, .. } => Node::number(*value, &what())?,
         ExprKind::Pi => pi(),

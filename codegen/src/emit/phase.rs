@@ -10,7 +10,6 @@ use quote::quote;
 use super::constants::{doc_lines, names_const};
 use super::error::EmitError;
 use super::function::{Context, Function, FunctionIr};
-use super::kernel::kernel_import;
 use super::names::{identifier, is_snake_case};
 use super::params::sentence;
 use super::program::{Array, Naming, Shape};
@@ -19,13 +18,14 @@ use crate::mechanics::reactions::ClosedForm;
 use crate::symbolic::{Expr, SymbolId};
 
 /// Items a phase module must not be called, because they share its namespace.
-const TYPE_ITEMS: [&str; 3] = ["Given", "Params", "UnknownParameter"];
+const TYPE_ITEMS: [&str; 5] = ["Given", "Params", "UnknownParameter", "Model", "Equations"];
 
 /// One phase's functions and the names behind their indices.
 #[derive(Debug, Clone)]
 pub(crate) struct PhaseIr {
     pub(crate) name: String,
-    module: Ident,
+    /// The submodule's name.
+    pub(crate) module: Ident,
     doc: Vec<String>,
     pub(crate) constraints: Vec<String>,
     pub(crate) reactions: Vec<String>,
@@ -197,14 +197,12 @@ impl PhaseIr {
         }
         let doc = doc_lines(&self.doc);
         let allow = (!is_snake_case(&self.name)).then(|| quote!(#[allow(non_snake_case)]));
-        let kernel = kernel_import(&items);
         let module = &self.module;
         quote! {
             #doc
             #allow
             pub mod #module {
                 use super::Params;
-                #kernel
 
                 #(#items)*
             }

@@ -12,7 +12,6 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
 use super::arith::Node;
-use super::kernel;
 use super::names::{is_snake_case, local};
 
 /// The state arrays a generated function can take, in argument order after `p`.
@@ -54,18 +53,6 @@ pub(crate) enum Shape {
         rows: usize,
         columns: usize,
     },
-}
-
-impl Shape {
-    /// The number of output entries.
-    pub(crate) fn len(self) -> usize {
-        match self {
-            Shape::Scalar => 1,
-            Shape::Vector(n) => n,
-            Shape::Matrix(rows, columns) => rows * columns,
-            Shape::System { rows, columns } => rows * columns + rows,
-        }
-    }
 }
 
 /// A value bound by a statement of one program, by its place in [`Program::locals`].
@@ -235,7 +222,7 @@ fn statement_tokens(statement: &Statement, naming: &Naming<'_>) -> TokenStream {
             use super::arith::Method;
             match (sin.as_ref().map(name), cos.as_ref().map(name)) {
                 (Some(s), Some(c)) => {
-                    let call = call(Method::SinCos);
+                    let call = angle.sin_cos_tokens(naming);
                     quote!(let (#s, #c) = #call;)
                 }
                 (Some(s), None) => {
@@ -260,9 +247,9 @@ fn statement_tokens(statement: &Statement, naming: &Naming<'_>) -> TokenStream {
             let sines = angles.iter().map(|(_, sin, _)| pattern(sin));
             let cosines = angles.iter().map(|(_, _, cos)| pattern(cos));
             let angles = angles.iter().map(|(angle, _, _)| angle.tokens(naming));
-            let kernel = local(kernel::NAME);
             quote! {
-                let ([#(#sines),*], [#(#cosines),*]) = #kernel([#(#angles),*]);
+                let ([#(#sines),*], [#(#cosines),*]) =
+                    ::runtime::kernel::sin_cos_batch([#(#angles),*]);
             }
         }
         Statement::AbsoluteAngles(array) => {

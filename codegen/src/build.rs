@@ -1,0 +1,231 @@
+//! The generator in a crate's own `build.rs`, in the manner of prost-build:
+//!
+//! ```no_run
+//! // build.rs
+//! fn main() -> Result<(), codegen::BuildError> {
+//!     codegen::Build::new().model("models/my_exo.yaml").compile()
+//! }
+//! ```
+//!
+//! and in the crate, `pub mod my_exo { include!(concat!(env!("OUT_DIR"), "/my_exo.rs")); }`
+//! (or one `include!` of an [`Build::index`] for all models). Each model file becomes a
+//! module with the flat functions and `Model`, the model behind `runtime::model::Model`; the
+//! crate depends on `runtime`. Every model file is loaded, derived and emitted; cargo reruns
+//! the build when one changes (`rerun-if-changed`), and an invalid file fails the build with
+//! the messages `exo check` prints, all of them at once.
+
+use std::fmt;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use model_spec::{LoadError, Model, load_file, load_str};
+
+use crate::emit::{emit_model, models_index};
+use crate::mechanics::derive;
+
+/// What to generate and where.
+#[derive(Debug, Clone, Default)]
+pub struct Build {
+    sources: Vec<Source>,
+    index: Option<String>,
+    out_dir: Option<PathBuf>,
+    copy_to: Option<PathBuf>,
+    quiet: bool,
+}
+
+#[derive(Debug, Clone)]
+enum Source {
+    File(PathBuf),
+    /// Every `*.yaml` of a folder, sorted by name.
+    Folder(PathBuf),
+    /// A model given as text, with the name its messages use.
+    Text {
+        name: String,
+        text: String,
+    },
+}
+
+/// Why a build failed: the model files' errors (as `exo check` prints them) or a file that
+/// could not be read or written.
+pub struct BuildError {
+    message: String,
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// The same text as [`fmt::Display`], so that a `build.rs` whose `main` returns the error
+/// shows the messages themselves.
+impl fmt::Debug for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+impl BuildError {
+    fn new(message: impl Into<String>) -> BuildError {
+        BuildError { message: message.into() }
+    }
+}
+
+impl From<String> for BuildError {
+    fn from(message: String) -> BuildError {
+        BuildError::new(message)
+    }
+}
+
+impl Build {
+    pub fn new() -> Build {
+        Build::default()
+    }
+
+    /// A model file, relative to the crate (the folder cargo runs the build script in).
+    pub fn model(mut self, path: impl AsRef<Path>) -> Build {
+        self.sources.push(Source::File(path.as_ref().to_path_buf()));
+        self
+    }
+
+    /// Every `*.yaml` file of `folder`, in file-name order; a file added to the folder is
+    /// picked up by the next build.
+    pub fn models_in(mut self, folder: impl AsRef<Path>) -> Build {
+        self.sources.push(Source::Folder(folder.as_ref().to_path_buf()));
+        self
+    }
+
+    /// A model given as text (`name` is what messages call it).
+    pub fn model_text(mut self, name: impl Into<String>, text: impl Into<String>) -> Build {
+        self.sources.push(Source::Text { name: name.into(), text: text.into() });
+        self
+    }
+
+    /// Also write `file_name`: `pub mod <model> { include!(…); }` for every model and
+    /// `all_models()`, each behind `runtime::model::Model`.
+    pub fn index(mut self, file_name: impl Into<String>) -> Build {
+        self.index = Some(file_name.into());
+        self
+    }
+
+    /// Where to write (default: `OUT_DIR`); the index's `include!`s name the files there
+    /// relative to `OUT_DIR`, so this must be `OUT_DIR` or a folder inside it.
+    pub fn out_dir(mut self, folder: impl AsRef<Path>) -> Build {
+        self.out_dir = Some(folder.as_ref().to_path_buf());
+        self
+    }
+
+    /// Also copy every generated file into `folder`, to be read.
+    pub fn copy_to(mut self, folder: impl AsRef<Path>) -> Build {
+        self.copy_to = Some(folder.as_ref().to_path_buf());
+        self
+    }
+
+    /// No `cargo:` lines on standard output (for use outside a build script).
+    pub fn quiet(mut self) -> Build {
+        self.quiet = true;
+        self
+    }
+
+    /// Loads, derives and emits every model; writes `<model name>.rs` for each (and the
+    /// index). Every model file with errors is reported, all errors of each.
+    pub fn compile(self) -> Result<(), BuildError> {
+        let out_dir = match &self.out_dir {
+            Some(folder) => folder.clone(),
+            None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or_else(|| {
+                BuildError::new("OUT_DIR is not set: run from a build script, or give out_dir")
+            })?,
+        };
+        let base =
+            std::env::var_os("OUT_DIR").map(PathBuf::from).unwrap_or_else(|| out_dir.clone());
+        let prefix = out_dir.strip_prefix(&base).map(Path::to_path_buf).unwrap_or_default();
+        let mut failures = Vec::new();
+        let mut models: Vec<Model> = Vec::new();
+        for loaded in self.load()? {
+            match loaded.and_then(|model| emit(&model).map(|source| (model, source))) {
+                Ok((model, source)) => {
+                    self.write(&out_dir, &format!("{}.rs", model.name), &source)?;
+                    models.push(model);
+                }
+                Err(message) => failures.push(message),
+            }
+        }
+        if !failures.is_empty() {
+            return Err(BuildError::new(failures.join("\n")));
+        }
+        if let Some(index) = &self.index {
+            let text = models_index(&models.iter().collect::<Vec<_>>(), &prefix)
+                .map_err(|error| BuildError::new(error.to_string()))?;
+            self.write(&out_dir, index, &text)?;
+        }
+        Ok(())
+    }
+
+    /// Every model, loaded or with its errors as text.
+    fn load(&self) -> Result<Vec<Result<Model, String>>, BuildError> {
+        let mut loaded = Vec::new();
+        for source in &self.sources {
+            match source {
+                Source::File(path) => {
+                    self.rerun_if_changed(path);
+                    loaded.push(load_file(path).map_err(|e| e.to_string()));
+                }
+                Source::Folder(folder) => {
+                    self.rerun_if_changed(folder);
+                    let entries = fs::read_dir(folder).map_err(|error| {
+                        BuildError::new(format!("cannot read {}: {error}", folder.display()))
+                    })?;
+                    let mut files: Vec<PathBuf> = entries
+                        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+                        .filter(|path| {
+                            path.extension().is_some_and(|extension| extension == "yaml")
+                        })
+                        .collect();
+                    files.sort();
+                    for path in files {
+                        self.rerun_if_changed(&path);
+                        loaded.push(load_file(&path).map_err(|e| e.to_string()));
+                    }
+                }
+                Source::Text { name, text } => {
+                    loaded.push(load_str(text, name).map_err(|e| e.to_string()));
+                }
+            }
+        }
+        Ok(loaded)
+    }
+
+    fn rerun_if_changed(&self, path: &Path) {
+        if !self.quiet {
+            println!("cargo:rerun-if-changed={}", path.display());
+        }
+    }
+
+    fn write(&self, out_dir: &Path, name: &str, text: &str) -> Result<(), BuildError> {
+        let mut folders = vec![out_dir.to_path_buf()];
+        folders.extend(self.copy_to.clone());
+        for folder in folders {
+            let path = folder.join(name);
+            fs::create_dir_all(&folder).and_then(|()| fs::write(&path, text)).map_err(|error| {
+                BuildError::new(format!("cannot write {}: {error}", path.display()))
+            })?;
+        }
+        Ok(())
+    }
+}
+
+/// The module's source, or the errors as `exo check` prints them.
+fn emit(model: &Model) -> Result<String, String> {
+    let derivation = derive(model).map_err(|diagnostic| {
+        LoadError {
+            file: model.source.path.clone(),
+            source: model.source.text.clone(),
+            diagnostics: vec![diagnostic],
+        }
+        .to_string()
+    })?;
+    emit_model(model, &derivation, &model.source.path, &model.source.text)
+        .map_err(|error| format!("{}: {error}", model.source.path))
+}

@@ -1,0 +1,161 @@
+//! The two backends behind the runtime's interface agree: for every model file and the
+//! emitter's fixtures (the edge-case model, 8-link chains in both angle styles), the compiled
+//! module (`generated`) and the interpreter running the same programs describe the model
+//! identically and give the same numbers for every function, at 1,000 random states, to
+//! 1e-12 of each output's size (they evaluate the same operations in the same order, so the
+//! observed difference is zero; the tolerance only allows for a compiler that contracts
+//! multiply–adds).
+
+use codegen::interpret::Interpreted;
+use model_spec::chain::{AngleStyle, chain_model};
+use model_spec::load_file;
+use runtime::model::{Model, PhaseId};
+use runtime::nalgebra::{DMatrix, DVector};
+use std::path::Path;
+
+#[path = "support/symbolic.rs"]
+mod symbolic;
+
+const STATES: usize = 1000;
+
+/// Every output of every function at (q, q̇, q̈), as named lists.
+fn everything(model: &dyn Model, [q, qd, qdd]: [&[f64]; 3]) -> Vec<(String, Vec<f64>)> {
+    let info = model.info();
+    let (n, na, np, ns) =
+        (info.coordinates.len(), info.actuators.len(), info.points.len(), info.springs.len());
+    let mut outputs: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut push = |name: &str, values: &[f64]| outputs.push((name.to_string(), values.to_vec()));
+    let mut mass = DMatrix::zeros(n, n);
+    model.mass_matrix(q, &mut mass).expect("M");
+    push("mass_matrix", mass.as_slice());
+    let mut vector = vec![0.0; n];
+    model.velocity_bias(q, qd, &mut vector).expect("h_v");
+    push("velocity_bias", &vector);
+    model.gravity_bias(q, &mut vector).expect("h_g");
+    push("gravity_bias", &vector);
+    model.bias(q, qd, &mut vector).expect("h");
+    push("bias", &vector);
+    let mut bias = DVector::zeros(n);
+    model.mass_matrix_and_bias(q, qd, &mut mass, &mut bias).expect("M and h");
+    push("mass_matrix_and_bias.M", mass.as_slice());
+    push("mass_matrix_and_bias.h", bias.as_slice());
+    let mut input = DMatrix::zeros(n, na);
+    model.input_map(q, &mut input).expect("B");
+    push("input_map", input.as_slice());
+    push("kinetic_energy", &[model.kinetic_energy(q, qd).expect("T")]);
+    push("potential_energy", &[model.potential_energy(q).expect("V")]);
+    let mut points = vec![0.0; 2 * np];
+    model.point_positions(q, &mut points).expect("points");
+    push("point_positions", &points);
+    model.point_velocities(q, qd, &mut points).expect("point velocities");
+    push("point_velocities", &points);
+    let mut springs = vec![0.0; ns];
+    model.spring_torques(q, qd, &mut springs).expect("springs");
+    push("spring_torques", &springs);
+    for phase in info.phase_ids() {
+        let phase_info = info.phase_info(phase);
+        let name = |what: &str| format!("{}::{what}", phase_info.name);
+        let m = phase_info.constraints.len();
+        let mut jacobian = DMatrix::zeros(m, n);
+        model.constraint_jacobian(phase, q, &mut jacobian).expect("J");
+        push(&name("constraint_jacobian"), jacobian.as_slice());
+        let mut constraint_bias = vec![0.0; m];
+        model.constraint_bias(phase, q, qd, &mut constraint_bias).expect("J̇q̇");
+        push(&name("constraint_bias"), &constraint_bias);
+        model.spring_forces(phase, q, qd, &mut vector).expect("spring forces");
+        push(&name("spring_forces"), &vector);
+        let (mut a, mut b) =
+            (DMatrix::zeros(n + m, phase_info.columns.len()), DVector::zeros(n + m));
+        model.mixed_system(phase, q, qd, &mut a, &mut b).expect("mixed system");
+        push(&name("mixed_system.A"), a.as_slice());
+        push(&name("mixed_system.b"), b.as_slice());
+        if phase_info.closed_form.is_some() {
+            let (mut reactions, mut torques) = (vec![0.0; m], vec![0.0; na]);
+            model.closed_form(phase, [q, qd, qdd], &mut reactions, &mut torques).expect("closed");
+            push(&name("reactions"), &reactions);
+            push(&name("torques"), &torques);
+        }
+    }
+    outputs
+}
+
+/// The model file a compiled module came from.
+fn file_of(name: &str) -> model_spec::Model {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for folder in ["../model-spec/models", "tests/models"] {
+        let path = manifest.join(folder).join(format!("{name}.yaml"));
+        if path.exists() {
+            return load_file(&path).expect("the model loads");
+        }
+    }
+    let style = [AngleStyle::Absolute, AngleStyle::Relative]
+        .into_iter()
+        .find(|style| name == format!("chain8_{}", style.name()))
+        .expect("a model file or a chain");
+    model_spec::load_str(&chain_model(8, style), name).expect("the chain loads")
+}
+
+#[test]
+fn compiled_and_interpreted_models_agree_on_every_function() {
+    let models = generated::all_models();
+    assert_eq!(models.len(), 3, "every model file has a compiled module");
+    let fixtures = generated::fixtures::all_models();
+    assert_eq!(fixtures.len(), 3, "the edge cases and two chains");
+    for compiled in models.into_iter().chain(fixtures) {
+        let info = compiled.info();
+        let file = file_of(&info.name);
+        let interpreted = Interpreted::new(&file).expect("the model interprets");
+        assert_eq!(interpreted.info(), info, "{}: the descriptions differ", info.name);
+        let n = info.coordinates.len();
+        let mut worst = 0.0f64;
+        for (k, [q, qd]) in symbolic::random_states(n, STATES, 0x5eed_0010).iter().enumerate() {
+            let qdd: Vec<f64> = q.iter().zip(qd).map(|(a, b)| 0.5 * a - b).collect();
+            let state = [q.as_slice(), qd.as_slice(), qdd.as_slice()];
+            let expected = everything(compiled.as_ref(), state);
+            let got = everything(&interpreted, state);
+            for ((name, want), (_, have)) in expected.iter().zip(&got) {
+                let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for (i, (w, h)) in want.iter().zip(have).enumerate() {
+                    let difference = (w - h).abs() / scale;
+                    worst = worst.max(difference);
+                    assert!(
+                        difference <= 1e-12,
+                        "{} state {k}: {name}[{i}] compiled {w}, interpreted {h}",
+                        info.name
+                    );
+                }
+            }
+        }
+        eprintln!("{}: worst relative difference {worst:e} over {STATES} states", info.name);
+    }
+}
+
+#[test]
+fn parameter_changes_reach_both_backends_alike() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/models");
+    let mut compiled = generated::lavrovsky2014_biped::Model::default();
+    let file = load_file(&root.join("lavrovsky2014_biped.yaml")).expect("loads");
+    let mut interpreted = Interpreted::new(&file).expect("interprets");
+    let load = compiled.info().parameter("m_load").expect("a load parameter");
+    compiled.set_parameter(load, 50.0).expect("compiled takes 50 kg");
+    interpreted.set_parameter(load, 50.0).expect("interpreted takes 50 kg");
+    let phase: PhaseId = compiled.info().phase("single_support").expect("single support");
+    let q = [-0.2, 0.85, 0.05, 0.3, -0.25, 0.1, -0.35];
+    let qd = [0.5, 0.0, 0.1, 0.4, -1.0, 0.2, -0.8];
+    let (a, b) = runtime::model::owned::mixed_system(&compiled, phase, &q, &qd).expect("A, b");
+    let (a2, b2) = runtime::model::owned::mixed_system(&interpreted, phase, &q, &qd).expect("A, b");
+    assert_eq!(a, a2);
+    assert_eq!(b, b2);
+    // The derived total mass follows: 136.4 kg with a 50 kg load (Appendix 1's numbers).
+    let total = compiled.info().parameter("M").expect("M");
+    assert!((compiled.parameter(total) - 136.4).abs() < 1e-9, "{}", compiled.parameter(total));
+    assert_eq!(compiled.parameter(total), interpreted.parameter(total));
+    // A derived parameter cannot be set, and an unphysical value is refused by both alike.
+    assert!(compiled.set_parameter(total, 1.0).is_err());
+    let thigh = compiled.info().parameter("m_thigh_human").expect("thigh mass");
+    let refused = compiled.set_parameter(thigh, -1.0).expect_err("a negative mass");
+    assert_eq!(interpreted.set_parameter(thigh, -1.0).expect_err("a negative mass"), refused);
+    // Refused changes leave the parameters as they were.
+    assert_eq!(compiled.parameter(thigh), 9.0);
+    assert_eq!(interpreted.parameter(thigh), 9.0);
+}

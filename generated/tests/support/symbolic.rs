@@ -1,0 +1,90 @@
+//! Generated functions against the derivation's expressions: random states, and the check
+//! that a function's entries (through the runtime interface, row by row) are the values of
+//! the expressions it was generated from.
+
+#![allow(dead_code)]
+
+use codegen::mechanics::lower::ModelSymbols;
+use codegen::symbolic::{Expr, SymbolId};
+use model_spec::{Model as ModelFile, ParameterValues};
+use runtime::model::{Function, Model, Out};
+
+/// `count` states (q, q̇) of `n` coordinates, q in [−3, 3] and q̇ in [−2, 2], from `seed`.
+pub fn random_states(n: usize, count: usize, seed: u64) -> Vec<[Vec<f64>; 2]> {
+    let mut random = seed;
+    let mut uniform = |low: f64, high: f64| {
+        // A linear congruential step is plenty for a few states.
+        random =
+            random.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        low + (high - low) * ((random >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    (0..count)
+        .map(|_| {
+            let q = (0..n).map(|_| uniform(-3.0, 3.0)).collect();
+            let qd = (0..n).map(|_| uniform(-2.0, 2.0)).collect();
+            [q, qd]
+        })
+        .collect()
+}
+
+/// The entries of `function` at (q, q̇, q̈ = 0), row by row.
+pub fn entries(
+    model: &dyn Model,
+    function: Function,
+    q: &[f64],
+    qd: &[f64],
+    count: usize,
+) -> Vec<f64> {
+    let mut values = vec![f64::NAN; count];
+    let qdd = vec![0.0; q.len()];
+    model.evaluate(function, q, qd, &qdd, Out::Vector(&mut values));
+    values
+}
+
+/// Each function of `calls` gives, at every state, the values of its expressions (with the
+/// model file's parameters), to 1e-12 of the largest term.
+pub fn assert_functions_are(
+    model: &dyn Model,
+    file: &ModelFile,
+    s: &ModelSymbols,
+    calls: &[(Function, Vec<&Expr>)],
+    states: &[[Vec<f64>; 2]],
+) {
+    let parameters = ParameterValues::new(file, &[]).expect("parameter values");
+    for [q, qd] in states {
+        let mut values = vec![0.0; s.symbols.len()];
+        for (&id, value) in s.parameters.iter().zip(parameters.as_slice()) {
+            values[id.index()] = *value;
+        }
+        for (i, (&coordinate, &rate)) in s.coordinates.iter().zip(&s.velocities).enumerate() {
+            values[coordinate.index()] = q[i];
+            values[rate.index()] = qd[i];
+        }
+        let value = |id: SymbolId| values[id.index()];
+        for (function, exprs) in calls {
+            let got = entries(model, *function, q, qd, exprs.len());
+            assert_values_are(&format!("{function:?}"), &got, exprs, &value);
+        }
+    }
+}
+
+/// `got` holds the values of `exprs` at `value`, to 1e-12 of the largest term.
+pub fn assert_values_are(
+    what: &str,
+    got: &[f64],
+    exprs: &[&Expr],
+    value: &impl Fn(SymbolId) -> f64,
+) {
+    assert_eq!(got.len(), exprs.len(), "{what}");
+    let scale: f64 = exprs
+        .iter()
+        .map(|e| {
+            let terms = e.terms().iter();
+            terms.map(|t| (t.coefficient().to_f64() * t.monomial().eval(value)).abs()).sum()
+        })
+        .fold(0.0, f64::max);
+    for (index, (got, e)) in got.iter().zip(exprs).enumerate() {
+        let want = e.eval(value);
+        assert!((got - want).abs() <= 1e-12 * scale, "{what}[{index}]: {got} vs {want}");
+    }
+}
