@@ -85,3 +85,35 @@ fn bad_flags_and_missing_files_are_errors_not_panics() {
     assert_eq!(output.status.code(), Some(1));
     assert!(json(&output)["errors"][0]["message"].as_str().unwrap().contains("cannot read"));
 }
+
+#[test]
+fn check_warns_about_a_singular_mass_matrix_and_names_the_coordinates() {
+    // `psi` turns a massless frame that carries nothing: its row of M is zero.
+    let output = exo(&["check", "generated/tests/models/massless_frame.yaml", "--json"]);
+    assert!(output.status.success(), "a warning does not fail the check");
+    let warnings = json(&output)["warnings"].as_array().expect("warnings").clone();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert_eq!(warnings[0]["code"], "singular_mass_matrix");
+    let message = warnings[0]["message"].as_str().expect("a message");
+    assert!(message.contains("`psi`") && !message.contains("`theta`"), "{message}");
+    // Two coordinates that move the same mass the same way: M = m·[[1, 1], [1, 1]] is
+    // singular along x − s although neither row is zero.
+    let scratch = support::cli::Scratch::new("check-singular");
+    let file = scratch.0.join("sliders.yaml");
+    std::fs::write(
+        &file,
+        "name: sliders\ngravity: [0, -9.81]\ncoordinates:\n  x: {kind: length}\n  s: {kind: length}\n\
+         bodies:\n  block: {parent: ground, at: [x + s, 0], angle: 0, mass: 2, inertia: 0.1}\n",
+    )
+    .expect("writes the model");
+    let output = exo(&["check", &file.display().to_string()]);
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(text.contains("warning[singular_mass_matrix]"), "{text}");
+    assert!(text.contains("·x") && text.contains("·s"), "{text}");
+    // The papers' models have regular mass matrices at their reference poses.
+    for model in ["garcia2023_exoskeleton", "lavrovsky2014_biped", "knee_ankle_orthosis"] {
+        let output = exo(&["check", &format!("model-spec/models/{model}.yaml"), "--json"]);
+        assert_eq!(json(&output)["warnings"], serde_json::json!([]), "{model}");
+    }
+}

@@ -229,3 +229,73 @@ fn emit(model: &Model) -> Result<String, String> {
     emit_model(model, &derivation, &model.source.path, &model.source.text)
         .map_err(|error| format!("{}: {error}", model.source.path))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PENDULUM: &str = "\
+name: pendulum
+gravity: [0, -g]
+parameters:
+  g: {value: 9.81, unit: m/s^2}
+  m: {value: 2, unit: kg}
+coordinates:
+  theta: {kind: angle, measured_from: horizontal, positive: counterclockwise}
+bodies:
+  rod: {parent: ground, at: [0, 0], angle: theta, mass: m, inertia: 0.1, com: [0.5, 0]}
+";
+
+    fn scratch(name: &str) -> PathBuf {
+        let folder =
+            std::env::temp_dir().join(format!("codegen-build-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&folder);
+        folder
+    }
+
+    #[test]
+    fn a_build_writes_each_module_and_the_index() {
+        let folder = scratch("ok");
+        Build::new()
+            .model_text("pendulum.yaml", PENDULUM)
+            .model_text("other.yaml", PENDULUM.replace("name: pendulum", "name: other"))
+            .index("index.rs")
+            .out_dir(&folder)
+            .quiet()
+            .compile()
+            .expect("builds");
+        let module = fs::read_to_string(folder.join("pendulum.rs")).expect("a module");
+        assert!(module.starts_with("// Generated from pendulum.yaml (sha256 "));
+        assert!(module.contains("impl ::runtime::compiled::Equations for Equations"));
+        let index = fs::read_to_string(folder.join("index.rs")).expect("an index");
+        assert!(index.contains("pub mod pendulum") && index.contains("pub mod other"), "{index}");
+        let _ = fs::remove_dir_all(&folder);
+    }
+
+    #[test]
+    fn every_bad_model_is_reported_with_its_place_and_nothing_is_indexed() {
+        let folder = scratch("bad");
+        let unknown_body = PENDULUM.replace("parent: ground", "parent: grund");
+        let negative_mass = PENDULUM.replace("value: 2, unit: kg", "value: -2, unit: kg");
+        let error = Build::new()
+            .model_text("a.yaml", unknown_body)
+            .model_text("b.yaml", negative_mass)
+            .model_text("good.yaml", PENDULUM)
+            .index("index.rs")
+            .out_dir(&folder)
+            .quiet()
+            .compile()
+            .expect_err("two files are invalid");
+        let message = error.to_string();
+        // The messages of `exo check`: file, line, column, code, and both files at once.
+        assert!(message.contains("a.yaml:9:"), "{message}");
+        assert!(message.contains("grund"), "{message}");
+        assert!(
+            message.contains("b.yaml:5:") && message.contains("error[non_positive]"),
+            "{message}"
+        );
+        assert_eq!(format!("{error:?}"), message, "main returning the error shows the same text");
+        assert!(!folder.join("index.rs").exists());
+        let _ = fs::remove_dir_all(&folder);
+    }
+}

@@ -10,8 +10,10 @@
 //! Every module has the same shape: constants naming each index (`COORDINATES`,
 //! `ACTUATORS`, `POINTS`, …), `Given` (the model file's numbers) and `Params` (computed
 //! once from them), the free equations M(q)·q̈ + h(q, q̇) = B(q)·u + Q_springs
-//! (`mass_matrix`, `bias`, `input_map`, …), energies and point kinematics, and one
-//! submodule per phase with its constraints and inverse-dynamics system.
+//! (`mass_matrix`, `bias`, `input_map`, …), energies and point kinematics, one submodule per
+//! phase with its constraints and inverse-dynamics system, and `Model`, the module behind
+//! the runtime's interface (`runtime::model::Model`). The build script is
+//! `codegen::Build`, which a crate of one's own can use the same way.
 //!
 //! ```
 //! use generated::garcia2023_exoskeleton as model;

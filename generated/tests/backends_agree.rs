@@ -100,7 +100,7 @@ fn compiled_and_interpreted_models_agree_on_every_function() {
     let models = generated::all_models();
     assert_eq!(models.len(), 3, "every model file has a compiled module");
     let fixtures = generated::fixtures::all_models();
-    assert_eq!(fixtures.len(), 3, "the edge cases and two chains");
+    assert_eq!(fixtures.len(), 4, "the two edge-case models and two chains");
     for compiled in models.into_iter().chain(fixtures) {
         let info = compiled.info();
         let file = file_of(&info.name);

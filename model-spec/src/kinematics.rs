@@ -5,7 +5,7 @@
 
 use crate::diagnostic::Diagnostic;
 use crate::model::{Attachment, ContactKind, Model, PhaseId, Vector};
-use crate::scalar::Scalar;
+use crate::scalar::{HyperDual, Scalar};
 use crate::values::ParameterValues;
 
 /// A pose: one value per coordinate, in model order.
@@ -128,6 +128,38 @@ impl<'m> Evaluator<'m> {
             });
         }
         Ok(elements)
+    }
+
+    /// The mass matrix M(pose) = Σ m·JᵀJ + I·jᵀj over the bodies and point masses, with the
+    /// Jacobians J of their positions and j of their angles taken exactly (hyper-dual
+    /// numbers, one coordinate at a time): no derivation needed.
+    pub fn mass_matrix(&self, pose: &[f64]) -> Result<Vec<Vec<f64>>, Diagnostic> {
+        let n = pose.len();
+        // jacobians[element][coordinate] = ∂(x, y, angle)/∂q_coordinate.
+        let mut jacobians: Vec<Vec<[f64; 3]>> = Vec::new();
+        let mut masses: Vec<(f64, f64)> = Vec::new();
+        for i in 0..n {
+            let dual: Vec<HyperDual> = (0..n)
+                .map(|k| HyperDual::new(pose[k], if k == i { 1.0 } else { 0.0 }, 0.0))
+                .collect();
+            let elements = self.mass_elements(&dual)?;
+            if i == 0 {
+                masses = elements.iter().map(|e| (e.mass, e.inertia)).collect();
+                jacobians = vec![Vec::with_capacity(n); elements.len()];
+            }
+            for (jacobian, e) in jacobians.iter_mut().zip(&elements) {
+                jacobian.push([e.position[0].e1, e.position[1].e1, e.angle.e1]);
+            }
+        }
+        let mut m = vec![vec![0.0; n]; n];
+        for ((mass, inertia), jacobian) in masses.iter().zip(&jacobians) {
+            for (i, a) in jacobian.iter().enumerate() {
+                for (j, b) in jacobian.iter().enumerate() {
+                    m[i][j] += mass * (a[0] * b[0] + a[1] * b[1]) + inertia * a[2] * b[2];
+                }
+            }
+        }
+        Ok(m)
     }
 
     /// Centre of mass of the whole mechanism at `pose`, in the world.

@@ -1,7 +1,11 @@
-//! The runtime: what controllers and feasibility checks need on top of a model's generated
-//! equations. [`integrate`] has fixed-step and adaptive integrators, [`motion`] the programme
-//! motions (paper A's exponential approach law and any user law), [`feasibility`] the contact
-//! conditions along a motion (no lift-off, no slipping, no tipping).
+//! The runtime: what controllers and feasibility checks need on top of a model's equations.
+//! [`model`] is the interface every model implements, compiled ([`compiled`], the one adapter
+//! for generated modules) or interpreted (`codegen::interpret`), with typed handles for
+//! phases, contacts and parameters; [`kernel`] the sine–cosine kernel both backends call;
+//! [`integrate`] has fixed-step and adaptive integrators, [`motion`] the programme motions
+//! (paper A's exponential approach law and any user law), [`inverse_dynamics`] the torques and
+//! reactions along them, [`feasibility`] the contact conditions along a motion (no lift-off, no
+//! slipping, no tipping).
 
 pub mod compiled;
 pub mod feasibility;

@@ -39,6 +39,62 @@ pub fn run(
     Ok(())
 }
 
+/// Something `exo check` reports without failing: the model is valid but degenerate.
+struct Warning {
+    code: &'static str,
+    message: String,
+    hint: &'static str,
+}
+
+/// Warnings about the mass matrix at `pose`: a coordinate that carries no inertia (its row
+/// of M is zero), or else the directions in which M is singular.
+fn mass_matrix_warnings(model: &Model, mass: &[Vec<f64>], pose_name: &str) -> Vec<Warning> {
+    use runtime::nalgebra::{DMatrix, SymmetricEigen};
+    let n = mass.len();
+    let matrix = DMatrix::from_fn(n, n, |i, j| mass[i][j]);
+    let scale = matrix.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if n == 0 || !matrix.iter().all(|v| v.is_finite()) {
+        return Vec::new();
+    }
+    let tolerance = 1e-12 * scale.max(f64::MIN_POSITIVE);
+    let name = |k: usize| model.coordinates[k].name.as_str();
+    let empty: Vec<&str> =
+        (0..n).filter(|&k| matrix.row(k).iter().all(|v| v.abs() <= tolerance)).map(name).collect();
+    let hint = "add mass or inertia that moves with it, remove the coordinate, or hold it with a phase's contacts (then the phase's system may still be regular)";
+    if !empty.is_empty() {
+        let list = empty.iter().map(|c| format!("`{c}`")).collect::<Vec<_>>().join(", ");
+        return vec![Warning {
+            code: "singular_mass_matrix",
+            message: format!(
+                "the mass matrix is singular at the {pose_name}: {list} carr{} no inertia",
+                if empty.len() == 1 { "ies" } else { "y" }
+            ),
+            hint,
+        }];
+    }
+    let eigen = SymmetricEigen::new(matrix);
+    let mut warnings = Vec::new();
+    for (k, value) in eigen.eigenvalues.iter().enumerate() {
+        if value.abs() > 1e-10 * scale {
+            continue;
+        }
+        let direction = eigen.eigenvectors.column(k);
+        let involved: Vec<String> = (0..n)
+            .filter(|&i| direction[i].abs() > 0.1)
+            .map(|i| format!("{:+.3}·{}", direction[i], name(i)))
+            .collect();
+        warnings.push(Warning {
+            code: "singular_mass_matrix",
+            message: format!(
+                "the mass matrix is singular at the {pose_name}: the motion {} has no inertia",
+                involved.join(" ")
+            ),
+            hint,
+        });
+    }
+    warnings
+}
+
 /// The numbers a summary shows, computed once for both output forms.
 struct Summary {
     pose: Vec<f64>,
@@ -49,6 +105,7 @@ struct Summary {
     phases: Vec<(usize, usize)>,
     /// Per variant: (total mass, centre of mass at the same pose).
     variants: Vec<(f64, [f64; 2])>,
+    warnings: Vec<Warning>,
 }
 
 impl Summary {
@@ -96,7 +153,11 @@ impl Summary {
                 evaluator.center_of_mass(&pose).map_err(describe)?,
             ));
         }
+        let pose_name = if pose_text.is_some() { "pose given by --q" } else { "reference pose" };
+        let mass = evaluator.mass_matrix(&pose).map_err(describe)?;
+        let warnings = mass_matrix_warnings(model, &mass, pose_name);
         Ok(Summary {
+            warnings,
             total_mass: evaluator.total_mass().map_err(describe)?,
             center_of_mass: evaluator.center_of_mass(&pose).map_err(describe)?,
             pose,
@@ -169,6 +230,7 @@ impl Summary {
             "total_mass_kg": self.total_mass,
             "center_of_mass_m": self.center_of_mass,
             "variants": variants,
+            "warnings": self.warnings.iter().map(|w| json!({"code": w.code, "message": w.message, "hint": w.hint})).collect::<Vec<_>>(),
         })
     }
 
@@ -272,6 +334,13 @@ impl Summary {
                     v.name, com[0], com[1]
                 );
             }
+        }
+        for warning in &self.warnings {
+            let _ = writeln!(
+                out,
+                "\nwarning[{}]: {}\n  hint: {}",
+                warning.code, warning.message, warning.hint
+            );
         }
         out
     }

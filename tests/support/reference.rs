@@ -67,20 +67,9 @@ impl<'m> Reference<'m> {
         Kinematics { masses, jacobians, velocity_accelerations }
     }
 
-    /// M(q), exactly.
+    /// M(q), exactly (model-spec's hyper-dual Jacobians).
     pub fn mass_matrix(&self, q: &[f64]) -> Vec<Vec<f64>> {
-        let n = q.len();
-        let k = self.kinematics(q, &vec![0.0; n]);
-        let mut m = vec![vec![0.0; n]; n];
-        for ((mass, inertia), jacobian) in k.masses.iter().zip(&k.jacobians) {
-            for i in 0..n {
-                for j in 0..n {
-                    let (a, b) = (jacobian[i], jacobian[j]);
-                    m[i][j] += mass * (a[0] * b[0] + a[1] * b[1]) + inertia * a[2] * b[2];
-                }
-            }
-        }
-        m
+        self.evaluator.mass_matrix(q).expect("kinematics evaluates")
     }
 
     /// (M·q̈ + h_v + h_g)(q, q̇, q̈), exactly: Σ_e Jᵀ·m(J·q̈ + q̇ᵀHq̇ − g) + jᵀ·I(j·q̈ + q̇ᵀH_θq̇).

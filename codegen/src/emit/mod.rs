@@ -1,10 +1,16 @@
-//! The emitter: a [`Derivation`] turned into fast, flat, dependency-free Rust.
+//! The emitter: a [`Derivation`] turned into fast, flat Rust.
+//!
+//! Every function is first built as a flat instruction list ([`program`]: `let`s over typed
+//! operands, one kernel call for the sines and cosines), which two backends read: the Rust
+//! printer here and the interpreter (`crate::interpret`).
 //!
 //! [`emit_model`] writes the contents of one module per model (the `generated` crate
 //! includes one per model file): constants naming every index, `Given` and `Params`, the
-//! free-mechanism functions (mass matrix, biases, input map, energies, points, springs) and
-//! one submodule per phase (constraints, mixed inverse-dynamics system, closed-form
-//! reactions and torques). Everything is `f64` arrays: no allocation, no panics, no traits.
+//! free-mechanism functions (mass matrix, biases, input map, energies, points, springs), one
+//! submodule per phase (constraints, mixed inverse-dynamics system, closed-form reactions and
+//! torques), and `Model`, the module behind the runtime's model interface ([`interface`]).
+//! The functions are `f64` arrays: no allocation, no panics, no traits; they call only the
+//! runtime's sine–cosine kernel.
 //!
 //! # How the code is made fast
 //! - Every coefficient that depends on parameters only is computed once, in `Params`:
@@ -13,8 +19,8 @@
 //!   so equal ones share a field ([`coefficients`]). Trig arguments that mix coordinates with
 //!   parameters or π are opened by the angle-sum identities first ([`split`]).
 //! - Each function evaluates the sines and cosines of the angle coordinates it uses in one
-//!   call of `sin_cos_batch`, a branch-free kernel the compiler vectorizes, copied into the
-//!   module ([`kernel`]), and builds every other sine and cosine from those by the angle-sum
+//!   call of `runtime::kernel::sin_cos_batch`, a branch-free kernel the compiler vectorizes,
+//!   and builds every other sine and cosine from those by the angle-sum
 //!   identities ([`trig`]).
 //! - Products of rates that occur more than once, and outputs that occur more than once up to
 //!   sign (both triangles of M), are computed once per call ([`function`]).

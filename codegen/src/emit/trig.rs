@@ -143,7 +143,7 @@ impl TrigTable {
     }
 
     /// The sines and cosines of the base angles: one `sin_cos` (or `sin`, `cos`) call for a
-    /// single angle, one call of the batched kernel for several (see `sin_cos_batch.rs`).
+    /// single angle, one call of the batched kernel for several (`runtime::kernel`).
     fn push_bases(
         &mut self,
         program: &mut Program,
