@@ -233,18 +233,7 @@ fn emit(model: &Model) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    const PENDULUM: &str = "\
-name: pendulum
-gravity: [0, -g]
-parameters:
-  g: {value: 9.81, unit: m/s^2}
-  m: {value: 2, unit: kg}
-coordinates:
-  theta: {kind: angle, measured_from: horizontal, positive: counterclockwise}
-bodies:
-  rod: {parent: ground, at: [0, 0], angle: theta, mass: m, inertia: 0.1, com: [0.5, 0]}
-";
+    use crate::test_models::PENDULUM;
 
     fn scratch(name: &str) -> PathBuf {
         let folder =
@@ -288,7 +277,7 @@ bodies:
             .expect_err("two files are invalid");
         let message = error.to_string();
         // The messages of `exo check`: file, line, column, code, and both files at once.
-        assert!(message.contains("a.yaml:9:"), "{message}");
+        assert!(message.contains("a.yaml:12:"), "{message}");
         assert!(message.contains("grund"), "{message}");
         assert!(
             message.contains("b.yaml:5:") && message.contains("error[non_positive]"),

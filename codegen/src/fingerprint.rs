@@ -187,19 +187,7 @@ fn attachment(model: &Model, attachment: Attachment) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    const PENDULUM: &str = "\
-name: pendulum
-gravity: [0, -g]
-parameters:
-  g: {value: 9.81, unit: m/s^2}
-  m: {value: 2, unit: kg, doc: the bob}
-  l: {value: 0.5, unit: m}
-coordinates:
-  theta: {kind: angle, measured_from: horizontal, positive: counterclockwise}
-bodies:
-  rod: {parent: ground, at: [0, 0], angle: theta, mass: m, inertia: m*l^2/12, com: [l/2, 0]}
-";
+    use crate::test_models::PENDULUM;
 
     fn of(text: &str) -> String {
         fingerprint(&model_spec::load_str(text, "pendulum.yaml").expect("loads"))
@@ -208,10 +196,13 @@ bodies:
     #[test]
     fn numbers_docs_and_comments_leave_the_fingerprint_alone() {
         let base = of(PENDULUM);
-        let renumbered = PENDULUM.replace("value: 2,", "value: 3.5,").replace("the bob", "x");
+        let renumbered = PENDULUM.replace("value: 2,", "value: 3.5,").replace(
+            "drive: {between: [ground, rod]}",
+            "drive: {between: [ground, rod], doc: a motor}",
+        );
         assert_eq!(of(&renumbered), base);
         assert_eq!(of(&format!("# a comment\n{PENDULUM}\n\n")), base);
-        let spaced = PENDULUM.replace("inertia: m*l^2/12", "inertia:   m * l ^ 2 / 12");
+        let spaced = PENDULUM.replace("derived: m*l^2/12", "derived:   m * l ^ 2 / 12");
         assert_eq!(of(&spaced), base);
     }
 
@@ -221,7 +212,7 @@ bodies:
         for (from, to) in [
             ("com: [l/2, 0]", "com: [l/3, 0]"),
             ("angle: theta, mass", "angle: 2*theta, mass"),
-            ("unit: kg", "unit: kg*m"),
+            ("unit: kg}", "unit: kg*m}"),
             ("gravity: [0, -g]", "gravity: [-g, 0]"),
             ("name: pendulum", "name: pendulum2"),
         ] {

@@ -12,5 +12,7 @@ pub mod fingerprint;
 pub mod interpret;
 pub mod mechanics;
 pub mod symbolic;
+#[cfg(test)]
+mod test_models;
 
 pub use build::{Build, BuildError};

@@ -8,8 +8,8 @@ use codegen::emit::emit_model;
 use codegen::mechanics::derive;
 use codegen::symbolic::{Expr, SymbolId};
 use generated::fixtures::chain8_relative::absolute_angles;
+use model_spec::Model as ModelFile;
 use model_spec::chain::{AngleStyle, chain_model};
-use model_spec::{Model as ModelFile, ParameterValues};
 use runtime::model::{Function, Model};
 
 #[path = "support/symbolic.rs"]
@@ -70,7 +70,6 @@ fn relative_angle_chain_evaluated_in_absolute_angles_agrees_with_lagrange() {
 fn absolute_angle_functions_mapped_by_the_public_maps_agree_with_lagrange() {
     let (model, derivation, _) = chain(AngleStyle::Relative);
     let s = &derivation.symbols;
-    let parameters = ParameterValues::new(&model, &[]).expect("parameter values");
     let p = generated::fixtures::chain8_relative::Params::default();
     let bias = derivation.free.bias();
     for [q, qd] in symbolic::random_states(model.coordinates.len(), 10, 0x0a55_1e55) {
@@ -81,14 +80,7 @@ fn absolute_angle_functions_mapped_by_the_public_maps_agree_with_lagrange() {
         let (a, ad) = (absolute_angles::angles(&q), absolute_angles::angles(&qd));
         let mut h = absolute_angles::bias(&p, &a, &ad);
         absolute_angles::forces_to_coordinates(&mut h);
-        let mut values = vec![0.0; s.symbols.len()];
-        for (&id, value) in s.parameters.iter().zip(parameters.as_slice()) {
-            values[id.index()] = *value;
-        }
-        for (i, (&coordinate, &rate)) in s.coordinates.iter().zip(&s.velocities).enumerate() {
-            values[coordinate.index()] = q[i];
-            values[rate.index()] = qd[i];
-        }
+        let values = symbolic::symbol_values(&model, s, &q, &qd);
         let value = |id: SymbolId| values[id.index()];
         let mass_exprs: Vec<&Expr> = derivation.free.mass_matrix.iter().flatten().collect();
         symbolic::assert_values_are("mapped M", mass.as_flattened(), &mass_exprs, &value);

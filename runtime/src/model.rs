@@ -211,41 +211,31 @@ pub struct ContactLimits {
 
 impl ModelInfo {
     pub fn phase(&self, name: &str) -> Result<PhaseId, ModelError> {
-        position(self.phases.iter().map(|p| p.name.as_str()), name).map(PhaseId).ok_or_else(|| {
-            ModelError::Unknown {
-                model: self.name.clone(),
-                what: "phase",
-                name: name.to_string(),
-                known: self.phases.iter().map(|p| p.name.clone()).collect::<Vec<_>>().join(", "),
-            }
-        })
+        self.find("phase", self.phases.iter().map(|p| p.name.as_str()), name).map(PhaseId)
     }
 
     pub fn contact(&self, name: &str) -> Result<ContactId, ModelError> {
-        position(self.contacts.iter().map(|c| c.name.as_str()), name).map(ContactId).ok_or_else(
-            || ModelError::Unknown {
-                model: self.name.clone(),
-                what: "contact",
-                name: name.to_string(),
-                known: self.contacts.iter().map(|c| c.name.clone()).collect::<Vec<_>>().join(", "),
-            },
-        )
+        self.find("contact", self.contacts.iter().map(|c| c.name.as_str()), name).map(ContactId)
     }
 
     pub fn parameter(&self, name: &str) -> Result<ParameterId, ModelError> {
-        position(self.parameters.iter().map(|p| p.name.as_str()), name).map(ParameterId).ok_or_else(
-            || ModelError::Unknown {
-                model: self.name.clone(),
-                what: "parameter",
-                name: name.to_string(),
-                known: self
-                    .parameters
-                    .iter()
-                    .map(|p| p.name.clone())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            },
-        )
+        let names = self.parameters.iter().map(|p| p.name.as_str());
+        self.find("parameter", names, name).map(ParameterId)
+    }
+
+    /// The place of `name` among `names`, or the error that lists them.
+    fn find<'a>(
+        &self,
+        what: &'static str,
+        names: impl Iterator<Item = &'a str> + Clone,
+        name: &str,
+    ) -> Result<usize, ModelError> {
+        names.clone().position(|candidate| candidate == name).ok_or_else(|| ModelError::Unknown {
+            model: self.name.clone(),
+            what,
+            name: name.to_string(),
+            known: names.collect::<Vec<_>>().join(", "),
+        })
     }
 
     /// Every phase's handle, in order.
@@ -278,10 +268,6 @@ impl ModelInfo {
     pub fn given_parameter_names(&self) -> Vec<&str> {
         self.parameters.iter().filter(|p| p.given.is_some()).map(|p| p.name.as_str()).collect()
     }
-}
-
-fn position<'a>(mut names: impl Iterator<Item = &'a str>, name: &str) -> Option<usize> {
-    names.position(|candidate| candidate == name)
 }
 
 /// Which backend evaluates a model.

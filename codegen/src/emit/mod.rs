@@ -165,28 +165,7 @@ fn format(tokens: TokenStream, what: &str) -> Result<String, EmitError> {
 mod tests {
     use super::*;
     use crate::mechanics::derive;
-
-    const FIXTURE: &str = "\
-name: pendulum
-gravity: [0, -g]
-parameters:
-  g: {value: 9.81, unit: m/s^2}
-  m: {value: 2, unit: kg}
-  l: {value: 0.5, unit: m}
-  I: {derived: m*l^2/12, unit: kg*m^2}
-coordinates:
-  x: {kind: length}
-  theta: {kind: angle, measured_from: horizontal, positive: counterclockwise}
-bodies:
-  rod: {parent: ground, at: [x, 0], angle: theta, mass: m, inertia: I, com: [l/2, 0], points: {tip: [l, 0]}}
-actuators:
-  drive: {between: [ground, rod]}
-contacts:
-  tip: {body: rod, point: tip, kind: point, reactions: {tangential: F, normal: R}}
-phases:
-  free: []
-  held: [tip]
-";
+    use crate::test_models::PENDULUM as FIXTURE;
 
     fn fixture() -> (Model, Derivation) {
         let model = model_spec::load_str(FIXTURE, "pendulum.yaml").expect("the fixture loads");

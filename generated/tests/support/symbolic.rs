@@ -50,22 +50,28 @@ pub fn assert_functions_are(
     calls: &[(Function, Vec<&Expr>)],
     states: &[[Vec<f64>; 2]],
 ) {
-    let parameters = ParameterValues::new(file, &[]).expect("parameter values");
     for [q, qd] in states {
-        let mut values = vec![0.0; s.symbols.len()];
-        for (&id, value) in s.parameters.iter().zip(parameters.as_slice()) {
-            values[id.index()] = *value;
-        }
-        for (i, (&coordinate, &rate)) in s.coordinates.iter().zip(&s.velocities).enumerate() {
-            values[coordinate.index()] = q[i];
-            values[rate.index()] = qd[i];
-        }
+        let values = symbol_values(file, s, q, qd);
         let value = |id: SymbolId| values[id.index()];
         for (function, exprs) in calls {
             let got = entries(model, *function, q, qd, exprs.len());
             assert_values_are(&format!("{function:?}"), &got, exprs, &value);
         }
     }
+}
+
+/// The value of every symbol of the derivation: the model file's parameter values, q and q̇.
+pub fn symbol_values(file: &ModelFile, s: &ModelSymbols, q: &[f64], qd: &[f64]) -> Vec<f64> {
+    let parameters = ParameterValues::new(file, &[]).expect("parameter values");
+    let mut values = vec![0.0; s.symbols.len()];
+    for (&id, value) in s.parameters.iter().zip(parameters.as_slice()) {
+        values[id.index()] = *value;
+    }
+    for (i, (&coordinate, &rate)) in s.coordinates.iter().zip(&s.velocities).enumerate() {
+        values[coordinate.index()] = q[i];
+        values[rate.index()] = qd[i];
+    }
+    values
 }
 
 /// `got` holds the values of `exprs` at `value`, to 1e-12 of the largest term.
