@@ -41,6 +41,19 @@ enum Command {
         #[arg(long, value_name = "NAME=VALUE,...")]
         q: Option<String>,
     },
+    /// Draw a model at a pose as SVG: bodies, joints, centres of mass, points, contacts with
+    /// their reactions, and the positive sense of each angle coordinate.
+    Draw {
+        /// The model file (YAML).
+        model: PathBuf,
+        /// The pose, e.g. `--q phi1=1.2` (coordinates not given take the file's reference
+        /// values).
+        #[arg(long, value_name = "NAME=VALUE,...")]
+        q: Option<String>,
+        /// Where to write the drawing (default out/draw/<model>.svg).
+        #[arg(long, value_name = "FILE.svg")]
+        out: Option<PathBuf>,
+    },
     /// Print the derived equations of a model, or the Rust generated from them.
     Derive {
         /// The model file (YAML).
@@ -144,6 +157,9 @@ fn main() -> ExitCode {
     let outcome = match cli.command {
         Command::Check { model, json, params, q } => {
             commands::check::run(&model, json, params.as_deref(), q.as_deref())
+        }
+        Command::Draw { model, q, out } => {
+            commands::draw::run(&model, q.as_deref(), out.as_deref())
         }
         Command::Derive { model, format } => commands::derive::run(
             &model,

@@ -36,8 +36,17 @@ struct Buffers {
     input: DMatrix<f64>,
     points: Vec<f64>,
     springs: Vec<f64>,
-    /// Per phase: J, J̇q̇, A, b, reactions, torques.
-    phases: Vec<(DMatrix<f64>, Vec<f64>, DMatrix<f64>, DVector<f64>, Vec<f64>, Vec<f64>)>,
+    phases: Vec<PhaseBuffers>,
+}
+
+/// A phase's outputs: J, J̇q̇, the mixed system A·x = b, the closed-form reactions and torques.
+struct PhaseBuffers {
+    jacobian: DMatrix<f64>,
+    constraint_bias: Vec<f64>,
+    matrix: DMatrix<f64>,
+    rhs: DVector<f64>,
+    reactions: Vec<f64>,
+    torques: Vec<f64>,
 }
 
 impl Buffers {
@@ -56,14 +65,14 @@ impl Buffers {
                 .iter()
                 .map(|p| {
                     let m = p.constraints.len();
-                    (
-                        DMatrix::zeros(m, n),
-                        vec![0.0; m],
-                        DMatrix::zeros(n + m, p.columns.len()),
-                        DVector::zeros(n + m),
-                        vec![0.0; p.reactions.len()],
-                        vec![0.0; na],
-                    )
+                    PhaseBuffers {
+                        jacobian: DMatrix::zeros(m, n),
+                        constraint_bias: vec![0.0; m],
+                        matrix: DMatrix::zeros(n + m, p.columns.len()),
+                        rhs: DVector::zeros(n + m),
+                        reactions: vec![0.0; p.reactions.len()],
+                        torques: vec![0.0; na],
+                    }
                 })
                 .collect(),
         }
@@ -82,16 +91,16 @@ fn every_function(model: &dyn Model, b: &mut Buffers, q: &[f64], qd: &[f64]) -> 
     model.point_positions(q, &mut b.points).expect("points");
     model.point_velocities(q, qd, &mut b.points).expect("point velocities");
     model.spring_torques(q, qd, &mut b.springs).expect("springs");
-    for (k, (jacobian, constraint_bias, a, rhs, reactions, torques)) in
-        b.phases.iter_mut().enumerate()
-    {
+    for (k, p) in b.phases.iter_mut().enumerate() {
         let phase = PhaseId::new(k);
-        model.constraint_jacobian(phase, q, jacobian).expect("J");
-        model.constraint_bias(phase, q, qd, constraint_bias).expect("J̇q̇");
+        model.constraint_jacobian(phase, q, &mut p.jacobian).expect("J");
+        model.constraint_bias(phase, q, qd, &mut p.constraint_bias).expect("J̇q̇");
         model.spring_forces(phase, q, qd, &mut b.vector).expect("spring forces");
-        model.mixed_system(phase, q, qd, a, rhs).expect("A, b");
+        model.mixed_system(phase, q, qd, &mut p.matrix, &mut p.rhs).expect("A, b");
         if model.info().phases[k].closed_form.is_some() {
-            model.closed_form(phase, [q, qd, qd], reactions, torques).expect("closed form");
+            model
+                .closed_form(phase, [q, qd, qd], &mut p.reactions, &mut p.torques)
+                .expect("closed");
         }
     }
     energy + b.mass[(0, 0)]

@@ -2,6 +2,7 @@
 
 pub mod check;
 pub mod derive;
+pub mod draw;
 pub mod eval;
 pub mod feasibility;
 pub mod reproduce;
