@@ -5,9 +5,9 @@
 //! paper's Figs. 2–3 in the output folder.
 
 use crate::backend::{Choice, open};
-use crate::plot::{Series, line_chart};
+use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::report::{Failure, output};
-use crate::scenario::{Scenario, constant};
+use crate::scenario::{Claim, Scenario, constant};
 use model_spec::load_file;
 use runtime::feasibility::{ContactSample, Feasibility, assess};
 use runtime::inverse_dynamics::{Trajectory, along_motion};
@@ -234,33 +234,32 @@ fn write_outputs(
         .keys()
         .filter_map(|name| coordinates.iter().position(|c| c == name))
         .collect();
+    // A point contact has no moment: its CSV has no M columns and its Fig. 3 no M/N panel.
+    let has_moment = samples.iter().any(|s| s.moment.is_some());
+    let moment = |sample: &ContactSample| sample.moment.unwrap_or(f64::NAN);
     let mut csv = String::from("t_s");
     for &i in &moving {
         let _ = write!(csv, ",{}_deg", coordinates[i]);
     }
-    csv.push_str(",N,F,M,F_over_N,M_over_N");
+    csv.push_str(if has_moment { ",N,F,M,F_over_N,M_over_N" } else { ",N,F,F_over_N" });
     for a in actuators {
         let _ = write!(csv, ",{a}_nm");
     }
     csv.push('\n');
     for (k, sample) in samples.iter().enumerate() {
-        let _ = write!(csv, "{}", trajectory.times[k]);
-        for &i in &moving {
-            let _ = write!(csv, ",{}", trajectory.q(k)[i].to_degrees());
+        let mut row = vec![trajectory.times[k]];
+        row.extend(moving.iter().map(|&i| trajectory.q(k)[i].to_degrees()));
+        row.extend([sample.normal, sample.tangential]);
+        if has_moment {
+            row.push(moment(sample));
         }
-        let moment = sample.moment.unwrap_or(f64::NAN);
-        let _ = write!(
-            csv,
-            ",{},{},{},{},{}",
-            sample.normal,
-            sample.tangential,
-            moment,
-            sample.tangential / sample.normal,
-            moment / sample.normal
-        );
-        for torque in trajectory.torques(k) {
-            let _ = write!(csv, ",{torque}");
+        row.push(sample.tangential / sample.normal);
+        if has_moment {
+            row.push(moment(sample) / sample.normal);
         }
+        row.extend(trajectory.torques(k));
+        let cells: Vec<String> = row.into_iter().map(csv_cell).collect();
+        csv.push_str(&cells.join(","));
         csv.push('\n');
     }
     // Plots thin the 1 ms samples to about 2,000 points; the CSV has them all.
@@ -276,14 +275,26 @@ fn write_outputs(
         })
         .collect();
     let normal = vec![Series { name: "N", points: points(&|k| samples[k].normal) }];
-    let mut ratios = vec![Series {
-        name: "F/N",
-        points: points(&|k| samples[k].tangential / samples[k].normal),
+    // F/N and M/N in a panel each, with the paper's claims: on one axis, paper A's F/N (about
+    // 0.005) would be flattened by its M/N (about 0.2 m).
+    let friction_claim = claim_line(scenario, "required_friction_coefficient", "f");
+    let length_claim = claim_line(scenario, "required_half_foot_length_m", "a");
+    let mut ratios = vec![Panel {
+        y_label: "F/N",
+        series: vec![Series {
+            name: "F/N",
+            points: points(&|k| samples[k].tangential / samples[k].normal),
+        }],
+        references: friction_claim.iter().map(reference_line).collect(),
     }];
-    if samples.iter().any(|s| s.moment.is_some()) {
-        ratios.push(Series {
-            name: "M/N (m)",
-            points: points(&|k| samples[k].moment.unwrap_or(f64::NAN) / samples[k].normal),
+    if has_moment {
+        ratios.push(Panel {
+            y_label: "M/N, m",
+            series: vec![Series {
+                name: "M/N",
+                points: points(&|k| moment(&samples[k]) / samples[k].normal),
+            }],
+            references: length_claim.iter().map(reference_line).collect(),
         });
     }
     let files = [
@@ -295,12 +306,7 @@ fn write_outputs(
         ),
         (
             "fig3_ratios.svg",
-            line_chart(
-                "Fig. 3: friction force and moment over the normal force",
-                "t, s",
-                "ratio (M/N in metres)",
-                &ratios,
-            ),
+            panels("Fig. 3: friction force and moment over the normal force", "t, s", &ratios),
         ),
     ];
     let mut written = Vec::new();
@@ -310,4 +316,27 @@ fn write_outputs(
         written.push(path);
     }
     Ok(written)
+}
+
+/// A number for the CSV, or an empty cell where it is not finite (a ratio at N = 0), so that
+/// no reader meets NaN or inf.
+fn csv_cell(value: f64) -> String {
+    if value.is_finite() { value.to_string() } else { String::new() }
+}
+
+/// The paper's claim on a quantity, if the scenario states one, as a reference line: its
+/// label (the claim's text, else the symbol and its number) and its value.
+fn claim_line(scenario: &Scenario, key: &str, symbol: &str) -> Option<(String, f64)> {
+    let Claim { value, at_least, text } = scenario.claims.get(key)?;
+    let (relation, number) = match (value, at_least) {
+        (Some(value), _) => ("=", *value),
+        (None, Some(bound)) => ("≥", *bound),
+        (None, None) => return None,
+    };
+    let words = text.clone().unwrap_or_else(|| format!("{symbol} {relation} {number}"));
+    Some((format!("paper: {words}"), number))
+}
+
+fn reference_line((label, value): &(String, f64)) -> Reference<'_> {
+    Reference { label, value: *value }
 }
