@@ -7,6 +7,7 @@
 mod assignments;
 mod backend;
 mod commands;
+mod paper_b;
 mod plot;
 mod report;
 mod scenario;
@@ -53,6 +54,61 @@ enum Command {
         /// Where to write the drawing (default out/draw/<model>.svg).
         #[arg(long, value_name = "FILE.svg")]
         out: Option<PathBuf>,
+    },
+    /// Paper B's single-support step of a biped: ρ, the stance foot's feasibility, and the
+    /// paper's Figs. 2–4 with a stick figure of the step (defaults: Table 1's first row).
+    Walk {
+        /// The model file (YAML) of a biped laid out as paper B's.
+        model: PathBuf,
+        /// The hip's height h, m.
+        #[arg(long, default_value_t = 0.865)]
+        h: f64,
+        /// The step length L, m.
+        #[arg(long = "L", default_value_t = 0.5)]
+        length: f64,
+        /// The step's duration T, s.
+        #[arg(long = "T", default_value_t = 0.7)]
+        period: f64,
+        /// The ankle spring's stiffness c, N·m/rad.
+        #[arg(long, default_value_t = -100.0, allow_negative_numbers = true)]
+        c: f64,
+        /// The ankle spring's neutral angle β₁⁰, rad.
+        #[arg(long, default_value_t = -0.177, allow_negative_numbers = true)]
+        beta0: f64,
+        /// The load on the torso, kg (the model file's by default).
+        #[arg(long)]
+        load: Option<f64>,
+        /// Where to write the figures and motion.csv (default out/walk/<model>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Which code evaluates the model: `auto`, `compiled` or `interpreted`.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: backend::Choice,
+    },
+    /// Paper B's Tables 1 and 2: every row's ankle-spring neutral angle tuned for the most
+    /// accurate step, next to the paper's, in parallel.
+    Tune {
+        /// The model file (YAML) of a biped laid out as paper B's.
+        model: PathBuf,
+        /// The rows to tune (default: the paper's tables, model-spec/scenarios/lavrovsky2014_tables.yaml).
+        #[arg(long)]
+        tables: Option<PathBuf>,
+        /// Also tune every row with each of the model file's variants that leave the load
+        /// alone (the other readings of what the paper leaves unstated).
+        #[arg(long)]
+        variants: bool,
+        /// Where to write the figures (default out/tune/<model>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Which code evaluates the model: `auto`, `compiled` or `interpreted`.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: backend::Choice,
     },
     /// Print the derived equations of a model, or the Rust generated from them.
     Derive {
@@ -170,6 +226,20 @@ fn main() -> ExitCode {
             },
         ),
         Command::Reproduce { out } => commands::reproduce::run(&out),
+        Command::Walk { model, h, length, period, c, beta0, load, out, json, backend } => {
+            let flags = commands::walk::Flags {
+                height: h,
+                length,
+                period,
+                stiffness: c,
+                neutral_angle: beta0,
+                load,
+            };
+            commands::walk::run(&model, &flags, out.as_deref(), json, backend)
+        }
+        Command::Tune { model, tables, variants, out, json, backend } => {
+            commands::tune::run(&model, tables.as_deref(), variants, out.as_deref(), json, backend)
+        }
         Command::Sweep { model, scenario, rates, deviations, out, json, backend } => {
             commands::sweep::run(
                 &model,

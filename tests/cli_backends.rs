@@ -69,7 +69,7 @@ fn a_copy_with_other_numbers_runs_compiled_with_its_own_values() {
 fn a_copy_with_a_new_structure_is_interpreted_and_says_how_to_compile_it() {
     let scratch = Scratch::new("copy-structure");
     let copy = scratch.0.join("my_biped.yaml");
-    let text = BIPED.replace("com: [torso_length/2, 0]", "com: [torso_length/3, 0]");
+    let text = BIPED.replace("com: [torso_com, 0]", "com: [torso_com/2, 0]");
     assert_ne!(text, BIPED, "the torso's centre of mass moved");
     std::fs::write(&copy, &text).expect("writes the copy");
     let copy = copy.display().to_string();

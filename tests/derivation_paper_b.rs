@@ -6,7 +6,7 @@ mod support;
 
 use codegen::mechanics::Derivation;
 use codegen::symbolic::{Expr, Rational};
-use support::papers::Symbols;
+use support::papers::{PaperB, Symbols};
 
 fn derivation() -> Derivation {
     support::papers::derivation("lavrovsky2014_biped.yaml")
@@ -35,35 +35,32 @@ impl Paper<'_> {
     fn sq(&self, e: Expr) -> Expr {
         e.pow(2).expect("a square")
     }
-    /// The torso's centre of mass: the torso body (uniform, mid-length) and the load.
+    fn lumped(&self) -> PaperB<'_> {
+        PaperB { s: self.symbols() }
+    }
     fn k_r(&self) -> Expr {
-        self.s("m_torso") * self.s("torso_length") * Expr::rational(1, 2).unwrap()
-            + self.s("m_load") * self.s("load_height")
+        self.lumped().k_r()
     }
     fn j(&self) -> Expr {
-        self.s("I_torso")
-            + self.s("m_torso") * self.sq(self.s("torso_length")) * Expr::rational(1, 4).unwrap()
-            + self.s("m_load") * self.sq(self.s("load_height"))
+        self.lumped().j()
     }
     fn total_mass(&self) -> Expr {
-        self.s("m_torso") + self.s("m_load") + self.n(2) * self.s("m_a") + self.n(2) * self.s("m_b")
+        self.lumped().total_mass()
     }
     fn j_a_star(&self) -> Expr {
-        self.s("I_a")
-            + self.s("m_a") * self.sq(self.s("a_star"))
-            + self.n(4) * self.s("m_b") * self.sq(self.s("a"))
+        self.lumped().j_a_star()
     }
     fn k_a(&self) -> Expr {
-        self.s("m_a") * self.s("a_star") + self.n(2) * self.s("m_b") * self.s("a")
+        self.lumped().k_a()
     }
     fn k_b(&self) -> Expr {
-        self.s("m_b") * self.s("b_star")
+        self.lumped().k_b()
     }
     fn j_ab(&self) -> Expr {
-        self.n(2) * self.s("m_b") * self.s("a") * self.s("b_star")
+        self.lumped().j_ab()
     }
     fn j_b(&self) -> Expr {
-        self.s("I_b") + self.s("m_b") * self.sq(self.s("b_star"))
+        self.lumped().j_b()
     }
 }
 

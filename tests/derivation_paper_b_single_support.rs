@@ -5,14 +5,14 @@
 //! (B̃'s upper rows and the gravity matrix Ã; shared/PAPERS.md: the appendix is partly garbled,
 //! so this is the loose check the issue asks for, not a term-by-term one).
 
-use codegen::mechanics::{Derivation, derive};
+mod support;
+
+use codegen::mechanics::Derivation;
 use codegen::symbolic::{Expr, LinearForm, Rational};
-use std::path::Path;
+use support::papers::{PaperB, Symbols};
 
 fn derivation() -> Derivation {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("model-spec/models/lavrovsky2014_biped.yaml");
-    derive(&model_spec::load_file(&path).expect("loads")).expect("derives")
+    support::papers::derivation("lavrovsky2014_biped.yaml")
 }
 
 struct Reduced {
@@ -89,18 +89,10 @@ fn mass_and_gravity_entries_match_appendix_2() {
     };
     let cos = |terms: &[(&str, i64)]| Expr::cos_of(&form(terms));
     let sin = |terms: &[(&str, i64)]| Expr::sin_of(&form(terms));
-    let sq = |x: Expr| x.pow(2).expect("square");
-    let half = Expr::rational(1, 2).unwrap();
-    // The paper's lumped parameters in the model's terms (as in derivation_paper_b.rs).
-    let k_r = e("m_torso") * e("torso_length") * &half + e("m_load") * e("load_height");
-    let j = e("I_torso")
-        + e("m_torso") * sq(e("torso_length")) * Expr::rational(1, 4).unwrap()
-        + e("m_load") * sq(e("load_height"));
-    let total =
-        e("m_torso") + e("m_load") + Expr::integer(2) * e("m_a") + Expr::integer(2) * e("m_b");
-    let j_a_star = e("I_a") + e("m_a") * sq(e("a_star")) + Expr::integer(4) * e("m_b") * sq(e("a"));
-    let k_a = e("m_a") * e("a_star") + Expr::integer(2) * e("m_b") * e("a");
-    let k_b = e("m_b") * e("b_star");
+    // The paper's lumped parameters in the model's terms.
+    let lumped = PaperB { s: Symbols { d: &d } };
+    let (k_r, j, total) = (lumped.k_r(), lumped.j(), lumped.total_mass());
+    let (j_a_star, k_a, k_b) = (lumped.j_a_star(), lumped.k_a(), lumped.k_b());
     let (a, b) = (e("a"), e("b"));
     let two = Expr::integer(2);
     let four = Expr::integer(4);
@@ -134,8 +126,8 @@ fn mass_and_gravity_entries_match_appendix_2() {
     );
     // B̃ row α2: J_a* on the diagonal.
     check("B[alpha2][alpha2]", mass(2, "alpha2"), j_a_star.clone());
-    // B̃ row β1, column α1: cos(α1 − β1)(4abM − 2aK_b − 2bK_a + J_ab), J_ab = 2·m_b·a·b*.
-    let j_ab = &two * e("m_b") * &a * e("b_star");
+    // B̃ row β1, column α1: cos(α1 − β1)(4abM − 2aK_b − 2bK_a + J_ab), J_ab = 2a·K_b.
+    let j_ab = lumped.j_ab();
     check(
         "B[beta1][alpha1]",
         mass(3, "alpha1"),

@@ -19,13 +19,17 @@
 #   m_a, a_star, I_a (thigh) and m_b, b_star, I_b (shin) below.
 # - Exoskeleton segments are uniform rods (Appendix 1: "their mass is distributed uniformly")
 #   as long as the human segments. The exoskeleton torso's length is not given: it is taken
-#   equal to the human torso's, 74.1 cm, so both torsos have their centre of mass at mid-length.
+#   equal to the human torso's, 74.1 cm (`exo_torso_length`), so both torsos have their centre
+#   of mass at mid-length; the variant `short_exo_torso` makes it 50 cm.
 # - The human torso is uniform (Appendix 1) over 74.1 cm above the hip.
 # - The load (50-100 kg) is a point mass on the exoskeleton torso 45 cm above the hip: its own
-#   moment of inertia about its centre is not given and is neglected (a compact load).
-# - The feet (1 kg each) are massless, as the paper's model assumes; the ankle height (9 cm)
-#   is neglected, as in eq. (7) where 2a + 2b = 91.6 cm is the hip height with straight legs.
+#   moment of inertia about its centre is not given and is neglected (a compact load); the
+#   variant `load_box` gives it the inertia of a uniform 30 x 40 cm box.
+# - The feet (1 kg each) are massless, as the paper's model assumes; the variant `feet_1kg`
+#   counts them as point masses at the ankles. The ankle height (9 cm) is neglected, as in
+#   eq. (7) where 2a + 2b = 91.6 cm is the hip height with straight legs.
 #   Total mass is therefore 47.6 + 2*(9 + 2.9) (human without feet) + 15 (exoskeleton) + load.
+# `exo tune` shows how far each variant moves the tuned beta0 and rho of Tables 1 and 2.
 name: lavrovsky2014_biped
 description: >-
   Lavrovsky & Pismennaya (2014): human with lower-limb exoskeleton and load, seven links,
@@ -48,10 +52,14 @@ parameters:
   # Exoskeleton (Appendix 1: 15 kg).
   m_thigh_exo: {value: 2.5, unit: kg, doc: "exoskeleton thigh mass, uniform rod (Appendix 1)"}
   m_shin_exo:  {value: 2.5, unit: kg, doc: "exoskeleton shin mass, uniform rod (Appendix 1)"}
-  m_torso_exo: {value: 5, unit: kg, doc: "exoskeleton torso mass, uniform rod as long as the human torso (assumed)"}
+  m_torso_exo: {value: 5, unit: kg, doc: "exoskeleton torso mass, a uniform rod (Appendix 1)"}
+  exo_torso_length: {value: 0.741, unit: m, doc: "exoskeleton torso length: not given; taken as the human torso's"}
   # Load (Appendix 1).
   m_load:      {value: 100, unit: kg, doc: load on the exoskeleton torso (100 kg in Table 1; 75 and 50 kg in Table 2)}
   load_height: {value: 0.45, unit: m, doc: height of the load above the hip (Appendix 1)}
+  load_inertia_factor: {value: 0, unit: "1", doc: "0: the load is compact (no inertia of its own); 1: a uniform 30 x 40 cm box"}
+  foot_mass: {value: 1, unit: kg, doc: mass of each foot (Appendix 1)}
+  feet: {value: 0, unit: "1", doc: "0: massless feet, as the paper's model; 1: the feet as point masses at the ankles"}
   # Ankle springs (eq. 14, 18): M_i1 = c*(beta_i - beta0); Table 1's first row by default.
   c:     {value: -100, unit: N*m/rad, doc: "ankle spring stiffness (negative, as the paper chooses)"}
   beta0: {value: -0.177, unit: rad, doc: "neutral angle of the ankle springs (Table 1, first row)"}
@@ -72,13 +80,18 @@ parameters:
     unit: kg*m^2
     doc: shin central inertia (parallel-axis theorem)
   m_torso: {derived: m_torso_human + m_torso_exo, unit: kg, doc: torso mass without the load}
-  I_torso: {derived: m_torso*torso_length^2/12, unit: kg*m^2, doc: "torso central inertia (both torsos uniform, same length)"}
+  torso_com: {derived: (m_torso_human*torso_length/2 + m_torso_exo*exo_torso_length/2)/m_torso, unit: m, doc: torso centre of mass above the hip (both torsos uniform)}
+  I_torso:
+    derived: m_torso_human*torso_length^2/12 + m_torso_human*(torso_length/2 - torso_com)^2 + m_torso_exo*exo_torso_length^2/12 + m_torso_exo*(exo_torso_length/2 - torso_com)^2
+    unit: kg*m^2
+    doc: torso central inertia (parallel-axis theorem)
+  I_load: {derived: load_inertia_factor*m_load*(0.3^2 + 0.4^2)/12, unit: kg*m^2, doc: the load's own central inertia}
 
   # The paper's lumped parameters of eqs. (1)-(5), with the load counted in the torso. The
   # bodies do not use them; they are here to compare the derived equations with the paper.
   m_t:  {derived: m_torso + m_load, unit: kg, doc: torso mass with the load (the paper's m_t)}
-  r:    {derived: (m_torso*torso_length/2 + m_load*load_height)/m_t, unit: m, doc: torso centre of mass above the hip}
-  J:    {derived: I_torso + m_torso*(torso_length/2)^2 + m_load*load_height^2, unit: kg*m^2, doc: torso inertia about the hip}
+  r:    {derived: (m_torso*torso_com + m_load*load_height)/m_t, unit: m, doc: torso centre of mass above the hip}
+  J:    {derived: I_torso + I_load + m_torso*torso_com^2 + m_load*load_height^2, unit: kg*m^2, doc: torso inertia about the hip}
   J_a:  {derived: I_a + m_a*a_star^2, unit: kg*m^2, doc: thigh inertia about the hip}
   J_b:  {derived: I_b + m_b*b_star^2, unit: kg*m^2, doc: shin inertia about the knee}
   M:    {derived: m_t + 2*m_a + 2*m_b, unit: kg, doc: total mass}
@@ -108,8 +121,8 @@ bodies:
     at: [x, y]
     angle: pi/2 - psi
     mass: m_torso
-    inertia: I_torso
-    com: [torso_length/2, 0]
+    inertia: I_torso + I_load
+    com: [torso_com, 0]
     points: {hip: [0, 0], load_point: [load_height, 0]}
   thigh1: {parent: torso, at: hip, angle: alpha1 - pi/2, mass: m_a, inertia: I_a, com: [a_star, 0], points: {knee: [2*a, 0]}}
   shin1:  {parent: thigh1, at: knee, angle: beta1 - pi/2, mass: m_b, inertia: I_b, com: [b_star, 0], points: {ankle: [2*b, 0]}}
@@ -117,7 +130,9 @@ bodies:
   shin2:  {parent: thigh2, at: knee, angle: beta2 - pi/2, mass: m_b, inertia: I_b, com: [b_star, 0], points: {ankle: [2*b, 0]}}
 
 point_masses:
-  load: {body: torso, at: load_point, mass: m_load, doc: the carried load (no inertia of its own)}
+  load: {body: torso, at: load_point, mass: m_load, doc: "the carried load (its own inertia, I_load, is the torso's)"}
+  foot1_mass: {body: shin1, at: ankle, mass: feet*foot_mass, doc: the front foot (massless unless `feet` is 1)}
+  foot2_mass: {body: shin2, at: ankle, mass: feet*foot_mass, doc: the rear foot (massless unless `feet` is 1)}
 
 # Torques act +M on the second body and -M on the first (counter-clockwise positive). The
 # paper's generalized forces (6), Q_psi = -sum M_i3, Q_alpha_i = -M_i2 - M_i3 + ...,
@@ -147,3 +162,7 @@ variants:
   load_100kg: {values: {m_load: 100}, doc: Table 1}
   load_75kg:  {values: {m_load: 75}, doc: Table 2}
   load_50kg:  {values: {m_load: 50}, doc: Table 2}
+  # Other readings of what the paper leaves unstated (see the header).
+  short_exo_torso: {values: {exo_torso_length: 0.5}, doc: a 50 cm exoskeleton torso}
+  load_box: {values: {load_inertia_factor: 1}, doc: the load a uniform 30 x 40 cm box}
+  feet_1kg: {values: {feet: 1}, doc: the 1 kg feet as point masses at the ankles}

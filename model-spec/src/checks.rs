@@ -412,9 +412,9 @@ pub struct PhysicalQuantity<'m> {
 }
 
 /// The one list of physical rules beyond the parameters' own: body masses and inertias
-/// zero or positive (a massless frame is allowed), point masses positive, contact
-/// half-lengths positive and friction coefficients zero or positive; in model order (bodies,
-/// point masses, contacts).
+/// zero or positive (a massless frame is allowed), point masses zero or positive (one can be
+/// switched off), contact half-lengths positive and friction coefficients zero or positive;
+/// in model order (bodies, point masses, contacts).
 pub fn physical_quantities(model: &Model) -> Vec<PhysicalQuantity<'_>> {
     let mut quantities = Vec::new();
     let mut push = |what: String, expr, bound, kind| {
@@ -439,7 +439,7 @@ pub fn physical_quantities(model: &Model) -> Vec<PhysicalQuantity<'_>> {
         push(
             format!("the mass of point mass `{}`", pm.name),
             &pm.mass,
-            Bound::Positive,
+            Bound::NonNegative,
             ErrorKind::NonPositive,
         );
     }

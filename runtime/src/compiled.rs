@@ -106,6 +106,19 @@ impl<E: Equations> Default for Compiled<E> {
     }
 }
 
+impl<E: Equations> Clone for Compiled<E> {
+    fn clone(&self) -> Self {
+        Compiled {
+            info: self.info.clone(),
+            given: self.given.clone(),
+            params: self.params,
+            values: self.values.clone(),
+            quantities: self.quantities.clone(),
+            equations: PhantomData,
+        }
+    }
+}
+
 impl<E: Equations> Compiled<E> {
     pub fn new() -> Self {
         Self::default()
@@ -124,6 +137,10 @@ impl<E: Equations> Model for Compiled<E> {
 
     fn backend(&self) -> Backend {
         Backend::Compiled
+    }
+
+    fn clone_box(&self) -> Box<dyn Model> {
+        Box::new(self.clone())
     }
 
     fn parameter_values(&self) -> &[f64] {

@@ -8,6 +8,7 @@
 //! slipping, no tipping).
 
 pub mod compiled;
+pub mod control;
 pub mod feasibility;
 pub mod integrate;
 pub mod inverse_dynamics;
@@ -17,6 +18,7 @@ pub mod model;
 pub mod motion;
 pub mod simulate;
 pub mod sweep;
+pub mod walking;
 
 /// Re-exported so that generated code names the same nalgebra types.
 pub use nalgebra;

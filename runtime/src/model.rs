@@ -408,6 +408,9 @@ pub trait Model: Send + Sync {
 
     fn backend(&self) -> Backend;
 
+    /// A copy with the same parameters (for work in parallel, one model per thread).
+    fn clone_box(&self) -> Box<dyn Model>;
+
     /// The value of every parameter, given and derived, in model order.
     fn parameter_values(&self) -> &[f64];
 

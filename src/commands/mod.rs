@@ -7,3 +7,5 @@ pub mod eval;
 pub mod feasibility;
 pub mod reproduce;
 pub mod sweep;
+pub mod tune;
+pub mod walk;

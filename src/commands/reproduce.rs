@@ -1,10 +1,13 @@
 //! `exo reproduce [--out DIR]`: the main job. Runs every paper reproduction the project has
-//! (so far paper A's feasibility, Figs. 2–3) and writes `DIR/report.md` with the tables next
-//! to the papers' numbers and the figures, each run's files in a folder of its own. The
-//! papers' model files and scenarios are part of the program, so it runs from any folder.
+//! (paper A's feasibility study, Figs. 2–3; paper B's single-support step, Figs. 2–4, and its
+//! Tables 1 and 2 tuned, with the other readings of the paper as variants) and writes
+//! `DIR/report.md` with the tables next to the papers' numbers and the figures, each run's
+//! files in a folder of its own. The papers' model files, scenarios and tables are part of
+//! the program, so it runs from any folder.
 
 use crate::backend::Choice;
-use crate::commands::feasibility;
+use crate::commands::{feasibility, tune, walk};
+use crate::paper_b::Tables;
 use crate::report::{Failure, output};
 use std::fmt::Write;
 use std::path::Path;
@@ -13,6 +16,12 @@ use std::path::Path;
 const PAPER_A_MODEL: (&str, &str) = (
     "model-spec/models/garcia2023_exoskeleton.yaml",
     include_str!("../../model-spec/models/garcia2023_exoskeleton.yaml"),
+);
+
+/// Paper B's model file, likewise.
+const PAPER_B_MODEL: (&str, &str) = (
+    "model-spec/models/lavrovsky2014_biped.yaml",
+    include_str!("../../model-spec/models/lavrovsky2014_biped.yaml"),
 );
 
 pub fn run(out: &Path) -> Result<(), Failure> {
@@ -45,15 +54,65 @@ pub fn run(out: &Path) -> Result<(), Failure> {
     ] {
         let _ = writeln!(report, "![{title}](paper_a/{file})\n");
     }
-    let _ = writeln!(
-        report,
-        "## Paper B — Lavrovsky & Pismennaya (2014)\n\nNot reproduced yet: its walking controller and the accuracy ρ of Tables 1–2 are planned."
-    );
+    let paper_b = paper_b(out)?;
+    report.push_str(&paper_b);
     let path = out.join("report.md");
     std::fs::write(&path, &report)
         .map_err(|e| usage(format!("cannot write {}: {e}", path.display())))?;
-    output(&format!("{}\nwrote {}\n", paper_a.text, path.display()));
+    output(&format!("{}\n{paper_b}\nwrote {}\n", paper_a.text, path.display()));
     Ok(())
+}
+
+/// Paper B's section: one step of Table 1's first row with the paper's figures, then both
+/// tables tuned, with the variants.
+fn paper_b(out: &Path) -> Result<String, Failure> {
+    let model = model_spec::load_str(PAPER_B_MODEL.1, PAPER_B_MODEL.0)
+        .map_err(|error| Failure::Model { error, json: false })?;
+    let tables = Tables::paper().map_err(|message| Failure::Usage { message, json: false })?;
+    let first = tables.rows.first().copied().ok_or(Failure::Usage {
+        message: "the tables have no rows".into(),
+        json: false,
+    })?;
+    let flags = walk::Flags {
+        height: first.h_cm / 100.0,
+        length: first.L_cm / 100.0,
+        period: first.T_s,
+        stiffness: tables.stiffness_nm,
+        neutral_angle: first.beta0_rad,
+        load: Some(first.load_kg),
+    };
+    let (walk_folder, tune_folder) = (out.join("paper_b/walk"), out.join("paper_b/tune"));
+    let step = walk::analyse(&model, &flags, &walk_folder, false, Choice::Auto)?;
+    let tuning = tune::analyse(&model, &tables, true, &tune_folder, false, Choice::Auto)?;
+    let relative = |text: &str| {
+        text.replace(&format!("{}/", walk_folder.display()), "paper_b/walk/")
+            .replace(&format!("{}/", tune_folder.display()), "paper_b/tune/")
+    };
+    let mut section = String::from(
+        "\n## Paper B — Lavrovsky & Pismennaya (2014): walking with four motors and a passive ankle spring\n\n",
+    );
+    let _ = writeln!(
+        section,
+        "Single support: the thighs, the rear shin and the torso track the comfortable gait (10)–(12) by the error dynamics (9); the front shin moves under its ankle spring M11 = c(β1 − β1⁰); ρ (16) measures how well the step closes. One step at Table 1's first row and the paper's β1⁰:\n"
+    );
+    section.push_str(&relative(&step.text));
+    for (title, file) in [
+        ("Fig. 2: the ankle torque against β1", "fig2_ankle_torque.svg"),
+        ("Fig. 3: the torso angle", "fig3_torso.svg"),
+        ("Fig. 4: the swing foot's path", "fig4_swing_foot.svg"),
+        ("The step", "stick_figure.svg"),
+    ] {
+        let _ = writeln!(section, "\n![{title}](paper_b/walk/{file})");
+    }
+    let _ = writeln!(section, "\n### Tables 1 and 2\n");
+    section.push_str(&relative(&tuning.text));
+    for (title, file) in [
+        ("Tuned β1⁰ per row", "beta0_per_row.svg"),
+        ("ρ against β1⁰ about row 1's optimum", "rho_band_row1.svg"),
+    ] {
+        let _ = writeln!(section, "\n![{title}](paper_b/tune/{file})");
+    }
+    Ok(section)
 }
 
 /// Paper A's numbers next to the paper's, and why the half foot length differs: the ratio

@@ -204,6 +204,10 @@ impl Model for Interpreted {
         Backend::Interpreted
     }
 
+    fn clone_box(&self) -> Box<dyn Model> {
+        Box::new(self.clone())
+    }
+
     fn parameter_values(&self) -> &[f64] {
         &self.params[..self.code.parameters]
     }

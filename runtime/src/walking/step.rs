@@ -1,0 +1,399 @@
+//! One single-support step of a biped under paper B's controller, on any model laid out as
+//! paper B's (hip x, y; torso ψ; thigh and shin angles α, β from the downward vertical; the
+//! front foot held; a spring in the front ankle): the thigh angles, the rear shin and the
+//! torso track the comfortable gait ([`super::gait`]) by the error dynamics (9), the front
+//! shin angle β₁ moves freely under its ankle spring M₁₁ = c·(β₁ − β₁⁰), and ρ (16) says how
+//! far the step ends from where a periodic gait needs it:
+//! ρ = √((x(T) − L/2)² + (y(T) − h)² + (x₂ₚ(T) − L)² + y₂ₚ(T)²).
+//!
+//! The model is found by the names of its coordinates, points, phase, contact and spring
+//! parameters ([`BipedNames`], paper B's model file by default), looked up once; the leg
+//! lengths and the torso's mass moments are read off the model itself (point positions, the
+//! mass matrix), so a user's biped works with its own numbers.
+
+use thiserror::Error;
+
+use super::gait::{Gait, Path, Torso, TorsoLaw};
+use super::leg::{Angle, Leg, LegError};
+use crate::control::{ControlError, Sample, Tracking, TrackingController, simulate};
+use crate::integrate::Tolerances;
+use crate::model::{ContactReactions, Model, ModelError, ParameterId, PhaseId, owned};
+
+/// The names a biped's model uses for what the step needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BipedNames {
+    /// Hip x, hip y, torso ψ, front thigh α₁, rear thigh α₂, front shin β₁, rear shin β₂.
+    pub coordinates: [String; 7],
+    /// The hip, the front knee and ankle, the rear knee and ankle, the torso's centre of mass.
+    pub points: [String; 6],
+    pub single_support: String,
+    /// The front foot's contact.
+    pub stance_contact: String,
+    /// The ankle spring's stiffness c and neutral angle β₁⁰.
+    pub stiffness: String,
+    pub neutral_angle: String,
+}
+
+impl Default for BipedNames {
+    /// Paper B's model file (`lavrovsky2014_biped.yaml`).
+    fn default() -> Self {
+        BipedNames {
+            coordinates: ["x", "y", "psi", "alpha1", "alpha2", "beta1", "beta2"].map(String::from),
+            points: [
+                "torso.hip",
+                "thigh1.knee",
+                "shin1.ankle",
+                "thigh2.knee",
+                "shin2.ankle",
+                "torso.com",
+            ]
+            .map(String::from),
+            single_support: "single_support".into(),
+            stance_contact: "foot1".into(),
+            stiffness: "c".into(),
+            neutral_angle: "beta0".into(),
+        }
+    }
+}
+
+/// Where the biped's parts are in a model (handles and indices, found once).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Biped {
+    pub x: usize,
+    pub y: usize,
+    pub psi: usize,
+    /// Front, rear.
+    pub alpha: [usize; 2],
+    pub beta: [usize; 2],
+    /// The places among the model's points of the hip, the knees and ankles (front, rear)
+    /// and the torso's centre of mass.
+    pub hip: usize,
+    pub knees: [usize; 2],
+    pub ankles: [usize; 2],
+    pub torso_com: usize,
+    pub single_support: PhaseId,
+    pub stance_reactions: ContactReactions,
+    pub stiffness: ParameterId,
+    pub neutral_angle: ParameterId,
+    /// Front, rear: the thigh and shin lengths, measured on the model's points.
+    pub legs: [Leg; 2],
+}
+
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum WalkError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Control(#[from] ControlError),
+    #[error("the {leg} leg's desired pose is out of reach at t = {t:.4} s: {error}")]
+    Reach { leg: &'static str, t: f64, error: LegError },
+    #[error(
+        "the model has no point `{0}` (a biped needs the hip, both knees and ankles, and the torso's centre of mass)"
+    )]
+    NoPoint(String),
+    #[error("{0}")]
+    Geometry(String),
+}
+
+impl Biped {
+    /// Looks up `names` in `model`.
+    pub fn new(model: &dyn Model, names: &BipedNames) -> Result<Biped, WalkError> {
+        let info = model.info();
+        let coordinate = |name: &str| {
+            info.coordinates.iter().position(|c| c.name == name).ok_or_else(|| {
+                ModelError::Unknown {
+                    model: info.name.clone(),
+                    what: "coordinate",
+                    name: name.to_string(),
+                    known: info.coordinate_names().join(", "),
+                }
+            })
+        };
+        let [x, y, psi, alpha1, alpha2, beta1, beta2] =
+            [0, 1, 2, 3, 4, 5, 6].map(|k| coordinate(&names.coordinates[k]));
+        let point = |name: &str| {
+            info.points
+                .iter()
+                .position(|p| p == name)
+                .ok_or_else(|| WalkError::NoPoint(name.into()))
+        };
+        let points = [0, 1, 2, 3, 4, 5].map(|k| point(&names.points[k]));
+        let [hip, front_knee, front_ankle, rear_knee, rear_ankle, torso_com] = points;
+        let (hip, front_knee, front_ankle, rear_knee, rear_ankle, torso_com) =
+            (hip?, front_knee?, front_ankle?, rear_knee?, rear_ankle?, torso_com?);
+        let single_support = info.phase(&names.single_support)?;
+        let contact = info.contact(&names.stance_contact)?;
+        let stance_reactions = info
+            .phase_contact(single_support, contact)
+            .ok_or_else(|| {
+                WalkError::Geometry(format!(
+                    "contact `{}` is not active in phase `{}`",
+                    names.stance_contact, names.single_support
+                ))
+            })?
+            .reactions;
+        // The legs' lengths, from the model's own points at any pose (they are rigid).
+        let positions = owned::point_positions(model, &vec![0.3; info.coordinates.len()])?;
+        let distance = |a: usize, b: usize| {
+            let ([ax, ay], [bx, by]) = (positions[a], positions[b]);
+            (bx - ax).hypot(by - ay)
+        };
+        let legs = [
+            Leg { thigh: distance(hip, front_knee), shin: distance(front_knee, front_ankle) },
+            Leg { thigh: distance(hip, rear_knee), shin: distance(rear_knee, rear_ankle) },
+        ];
+        Ok(Biped {
+            x: x?,
+            y: y?,
+            psi: psi?,
+            alpha: [alpha1?, alpha2?],
+            beta: [beta1?, beta2?],
+            hip,
+            knees: [front_knee, rear_knee],
+            ankles: [front_ankle, rear_ankle],
+            torso_com,
+            single_support,
+            stance_reactions,
+            stiffness: info.parameter(&names.stiffness)?,
+            neutral_angle: info.parameter(&names.neutral_angle)?,
+            legs,
+        })
+    }
+
+    /// M, K_r, J and g, read off the model's mass matrix and gravity bias at the torso
+    /// upright (ψ = 0): M_xx = M, M_xψ = K_r·cos ψ, M_ψψ = J, and ∂V/∂y = M·g.
+    pub fn torso(&self, model: &dyn Model) -> Result<Torso, WalkError> {
+        let n = model.info().coordinates.len();
+        let mut q = vec![0.2; n];
+        q[self.psi] = 0.0;
+        let mass = owned::mass_matrix(model, &q)?;
+        let gravity = owned::gravity_bias(model, &q)?;
+        let total_mass = mass[(self.x, self.x)];
+        Ok(Torso {
+            total_mass,
+            moment: mass[(self.x, self.psi)],
+            inertia: mass[(self.psi, self.psi)],
+            gravity: gravity[self.y] / total_mass,
+        })
+    }
+}
+
+/// What one step is run with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSettings {
+    pub gait: Gait,
+    /// The ankle spring: stiffness c (N·m/rad) and neutral angle β₁⁰ (rad).
+    pub stiffness: f64,
+    pub neutral_angle: f64,
+    /// The roots of the error dynamics of the legs (λ) and of the torso (γ), 1/s.
+    pub leg_roots: [f64; 2],
+    pub torso_roots: [f64; 2],
+    pub tolerances: Tolerances,
+}
+
+impl StepSettings {
+    /// Paper B's roots, λ₁ = γ₁ = −7 1/s and λ₂ = γ₂ = −5 1/s (Appendix 1), and integration
+    /// tolerances of 1e-8 relative, 1e-10 absolute: ρ then agrees with a 1e-12 integration to
+    /// 3e-11 m, six orders of magnitude below the paper's smallest ρ.
+    pub fn paper(gait: Gait, stiffness: f64, neutral_angle: f64) -> StepSettings {
+        StepSettings {
+            gait,
+            stiffness,
+            neutral_angle,
+            leg_roots: [-7.0, -5.0],
+            torso_roots: [-7.0, -5.0],
+            tolerances: Tolerances {
+                relative: 1e-8,
+                absolute: 1e-10,
+                first_step: 1e-4,
+                minimum_step: 1e-12,
+                maximum_step: 0.02,
+            },
+        }
+    }
+}
+
+/// A step's end, and the accuracy ρ of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepEnd {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    /// ρ in metres.
+    pub rho: f64,
+    /// The swing foot at T.
+    pub swing_foot: [f64; 2],
+}
+
+/// The desired motion of the step: every coordinate's q*, q̇*, q̈* (β₁* too, for the start
+/// and for a controller that tracks it).
+pub struct Desired<'b> {
+    biped: &'b Biped,
+    gait: Gait,
+    torso: TorsoLaw,
+}
+
+impl<'b> Desired<'b> {
+    pub fn new(biped: &'b Biped, gait: Gait, torso: Torso) -> Desired<'b> {
+        Desired { biped, gait, torso: gait.torso_law(&torso) }
+    }
+
+    /// (x, y, ψ, α₁, α₂, β₁, β₂)* at t, as angles with rates and accelerations, in the
+    /// model's coordinate order (other coordinates zero).
+    pub fn at(&self, t: f64, n: usize) -> Result<Vec<Angle>, WalkError> {
+        let mut values = vec![Angle::default(); n];
+        self.at_into(t, &mut values)?;
+        Ok(values)
+    }
+
+    /// [`Desired::at`] into `values` (one per coordinate).
+    pub fn at_into(&self, t: f64, values: &mut [Angle]) -> Result<(), WalkError> {
+        let b = self.biped;
+        let hip: Path = self.gait.hip(t);
+        let legs = [("front", self.gait.stance_foot()), ("rear", self.gait.swing_foot(t))];
+        for axis in 0..2 {
+            values[[b.x, b.y][axis]] = Angle {
+                value: hip.position[axis],
+                rate: hip.rate[axis],
+                acceleration: hip.acceleration[axis],
+            };
+        }
+        values[b.psi] = self.torso.at(t);
+        for (k, (leg, foot)) in legs.iter().enumerate() {
+            let (alpha, beta) = b.legs[k]
+                .solve(&hip.to(foot))
+                .map_err(|error| WalkError::Reach { leg, t, error })?;
+            values[b.alpha[k]] = alpha;
+            values[b.beta[k]] = beta;
+        }
+        Ok(())
+    }
+}
+
+/// The tracked coordinates of paper B's controller: α₁, α₂, β₂ with the legs' roots, ψ with
+/// the torso's; and β₁ too when `track_front_shin` (a fully actuated model).
+pub fn tracked(biped: &Biped, settings: &StepSettings, track_front_shin: bool) -> Vec<Tracking> {
+    let leg = |coordinate| Tracking { coordinate, roots: settings.leg_roots };
+    let mut tracked = vec![leg(biped.alpha[0]), leg(biped.alpha[1]), leg(biped.beta[1])];
+    tracked.push(Tracking { coordinate: biped.psi, roots: settings.torso_roots });
+    if track_front_shin {
+        tracked.push(leg(biped.beta[0]));
+    }
+    tracked
+}
+
+/// One step from the desired state at t = 0 to T, with the spring set to the settings'
+/// values; `observe` sees every accepted integration step with its loads.
+pub fn single_support_step(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &StepSettings,
+    track_front_shin: bool,
+    observe: Option<&mut dyn FnMut(Sample<'_>)>,
+) -> Result<StepEnd, WalkError> {
+    model.set_parameters(&[
+        (biped.stiffness, settings.stiffness),
+        (biped.neutral_angle, settings.neutral_angle),
+    ])?;
+    let model: &dyn Model = model;
+    let n = model.info().coordinates.len();
+    let torso = biped.torso(model)?;
+    let desired = Desired::new(biped, settings.gait, torso);
+    let start = desired.at(0.0, n)?;
+    let q0: Vec<f64> = start.iter().map(|a| a.value).collect();
+    let qd0: Vec<f64> = start.iter().map(|a| a.rate).collect();
+    let tracked = tracked(biped, settings, track_front_shin);
+    let coordinates: Vec<usize> = tracked.iter().map(|t| t.coordinate).collect();
+    let mut controller = TrackingController::new(model, biped.single_support, tracked)?;
+    let mut leg_failure: Option<WalkError> = None;
+    let mut values = vec![Angle::default(); n];
+    let mut targets = |t: f64, out: &mut [[f64; 3]]| -> Result<(), String> {
+        desired.at_into(t, &mut values).map_err(|error| {
+            let message = error.to_string();
+            leg_failure = Some(error);
+            message
+        })?;
+        for (slot, &k) in out.iter_mut().zip(&coordinates) {
+            *slot = [values[k].value, values[k].rate, values[k].acceleration];
+        }
+        Ok(())
+    };
+    let period = settings.gait.period;
+    let result = simulate(
+        &mut controller,
+        &mut targets,
+        [0.0, period],
+        [&q0, &qd0],
+        settings.tolerances,
+        observe,
+    );
+    let (q, qd) = match result {
+        Ok(end) => end,
+        Err(error) => return Err(leg_failure.unwrap_or(WalkError::Control(error))),
+    };
+    let points = owned::point_positions(model, &q)?;
+    let swing_foot = points[biped.ankles[1]];
+    let gait = settings.gait;
+    let rho = ((q[biped.x] - gait.length / 2.0).powi(2)
+        + (q[biped.y] - gait.height).powi(2)
+        + (swing_foot[0] - gait.length).powi(2)
+        + swing_foot[1].powi(2))
+    .sqrt();
+    Ok(StepEnd { q, qd, rho, swing_foot })
+}
+
+/// The ankle torque the desired motion needs at t, had the front ankle a motor instead of its
+/// spring (paper B's Fig. 2, the nominal M₁₁ against β₁, which motivates a spring of negative
+/// stiffness): with every acceleration the desired one, the phase's system is solved in the
+/// least-squares sense for the torques, the reactions and that ankle torque, whose column is
+/// the spring's generalized force per unit torque. Returns (β₁*, M₁₁) at each of `times`;
+/// the model's spring parameters are left as they were.
+pub fn required_ankle_torques(
+    model: &mut dyn Model,
+    biped: &Biped,
+    gait: Gait,
+    times: &[f64],
+) -> Result<Vec<(f64, f64)>, WalkError> {
+    use nalgebra::DMatrix;
+    let saved = [biped.stiffness, biped.neutral_angle].map(|id| (id, model.parameter(id)));
+    let n = model.info().coordinates.len();
+    let torso = biped.torso(model)?;
+    let desired = Desired::new(biped, gait, torso);
+    let mut values = vec![Angle::default(); n];
+    let mut out = Vec::with_capacity(times.len());
+    let result = (|| {
+        for &t in times {
+            desired.at_into(t, &mut values)?;
+            let q: Vec<f64> = values.iter().map(|a| a.value).collect();
+            let qd: Vec<f64> = values.iter().map(|a| a.rate).collect();
+            let beta = q[biped.beta[0]];
+            // The spring's generalized force per unit torque: c = 1 with β₁⁰ one radian
+            // below β₁ gives a torque of exactly 1.
+            model.set_parameters(&[(biped.stiffness, 1.0), (biped.neutral_angle, beta - 1.0)])?;
+            let mut direction = vec![0.0; n];
+            model.spring_forces(biped.single_support, &q, &qd, &mut direction)?;
+            model.set_parameters(&[(biped.stiffness, 0.0)])?;
+            let (a, b) = owned::mixed_system(model, biped.single_support, &q, &qd)?;
+            let known: Vec<f64> = values.iter().map(|v| v.acceleration).collect();
+            let rhs = &b - a.columns(0, n) * nalgebra::DVector::from_row_slice(&known);
+            let others = a.ncols() - n;
+            // M·q̈ − B·u − Jᵀλ = −h + g·τ: the ankle torque's column is −g.
+            let unknowns = DMatrix::from_fn(a.nrows(), others + 1, |row, column| {
+                if column < others {
+                    a[(row, n + column)]
+                } else if row < n {
+                    -direction[row]
+                } else {
+                    0.0
+                }
+            });
+            let solution = unknowns
+                .svd(true, true)
+                .solve(&rhs, 1e-12)
+                .map_err(|reason| WalkError::Geometry(format!("at t = {t} s: {reason}")))?;
+            out.push((beta, solution[others]));
+        }
+        Ok(())
+    })();
+    model.set_parameters(&saved)?;
+    result.map(|()| out)
+}

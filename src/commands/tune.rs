@@ -1,0 +1,500 @@
+//! `exo tune MODEL.yaml [--tables FILE] [--variants] [--out DIR] [--json] [--backend …]`:
+//! paper B's Tables 1 and 2 on the model, in parallel with a progress bar. For every row the
+//! ankle spring's neutral angle β₁⁰ is tuned to minimise ρ (16) (a scan, then Brent's method),
+//! and the row is printed next to the paper's: β₁⁰ and ρ as tuned, ρ at the tuned angle
+//! rounded to three decimals (as the paper prints it) and at the paper's angle, and the stance
+//! foot's smallest vertical reaction and the friction it needs. Then the band of β₁⁰ about the
+//! first row's optimum where ρ stays under the paper's barrier, the range of ρ with no spring
+//! (c = 0), and, with `--variants`, how far each of the model file's other readings of the paper
+//! (its variants that leave the load alone) moves the tuned β₁⁰ and ρ.
+
+use crate::backend::{Choice, open};
+use crate::paper_b::{Row, RowResult, Tables, run_row};
+use crate::plot::{Panel, Reference, Series, line_chart, panels};
+use crate::report::{Failure, output};
+use indicatif::{ProgressBar, ProgressStyle};
+use model_spec::load_file;
+use rayon::prelude::*;
+use runtime::model::{Model, ParameterId};
+use runtime::walking::step::{Biped, BipedNames, StepSettings, WalkError, single_support_step};
+use runtime::walking::tuning::band;
+use serde_json::{Value, json};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+pub fn run(
+    path: &Path,
+    tables_file: Option<&Path>,
+    variants: bool,
+    out: Option<&Path>,
+    json: bool,
+    backend: Choice,
+) -> Result<(), Failure> {
+    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
+    let usage = |message: String| Failure::Usage { message, json };
+    let tables = match tables_file {
+        Some(file) => {
+            let text = std::fs::read_to_string(file)
+                .map_err(|e| usage(format!("--tables: cannot read {}: {e}", file.display())))?;
+            Tables::parse(&text, &file.display().to_string()).map_err(usage)?
+        }
+        None => Tables::paper().map_err(usage)?,
+    };
+    let folder = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("out").join("tune").join(&model.name));
+    let tuning = analyse(&model, &tables, variants, &folder, json, backend)?;
+    if json {
+        output(&format!("{}\n", serde_json::to_string_pretty(&tuning.json).unwrap_or_default()));
+    } else {
+        output(&tuning.text);
+    }
+    Ok(())
+}
+
+/// What a tuning run found, as a Markdown report and as JSON.
+pub struct Tuning {
+    pub text: String,
+    pub json: Value,
+}
+
+/// A variant of the model file that leaves the load alone, by name, with its values.
+struct Variant {
+    name: String,
+    values: Vec<(ParameterId, f64)>,
+}
+
+pub fn analyse(
+    file: &model_spec::Model,
+    tables: &Tables,
+    with_variants: bool,
+    folder: &Path,
+    json: bool,
+    backend: Choice,
+) -> Result<Tuning, Failure> {
+    let usage = |message: String| Failure::Usage { message, json };
+    let walk = |error: WalkError| usage(error.to_string());
+    let model = open(file, backend).map_err(|e| Failure::opening(e, json))?;
+    let biped = Biped::new(model.as_ref(), &BipedNames::default()).map_err(walk)?;
+    let load = model
+        .info()
+        .parameter(&tables.load_parameter)
+        .map_err(|e| usage(format!("the tables' load: {e}")))?;
+    let rows = tune_rows(model.as_ref(), &biped, tables, load, &[], "rows").map_err(walk)?;
+    // The band about the first row's optimum where ρ stays under the barrier.
+    let first = rows.first().ok_or_else(|| usage("the tables have no rows".into()))?;
+    let mut first_model = model.clone_box();
+    first_model.set_parameter(load, first.row.load_kg).map_err(|e| usage(e.to_string()))?;
+    let settings = StepSettings::paper(
+        first.row.gait(tables.swing_height_cm),
+        tables.stiffness_nm,
+        first.tuned.neutral_angle,
+    );
+    let barrier = tables.barrier_cm / 100.0;
+    let ends =
+        band(first_model.as_mut(), &biped, &settings, &first.tuned, barrier).map_err(walk)?;
+    let curve = rho_curve(first_model.as_mut(), &biped, &settings, first).map_err(walk)?;
+    // ρ with no spring (c = 0, so β₁⁰ does not matter).
+    let no_spring: Vec<f64> = tables
+        .rows
+        .par_iter()
+        .map(|row| {
+            let mut model = model.clone_box();
+            model.set_parameter(load, row.load_kg)?;
+            let settings = StepSettings::paper(row.gait(tables.swing_height_cm), 0.0, 0.0);
+            Ok(single_support_step(model.as_mut(), &biped, &settings, false, None)?.rho)
+        })
+        .collect::<Result<_, WalkError>>()
+        .map_err(walk)?;
+    let mut variant_rows = Vec::new();
+    if with_variants {
+        for variant in variants(file, load) {
+            let results =
+                tune_rows(model.as_ref(), &biped, tables, load, &variant.values, &variant.name)
+                    .map_err(walk)?;
+            variant_rows.push((variant.name, results));
+        }
+    }
+    let files = write_figures(folder, &rows, &curve, barrier).map_err(usage)?;
+    let report =
+        Report { tables, rows: &rows, band: ends, no_spring: &no_spring, variants: &variant_rows };
+    let mut text = report.text();
+    let _ = writeln!(text, "\nwrote {}", files.join(", "));
+    let mut json_value = report.json();
+    if let Value::Object(map) = &mut json_value {
+        map.insert("backend".into(), json!(model.backend().name()));
+        map.insert("files".into(), json!(files));
+    }
+    Ok(Tuning { text, json: json_value })
+}
+
+/// Every row tuned, in parallel (one model copy per row), with `values` set first.
+fn tune_rows(
+    model: &dyn Model,
+    biped: &Biped,
+    tables: &Tables,
+    load: ParameterId,
+    values: &[(ParameterId, f64)],
+    what: &str,
+) -> Result<Vec<RowResult>, WalkError> {
+    let bar = ProgressBar::new(tables.rows.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {what} tuned, {{eta}} left"
+        ))
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let results = tables
+        .rows
+        .par_iter()
+        .map(|row| {
+            let mut copy = model.clone_box();
+            copy.set_parameters(values)?;
+            let result = run_row(copy.as_mut(), biped, tables, load, row);
+            bar.inc(1);
+            result
+        })
+        .collect();
+    bar.finish_and_clear();
+    results
+}
+
+/// The model file's variants that do not set the load (the other readings of the paper).
+fn variants(file: &model_spec::Model, load: ParameterId) -> Vec<Variant> {
+    file.variants
+        .iter()
+        .filter(|v| v.values.iter().all(|(id, _)| id.0 != load.index()))
+        .map(|v| Variant {
+            name: v.name.clone(),
+            values: v.values.iter().map(|(id, value)| (ParameterId::new(id.0), *value)).collect(),
+        })
+        .collect()
+}
+
+/// ρ(β₁⁰) about the first row's optimum: (β₁⁰, ρ in cm) at 81 points over ±0.04 rad.
+fn rho_curve(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &StepSettings,
+    first: &RowResult,
+) -> Result<Vec<(f64, f64)>, WalkError> {
+    let centre = first.tuned.neutral_angle;
+    (0..81)
+        .map(|k| {
+            let angle = centre - 0.04 + 0.001 * k as f64;
+            let settings = StepSettings { neutral_angle: angle, ..*settings };
+            Ok((angle, 100.0 * single_support_step(model, biped, &settings, false, None)?.rho))
+        })
+        .collect()
+}
+
+fn write_figures(
+    folder: &Path,
+    rows: &[RowResult],
+    curve: &[(f64, f64)],
+    barrier: f64,
+) -> Result<Vec<String>, String> {
+    std::fs::create_dir_all(folder)
+        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+    let index = |r: &RowResult| f64::from(r.row.row) + if r.row.table == 2 { 25.0 } else { 0.0 };
+    let angles = [
+        Series {
+            name: "paper",
+            points: rows.iter().map(|r| (index(r), r.row.beta0_rad)).collect(),
+        },
+        Series {
+            name: "this project",
+            points: rows.iter().map(|r| (index(r), r.tuned.neutral_angle)).collect(),
+        },
+    ];
+    let barrier_label = format!("the paper's barrier, {} cm", barrier * 100.0);
+    let rho_panel = Panel {
+        y_label: "rho, cm",
+        series: vec![Series { name: "rho", points: curve.to_vec() }],
+        references: vec![Reference { label: &barrier_label, value: barrier * 100.0 }],
+    };
+    let figures = [
+        (
+            "beta0_per_row.svg",
+            line_chart(
+                "Tuned neutral angle per row (Table 1 rows 1-25, Table 2 rows 26-31)",
+                "row",
+                "beta0, rad",
+                &angles,
+            ),
+        ),
+        (
+            "rho_band_row1.svg",
+            panels("rho against beta0 about Table 1 row 1's optimum", "beta0, rad", &[rho_panel]),
+        ),
+    ];
+    let mut written = Vec::new();
+    for (name, text) in figures {
+        let path = folder.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(path.display().to_string());
+    }
+    Ok(written)
+}
+
+/// The results, for the text and JSON reports.
+struct Report<'a> {
+    tables: &'a Tables,
+    rows: &'a [RowResult],
+    band: [f64; 2],
+    no_spring: &'a [f64],
+    variants: &'a [(String, Vec<RowResult>)],
+}
+
+impl Report<'_> {
+    fn no_spring_range(&self) -> [f64; 2] {
+        let lowest = self.no_spring.iter().copied().fold(f64::INFINITY, f64::min);
+        let highest = self.no_spring.iter().copied().fold(0.0, f64::max);
+        [lowest * 100.0, highest * 100.0]
+    }
+
+    fn json(&self) -> Value {
+        let rows: Vec<Value> = self
+            .rows
+            .iter()
+            .map(|r| {
+                json!({
+                    "table": r.row.table,
+                    "row": r.row.row,
+                    "h_cm": r.row.h_cm,
+                    "L_cm": r.row.L_cm,
+                    "T_s": r.row.T_s,
+                    "c_nm": self.tables.stiffness_nm,
+                    "load_kg": r.row.load_kg,
+                    "paper_beta0_rad": r.row.beta0_rad,
+                    "paper_rho_cm": r.row.rho_cm,
+                    "beta0_rad": r.tuned.neutral_angle,
+                    "rho_cm": r.tuned.rho * 100.0,
+                    "rho_at_rounded_beta0_cm": r.rho_at_rounded * 100.0,
+                    "rho_at_paper_beta0_cm": r.rho_at_paper * 100.0,
+                    "beta0_difference_rad": r.tuned.neutral_angle - r.row.beta0_rad,
+                    "min_normal_force_n": r.stance.min_normal_force,
+                    "required_friction": r.stance.required_friction,
+                })
+            })
+            .collect();
+        let variants: Vec<Value> = self
+            .variants
+            .iter()
+            .map(|(name, results)| {
+                let shifts = self.shifts(results);
+                json!({"name": name, "mean_beta0_shift_rad": shifts.0, "max_abs_beta0_shift_rad": shifts.1, "max_rho_cm": shifts.2})
+            })
+            .collect();
+        let [low, high] = self.no_spring_range();
+        json!({
+            "rows": rows,
+            "band": {
+                "barrier_cm": self.tables.barrier_cm,
+                "from_rad": self.band[0],
+                "to_rad": self.band[1],
+                "width_rad": self.band[1] - self.band[0],
+                "paper_width_rad": self.tables.paper_band_rad,
+            },
+            "no_spring_rho_cm": {"from": low, "to": high, "paper_from": self.tables.paper_no_spring_rho_cm[0], "paper_to": self.tables.paper_no_spring_rho_cm[1]},
+            "variants": variants,
+        })
+    }
+
+    /// (mean shift of β₁⁰ from the model file's own tuning, largest |shift|, largest ρ in cm).
+    fn shifts(&self, results: &[RowResult]) -> (f64, f64, f64) {
+        let shifts: Vec<f64> = results
+            .iter()
+            .zip(self.rows)
+            .map(|(variant, own)| variant.tuned.neutral_angle - own.tuned.neutral_angle)
+            .collect();
+        let mean = shifts.iter().sum::<f64>() / shifts.len().max(1) as f64;
+        let largest = shifts.iter().fold(0.0f64, |m, s| m.max(s.abs()));
+        let rho = results.iter().fold(0.0f64, |m, r| m.max(r.tuned.rho * 100.0));
+        (mean, largest, rho)
+    }
+
+    fn text(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "paper B, Tables 1 and 2 (written for model {}): c = {} N·m/rad, ρ in cm, β₁⁰ in rad; the project's β₁⁰ minimises ρ\n",
+            self.tables.model, self.tables.stiffness_nm
+        );
+        let _ = writeln!(
+            out,
+            "| table | row | h | L | T | load | paper β₁⁰ | β₁⁰ | difference | paper ρ | ρ | ρ at β₁⁰ rounded | ρ at paper's β₁⁰ | min R_1y, N | max abs(R_1x)/R_1y |"
+        );
+        let _ = writeln!(
+            out,
+            "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+        );
+        for r in self.rows {
+            let friction =
+                r.stance.required_friction.map_or("lifts off".into(), |f| format!("{f:.3}"));
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {} | {} | {:.4} | {:+.4} | {} | {:.5} | {:.4} | {:.3} | {:.0} | {friction} |",
+                r.row.table,
+                r.row.row,
+                r.row.h_cm,
+                r.row.L_cm,
+                r.row.T_s,
+                r.row.load_kg,
+                r.row.beta0_rad,
+                r.tuned.neutral_angle,
+                r.tuned.neutral_angle - r.row.beta0_rad,
+                r.row.rho_cm,
+                r.tuned.rho * 100.0,
+                r.rho_at_rounded * 100.0,
+                r.rho_at_paper * 100.0,
+                r.stance.min_normal_force,
+            );
+        }
+        let _ = writeln!(
+            out,
+            "\nρ < {} cm for β₁⁰ in [{:.4}, {:.4}] about row 1's optimum: a band {:.4} rad wide (paper: about {} rad)",
+            self.tables.barrier_cm,
+            self.band[0],
+            self.band[1],
+            self.band[1] - self.band[0],
+            self.tables.paper_band_rad
+        );
+        let [low, high] = self.no_spring_range();
+        let [paper_low, paper_high] = self.tables.paper_no_spring_rho_cm;
+        let _ = writeln!(
+            out,
+            "with no spring (c = 0), ρ ranges over {low:.3}–{high:.2} cm across the rows (paper: {paper_low}–{paper_high} cm)"
+        );
+        for (name, results) in self.variants {
+            let (mean, largest, rho) = self.shifts(results);
+            let _ = writeln!(
+                out,
+                "variant {name}: tuned β₁⁰ moves by {mean:+.4} rad on average (up to {largest:.4}), ρ at the optimum up to {rho:.5} cm"
+            );
+        }
+        if !self.variants.is_empty() {
+            let names: Vec<&str> = self.variants.iter().map(|(name, _)| name.as_str()).collect();
+            let _ = writeln!(
+                out,
+                "\ntuned β₁⁰ per reading, rad:\n\n| table | row | paper | this model file | {} |",
+                names.join(" | ")
+            );
+            let _ = writeln!(out, "| ---: | ---: | ---: | ---: |{}", " ---: |".repeat(names.len()));
+            for (k, r) in self.rows.iter().enumerate() {
+                let others: Vec<String> = self
+                    .variants
+                    .iter()
+                    .map(|(_, results)| format!("{:.4}", results[k].tuned.neutral_angle))
+                    .collect();
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | {:.4} | {} |",
+                    r.row.table,
+                    r.row.row,
+                    r.row.beta0_rad,
+                    r.tuned.neutral_angle,
+                    others.join(" | ")
+                );
+            }
+        }
+        out.push_str(&self.findings());
+        out
+    }
+
+    /// What the comparison shows, with the evidence, computed from the rows: the typical
+    /// difference to the paper's β₁⁰ (and with each variant), the rows that stand out, how
+    /// the tuned β₁⁰ depends on the load, and whether Table 2's rows match Table 1's printed
+    /// values at other heights (a shifted column).
+    fn findings(&self) -> String {
+        let mut out = String::from("\nfindings:\n");
+        let table1: Vec<&RowResult> = self.rows.iter().filter(|r| r.row.table == 1).collect();
+        let difference = |r: &RowResult| r.tuned.neutral_angle - r.row.beta0_rad;
+        let mut sorted: Vec<f64> = table1.iter().map(|r| difference(r)).collect();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+        let (typical, odd): (Vec<&RowResult>, Vec<&RowResult>) =
+            table1.iter().partition(|r| (difference(r) - median).abs() <= 0.01);
+        let mean = |rows: &[&RowResult], of: &dyn Fn(&RowResult) -> f64| {
+            rows.iter().map(|r| of(r)).sum::<f64>() / rows.len().max(1) as f64
+        };
+        let spread = typical.iter().fold(0.0f64, |m, r| m.max((difference(r) - median).abs()));
+        let _ = writeln!(
+            out,
+            "- Table 1: the tuned β₁⁰ is {:+.4} rad from the paper's on average over {} rows (all within {:.4} of the median {median:+.4})",
+            mean(&typical, &difference),
+            typical.len(),
+            spread
+        );
+        for (name, results) in self.variants {
+            let shifted: Vec<f64> = self
+                .rows
+                .iter()
+                .zip(results)
+                .filter(|(own, _)| own.row.table == 1 && (difference(own) - median).abs() <= 0.01)
+                .map(|(own, variant)| variant.tuned.neutral_angle - own.row.beta0_rad)
+                .collect();
+            let worst = shifted.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+            let _ = writeln!(
+                out,
+                "  - with variant {name}: {:+.4} rad on average, at most {worst:.4} from the paper's",
+                shifted.iter().sum::<f64>() / shifted.len().max(1) as f64
+            );
+        }
+        for r in &odd {
+            let twin = self
+                .rows
+                .iter()
+                .filter(|o| o.row != r.row && (o.row.beta0_rad - r.row.beta0_rad).abs() <= 0.0015)
+                .map(|o| format!("table {} row {} (h = {})", o.row.table, o.row.row, o.row.h_cm))
+                .collect::<Vec<_>>();
+            let _ = writeln!(
+                out,
+                "- Table 1 row {} stands out: paper {}, tuned {:.4} ({:+.4}); the printed value is within 0.0015 of {}",
+                r.row.row,
+                r.row.beta0_rad,
+                r.tuned.neutral_angle,
+                difference(r),
+                if twin.is_empty() { "no other row".to_string() } else { twin.join(", ") }
+            );
+        }
+        // The load: rows of the same gait at every load.
+        let same_gait = |a: &Row, b: &Row| a.h_cm == b.h_cm && a.L_cm == b.L_cm && a.T_s == b.T_s;
+        let mut load_spread = 0.0f64;
+        for r in self.rows.iter().filter(|r| r.row.table == 2) {
+            for o in self.rows.iter().filter(|o| same_gait(&o.row, &r.row)) {
+                load_spread =
+                    load_spread.max((o.tuned.neutral_angle - r.tuned.neutral_angle).abs());
+            }
+        }
+        let _ = writeln!(
+            out,
+            "- the load: at the same gait the tuned β₁⁰ differs by at most {load_spread:.4} rad between 100, 75 and 50 kg (the text: \"practically unchanged\")"
+        );
+        for r in self.rows.iter().filter(|r| r.row.table == 2) {
+            let closest = table1
+                .iter()
+                .filter(|o| o.row.L_cm == r.row.L_cm && o.row.T_s == r.row.T_s)
+                .min_by(|a, b| {
+                    (a.row.beta0_rad - r.row.beta0_rad)
+                        .abs()
+                        .total_cmp(&(b.row.beta0_rad - r.row.beta0_rad).abs())
+                });
+            if let Some(o) = closest {
+                let _ = writeln!(
+                    out,
+                    "- Table 2 row {} (h = {}, {} kg) prints β₁⁰ = {}; Table 1's printed value nearest to it is at h = {} ({}), and the project's tuned β₁⁰ at h = {} is {:.4}",
+                    r.row.row,
+                    r.row.h_cm,
+                    r.row.load_kg,
+                    r.row.beta0_rad,
+                    o.row.h_cm,
+                    o.row.beta0_rad,
+                    r.row.h_cm,
+                    r.tuned.neutral_angle
+                );
+            }
+        }
+        out
+    }
+}

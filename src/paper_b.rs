@@ -1,0 +1,143 @@
+//! Paper B's Tables 1 and 2 (`model-spec/scenarios/lavrovsky2014_tables.yaml`): the rows as
+//! printed, and each row tuned on a model: the neutral angle β₁⁰ of the ankle spring that
+//! minimises ρ, ρ there, at that angle rounded to three decimals as the paper prints it, and
+//! at the paper's angle; with the stance foot's feasibility along the tuned step.
+
+use runtime::control::Sample;
+use runtime::model::{ContactReactions, Model, ParameterId};
+use runtime::walking::gait::Gait;
+use runtime::walking::step::{Biped, StepSettings, WalkError, single_support_step};
+use runtime::walking::tuning::{Search, Tuned, tune};
+use serde::Deserialize;
+
+/// The tables' file, as built into the program.
+pub const TABLES: (&str, &str) = (
+    "model-spec/scenarios/lavrovsky2014_tables.yaml",
+    include_str!("../model-spec/scenarios/lavrovsky2014_tables.yaml"),
+);
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tables {
+    pub model: String,
+    pub stiffness_nm: f64,
+    pub swing_height_cm: f64,
+    pub load_parameter: String,
+    pub barrier_cm: f64,
+    pub paper_band_rad: f64,
+    pub paper_no_spring_rho_cm: [f64; 2],
+    pub rows: Vec<Row>,
+}
+
+/// One row as printed.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub struct Row {
+    pub table: u8,
+    pub row: u8,
+    pub h_cm: f64,
+    pub L_cm: f64,
+    pub T_s: f64,
+    pub load_kg: f64,
+    pub beta0_rad: f64,
+    pub rho_cm: f64,
+}
+
+impl Tables {
+    pub fn parse(text: &str, file: &str) -> Result<Tables, String> {
+        let tables: Tables = serde_saphyr::from_str(text).map_err(|e| format!("{file}: {e}"))?;
+        for row in &tables.rows {
+            let positive = [row.h_cm, row.L_cm, row.T_s, row.load_kg];
+            if !positive.iter().all(|v| v.is_finite() && *v > 0.0) || !row.beta0_rad.is_finite() {
+                return Err(format!(
+                    "{file}: table {} row {}: h, L, T and the load must be positive numbers",
+                    row.table, row.row
+                ));
+            }
+        }
+        Ok(tables)
+    }
+
+    /// The built-in tables.
+    pub fn paper() -> Result<Tables, String> {
+        Tables::parse(TABLES.1, TABLES.0)
+    }
+}
+
+impl Row {
+    pub fn gait(&self, swing_height_cm: f64) -> Gait {
+        Gait {
+            height: self.h_cm / 100.0,
+            length: self.L_cm / 100.0,
+            period: self.T_s,
+            swing_height: swing_height_cm / 100.0,
+        }
+    }
+}
+
+/// The stance foot along a step: its smallest vertical reaction and the largest friction
+/// coefficient it needs, |R_x|/R_y (`None` once R_y ≤ 0 somewhere: the foot would lift there
+/// and no friction coefficient holds it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StanceFoot {
+    pub min_normal_force: f64,
+    pub required_friction: Option<f64>,
+}
+
+impl Default for StanceFoot {
+    fn default() -> Self {
+        StanceFoot { min_normal_force: f64::INFINITY, required_friction: Some(0.0) }
+    }
+}
+
+impl StanceFoot {
+    /// Takes in one sample of the step.
+    pub fn push(&mut self, reactions: ContactReactions, sample: &Sample<'_>) {
+        let r = &sample.loads.reactions;
+        let (tangential, normal) = (r[reactions.tangential], r[reactions.normal]);
+        self.min_normal_force = self.min_normal_force.min(normal);
+        self.required_friction = match self.required_friction {
+            Some(worst) if normal > 0.0 => Some(worst.max(tangential.abs() / normal)),
+            _ => None,
+        };
+    }
+}
+
+/// A row on the project's model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowResult {
+    pub row: Row,
+    pub tuned: Tuned,
+    /// ρ (m) at the tuned angle rounded to three decimals, and at the paper's angle.
+    pub rho_at_rounded: f64,
+    pub rho_at_paper: f64,
+    /// The stance foot along the step at the tuned angle.
+    pub stance: StanceFoot,
+}
+
+/// Tunes `row` on `model` (its load set through `load`).
+pub fn run_row(
+    model: &mut dyn Model,
+    biped: &Biped,
+    tables: &Tables,
+    load: ParameterId,
+    row: &Row,
+) -> Result<RowResult, WalkError> {
+    model.set_parameter(load, row.load_kg)?;
+    let gait = row.gait(tables.swing_height_cm);
+    let settings = StepSettings::paper(gait, tables.stiffness_nm, row.beta0_rad);
+    let tuned = tune(model, biped, &settings, &Search::default())?;
+    let rho = |model: &mut dyn Model, angle: f64| -> Result<f64, WalkError> {
+        let settings = StepSettings { neutral_angle: angle, ..settings };
+        Ok(single_support_step(model, biped, &settings, false, None)?.rho)
+    };
+    let rounded = (tuned.neutral_angle * 1000.0).round() / 1000.0;
+    let rho_at_rounded = rho(model, rounded)?;
+    let rho_at_paper = rho(model, row.beta0_rad)?;
+    let mut stance = StanceFoot::default();
+    let mut observe = |sample: Sample<'_>| stance.push(biped.stance_reactions, &sample);
+    let tuned_settings = StepSettings { neutral_angle: tuned.neutral_angle, ..settings };
+    single_support_step(model, biped, &tuned_settings, false, Some(&mut observe))?;
+    Ok(RowResult { row: *row, tuned, rho_at_rounded, rho_at_paper, stance })
+}
