@@ -69,10 +69,11 @@ fn paper_b(out: &Path) -> Result<String, Failure> {
     let model = model_spec::load_str(PAPER_B_MODEL.1, PAPER_B_MODEL.0)
         .map_err(|error| Failure::Model { error, json: false })?;
     let tables = Tables::paper().map_err(|message| Failure::Usage { message, json: false })?;
-    let first = tables.rows.first().copied().ok_or(Failure::Usage {
-        message: "the tables have no rows".into(),
-        json: false,
-    })?;
+    let first = tables
+        .rows
+        .first()
+        .copied()
+        .ok_or(Failure::Usage { message: "the tables have no rows".into(), json: false })?;
     let flags = walk::Flags {
         height: first.h_cm / 100.0,
         length: first.L_cm / 100.0,
