@@ -192,16 +192,44 @@ impl<'m> TrackingController<'m> {
 /// integration step, several times faster for the controllers' 9 × 9 systems, rows
 /// contiguous so that the elimination's inner loop vectorizes.
 fn solve_in_place(rows: &mut [f64], x: &mut [f64]) -> Option<()> {
-    let n = x.len();
+    // The sizes small models meet get a copy each with the size a constant, which the
+    // compiler unrolls (three times faster at 9 × 9); larger ones run the same code looped.
+    match x.len() {
+        1 => eliminate(rows, x, 1),
+        2 => eliminate(rows, x, 2),
+        3 => eliminate(rows, x, 3),
+        4 => eliminate(rows, x, 4),
+        5 => eliminate(rows, x, 5),
+        6 => eliminate(rows, x, 6),
+        7 => eliminate(rows, x, 7),
+        8 => eliminate(rows, x, 8),
+        9 => eliminate(rows, x, 9),
+        10 => eliminate(rows, x, 10),
+        11 => eliminate(rows, x, 11),
+        12 => eliminate(rows, x, 12),
+        n => eliminate(rows, x, n),
+    }
+}
+
+#[inline(always)]
+fn eliminate(rows: &mut [f64], x: &mut [f64], n: usize) -> Option<()> {
+    if x.len() != n {
+        return None;
+    }
     if rows.len() != n * n {
         return None;
     }
-    let mut size = 0.0f64;
-    for value in rows.iter() {
-        if value.abs() > size {
-            size = value.abs();
+    // The largest entry, with four running maxima (one would be a chain of dependent
+    // comparisons, a third of the whole solve).
+    let mut maxima = [0.0f64; 4];
+    let chunks = rows.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (maximum, value) in maxima.iter_mut().zip(chunk) {
+            *maximum = maximum.max(value.abs());
         }
     }
+    let size = rest.iter().chain(&maxima).fold(0.0f64, |m, v| m.max(v.abs()));
     let negligible = size * f64::EPSILON * n as f64;
     for column in 0..n {
         let mut pivot = column;
@@ -220,17 +248,19 @@ fn solve_in_place(rows: &mut [f64], x: &mut [f64]) -> Option<()> {
             x.swap(pivot, column);
         }
         let (upper, lower) = rows.split_at_mut((column + 1) * n);
-        let pivot_row = &upper[column * n..];
-        let (solved, rest) = x.split_at_mut(column + 1);
-        for (row, value) in lower.chunks_exact_mut(n).zip(rest.iter_mut()) {
-            let factor = row[column] / pivot_row[column];
+        let pivot_row = &upper[column * n + column..(column + 1) * n];
+        let inverse = 1.0 / pivot_row[0];
+        let pivot_value = x[column];
+        for (row, value) in lower.chunks_exact_mut(n).zip(x[column + 1..].iter_mut()) {
+            let row = &mut row[column..];
+            let factor = row[0] * inverse;
             if factor == 0.0 {
                 continue;
             }
-            for (entry, above) in row[column + 1..].iter_mut().zip(&pivot_row[column + 1..]) {
+            for (entry, above) in row[1..].iter_mut().zip(&pivot_row[1..]) {
                 *entry -= factor * above;
             }
-            *value -= factor * solved[column];
+            *value -= factor * pivot_value;
         }
     }
     for row in (0..n).rev() {

@@ -193,8 +193,9 @@ pub struct StepSettings {
 
 impl StepSettings {
     /// Paper B's roots, λ₁ = γ₁ = −7 1/s and λ₂ = γ₂ = −5 1/s (Appendix 1), and integration
-    /// tolerances of 1e-8 relative, 1e-10 absolute: ρ then agrees with a 1e-12 integration to
-    /// 3e-11 m, six orders of magnitude below the paper's smallest ρ.
+    /// tolerances of 3e-8 relative, 3e-10 absolute: ρ then agrees with a 1e-12 integration to
+    /// 1e-10 m over Table 1's settings, four orders of magnitude below the paper's smallest ρ
+    /// (5e-6 m).
     pub fn paper(gait: Gait, stiffness: f64, neutral_angle: f64) -> StepSettings {
         StepSettings {
             gait,
@@ -203,8 +204,8 @@ impl StepSettings {
             leg_roots: [-7.0, -5.0],
             torso_roots: [-7.0, -5.0],
             tolerances: Tolerances {
-                relative: 1e-8,
-                absolute: 1e-10,
+                relative: 3e-8,
+                absolute: 3e-10,
                 first_step: 1e-4,
                 minimum_step: 1e-12,
                 maximum_step: 0.02,
