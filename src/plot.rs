@@ -30,14 +30,17 @@ pub struct Panel<'a> {
     pub references: Vec<Reference<'a>>,
 }
 
-const WIDTH: f64 = 760.0;
 const LEFT: f64 = 80.0;
-const RIGHT: f64 = 170.0;
+const PLOT_WIDTH: f64 = 510.0;
+/// The legend's column right of the plot is at least this wide, and wider for long names:
+/// a name is never cut at the figure's edge.
+const SMALLEST_LEGEND: f64 = 170.0;
+/// An upper bound on the width of one character of the 12 px sans-serif legend text.
+const LEGEND_CHARACTER_WIDTH: f64 = 7.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 50.0;
 const PANEL_HEIGHT: f64 = 300.0;
 const PANEL_GAP: f64 = 30.0;
-const PLOT_WIDTH: f64 = WIDTH - LEFT - RIGHT;
 const COLOURS: [&str; 6] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf"];
 const REFERENCE_GREY: &str = "#777";
 /// At most this many ticks on an axis: the finest round step that stays within it is taken.
@@ -85,10 +88,16 @@ fn figure(title: &str, x_label: &str, panels: &[PanelView<'_>]) -> String {
     );
     let count = panels.len() as f64;
     let height = TOP + count * PANEL_HEIGHT + (count - 1.0) * PANEL_GAP + BOTTOM;
+    let longest_name =
+        panels.iter().flat_map(|p| p.series).map(|s| s.name.chars().count()).max().unwrap_or(0);
+    // The legend's line (22 px) and gap (6 px) before the name, and a margin after it.
+    let legend =
+        SMALLEST_LEGEND.max(12.0 + 28.0 + LEGEND_CHARACTER_WIDTH * longest_name as f64 + 12.0);
+    let width = LEFT + PLOT_WIDTH + legend;
     let mut svg = String::new();
     let _ = writeln!(
         svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{height}" font-family="sans-serif" font-size="12">"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" font-family="sans-serif" font-size="12">"#
     );
     let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
     let _ = writeln!(
@@ -493,6 +502,22 @@ mod tests {
         }
         assert!(svg.contains(">0.004</text>") && svg.contains(">0.20</text>"), "{svg}");
         assert!(svg.contains(">F/N</text>") && svg.contains(">M/N, m</text>"));
+    }
+
+    #[test]
+    fn a_long_legend_name_is_not_cut_at_the_figure_edge() {
+        let name = "needed by the desired motion, M11 of the mixed system";
+        let svg =
+            line_chart("t", "x", "y", &[Series { name, points: vec![(0.0, 0.0), (1.0, 1.0)] }]);
+        let number_after = |text: &str, key: &str| -> f64 {
+            let start = text.find(key).expect(key) + key.len();
+            text[start..].split('"').next().unwrap().parse().unwrap()
+        };
+        let width = number_after(&svg, r#"<svg xmlns="http://www.w3.org/2000/svg" width=""#);
+        let label = &svg[..svg.find(&format!(">{name}</text>")).unwrap()];
+        let label_x = number_after(&label[label.rfind("<text").unwrap()..], r#"x=""#);
+        // 7 px bounds a character of the 12 px sans-serif font.
+        assert!(label_x + 7.0 * name.len() as f64 <= width, "{label_x} + name > {width}");
     }
 
     #[test]

@@ -201,3 +201,27 @@ fn a_point_contact_has_no_moment_columns_and_no_moment_panel() {
         assert_every_panel_has_round_ticks(&svg);
     }
 }
+
+#[test]
+fn paper_b_step_figures_have_round_ticks_and_every_text_inside_the_figure() {
+    let scratch = Scratch::new("plots-paper-b");
+    let out = scratch.0.display().to_string();
+    let output = exo(&["walk", "model-spec/models/lavrovsky2014_biped.yaml", "--out", &out]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    for name in ["fig2_ankle_torque.svg", "fig3_torso.svg", "fig4_swing_foot.svg", "torques.svg"] {
+        let svg = read(&scratch.0, name);
+        assert_finite(name, &svg);
+        assert_every_panel_has_round_ticks(&svg);
+    }
+    // Fig. 2's legend names were cut at the right edge; 7 px bounds a character at 12 px and
+    // 7.5 px at the stick figure's 14 px title.
+    for (name, character) in [("fig2_ankle_torque.svg", 7.0), ("stick_figure.svg", 7.5)] {
+        let svg = read(&scratch.0, name);
+        assert_finite(name, &svg);
+        let width = number(elements(&svg, "svg")[0].0, "width");
+        for text in texts(&svg).iter().filter(|t| t.anchor.is_empty()) {
+            let end = text.x + character * text.content.chars().count() as f64;
+            assert!(end <= width, "{name}: `{}` ends at {end} > {width}", text.content);
+        }
+    }
+}

@@ -458,6 +458,17 @@ impl Report<'_> {
                 if twin.is_empty() { "no other row".to_string() } else { twin.join(", ") }
             );
         }
+        for r in self.rows.iter().filter(|r| r.row.rho_cm < 0.0) {
+            let _ = writeln!(
+                out,
+                "- Table {} row {} prints ρ = {} cm: ρ (16) is a distance and never negative, so the sign is a misprint (the project's ρ there: {:.5} cm at its β₁⁰, {:.4} cm at the paper's)",
+                r.row.table,
+                r.row.row,
+                r.row.rho_cm,
+                100.0 * r.tuned.rho,
+                100.0 * r.rho_at_paper
+            );
+        }
         // The load: rows of the same gait at every load.
         let same_gait = |a: &Row, b: &Row| a.h_cm == b.h_cm && a.L_cm == b.L_cm && a.T_s == b.T_s;
         let mut load_spread = 0.0f64;

@@ -366,17 +366,25 @@ fn stick_figure(model: &dyn Model, biped: &Biped, record: &Record) -> Result<Str
         let q = &record.positions[(count - 1) * k / 8];
         poses.push(owned::point_positions(model, q).map_err(|e| e.to_string())?);
     }
+    // The torso is drawn from the hip through its centre of mass to twice that distance.
+    let torso_top = |p: &[[f64; 2]]| [2.0 * p[torso][0] - p[hip][0], 2.0 * p[torso][1] - p[hip][1]];
     let (mut x_min, mut x_max, mut y_max) = (f64::MAX, f64::MIN, 0.0f64);
-    for p in poses.iter().flatten() {
-        x_min = x_min.min(p[0]);
-        x_max = x_max.max(p[0]);
-        y_max = y_max.max(p[1]);
+    for pose in &poses {
+        for p in pose.iter().chain([&torso_top(pose)]) {
+            x_min = x_min.min(p[0]);
+            x_max = x_max.max(p[0]);
+            y_max = y_max.max(p[1]);
+        }
     }
     let scale = 400.0 / (x_max - x_min).max(y_max).max(0.5);
-    let (width, height) = ((x_max - x_min) * scale + 80.0, y_max * 1.6 * scale + 80.0);
-    let at = |p: [f64; 2]| (40.0 + (p[0] - x_min) * scale, height - 40.0 - p[1] * scale);
+    let title = "The step, at nine instants from t = 0 (light) to T (dark)";
+    // Wide enough for the title (7.5 px bounds a character at 14 px), the step centred.
+    let width = ((x_max - x_min) * scale + 80.0).max(7.5 * title.len() as f64 + 20.0);
+    let height = y_max * scale + 80.0;
+    let left = (width - (x_max - x_min) * scale) / 2.0;
+    let at = |p: [f64; 2]| (left + (p[0] - x_min) * scale, height - 40.0 - p[1] * scale);
     let mut svg = format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.1} {height:.1}"><rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-family="sans-serif" font-size="14">The step, at nine instants from t = 0 (light) to T (dark)</text>"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.1} {height:.1}"><rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-family="sans-serif" font-size="14">{title}</text>"#
     );
     let (_, ground) = at([0.0, 0.0]);
     let _ = write!(
@@ -386,7 +394,7 @@ fn stick_figure(model: &dyn Model, biped: &Biped, record: &Record) -> Result<Str
     for (k, p) in poses.iter().enumerate() {
         let shade = 200 - 22 * k;
         let colour = format!("rgb({shade},{shade},{})", 255 - 10 * k);
-        let top = [2.0 * p[torso][0] - p[hip][0], 2.0 * p[torso][1] - p[hip][1]];
+        let top = torso_top(p);
         for chain in [[p[ankle1], p[knee1], p[hip], top], [p[ankle2], p[knee2], p[hip], p[hip]]] {
             let points: Vec<String> = chain
                 .iter()
