@@ -1,5 +1,6 @@
-//! How failures reach the user: model-file errors with the offending line (through miette)
-//! or as JSON, and plain command-line errors.
+//! What commands give the user: their findings as text or JSON, the files they write, and
+//! failures: model-file errors with the offending line (through miette) or as JSON, and plain
+//! command-line errors.
 
 use miette::{
     GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource, Report,
@@ -14,6 +15,38 @@ pub fn output(text: &str) {
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
     let _ = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush());
+}
+
+/// What an analysis found, as a Markdown report and as JSON, printed as the user asked.
+pub struct Findings {
+    pub text: String,
+    pub json: serde_json::Value,
+}
+
+impl Findings {
+    /// Prints the JSON object (pretty) with `--json`, else the text.
+    pub fn print(&self, json: bool) {
+        if json {
+            output(&format!("{}\n", serde_json::to_string_pretty(&self.json).unwrap_or_default()));
+        } else {
+            output(&self.text);
+        }
+    }
+}
+
+/// Writes each named file (a figure, a CSV) into `folder`, which must exist; returns the
+/// paths written, in order.
+pub fn write_files(
+    folder: &std::path::Path,
+    files: impl IntoIterator<Item = (&'static str, String)>,
+) -> Result<Vec<String>, String> {
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let path = folder.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(path.display().to_string());
+    }
+    Ok(written)
 }
 
 /// Why a command failed, printed by `main` before it exits with code 1.

@@ -74,12 +74,7 @@ impl<'m> TrackingController<'m> {
         tracked: Vec<Tracking>,
     ) -> Result<TrackingController<'m>, ControlError> {
         let info = model.info();
-        let phase_info =
-            info.phases.get(phase.index()).ok_or_else(|| ModelError::ForeignHandle {
-                model: info.name.clone(),
-                what: "phase",
-                count: info.phases.len(),
-            })?;
+        let phase_info = info.checked_phase(phase)?;
         let (n, actuators) = (info.coordinates.len(), info.actuators.len());
         if tracked.len() != actuators {
             return Err(ControlError::NotSquare { tracked: tracked.len(), actuators });

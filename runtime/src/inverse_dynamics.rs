@@ -63,14 +63,7 @@ pub struct PhaseSolver<'d> {
 impl<'d> PhaseSolver<'d> {
     pub fn new(d: &'d dyn Model, phase: PhaseId) -> Result<Self, InverseDynamicsError> {
         let info = d.info();
-        let Some(phase_info) = info.phases.get(phase.index()) else {
-            return Err(ModelError::ForeignHandle {
-                model: info.name.clone(),
-                what: "phase",
-                count: info.phases.len(),
-            }
-            .into());
-        };
+        let phase_info = info.checked_phase(phase)?;
         let closed = phase_info.closed_form.is_some();
         let rows = if closed { 0 } else { info.coordinates.len() + phase_info.constraints.len() };
         let columns = if closed { 0 } else { phase_info.columns.len() };

@@ -214,6 +214,15 @@ impl ModelInfo {
         self.find("phase", self.phases.iter().map(|p| p.name.as_str()), name).map(PhaseId)
     }
 
+    /// The description of `phase`; a handle of another model with fewer phases is an error.
+    pub fn checked_phase(&self, phase: PhaseId) -> Result<&PhaseInfo, ModelError> {
+        self.phases.get(phase.0).ok_or_else(|| ModelError::ForeignHandle {
+            model: self.name.clone(),
+            what: "phase",
+            count: self.phases.len(),
+        })
+    }
+
     pub fn contact(&self, name: &str) -> Result<ContactId, ModelError> {
         self.find("contact", self.contacts.iter().map(|c| c.name.as_str()), name).map(ContactId)
     }
@@ -243,6 +252,8 @@ impl ModelInfo {
         (0..self.phases.len()).map(PhaseId)
     }
 
+    /// The description of `phase`, a handle of this model ([`ModelInfo::checked_phase`] for
+    /// one that may not be).
     pub fn phase_info(&self, phase: PhaseId) -> &PhaseInfo {
         &self.phases[phase.0]
     }
@@ -680,12 +691,7 @@ pub trait Model: Send + Sync {
 
     #[doc(hidden)]
     fn checked_phase(&self, phase: PhaseId) -> Result<&PhaseInfo, ModelError> {
-        let info = self.info();
-        info.phases.get(phase.0).ok_or_else(|| ModelError::ForeignHandle {
-            model: info.name.clone(),
-            what: "phase",
-            count: info.phases.len(),
-        })
+        self.info().checked_phase(phase)
     }
 }
 
@@ -817,12 +823,7 @@ pub mod owned {
         qd: &[f64],
     ) -> Result<(DMatrix<f64>, DVector<f64>), ModelError> {
         let info = model.info();
-        let phase_info =
-            info.phases.get(phase.index()).ok_or_else(|| ModelError::ForeignHandle {
-                model: info.name.clone(),
-                what: "phase",
-                count: info.phases.len(),
-            })?;
+        let phase_info = info.checked_phase(phase)?;
         let rows = info.coordinates.len() + phase_info.constraints.len();
         let mut matrix = DMatrix::zeros(rows, phase_info.columns.len());
         let mut rhs = DVector::zeros(rows);

@@ -306,15 +306,8 @@ impl<'m> Scene<'m> {
                 RotationSense::CounterClockwise => ANGLE_SWEEP,
                 RotationSense::Clockwise => -ANGLE_SWEEP,
             };
-            let radius = arcs.next(centre);
-            let label = arc_arrow(&mut shapes, centre, radius, angle.axis, sweep, ANGLE_COLOUR);
-            let _ = writeln!(
-                labels,
-                r#"<text x="{}" y="{}" font-size="11" text-anchor="middle" fill="{ANGLE_COLOUR}">{}</text>"#,
-                n(label[0]),
-                n(label[1] + 4.0),
-                escape(angle.coordinate)
-            );
+            let arc = Arc { centre, radius: arcs.next(centre), start: angle.axis, sweep };
+            arc_arrow(&mut shapes, &mut labels, arc, ANGLE_COLOUR, angle.coordinate);
         }
         scale_bar(&view, &mut shapes, &mut labels);
         shapes.push_str(&labels);
@@ -502,15 +495,13 @@ impl<'m> Scene<'m> {
             );
             if let Some(sole) = &contact.sole {
                 // The moment is counter-clockwise positive, as every torque of a model is.
-                let radius = arcs.next(at);
-                let label = arc_arrow(shapes, at, radius, 0.25 * PI, MOMENT_SWEEP, REACTION_COLOUR);
-                let _ = writeln!(
-                    labels,
-                    r#"<text x="{}" y="{}" font-size="11" text-anchor="middle" fill="{REACTION_COLOUR}">{}</text>"#,
-                    n(label[0]),
-                    n(label[1] + 4.0),
-                    escape(sole.moment)
-                );
+                let arc = Arc {
+                    centre: at,
+                    radius: arcs.next(at),
+                    start: 0.25 * PI,
+                    sweep: MOMENT_SWEEP,
+                };
+                arc_arrow(shapes, labels, arc, REACTION_COLOUR, sole.moment);
             }
         }
     }
@@ -682,17 +673,18 @@ fn arrow_head(svg: &mut String, tip: [f64; 2], direction: [f64; 2], colour: &str
     );
 }
 
-/// An arc arrow around `centre` (pixels) starting at the world direction `start` and turning
-/// by `sweep` radians, counter-clockwise as seen when positive; returns where its label goes,
-/// just outside its head.
-fn arc_arrow(
-    svg: &mut String,
+/// An arc around `centre` (pixels) at `radius`, from the world direction `start`, turning by
+/// `sweep` radians (counter-clockwise as seen when positive).
+struct Arc {
     centre: [f64; 2],
     radius: f64,
     start: f64,
     sweep: f64,
-    colour: &str,
-) -> [f64; 2] {
+}
+
+/// `arc` drawn as an arrow into `svg`, with `text` in `labels` just outside its head.
+fn arc_arrow(svg: &mut String, labels: &mut String, arc: Arc, colour: &str, text: &str) {
+    let Arc { centre, radius, start, sweep } = arc;
     // A world direction at this radius, in pixels (y flipped).
     let on_circle = |angle: f64, r: f64| [centre[0] + r * angle.cos(), centre[1] - r * angle.sin()];
     let end = start + sweep;
@@ -713,7 +705,14 @@ fn arc_arrow(
     let turning = sweep.signum();
     let tangent = [-turning * end.sin(), -turning * end.cos()];
     arrow_head(svg, to, tangent, colour);
-    on_circle(end, radius + 12.0)
+    let label = on_circle(end, radius + 12.0);
+    let _ = writeln!(
+        labels,
+        r#"<text x="{}" y="{}" font-size="11" text-anchor="middle" fill="{colour}">{}</text>"#,
+        n(label[0]),
+        n(label[1] + 4.0),
+        escape(text)
+    );
 }
 
 /// A bar of a round number of metres (1, 2 or 5 times a power of ten, about a quarter of

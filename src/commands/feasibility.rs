@@ -6,7 +6,7 @@
 
 use crate::backend::{Choice, open};
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
-use crate::report::{Failure, output};
+use crate::report::{Failure, Findings};
 use crate::scenario::{Claim, Scenario, constant};
 use model_spec::load_file;
 use runtime::feasibility::{ContactSample, Feasibility, assess};
@@ -24,18 +24,8 @@ pub fn run(
 ) -> Result<(), Failure> {
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let analysis = analyse(&model, scenario_file, out, json, backend)?;
-    if json {
-        output(&format!("{}\n", serde_json::to_string_pretty(&analysis.json).unwrap_or_default()));
-    } else {
-        output(&analysis.text);
-    }
+    analysis.print(json);
     Ok(())
-}
-
-/// What a feasibility run found: the report as text (a Markdown table) and as JSON.
-pub struct Analysis {
-    pub text: String,
-    pub json: Value,
 }
 
 /// Runs the scenario on the model and writes the CSV and figures into `out`.
@@ -45,7 +35,7 @@ pub fn analyse(
     out: Option<&Path>,
     json: bool,
     backend: Choice,
-) -> Result<Analysis, Failure> {
+) -> Result<Findings, Failure> {
     let usage = |message: String| Failure::Usage { message, json };
     let dynamics = open(model, backend).map_err(|e| Failure::opening(e, json))?;
     let info = dynamics.info();
@@ -92,7 +82,7 @@ pub fn analyse(
         worst_residual,
         backend: dynamics.backend().name(),
     };
-    Ok(Analysis { text: summary.to_text(&model.name, scenario), json: summary.to_json(scenario) })
+    Ok(Findings { text: summary.to_text(&model.name, scenario), json: summary.to_json(scenario) })
 }
 
 struct Summary<'a> {
@@ -101,7 +91,7 @@ struct Summary<'a> {
     half_length: Option<f64>,
     trajectory: &'a Trajectory,
     actuators: &'a [&'a str],
-    files: Vec<PathBuf>,
+    files: Vec<String>,
     worst_residual: f64,
     backend: &'static str,
 }
@@ -137,7 +127,7 @@ impl<'a> Summary<'a> {
             "paper_claims": claims,
             "worst_residual": self.worst_residual,
             "backend": self.backend,
-            "files": self.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+            "files": self.files,
         })
     }
 
@@ -209,11 +199,7 @@ impl<'a> Summary<'a> {
                 self.worst_residual
             );
         }
-        let _ = writeln!(
-            out,
-            "\nwrote {}",
-            self.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")
-        );
+        let _ = writeln!(out, "\nwrote {}", self.files.join(", "));
         out
     }
 }
@@ -226,7 +212,7 @@ fn write_outputs(
     scenario: &Scenario,
     trajectory: &Trajectory,
     samples: &[ContactSample],
-) -> Result<Vec<PathBuf>, String> {
+) -> Result<Vec<String>, String> {
     std::fs::create_dir_all(folder)
         .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
     let moving: Vec<usize> = scenario
@@ -309,13 +295,7 @@ fn write_outputs(
             panels("Fig. 3: friction force and moment over the normal force", "t, s", &ratios),
         ),
     ];
-    let mut written = Vec::new();
-    for (name, text) in files {
-        let path = folder.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        written.push(path);
-    }
-    Ok(written)
+    crate::report::write_files(folder, files)
 }
 
 /// A number for the CSV, or an empty cell where it is not finite (a ratio at N = 0), so that

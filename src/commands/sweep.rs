@@ -168,11 +168,5 @@ fn write(folder: &Path, points: &[Point], deviations: &[f64]) -> Result<Vec<Stri
             ),
         ),
     ];
-    let mut written = Vec::new();
-    for (name, text) in files {
-        let path = folder.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        written.push(path.display().to_string());
-    }
-    Ok(written)
+    crate::report::write_files(folder, files)
 }

@@ -11,7 +11,7 @@
 use crate::backend::{Choice, open};
 use crate::paper_b::{Row, RowResult, Tables, run_row};
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
-use crate::report::{Failure, output};
+use crate::report::{Failure, Findings};
 use indicatif::{ProgressBar, ProgressStyle};
 use model_spec::load_file;
 use rayon::prelude::*;
@@ -44,18 +44,8 @@ pub fn run(
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("out").join("tune").join(&model.name));
     let tuning = analyse(&model, &tables, variants, &folder, json, backend)?;
-    if json {
-        output(&format!("{}\n", serde_json::to_string_pretty(&tuning.json).unwrap_or_default()));
-    } else {
-        output(&tuning.text);
-    }
+    tuning.print(json);
     Ok(())
-}
-
-/// What a tuning run found, as a Markdown report and as JSON.
-pub struct Tuning {
-    pub text: String,
-    pub json: Value,
 }
 
 /// A variant of the model file that leaves the load alone, by name, with its values.
@@ -71,7 +61,7 @@ pub fn analyse(
     folder: &Path,
     json: bool,
     backend: Choice,
-) -> Result<Tuning, Failure> {
+) -> Result<Findings, Failure> {
     let usage = |message: String| Failure::Usage { message, json };
     let walk = |error: WalkError| usage(error.to_string());
     let model = open(file, backend).map_err(|e| Failure::opening(e, json))?;
@@ -125,7 +115,7 @@ pub fn analyse(
         map.insert("backend".into(), json!(model.backend().name()));
         map.insert("files".into(), json!(files));
     }
-    Ok(Tuning { text, json: json_value })
+    Ok(Findings { text, json: json_value })
 }
 
 /// Every row tuned, in parallel (one model copy per row), with `values` set first.
@@ -228,13 +218,7 @@ fn write_figures(
             panels("rho against beta0 about Table 1 row 1's optimum", "beta0, rad", &[rho_panel]),
         ),
     ];
-    let mut written = Vec::new();
-    for (name, text) in figures {
-        let path = folder.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        written.push(path.display().to_string());
-    }
-    Ok(written)
+    crate::report::write_files(folder, figures)
 }
 
 /// The results, for the text and JSON reports.

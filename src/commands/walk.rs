@@ -9,7 +9,7 @@
 use crate::backend::{Choice, open};
 use crate::paper_b::{StanceFoot, Tables};
 use crate::plot::{Series, line_chart};
-use crate::report::{Failure, output};
+use crate::report::{Failure, Findings};
 use model_spec::load_file;
 use runtime::control::Sample;
 use runtime::model::{Model, owned};
@@ -46,17 +46,8 @@ pub fn run(
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("out").join("walk").join(&model.name));
     let walk = analyse(&model, flags, &folder, json, backend)?;
-    if json {
-        output(&format!("{}\n", serde_json::to_string_pretty(&walk.json).unwrap_or_default()));
-    } else {
-        output(&walk.text);
-    }
+    walk.print(json);
     Ok(())
-}
-
-pub struct Walk {
-    pub text: String,
-    pub json: Value,
 }
 
 /// Every accepted integration step: t, q and the loads.
@@ -73,7 +64,7 @@ pub fn analyse(
     folder: &Path,
     json: bool,
     backend: Choice,
-) -> Result<Walk, Failure> {
+) -> Result<Findings, Failure> {
     let usage = |message: String| Failure::Usage { message, json };
     let mut model = open(file, backend).map_err(|e| Failure::opening(e, json))?;
     let biped =
@@ -132,7 +123,7 @@ pub fn analyse(
         files,
         model: model.as_ref(),
     };
-    Ok(Walk { text: summary.text(), json: summary.json() })
+    Ok(Findings { text: summary.text(), json: summary.json() })
 }
 
 struct Summary<'a> {
@@ -277,28 +268,8 @@ fn write_outputs(
         points: (0..record.times.len()).map(f).collect(),
     };
     let beta = |k: usize| record.positions[k][biped.beta[0]];
-    let reactions = &phase.reactions;
-    let reaction_series: Vec<Series<'_>> = reactions
-        .iter()
-        .enumerate()
-        .map(|(j, name)| Series {
-            name,
-            points: (0..record.times.len())
-                .map(|k| (record.times[k], record.reactions[k][j]))
-                .collect(),
-        })
-        .collect();
-    let torque_series: Vec<Series<'_>> = info
-        .actuators
-        .iter()
-        .enumerate()
-        .map(|(j, name)| Series {
-            name,
-            points: (0..record.times.len())
-                .map(|k| (record.times[k], record.torques[k][j]))
-                .collect(),
-        })
-        .collect();
+    let reaction_series = columns(&phase.reactions, &record.times, &record.reactions);
+    let torque_series = columns(&info.actuators, &record.times, &record.torques);
     let figures = [
         ("motion.csv", csv),
         (
@@ -346,17 +317,23 @@ fn write_outputs(
         ),
         ("stick_figure.svg", stick_figure(model, biped, record)?),
     ];
-    let mut written = Vec::new();
-    for (name, text) in figures {
-        let path = folder.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        written.push(path.display().to_string());
-    }
-    Ok(written)
+    crate::report::write_files(folder, figures)
 }
 
 /// The biped at nine instants of the step, drawn over each other: the legs as lines through
 /// hip, knee and ankle, the torso from the hip through twice its centre of mass.
+/// One line per column of a recorded table (reactions, torques) against t.
+fn columns<'n>(names: &'n [String], times: &[f64], table: &[Vec<f64>]) -> Vec<Series<'n>> {
+    names
+        .iter()
+        .enumerate()
+        .map(|(j, name)| Series {
+            name,
+            points: times.iter().zip(table).map(|(&t, row)| (t, row[j])).collect(),
+        })
+        .collect()
+}
+
 fn stick_figure(model: &dyn Model, biped: &Biped, record: &Record) -> Result<String, String> {
     let (hip, torso) = (biped.hip, biped.torso_com);
     let ([knee1, knee2], [ankle1, ankle2]) = (biped.knees, biped.ankles);
