@@ -4,7 +4,7 @@
 //! analytic solution of ε̈ = (λ₁ + λ₂)ε̇ − λ₁λ₂ε says.
 
 use codegen::interpret::Interpreted;
-use runtime::control::{Tracking, TrackingController, simulate};
+use runtime::control::{Goals, Tracking, TrackingController, simulate};
 use runtime::integrate::Tolerances;
 use runtime::model::Model;
 
@@ -33,12 +33,12 @@ fn the_tracked_error_decays_as_the_error_dynamics_say() {
     let phase = model.info().phase("free").expect("a phase");
     let roots = [-7.0, -5.0];
     let tracked = vec![Tracking { coordinate: 1, roots }];
-    let mut controller = TrackingController::new(&model, phase, tracked).expect("square");
+    let mut controller = TrackingController::new(&model, phase, tracked, 0).expect("square");
     // The desired elbow: 0.4 + 0.3·sin 2t; the start is 0.1 rad off, at the desired rate.
     let desired_at =
         |t: f64| [0.4 + 0.3 * (2.0 * t).sin(), 0.6 * (2.0 * t).cos(), -1.2 * (2.0 * t).sin()];
-    let mut desired = |t: f64, out: &mut [[f64; 3]]| -> Result<(), String> {
-        out[0] = desired_at(t);
+    let mut desired = |t: f64, _: &[f64], _: &[f64], goals: &mut Goals| -> Result<(), String> {
+        goals.motion[0] = desired_at(t);
         Ok(())
     };
     let (error0, q0, qd0) = (0.1, [-1.2, 0.5], [0.0, 0.6]);
@@ -66,5 +66,5 @@ fn the_tracked_error_decays_as_the_error_dynamics_say() {
     assert!((q[0] - q0[0]).abs() > 0.1, "{q:?}");
     // As many tracked coordinates as actuators, or the system is not square.
     let two = vec![Tracking { coordinate: 0, roots }, Tracking { coordinate: 1, roots }];
-    assert!(TrackingController::new(&model, phase, two).is_err());
+    assert!(TrackingController::new(&model, phase, two, 0).is_err());
 }

@@ -86,16 +86,16 @@ fn the_commanded_torques_fed_forward_reproduce_the_motion() {
     let track = tracked(&biped, &settings, false);
     let coordinates: Vec<usize> = track.iter().map(|t| t.coordinate).collect();
     let mut controller =
-        TrackingController::new(model, biped.single_support, track).expect("controller");
+        TrackingController::new(model, biped.single_support, track, 0).expect("controller");
+    let mut goals = controller.goals();
     // Closed loop, fixed steps: every stage's commanded torques are recorded.
     let mut commanded: Vec<Vec<f64>> = Vec::new();
     let mut closed = |t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), String> {
         let values = desired.at(t, 7).map_err(|e| e.to_string())?;
-        let targets: Vec<[f64; 3]> = coordinates
-            .iter()
-            .map(|&k| [values[k].value, values[k].rate, values[k].acceleration])
-            .collect();
-        let loads = controller.solve(t, &y[..7], &y[7..], &targets).map_err(|e| e.to_string())?;
+        for (slot, &k) in goals.motion.iter_mut().zip(&coordinates) {
+            *slot = [values[k].value, values[k].rate, values[k].acceleration];
+        }
+        let loads = controller.solve(t, &y[..7], &y[7..], &goals).map_err(|e| e.to_string())?;
         commanded.push(loads.torques.clone());
         dy[..7].copy_from_slice(&y[7..]);
         dy[7..].copy_from_slice(&loads.accelerations);

@@ -6,9 +6,15 @@
 //! q̈ = q̈* + (λ₁ + λ₂)(q̇ − q̇*) − λ₁λ₂(q − q*) (paper B's eq. (9), λ < 0), which moves their
 //! columns of the phase's mixed system A·x = b to the right-hand side; the square system left
 //! gives the torques, the accelerations of the untracked coordinates and the reactions
-//! together. There must be as many tracked coordinates as actuators. Integrating q̈ with the
-//! adaptive Dormand–Prince integrator ([`simulate`]) is then a simulation of the true
-//! nonlinear dynamics under the torques the controller commands.
+//! together. Where the contacts leave the reactions undetermined (two feet on the floor),
+//! linear relations among the reactions close the system (paper B's load sharing (20)): there
+//! must be as many tracked coordinates and relations together as actuators. A constraint
+//! need not hold its point still: it may follow g(t, q), a target that moves in time or with
+//! the coordinates (a heel that lifts as the hip moves away), φ = g; its row of the system
+//! then reads (J − ∇g)·q̈ = −J̇·q̇ + a with a the rest of g̈ (its part that no q̈ multiplies),
+//! both given per instant. Integrating q̈ with the adaptive
+//! Dormand–Prince integrator ([`simulate`]) is then a simulation of the true nonlinear
+//! dynamics under the torques the controller commands.
 
 use nalgebra::DVector;
 use thiserror::Error;
@@ -28,9 +34,13 @@ pub enum ControlError {
     #[error(transparent)]
     Model(#[from] ModelError),
     #[error(
-        "{tracked} tracked coordinates for {actuators} actuators: the phase's system is square only with as many tracked coordinates as actuators"
+        "{tracked} tracked coordinates and {relations} reaction relations for {actuators} actuators: the phase's system is square only with as many of them together as actuators"
     )]
-    NotSquare { tracked: usize, actuators: usize },
+    NotSquare { tracked: usize, relations: usize, actuators: usize },
+    #[error("phase `{phase}` has no reactions for {relations} reaction relations to weigh")]
+    NoReactions { phase: String, relations: usize },
+    #[error("the goals give {found} {what}, where the controller needs {expected}")]
+    GoalsShape { what: &'static str, expected: usize, found: usize },
     #[error("coordinate {coordinate} is tracked twice or does not exist (the model has {count})")]
     BadCoordinate { coordinate: usize, count: usize },
     #[error("the error dynamics need negative roots, not {roots:?}")]
@@ -41,6 +51,26 @@ pub enum ControlError {
     Singular { t: f64 },
     #[error("the desired motion failed at t = {t} s: {message}")]
     Desired { t: f64, message: String },
+    #[error(transparent)]
+    Integration(IntegrationError),
+}
+
+/// What the controller is asked for at one instant, written by the desired motion
+/// ([`DesiredMotion`]); [`TrackingController::goals`] makes one of the right shape.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Goals {
+    /// (q*, q̇*, q̈*) of each tracked coordinate, in the order of
+    /// [`TrackingController::tracked`].
+    pub motion: Vec<[f64; 3]>,
+    /// The reaction relations Σₖ wₖ·λₖ = 0, one row of weights over the phase's reactions
+    /// each, row after row.
+    pub relations: Vec<f64>,
+    /// For each of the phase's constraints φ = g(t, q), the part of g̈ no q̈ multiplies:
+    /// ∂²g/∂t² + 2·∂(∇g)/∂t·q̇ + q̇ᵀ·∇²g·q̇. 0 with a zero gradient (the default) holds the
+    /// contact's point still. The motion starts on the target, φ = g and φ̇ = ġ.
+    pub constraint_accelerations: Vec<f64>,
+    /// ∇g of each constraint's target, one row of the coordinates' count each, row after row.
+    pub constraint_gradients: Vec<f64>,
 }
 
 /// The solution at one instant: every acceleration, the torques and the reactions.
@@ -56,6 +86,7 @@ pub struct TrackingController<'m> {
     model: &'m dyn Model,
     phase: PhaseId,
     tracked: Vec<Tracking>,
+    relations: usize,
     /// The columns of the mixed system solved for: untracked accelerations, torques,
     /// reactions, in column order.
     unknowns: Vec<usize>,
@@ -68,16 +99,22 @@ pub struct TrackingController<'m> {
 }
 
 impl<'m> TrackingController<'m> {
+    /// The controller of `phase` with the `tracked` coordinates and `relations` reaction
+    /// relations, which the goals give at every instant.
     pub fn new(
         model: &'m dyn Model,
         phase: PhaseId,
         tracked: Vec<Tracking>,
+        relations: usize,
     ) -> Result<TrackingController<'m>, ControlError> {
         let info = model.info();
         let phase_info = info.checked_phase(phase)?;
         let (n, actuators) = (info.coordinates.len(), info.actuators.len());
-        if tracked.len() != actuators {
-            return Err(ControlError::NotSquare { tracked: tracked.len(), actuators });
+        if tracked.len() + relations != actuators {
+            return Err(ControlError::NotSquare { tracked: tracked.len(), relations, actuators });
+        }
+        if relations > 0 && phase_info.reactions.is_empty() {
+            return Err(ControlError::NoReactions { phase: phase_info.name.clone(), relations });
         }
         for (k, tracking) in tracked.iter().enumerate() {
             let repeated = tracked[..k].iter().any(|t| t.coordinate == tracking.coordinate);
@@ -95,14 +132,16 @@ impl<'m> TrackingController<'m> {
         let unknowns: Vec<usize> =
             (0..columns).filter(|c| !tracked.iter().any(|t| t.coordinate == *c)).collect();
         let rows = n + phase_info.constraints.len();
+        let size = rows + relations;
         Ok(TrackingController {
             model,
             phase,
             tracked,
+            relations,
             unknowns,
             system: vec![0.0; rows * columns + rows],
-            rhs: DVector::zeros(rows),
-            reduced: vec![0.0; rows * rows],
+            rhs: DVector::zeros(size),
+            reduced: vec![0.0; size * size],
             loads: Loads {
                 accelerations: vec![0.0; n],
                 torques: vec![0.0; actuators],
@@ -119,16 +158,38 @@ impl<'m> TrackingController<'m> {
         &self.tracked
     }
 
-    /// The loads at (t, q, q̇) with the tracked coordinates following `desired` (q*, q̇*, q̈*
-    /// for each, in the order of [`TrackingController::tracked`]).
+    /// Goals of this controller's shape: every target, weight and constraint acceleration 0.
+    pub fn goals(&self) -> Goals {
+        let reactions = self.loads.reactions.len();
+        Goals {
+            motion: vec![[0.0; 3]; self.tracked.len()],
+            relations: vec![0.0; self.relations * reactions],
+            constraint_accelerations: vec![0.0; reactions],
+            constraint_gradients: vec![0.0; reactions * self.loads.accelerations.len()],
+        }
+    }
+
+    /// The loads at (t, q, q̇) with the tracked coordinates following the goals' motion, the
+    /// reactions keeping their relations and the constraints their accelerations.
     pub fn solve(
         &mut self,
         t: f64,
         q: &[f64],
         qd: &[f64],
-        desired: &[[f64; 3]],
+        goals: &Goals,
     ) -> Result<&Loads, ControlError> {
         let n = self.loads.accelerations.len();
+        let reactions = self.loads.reactions.len();
+        for (what, expected, found) in [
+            ("tracked motions", self.tracked.len(), goals.motion.len()),
+            ("relation weights", self.relations * reactions, goals.relations.len()),
+            ("constraint accelerations", reactions, goals.constraint_accelerations.len()),
+            ("constraint gradients", reactions * n, goals.constraint_gradients.len()),
+        ] {
+            if expected != found {
+                return Err(ControlError::GoalsShape { what, expected, found });
+            }
+        }
         let info = self.model.info();
         for (what, values) in [("q", q), ("qd", qd)] {
             if values.len() != n {
@@ -145,11 +206,27 @@ impl<'m> TrackingController<'m> {
         // The system row by row, then its right-hand side: rows are read contiguously below.
         let function = Function::Phase(self.phase, PhaseFunction::MixedSystem);
         self.model.evaluate(function, q, qd, &[], Out::Vector(&mut self.system));
-        let rows = self.rhs.len();
+        let size = self.rhs.len();
+        let rows = n + reactions;
         let columns = self.system.len() / rows - 1;
+        // The constraint rows read J·q̈ = −J̇·q̇; a moving target g takes ∇g off the
+        // acceleration columns and adds the rest of g̈ to the right-hand side.
+        let constraint_rows = self.system[n * columns..rows * columns].chunks_exact_mut(columns);
+        for (row, gradient) in
+            constraint_rows.zip(goals.constraint_gradients.chunks_exact(n.max(1)))
+        {
+            for (entry, slope) in row.iter_mut().zip(gradient) {
+                *entry -= slope;
+            }
+        }
         let (matrix, rhs) = self.system.split_at(rows * columns);
-        self.rhs.as_mut_slice().copy_from_slice(rhs);
-        for (tracking, [target, rate, acceleration]) in self.tracked.iter().zip(desired) {
+        let (dynamics, relations) = self.rhs.as_mut_slice().split_at_mut(rows);
+        dynamics.copy_from_slice(rhs);
+        relations.fill(0.0);
+        for (value, acceleration) in dynamics[n..].iter_mut().zip(&goals.constraint_accelerations) {
+            *value += acceleration;
+        }
+        for (tracking, [target, rate, acceleration]) in self.tracked.iter().zip(&goals.motion) {
             let k = tracking.coordinate;
             let [l1, l2] = tracking.roots;
             let commanded = acceleration + (l1 + l2) * (qd[k] - rate) - l1 * l2 * (q[k] - target);
@@ -159,10 +236,20 @@ impl<'m> TrackingController<'m> {
                 *value -= row[k] * commanded;
             }
         }
-        for (reduced, row) in self.reduced.chunks_exact_mut(rows).zip(matrix.chunks_exact(columns))
-        {
+        let (upper, lower) = self.reduced.split_at_mut(rows * size);
+        for (reduced, row) in upper.chunks_exact_mut(size).zip(matrix.chunks_exact(columns)) {
             for (entry, &column) in reduced.iter_mut().zip(&self.unknowns) {
                 *entry = row[column];
+            }
+        }
+        // A relation weighs the reaction columns only (and a phase with relations has
+        // reactions: the count was checked against the weights above).
+        let first_reaction = columns - reactions;
+        for (reduced, weights) in
+            lower.chunks_exact_mut(size).zip(goals.relations.chunks_exact(reactions.max(1)))
+        {
+            for (entry, &column) in reduced.iter_mut().zip(&self.unknowns) {
+                *entry = column.checked_sub(first_reaction).map_or(0.0, |k| weights[k]);
             }
         }
         solve_in_place(&mut self.reduced, self.rhs.as_mut_slice())
@@ -274,9 +361,10 @@ pub struct Sample<'a> {
     pub loads: &'a Loads,
 }
 
-/// The desired motion of the tracked coordinates: writes (q*, q̇*, q̈*) of each at t, in the
-/// order of [`TrackingController::tracked`], or says why it cannot.
-pub type DesiredMotion<'a> = dyn FnMut(f64, &mut [[f64; 3]]) -> Result<(), String> + 'a;
+/// The desired motion: writes the goals at t and the state (q, q̇) (the tracked coordinates'
+/// q*, q̇*, q̈*, the reaction relations' weights, the constraints' moving targets), or says why
+/// it cannot.
+pub type DesiredMotion<'a> = dyn FnMut(f64, &[f64], &[f64], &mut Goals) -> Result<(), String> + 'a;
 
 /// Simulates from (q₀, q̇₀) at t₀ to `t_end` under the controller, the tracked coordinates
 /// following `desired`; `observe` sees every accepted step with its loads (solved again
@@ -290,12 +378,12 @@ pub fn simulate(
     observe: Option<&mut dyn FnMut(Sample<'_>)>,
 ) -> Result<(Vec<f64>, Vec<f64>), ControlError> {
     let n = q0.len();
-    let mut targets = vec![[0.0; 3]; controller.tracked.len()];
+    let mut goals = controller.goals();
     let mut failure: Option<ControlError> = None;
     let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), String> {
         let (q, qd) = y.split_at(n);
-        let solved = match desired(t, &mut targets) {
-            Ok(()) => controller.solve(t, q, qd, &targets),
+        let solved = match desired(t, q, qd, &mut goals) {
+            Ok(()) => controller.solve(t, q, qd, &goals),
             Err(message) => Err(ControlError::Desired { t, message }),
         };
         match solved {
@@ -325,16 +413,14 @@ pub fn simulate(
             return Err(failure.unwrap_or(ControlError::Desired { t, message }));
         }
         Err(IntegrationError::NotFinite { t }) => return Err(ControlError::Singular { t }),
-        Err(other) => {
-            return Err(ControlError::Desired { t: t_end, message: other.to_string() });
-        }
+        Err(other) => return Err(ControlError::Integration(other)),
     };
     if let Some(observe) = observe {
         for (t, y) in &accepted {
             let (q, qd) = y.split_at(n);
-            desired(*t, &mut targets)
+            desired(*t, q, qd, &mut goals)
                 .map_err(|message| ControlError::Desired { t: *t, message })?;
-            let loads = controller.solve(*t, q, qd, &targets)?;
+            let loads = controller.solve(*t, q, qd, &goals)?;
             observe(Sample { t: *t, q, qd, loads });
         }
     }

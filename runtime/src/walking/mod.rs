@@ -1,8 +1,13 @@
 //! Walking: paper B's comfortable gait ([`gait`]), the two-link leg's inverse kinematics
-//! ([`leg`]) and one single-support step of a biped under the tracking controller, with its
-//! accuracy ρ ([`step`]).
+//! ([`leg`]), one single-support step of a biped under the tracking controller, with its
+//! accuracy ρ ([`step`]), the tuning of the ankle springs ([`tuning`]), and the full step with
+//! double support first: its torso laws ([`torso`]), the load sharing and heel-off of double
+//! support ([`double_support`]) and the step itself ([`full_step`]).
 
+pub mod double_support;
+pub mod full_step;
 pub mod gait;
 pub mod leg;
 pub mod step;
+pub mod torso;
 pub mod tuning;

@@ -15,7 +15,7 @@ use thiserror::Error;
 
 use super::gait::{Gait, Path, Torso, TorsoLaw};
 use super::leg::{Angle, Leg, LegError};
-use crate::control::{ControlError, Sample, Tracking, TrackingController, simulate};
+use crate::control::{ControlError, Goals, Sample, Tracking, TrackingController, simulate};
 use crate::integrate::Tolerances;
 use crate::model::{ContactReactions, Model, ModelError, ParameterId, PhaseId, owned};
 
@@ -27,8 +27,11 @@ pub struct BipedNames {
     /// The hip, the front knee and ankle, the rear knee and ankle, the torso's centre of mass.
     pub points: [String; 6],
     pub single_support: String,
-    /// The front foot's contact.
+    /// The phase with both feet down (optional: a single-support step does not need it).
+    pub double_support: String,
+    /// The front foot's contact, and the rear foot's.
     pub stance_contact: String,
+    pub swing_contact: String,
     /// The ankle spring's stiffness c and neutral angle β₁⁰.
     pub stiffness: String,
     pub neutral_angle: String,
@@ -49,7 +52,9 @@ impl Default for BipedNames {
             ]
             .map(String::from),
             single_support: "single_support".into(),
+            double_support: "double_support".into(),
             stance_contact: "foot1".into(),
+            swing_contact: "foot2".into(),
             stiffness: "c".into(),
             neutral_angle: "beta0".into(),
         }
@@ -73,10 +78,20 @@ pub struct Biped {
     pub torso_com: usize,
     pub single_support: PhaseId,
     pub stance_reactions: ContactReactions,
+    /// The phase with both feet down, if the model has one with both contacts.
+    pub double_support: Option<DoubleSupportPhase>,
     pub stiffness: ParameterId,
     pub neutral_angle: ParameterId,
     /// Front, rear: the thigh and shin lengths, measured on the model's points.
     pub legs: [Leg; 2],
+}
+
+/// Where a biped's double support is: its phase, and the front and rear feet's reactions
+/// among the phase's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DoubleSupportPhase {
+    pub phase: PhaseId,
+    pub reactions: [ContactReactions; 2],
 }
 
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -132,6 +147,16 @@ impl Biped {
                 ))
             })?
             .reactions;
+        let double_support = info.phase(&names.double_support).ok().and_then(|phase| {
+            let feet = [&names.stance_contact, &names.swing_contact]
+                .map(|name| info.contact(name).ok().and_then(|c| info.phase_contact(phase, c)));
+            match feet {
+                [Some(front), Some(rear)] => {
+                    Some(DoubleSupportPhase { phase, reactions: [front.reactions, rear.reactions] })
+                }
+                _ => None,
+            }
+        });
         // The legs' lengths, from the model's own points at any pose (they are rigid).
         let positions = owned::point_positions(model, &vec![0.3; info.coordinates.len()])?;
         let distance = |a: usize, b: usize| {
@@ -154,6 +179,7 @@ impl Biped {
             torso_com,
             single_support,
             stance_reactions,
+            double_support,
             stiffness: info.parameter(&names.stiffness)?,
             neutral_angle: info.parameter(&names.neutral_angle)?,
             legs,
@@ -225,17 +251,31 @@ pub struct StepEnd {
     pub swing_foot: [f64; 2],
 }
 
-/// The desired motion of the step: every coordinate's q*, q̇*, q̈* (β₁* too, for the start
-/// and for a controller that tracks it).
+/// The desired motion of a step: every coordinate's q*, q̇*, q̈* (the untracked ones too, for
+/// the start and for a controller that tracks them), from the hip's path (10), the feet's
+/// paths and a torso law, the legs by inverse kinematics.
 pub struct Desired<'b> {
     biped: &'b Biped,
     gait: Gait,
-    torso: TorsoLaw,
+    torso: Box<dyn Fn(f64) -> Angle + 'b>,
+    rear_foot: Box<dyn Fn(f64) -> Path + 'b>,
 }
 
 impl<'b> Desired<'b> {
+    /// The single-support step's comfortable gait: the torso by (12), the swing foot by (11).
     pub fn new(biped: &'b Biped, gait: Gait, torso: Torso) -> Desired<'b> {
-        Desired { biped, gait, torso: gait.torso_law(&torso) }
+        let law: TorsoLaw = gait.torso_law(&torso);
+        Desired::with(biped, gait, move |t| law.at(t), move |t| gait.swing_foot(t))
+    }
+
+    /// The hip by (10), the front foot at the origin, and the given torso law and rear foot.
+    pub fn with(
+        biped: &'b Biped,
+        gait: Gait,
+        torso: impl Fn(f64) -> Angle + 'b,
+        rear_foot: impl Fn(f64) -> Path + 'b,
+    ) -> Desired<'b> {
+        Desired { biped, gait, torso: Box::new(torso), rear_foot: Box::new(rear_foot) }
     }
 
     /// (x, y, ψ, α₁, α₂, β₁, β₂)* at t, as angles with rates and accelerations, in the
@@ -250,7 +290,7 @@ impl<'b> Desired<'b> {
     pub fn at_into(&self, t: f64, values: &mut [Angle]) -> Result<(), WalkError> {
         let b = self.biped;
         let hip: Path = self.gait.hip(t);
-        let legs = [("front", self.gait.stance_foot()), ("rear", self.gait.swing_foot(t))];
+        let legs = [("front", self.gait.stance_foot()), ("rear", (self.rear_foot)(t))];
         for axis in 0..2 {
             values[[b.x, b.y][axis]] = Angle {
                 value: hip.position[axis],
@@ -258,7 +298,7 @@ impl<'b> Desired<'b> {
                 acceleration: hip.acceleration[axis],
             };
         }
-        values[b.psi] = self.torso.at(t);
+        values[b.psi] = (self.torso)(t);
         for (k, (leg, foot)) in legs.iter().enumerate() {
             let (alpha, beta) = b.legs[k]
                 .solve(&hip.to(foot))
@@ -267,6 +307,61 @@ impl<'b> Desired<'b> {
             values[b.beta[k]] = beta;
         }
         Ok(())
+    }
+}
+
+/// Writes the goals beyond the tracked motion at t and (q, q̇).
+pub(super) type MoreGoals<'a> = dyn FnMut(f64, &[f64], &[f64], &mut Goals) + 'a;
+
+/// Runs `controller` over `span` from `start` = (q, q̇): its tracked coordinates follow
+/// `desired`, and `rest` writes the rest of the goals at t and (q, q̇) (the reaction relations,
+/// the constraints' moving targets). `observe` sees every accepted step. Returns (q, q̇) at the
+/// span's end.
+pub(super) fn track(
+    controller: &mut TrackingController<'_>,
+    desired: &Desired<'_>,
+    rest: &mut MoreGoals<'_>,
+    span: [f64; 2],
+    start: [&[f64]; 2],
+    tolerances: Tolerances,
+    observe: Option<&mut dyn FnMut(Sample<'_>)>,
+) -> Result<(Vec<f64>, Vec<f64>), WalkError> {
+    let coordinates: Vec<usize> = controller.tracked().iter().map(|t| t.coordinate).collect();
+    let mut leg_failure: Option<WalkError> = None;
+    let mut values = vec![Angle::default(); start[0].len()];
+    let mut goals = |t: f64, q: &[f64], qd: &[f64], goals: &mut Goals| -> Result<(), String> {
+        desired.at_into(t, &mut values).map_err(|error| {
+            let message = error.to_string();
+            leg_failure = Some(error);
+            message
+        })?;
+        for (slot, &k) in goals.motion.iter_mut().zip(&coordinates) {
+            *slot = [values[k].value, values[k].rate, values[k].acceleration];
+        }
+        rest(t, q, qd, goals);
+        Ok(())
+    };
+    simulate(controller, &mut goals, span, start, tolerances, observe)
+        .map_err(|error| leg_failure.unwrap_or(WalkError::Control(error)))
+}
+
+impl StepEnd {
+    /// The step's end at (q, q̇), with ρ (16) against `gait`.
+    pub fn at(
+        model: &dyn Model,
+        biped: &Biped,
+        gait: Gait,
+        q: Vec<f64>,
+        qd: Vec<f64>,
+    ) -> Result<StepEnd, WalkError> {
+        let points = owned::point_positions(model, &q)?;
+        let swing_foot = points[biped.ankles[1]];
+        let rho = ((q[biped.x] - gait.length / 2.0).powi(2)
+            + (q[biped.y] - gait.height).powi(2)
+            + (swing_foot[0] - gait.length).powi(2)
+            + swing_foot[1].powi(2))
+        .sqrt();
+        Ok(StepEnd { q, qd, rho, swing_foot })
     }
 }
 
@@ -303,43 +398,18 @@ pub fn single_support_step(
     let q0: Vec<f64> = start.iter().map(|a| a.value).collect();
     let qd0: Vec<f64> = start.iter().map(|a| a.rate).collect();
     let tracked = tracked(biped, settings, track_front_shin);
-    let coordinates: Vec<usize> = tracked.iter().map(|t| t.coordinate).collect();
-    let mut controller = TrackingController::new(model, biped.single_support, tracked)?;
-    let mut leg_failure: Option<WalkError> = None;
-    let mut values = vec![Angle::default(); n];
-    let mut targets = |t: f64, out: &mut [[f64; 3]]| -> Result<(), String> {
-        desired.at_into(t, &mut values).map_err(|error| {
-            let message = error.to_string();
-            leg_failure = Some(error);
-            message
-        })?;
-        for (slot, &k) in out.iter_mut().zip(&coordinates) {
-            *slot = [values[k].value, values[k].rate, values[k].acceleration];
-        }
-        Ok(())
-    };
-    let period = settings.gait.period;
-    let result = simulate(
+    let mut controller = TrackingController::new(model, biped.single_support, tracked, 0)?;
+    let gait = settings.gait;
+    let (q, qd) = track(
         &mut controller,
-        &mut targets,
-        [0.0, period],
+        &desired,
+        &mut |_, _, _, _| {},
+        [0.0, gait.period],
         [&q0, &qd0],
         settings.tolerances,
         observe,
-    );
-    let (q, qd) = match result {
-        Ok(end) => end,
-        Err(error) => return Err(leg_failure.unwrap_or(WalkError::Control(error))),
-    };
-    let points = owned::point_positions(model, &q)?;
-    let swing_foot = points[biped.ankles[1]];
-    let gait = settings.gait;
-    let rho = ((q[biped.x] - gait.length / 2.0).powi(2)
-        + (q[biped.y] - gait.height).powi(2)
-        + (swing_foot[0] - gait.length).powi(2)
-        + swing_foot[1].powi(2))
-    .sqrt();
-    Ok(StepEnd { q, qd, rho, swing_foot })
+    )?;
+    StepEnd::at(model, biped, gait, q, qd)
 }
 
 /// The ankle torque the desired motion needs at t, had the front ankle a motor instead of its

@@ -4,7 +4,7 @@
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor};
 use argmin::solver::brent::BrentOpt;
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 use super::step::{Biped, StepSettings, WalkError, single_support_step};
 use crate::model::Model;
@@ -36,30 +36,26 @@ impl Default for Search {
     }
 }
 
-/// ρ(β₁⁰) on one model (steps run one after another, each with its own β₁⁰).
-struct Accuracy<'a> {
-    model: RefCell<&'a mut dyn Model>,
-    biped: &'a Biped,
-    settings: StepSettings,
-    steps: RefCell<usize>,
+/// ρ(β₁⁰) for a search: it counts the steps, and a step the controller cannot finish (a
+/// singular pose on the way) counts as infinitely inaccurate, so that the search goes
+/// elsewhere.
+struct Accuracy<F> {
+    rho: RefCell<F>,
+    steps: Cell<usize>,
 }
 
-impl Accuracy<'_> {
-    /// ρ at `neutral_angle`; a step the controller cannot finish (a singular pose on the way)
-    /// counts as infinitely inaccurate, so that the search goes elsewhere.
+impl<F: FnMut(f64) -> Result<f64, WalkError>> Accuracy<F> {
     fn rho(&self, neutral_angle: f64) -> Result<f64, WalkError> {
-        let settings = StepSettings { neutral_angle, ..self.settings };
-        *self.steps.borrow_mut() += 1;
-        let mut model = self.model.borrow_mut();
-        match single_support_step(&mut **model, self.biped, &settings, false, None) {
-            Ok(end) => Ok(end.rho),
+        self.steps.set(self.steps.get() + 1);
+        match (self.rho.borrow_mut())(neutral_angle) {
+            Ok(rho) => Ok(rho),
             Err(WalkError::Control(_)) => Ok(f64::INFINITY),
             Err(error) => Err(error),
         }
     }
 }
 
-impl CostFunction for Accuracy<'_> {
+impl<F: FnMut(f64) -> Result<f64, WalkError>> CostFunction for Accuracy<F> {
     type Param = f64;
     type Output = f64;
 
@@ -68,15 +64,35 @@ impl CostFunction for Accuracy<'_> {
     }
 }
 
-/// The β₁⁰ that minimises ρ for `settings` (its own neutral angle is not used).
+/// ρ of one single-support step at each neutral angle, on `model`.
+fn single_support_rho<'a>(
+    model: &'a mut dyn Model,
+    biped: &'a Biped,
+    settings: &'a StepSettings,
+) -> impl FnMut(f64) -> Result<f64, WalkError> + 'a {
+    move |neutral_angle| {
+        let settings = StepSettings { neutral_angle, ..*settings };
+        single_support_step(model, biped, &settings, false, None).map(|end| end.rho)
+    }
+}
+
+/// The β₁⁰ that minimises ρ of a single-support step with `settings` (its own neutral angle
+/// is not used).
 pub fn tune(
     model: &mut dyn Model,
     biped: &Biped,
     settings: &StepSettings,
     search: &Search,
 ) -> Result<Tuned, WalkError> {
-    let accuracy =
-        Accuracy { model: RefCell::new(model), biped, settings: *settings, steps: RefCell::new(0) };
+    tune_by(single_support_rho(model, biped, settings), search)
+}
+
+/// The β₁⁰ that minimises `rho` (ρ in metres of a step with that neutral angle).
+pub fn tune_by(
+    rho: impl FnMut(f64) -> Result<f64, WalkError>,
+    search: &Search,
+) -> Result<Tuned, WalkError> {
+    let accuracy = Accuracy { rho: RefCell::new(rho), steps: Cell::new(0) };
     let [low, high] = search.range;
     let spacing = (high - low) / (search.points.max(2) - 1) as f64;
     let mut best = (f64::INFINITY, low);
@@ -103,12 +119,13 @@ pub fn tune(
         Some(angle) if state.best_cost < best.0 => (angle, state.best_cost),
         _ => (best.1, best.0),
     };
-    let steps = *result.problem.problem.as_ref().map_or(&RefCell::new(0), |a| &a.steps).borrow();
+    let steps = result.problem.problem.as_ref().map_or(0, |a| a.steps.get());
     Ok(Tuned { neutral_angle: angle, rho, steps })
 }
 
-/// The band of β₁⁰ around `tuned` in which ρ < `barrier` (metres): its two ends, found by
-/// bisection on each side to 1e-6 rad (ρ is assumed to rise on both sides of the optimum).
+/// The band of β₁⁰ around `tuned` in which ρ of a single-support step stays below `barrier`
+/// (metres): its two ends, found by bisection on each side to 1e-6 rad (ρ is assumed to rise
+/// on both sides of the optimum).
 pub fn band(
     model: &mut dyn Model,
     biped: &Biped,
@@ -116,8 +133,10 @@ pub fn band(
     tuned: &Tuned,
     barrier: f64,
 ) -> Result<[f64; 2], WalkError> {
-    let accuracy =
-        Accuracy { model: RefCell::new(model), biped, settings: *settings, steps: RefCell::new(0) };
+    let accuracy = Accuracy {
+        rho: RefCell::new(single_support_rho(model, biped, settings)),
+        steps: Cell::new(0),
+    };
     let mut ends = [tuned.neutral_angle; 2];
     for (side, direction) in [-1.0f64, 1.0].into_iter().enumerate() {
         // Widen until ρ exceeds the barrier, then bisect.

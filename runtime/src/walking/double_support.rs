@@ -1,0 +1,325 @@
+//! Paper B's double support, 0 ≤ t ≤ τ, and what it hands to single support: how the load
+//! passes from the rear foot to the front one (20), how the rear heel lifts when the rear leg
+//! can no longer reach the floor, and the rear foot's swing from where double support leaves
+//! it.
+//!
+//! - Load sharing (20): χ₁ = (τ − t)/τ and χ₂ = k·χ₁ with the rear foot carrying
+//!   R₂ₓ = χ₂·R_x^Σ and R₂ᵧ = χ₁·R_y^Σ of the total reactions. The text prints
+//!   "χ₂ = 1, 2χ₁"; read with a decimal comma it is k = 1.2, which makes the front foot's
+//!   horizontal reaction R₁ₓ = (1 − 1.2·χ₁)·R_x^Σ negative at touchdown, braking, as the text
+//!   says human gait does. k is a setting, so the other readings can be run.
+//! - Heel-off: with the hip moving as (10) wants, the rear ankle, held at (−L, 0), soon lies
+//!   farther from the hip than the rear leg can reach (about 0.07 s into Table 1's first row,
+//!   against τ = 0.17 s). The paper splits double support into a "pure" part and a "critical"
+//!   one, in which the rear foot bends at its toes, modelled by lifting the ankle vertically
+//!   at a varying speed while the foot's reactions and spring stay. The project's lift: the
+//!   ankle stays at x = −L, and its height is a function of where the hip is, so that the
+//!   leg stays within reach whatever the hip does (with the front shin free, the hip does not
+//!   follow (10) exactly): with u the distance the flat foot would have from the hip, the
+//!   hip-to-ankle distance is d = u up to ℓ₀ = `start_reach`·ℓ (the foot flat) and
+//!   d = ℓ₁ − (ℓ₁ − ℓ₀)·exp(−(u − ℓ₀)/(ℓ₁ − ℓ₀)) beyond, ℓ₁ = `longest_reach`·ℓ: the leg
+//!   approaches ℓ₁ and never straightens, and the lift starts at zero speed (d and its
+//!   derivative equal u's there), so the state needs no jump. The constraint that holds the
+//!   ankle at that height moves with the hip ([`crate::control::Goals`]).
+//! - The swing after double support: (11) over the single-support time, x₂ₚ* = −L·cos Ω's,
+//!   y₂ₚ* = δ²·sin² Ω's with s = t − τ and Ω' = π/(T − τ), plus a correction that starts at
+//!   the lifted ankle's offset and rate and vanishes with its rate at T:
+//!   (e₀ + e₁·s)·(1 − r)²·(1 + 2r), r = s/(T − τ).
+
+use super::gait::{Gait, Path};
+use crate::model::ContactReactions;
+
+/// The load sharing of (20) over double support.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadSharing {
+    /// τ, s.
+    pub duration: f64,
+    /// k in χ₂ = k·χ₁.
+    pub horizontal_factor: f64,
+}
+
+impl LoadSharing {
+    /// χ₁(t) = (τ − t)/τ, within [0, 1].
+    pub fn vertical_share(&self, t: f64) -> f64 {
+        ((self.duration - t) / self.duration).clamp(0.0, 1.0)
+    }
+
+    /// The two relations among the double-support reactions at t, as weights over them
+    /// (row after row, `reactions` entries each): −χ₂·R₁ₓ + (1 − χ₂)·R₂ₓ = 0 and
+    /// −χ₁·R₁ᵧ + (1 − χ₁)·R₂ᵧ = 0, which are R₂ = χ·(R₁ + R₂) along each axis.
+    pub fn write_relations(
+        &self,
+        t: f64,
+        [front, rear]: [ContactReactions; 2],
+        reactions: usize,
+        weights: &mut [f64],
+    ) {
+        let vertical = self.vertical_share(t);
+        let horizontal = self.horizontal_factor * vertical;
+        weights.fill(0.0);
+        let (horizontal_row, vertical_row) = weights.split_at_mut(reactions);
+        horizontal_row[front.tangential] = -horizontal;
+        horizontal_row[rear.tangential] = 1.0 - horizontal;
+        vertical_row[front.normal] = -vertical;
+        vertical_row[rear.normal] = 1.0 - vertical;
+    }
+}
+
+/// When and how the rear heel lifts (the module's doc has the law).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeelOff {
+    /// ℓ₀/ℓ: the heel lifts once the flat rear foot would be this fraction of the leg's
+    /// length from the hip.
+    pub start_reach: f64,
+    /// ℓ₁/ℓ: the hip-to-ankle distance the lifted foot approaches.
+    pub longest_reach: f64,
+}
+
+impl Default for HeelOff {
+    /// The heel lifts at 99 % of the leg's length and the leg approaches 99.8 % of it (a knee
+    /// bent by about 5°, where the leg's Jacobian is still far from singular).
+    fn default() -> Self {
+        HeelOff { start_reach: 0.99, longest_reach: 0.998 }
+    }
+}
+
+/// The rear ankle over double support: held at x = −L, its height a function of where the
+/// hip is (the module's doc has the law), so that the leg stays within reach whatever the
+/// hip does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RearAnkle {
+    gait: Gait,
+    /// ℓ₀ and ℓ₁, metres.
+    reach: [f64; 2],
+    /// When the heel lifts with the hip on its desired path (10).
+    pub desired_heel_off: f64,
+}
+
+/// The rear ankle's height for a hip at (x, y) moving at (ẋ, ẏ): the height g, its rate,
+/// ∇g over (x, y), and g's second derivative along the motion with the hip not accelerating
+/// (the part of g̈ that ẍ, ÿ do not multiply).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Lift {
+    pub height: f64,
+    pub rate: f64,
+    pub gradient: [f64; 2],
+    pub curvature: f64,
+}
+
+impl RearAnkle {
+    /// The rear ankle for `gait` and a rear leg `leg_length` long; an error if the flat foot
+    /// is already beyond the heel-off reach at t = 0 (a step too long for the legs).
+    pub fn new(gait: Gait, leg_length: f64, heel_off: HeelOff) -> Result<RearAnkle, String> {
+        let reach = [heel_off.start_reach * leg_length, heel_off.longest_reach * leg_length];
+        if !(reach[0] < reach[1] && reach[1] < leg_length) {
+            return Err(format!(
+                "the heel-off reaches must satisfy start < longest < 1, not {} and {}",
+                heel_off.start_reach, heel_off.longest_reach
+            ));
+        }
+        let sigma = gait.length / 2.0;
+        // u(t)² = (V·t + σ)² + h² (the hip at V·t − σ, the ankle at −L = −2σ).
+        let horizontal = reach[0] * reach[0] - gait.height * gait.height;
+        if horizontal < sigma * sigma {
+            return Err(format!(
+                "at t = 0 the rear foot is {:.4} m from the hip, beyond the {:.4} m at which its heel must lift (h = {} m, L = {} m)",
+                sigma.hypot(gait.height),
+                reach[0],
+                gait.height,
+                gait.length
+            ));
+        }
+        let desired_heel_off = (horizontal.sqrt() - sigma) / gait.speed();
+        Ok(RearAnkle { gait, reach, desired_heel_off })
+    }
+
+    /// The ankle's height for the hip at `hip` moving at `rate`.
+    pub fn lift(&self, hip: [f64; 2], rate: [f64; 2]) -> Lift {
+        let [start, longest] = self.reach;
+        // X: the hip ahead of the ankle; u: the flat foot's distance from the hip.
+        let (along, up) = (hip[0] + self.gait.length, hip[1]);
+        let u = along.hypot(up);
+        if u <= start {
+            return Lift::default();
+        }
+        let [vx, vy] = rate;
+        let u_rate = (along * vx + up * vy) / u;
+        let u_curvature = (vx * vx + vy * vy - u_rate * u_rate) / u;
+        let span = longest - start;
+        let approach = (-(u - start) / span).exp();
+        let d = longest - span * approach;
+        let d_rate = approach * u_rate;
+        let d_curvature = approach * (u_curvature - u_rate * u_rate / span);
+        // The height is y − √w with w = d² − X².
+        let w = d * d - along * along;
+        let root = w.sqrt();
+        let w_rate = 2.0 * (d * d_rate - along * vx);
+        let w_curvature = 2.0 * (d_rate * d_rate + d * d_curvature - vx * vx);
+        Lift {
+            height: up - root,
+            rate: vy - w_rate / (2.0 * root),
+            gradient: [
+                -(d * approach * along / u - along) / root,
+                1.0 - d * approach * up / (u * root),
+            ],
+            curvature: -w_curvature / (2.0 * root) + w_rate * w_rate / (4.0 * w * root),
+        }
+    }
+
+    /// The ankle's path with the hip on its desired path (10) (which does not accelerate).
+    pub fn along_desired(&self, t: f64) -> Path {
+        let hip = self.gait.hip(t);
+        let lift = self.lift(hip.position, hip.rate);
+        Path {
+            position: [-self.gait.length, lift.height],
+            rate: [0.0, lift.rate],
+            acceleration: [0.0, lift.curvature],
+        }
+    }
+}
+
+/// The swing foot's path over single support after double support ended at `start` with the
+/// rear ankle at `from` (the module's doc has the law).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingAfterDoubleSupport {
+    gait: Gait,
+    start: f64,
+    /// e₀ and e₁ per axis: the ankle's offset from (11)'s start, and its rate.
+    offset: [f64; 2],
+    rate: [f64; 2],
+}
+
+impl SwingAfterDoubleSupport {
+    pub fn new(gait: Gait, start: f64, from: Path) -> SwingAfterDoubleSupport {
+        let offset = [from.position[0] + gait.length, from.position[1]];
+        SwingAfterDoubleSupport { gait, start, offset, rate: from.rate }
+    }
+
+    pub fn at(&self, t: f64) -> Path {
+        let gait = self.gait;
+        let duration = gait.period - self.start;
+        let s = t - self.start;
+        let omega = std::f64::consts::PI / duration;
+        let (sin, cos) = (omega * s).sin_cos();
+        let (sin2, cos2) = (2.0 * omega * s).sin_cos();
+        let (l, height) = (gait.length, gait.swing_height);
+        let base = Path {
+            position: [-l * cos, height * sin * sin],
+            rate: [l * omega * sin, height * omega * sin2],
+            acceleration: [l * omega * omega * cos, 2.0 * height * omega * omega * cos2],
+        };
+        // w(r) = (1 − r)²(1 + 2r) and its derivatives in t.
+        let r = s / duration;
+        let w = (1.0 - r) * (1.0 - r) * (1.0 + 2.0 * r);
+        let w_rate = -6.0 * r * (1.0 - r) / duration;
+        let w_acceleration = (12.0 * r - 6.0) / (duration * duration);
+        let mut path = base;
+        for axis in 0..2 {
+            let (e0, e1) = (self.offset[axis], self.rate[axis]);
+            let linear = e0 + e1 * s;
+            path.position[axis] += linear * w;
+            path.rate[axis] += e1 * w + linear * w_rate;
+            path.acceleration[axis] += 2.0 * e1 * w_rate + linear * w_acceleration;
+        }
+        path
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GAIT: Gait = Gait { height: 0.865, length: 0.5, period: 0.7, swing_height: 0.02 };
+    const LEG: f64 = 0.916;
+
+    /// The rate and acceleration of `path` against central differences of its values.
+    fn assert_derivatives(path: impl Fn(f64) -> Path, times: &[f64]) {
+        let step = 1e-6;
+        for &t in times {
+            let (p, before, after) = (path(t), path(t - step), path(t + step));
+            for axis in 0..2 {
+                let rate = (after.position[axis] - before.position[axis]) / (2.0 * step);
+                let acceleration = (after.rate[axis] - before.rate[axis]) / (2.0 * step);
+                assert!((p.rate[axis] - rate).abs() < 1e-7, "t = {t}, axis {axis}");
+                assert!((p.acceleration[axis] - acceleration).abs() < 1e-5, "t = {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_load_moves_to_the_front_foot_and_the_front_foot_brakes_at_touchdown() {
+        let sharing = LoadSharing { duration: 0.17, horizontal_factor: 1.2 };
+        let front = ContactReactions { tangential: 0, normal: 1, moment: None };
+        let rear = ContactReactions { tangential: 2, normal: 3, moment: None };
+        let mut weights = [0.0; 8];
+        // Total reactions (100, 1800) N split as (20) says, at t = 0.05 s.
+        let t = 0.05;
+        sharing.write_relations(t, [front, rear], 4, &mut weights);
+        let chi1 = (0.17 - t) / 0.17;
+        let chi2 = 1.2 * chi1;
+        let split = [(1.0 - chi2) * 100.0, (1.0 - chi1) * 1800.0, chi2 * 100.0, chi1 * 1800.0];
+        for row in weights.chunks(4) {
+            let residual: f64 = row.iter().zip(split).map(|(w, r)| w * r).sum();
+            assert!(residual.abs() < 1e-12, "{row:?}");
+        }
+        assert!(split[0] > 0.0, "past τ/6 the front foot pushes");
+        // Just after touchdown χ₂ = 1.2·χ₁ > 1: the front foot brakes.
+        sharing.write_relations(0.01, [front, rear], 4, &mut weights);
+        // R₁ₓ = (1 − χ₂)·R_x^Σ, and the first weight is −χ₂.
+        let front_share = 1.0 + weights[0];
+        assert!(front_share < 0.0, "R₁ₓ/R_x^Σ = {front_share}");
+        sharing.write_relations(0.17, [front, rear], 4, &mut weights);
+        assert_eq!(weights, [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0], "the rear foot unloaded");
+    }
+
+    #[test]
+    fn the_heel_lifts_smoothly_and_keeps_the_leg_within_reach() {
+        let ankle = RearAnkle::new(GAIT, LEG, HeelOff::default()).expect("reachable at t = 0");
+        // Flat until the flat foot would be 99 % of the leg away: X² + h² = (0.99·ℓ)².
+        let along = ((0.99 * LEG).powi(2) - 0.865f64.powi(2)).sqrt();
+        let heel_off = ankle.desired_heel_off;
+        assert!((heel_off - (along - 0.25) / (0.5 / 0.7)).abs() < 1e-12);
+        assert!(heel_off > 0.0 && heel_off < 0.17);
+        assert_eq!(ankle.along_desired(heel_off - 1e-3).position, [-0.5, 0.0]);
+        // Zero height and speed just after heel-off.
+        let lifted = ankle.along_desired(heel_off + 1e-9);
+        assert!(lifted.position[1].abs() < 1e-12 && lifted.rate[1].abs() < 1e-7);
+        for t in [0.08, 0.12, 0.17] {
+            let p = ankle.along_desired(t);
+            let hip = GAIT.hip(t).position;
+            let distance = (hip[0] - p.position[0]).hypot(hip[1] - p.position[1]);
+            assert!(distance < 0.998 * LEG && distance > 0.99 * LEG, "t = {t}: {distance}");
+            assert!(p.position[1] > 0.0);
+        }
+        assert_derivatives(|t| ankle.along_desired(t), &[0.08, 0.12, 0.16]);
+        // For any hip motion, the gradient and the curvature make the height's rate and
+        // second derivative: along hip(s) = p + s·v, d²g/ds² is the curvature.
+        let (p, v) = ([-0.1, 0.85], [0.7, -0.2]);
+        let at = |s: f64| ankle.lift([p[0] + s * v[0], p[1] + s * v[1]], v);
+        let step = 1e-5;
+        let (before, middle, after) = (at(-step), at(0.0), at(step));
+        let rate = (after.height - before.height) / (2.0 * step);
+        let curvature = (after.height - 2.0 * middle.height + before.height) / (step * step);
+        let along_gradient = middle.gradient[0] * v[0] + middle.gradient[1] * v[1];
+        assert!((middle.rate - rate).abs() < 1e-8 && (along_gradient - rate).abs() < 1e-8);
+        assert!((middle.curvature - curvature).abs() < 1e-4, "{} vs {curvature}", middle.curvature);
+        let too_long = Gait { length: 0.9, ..GAIT };
+        assert!(RearAnkle::new(too_long, LEG, HeelOff::default()).is_err());
+    }
+
+    #[test]
+    fn the_swing_starts_at_the_lifted_ankle_and_lands_at_l() {
+        let ankle = RearAnkle::new(GAIT, LEG, HeelOff::default()).unwrap();
+        let from = ankle.along_desired(0.17);
+        let swing = SwingAfterDoubleSupport::new(GAIT, 0.17, from);
+        let start = swing.at(0.17);
+        for axis in 0..2 {
+            assert!((start.position[axis] - from.position[axis]).abs() < 1e-15);
+            assert!((start.rate[axis] - from.rate[axis]).abs() < 1e-15);
+        }
+        let end = swing.at(0.7);
+        assert!((end.position[0] - 0.5).abs() < 1e-15 && end.position[1].abs() < 1e-15);
+        assert!(end.rate[0].abs() < 1e-12 && end.rate[1].abs() < 1e-12);
+        assert_derivatives(|t| swing.at(t), &[0.2, 0.4, 0.65]);
+    }
+}

@@ -1,0 +1,257 @@
+//! One full step of paper B's biped: double support for 0 ≤ t ≤ τ, then single support to
+//! T, the state carried across the switch, and ρ (16) at T.
+//!
+//! On double support both feet are held (19), both ankle springs act (18), and the load
+//! sharing (20) closes the system ([`super::double_support`]); the rear heel lifts once the
+//! rear leg cannot reach the floor. The controller tracks the front thigh α₁ and either the
+//! torso ψ (the first torso law, (17) with (25)) or the front shin β₁ (the second law, (26),
+//! ψ then moving freely). On single support it tracks α₁, α₂, β₂ and ψ as the
+//! single-support step does ([`super::step`]), the swing foot leaving from where double
+//! support left it, ψ* from the first law or, for the second, predicted at τ so that the
+//! torso's motion is periodic ([`super::torso`]).
+
+use super::double_support::{HeelOff, LoadSharing, RearAnkle, SwingAfterDoubleSupport};
+use super::gait::{Gait, Path};
+use super::leg::Angle;
+use super::step::{Biped, Desired, StepEnd, StepSettings, WalkError, track, tracked};
+use super::torso::{PredictedTorso, TorsoGains, TwoPhaseTorso};
+use super::tuning::{Search, Tuned, tune_by};
+use crate::control::{Goals, Sample, Tracking, TrackingController};
+use crate::model::Model;
+
+/// The torso's law over the full step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TorsoChoice {
+    /// (24)–(25) with its gains; ψ tracked throughout.
+    First(TorsoGains),
+    /// (26)–(27): ψ free on double support from `start` = (ψ₀, ψ̇₀), predicted on single
+    /// support to return there at T.
+    Second { start: [f64; 2] },
+}
+
+impl TorsoChoice {
+    /// 1 or 2, as the paper numbers the laws.
+    pub fn number(&self) -> u8 {
+        match self {
+            TorsoChoice::First(_) => 1,
+            TorsoChoice::Second { .. } => 2,
+        }
+    }
+}
+
+/// What one full step is run with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FullStepSettings {
+    /// The gait, the springs (both ankles share c and β₀, (18)), the roots, the tolerances.
+    pub step: StepSettings,
+    /// τ and the horizontal share's factor.
+    pub load_sharing: LoadSharing,
+    pub heel_off: HeelOff,
+    pub torso: TorsoChoice,
+}
+
+impl FullStepSettings {
+    /// Paper B's: τ = 0.17 s, χ₂ = 1.2·χ₁, the default heel-off, the single-support step's
+    /// roots and tolerances.
+    pub fn paper(gait: Gait, stiffness: f64, neutral_angle: f64, torso: TorsoChoice) -> Self {
+        FullStepSettings {
+            step: StepSettings::paper(gait, stiffness, neutral_angle),
+            load_sharing: LoadSharing { duration: 0.17, horizontal_factor: 1.2 },
+            heel_off: HeelOff::default(),
+            torso,
+        }
+    }
+}
+
+/// One accepted integration step of the full step, with each foot's reactions (zero for the
+/// rear foot once it swings).
+pub struct FullStepSample<'a> {
+    pub t: f64,
+    pub q: &'a [f64],
+    pub torques: &'a [f64],
+    /// (R_x, R_y) of the front foot and of the rear foot.
+    pub front: [f64; 2],
+    pub rear: [f64; 2],
+    pub double_support: bool,
+}
+
+/// The full step's end, and when the rear heel lifts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FullStepEnd {
+    pub end: StepEnd,
+    /// t at which the rear heel lifts with the hip on its desired path (10).
+    pub heel_off: f64,
+}
+
+/// One full step from the desired state at t = 0 (the torso's start as its law says), with
+/// both ankle springs set to the settings' c and β₀; `observe` sees every accepted
+/// integration step.
+pub fn full_step(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &FullStepSettings,
+    mut observe: Option<&mut dyn FnMut(FullStepSample<'_>)>,
+) -> Result<FullStepEnd, WalkError> {
+    let step = &settings.step;
+    model.set_parameters(&[
+        (biped.stiffness, step.stiffness),
+        (biped.neutral_angle, step.neutral_angle),
+    ])?;
+    let model: &dyn Model = model;
+    let double = biped.double_support.ok_or_else(|| {
+        WalkError::Geometry(
+            "the model has no double-support phase with both feet's contacts".to_string(),
+        )
+    })?;
+    let gait = step.gait;
+    let tau = settings.load_sharing.duration;
+    if !(tau > 0.0 && tau < gait.period) {
+        return Err(WalkError::Geometry(format!(
+            "double support must end within the step: τ = {tau} s, T = {} s",
+            gait.period
+        )));
+    }
+    let n = model.info().coordinates.len();
+    let torso = biped.torso(model)?;
+    let leg_length = biped.legs[1].thigh + biped.legs[1].shin;
+    let rear = RearAnkle::new(gait, leg_length, settings.heel_off).map_err(WalkError::Geometry)?;
+    let first = match settings.torso {
+        TorsoChoice::First(gains) => {
+            Some(TwoPhaseTorso::new(gait, &torso, tau, &gains).ok_or_else(|| {
+                WalkError::Geometry("the first torso law has no periodic solution".to_string())
+            })?)
+        }
+        TorsoChoice::Second { .. } => None,
+    };
+    let start_torso = match settings.torso {
+        TorsoChoice::First(_) => first.map(|law| law.at(0.0)).unwrap_or_default(),
+        TorsoChoice::Second { start: [value, rate] } => Angle { value, rate, acceleration: 0.0 },
+    };
+    let double_desired = Desired::with(
+        biped,
+        gait,
+        move |t| first.map_or(start_torso, |law| law.at(t)),
+        move |t| rear.along_desired(t),
+    );
+    let start = double_desired.at(0.0, n)?;
+    let q0: Vec<f64> = start.iter().map(|a| a.value).collect();
+    let qd0: Vec<f64> = start.iter().map(|a| a.rate).collect();
+
+    // Double support.
+    let leg = |coordinate| Tracking { coordinate, roots: step.leg_roots };
+    let tracked_double = match settings.torso {
+        TorsoChoice::First(_) => {
+            vec![leg(biped.alpha[0]), Tracking { coordinate: biped.psi, roots: step.torso_roots }]
+        }
+        TorsoChoice::Second { .. } => vec![leg(biped.alpha[0]), leg(biped.beta[0])],
+    };
+    let mut controller = TrackingController::new(model, double.phase, tracked_double, 2)?;
+    let reactions = model.info().phase_info(double.phase).reactions.len();
+    let sharing = settings.load_sharing;
+    let rear_height = double.reactions[1].normal;
+    let mut rest = |t: f64, q: &[f64], qd: &[f64], goals: &mut Goals| {
+        sharing.write_relations(t, double.reactions, reactions, &mut goals.relations);
+        let lift = rear.lift([q[biped.x], q[biped.y]], [qd[biped.x], qd[biped.y]]);
+        goals.constraint_accelerations.fill(0.0);
+        goals.constraint_accelerations[rear_height] = lift.curvature;
+        let gradient = &mut goals.constraint_gradients[rear_height * n..(rear_height + 1) * n];
+        gradient.fill(0.0);
+        gradient[biped.x] = lift.gradient[0];
+        gradient[biped.y] = lift.gradient[1];
+    };
+    let reaction_pair =
+        |loads: &[f64], r: crate::model::ContactReactions| [loads[r.tangential], loads[r.normal]];
+    let observing = observe.is_some();
+    let mut forward = |sample: Sample<'_>| {
+        if let Some(observe) = observe.as_mut() {
+            let reactions = &sample.loads.reactions;
+            observe(FullStepSample {
+                t: sample.t,
+                q: sample.q,
+                torques: &sample.loads.torques,
+                front: reaction_pair(reactions, double.reactions[0]),
+                rear: reaction_pair(reactions, double.reactions[1]),
+                double_support: true,
+            });
+        }
+    };
+    let observer: Option<&mut dyn FnMut(Sample<'_>)> =
+        if observing { Some(&mut forward) } else { None };
+    let (q, qd) = track(
+        &mut controller,
+        &double_desired,
+        &mut rest,
+        [0.0, tau],
+        [&q0, &qd0],
+        step.tolerances,
+        observer,
+    )?;
+
+    // Single support, from the state double support reached.
+    let lift = rear.lift([q[biped.x], q[biped.y]], [qd[biped.x], qd[biped.y]]);
+    let ankle = Path {
+        position: [-gait.length, lift.height],
+        rate: [0.0, lift.rate],
+        acceleration: [0.0, lift.curvature],
+    };
+    let swing = SwingAfterDoubleSupport::new(gait, tau, ankle);
+    let single_torso: Box<dyn Fn(f64) -> Angle> = match (first, settings.torso) {
+        (Some(law), _) => Box::new(move |t| law.at(t)),
+        (None, TorsoChoice::Second { start: [value, rate] }) => {
+            let omega = gait.torso_law(&torso).omega;
+            let reached = [q[biped.psi], qd[biped.psi]];
+            let law = PredictedTorso::fit(omega, [tau, gait.period], reached, [value, rate])
+                .ok_or_else(|| {
+                    WalkError::Geometry(format!(
+                        "no prediction of ψ fits ω(T − τ) = {:.4}",
+                        omega * (gait.period - tau)
+                    ))
+                })?;
+            Box::new(move |t| law.at(t))
+        }
+        (None, TorsoChoice::First(_)) => unreachable!("the first law was built above"),
+    };
+    let single_desired = Desired::with(biped, gait, single_torso, move |t| swing.at(t));
+    let mut controller =
+        TrackingController::new(model, biped.single_support, tracked(biped, step, false), 0)?;
+    let mut forward = |sample: Sample<'_>| {
+        if let Some(observe) = observe.as_mut() {
+            observe(FullStepSample {
+                t: sample.t,
+                q: sample.q,
+                torques: &sample.loads.torques,
+                front: reaction_pair(&sample.loads.reactions, biped.stance_reactions),
+                rear: [0.0; 2],
+                double_support: false,
+            });
+        }
+    };
+    let observer: Option<&mut dyn FnMut(Sample<'_>)> =
+        if observing { Some(&mut forward) } else { None };
+    let (q, qd) = track(
+        &mut controller,
+        &single_desired,
+        &mut |_, _, _, _| {},
+        [tau, gait.period],
+        [&q, &qd],
+        step.tolerances,
+        observer,
+    )?;
+    let heel_off = rear.desired_heel_off;
+    Ok(FullStepEnd { end: StepEnd::at(model, biped, gait, q, qd)?, heel_off })
+}
+
+/// The β₀ that minimises ρ of the full step with `settings` (its own β₀ is not used).
+pub fn tune_full_step(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &FullStepSettings,
+    search: &Search,
+) -> Result<Tuned, WalkError> {
+    let rho = |neutral_angle| {
+        let step = StepSettings { neutral_angle, ..settings.step };
+        let settings = FullStepSettings { step, ..*settings };
+        full_step(model, biped, &settings, None).map(|end| end.end.rho)
+    };
+    tune_by(rho, search)
+}
