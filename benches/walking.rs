@@ -1,13 +1,16 @@
 //! Paper B's single-support step: one step with the controller's solve at every integration
-//! stage, through both backends; and Tables 1 and 2 tuned, every row's β₁⁰ by a scan and
-//! Brent's method, in parallel, as `exo tune` runs them.
+//! stage, through both backends; Tables 1 and 2 tuned, every row's β₁⁰ by a scan and Brent's
+//! method, in parallel, as `exo tune` runs them; and the full step (double support, then
+//! single support): one step, and the six reported settings tuned in parallel.
 
 use codegen::interpret::Interpreted;
 use criterion::{Criterion, criterion_group, criterion_main};
 use rayon::prelude::*;
 use runtime::model::Model;
+use runtime::walking::full_step::{FullStepSettings, TorsoChoice, full_step, tune_full_step};
 use runtime::walking::gait::Gait;
 use runtime::walking::step::{Biped, BipedNames, StepSettings, single_support_step};
+use runtime::walking::torso::{GainUnits, TorsoGains};
 use runtime::walking::tuning::{Search, tune};
 use std::hint::black_box;
 
@@ -69,9 +72,60 @@ fn benchmarks(c: &mut Criterion) {
     });
 }
 
+/// The six settings of the full step the text reports: (c, β₀, torso law).
+fn full_step_cases() -> [(f64, f64, TorsoChoice); 6] {
+    let first = |eta_s| {
+        TorsoChoice::First(TorsoGains {
+            double: [0.0, 160.0],
+            single: [4.0, eta_s],
+            units: GainUnits::Torque,
+        })
+    };
+    let second = TorsoChoice::Second { start: [0.02, 0.0] };
+    [
+        (-100.0, -0.21, first(94.0)),
+        (-150.0, -0.223, first(165.0)),
+        (-200.0, -0.23, first(170.0)),
+        (-100.0, 0.3, second),
+        (-150.0, 0.11, second),
+        (-200.0, 0.01, second),
+    ]
+}
+
+fn full_step_benchmarks(c: &mut Criterion) {
+    let gait = Gait { height: 0.865, length: 0.5, period: 0.7, swing_height: 0.02 };
+    let mut compiled: Box<dyn Model> = Box::new(generated::lavrovsky2014_biped::Model::default());
+    let biped = Biped::new(compiled.as_ref(), &BipedNames::default()).expect("layout");
+    let cases = full_step_cases();
+    let (stiffness, neutral_angle, torso) = cases[0];
+    let settings = FullStepSettings::paper(gait, stiffness, neutral_angle, torso);
+    c.bench_function("paper B: one full step (double, then single support), compiled", |b| {
+        b.iter(|| {
+            full_step(compiled.as_mut(), &biped, black_box(&settings), None)
+                .expect("a step")
+                .end
+                .rho
+        })
+    });
+    // As `exo step` searches: 81 points over [−0.8, 0.8] rad, then Brent.
+    let search = Search { range: [-0.8, 0.8], points: 81, tolerance: 1e-6 };
+    c.bench_function("paper B: the six full-step settings tuned (in parallel)", |b| {
+        b.iter(|| {
+            cases
+                .par_iter()
+                .map(|&(stiffness, neutral_angle, torso)| {
+                    let mut model = compiled.clone_box();
+                    let settings = FullStepSettings::paper(gait, stiffness, neutral_angle, torso);
+                    tune_full_step(model.as_mut(), &biped, &settings, &search).expect("tuned").rho
+                })
+                .sum::<f64>()
+        })
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = benchmarks
+    targets = benchmarks, full_step_benchmarks
 }
 criterion_main!(benches);

@@ -7,6 +7,7 @@
 mod assignments;
 mod backend;
 mod commands;
+mod full_step_cases;
 mod paper_b;
 mod plot;
 mod report;
@@ -79,6 +80,25 @@ enum Command {
         #[arg(long)]
         load: Option<f64>,
         /// Where to write the figures and motion.csv (default out/walk/<model>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Which code evaluates the model: `auto`, `compiled` or `interpreted`.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: backend::Choice,
+    },
+    /// Paper B's full step, double support then single support, for the six settings its
+    /// text reports: rho at the paper's beta0 and tuned, the torso's range, both feet's
+    /// reactions and friction, the other readings' effect, Figs. 5 and 6, in parallel.
+    Step {
+        /// The model file (YAML) of a biped laid out as paper B's, with a double-support phase.
+        model: PathBuf,
+        /// The settings to run (default: the paper's, model-spec/scenarios/lavrovsky2014_full_step.yaml).
+        #[arg(long)]
+        cases: Option<PathBuf>,
+        /// Where to write the figures (default out/step/<model>).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Print one JSON object.
@@ -236,6 +256,9 @@ fn main() -> ExitCode {
                 load,
             };
             commands::walk::run(&model, &flags, out.as_deref(), json, backend)
+        }
+        Command::Step { model, cases, out, json, backend } => {
+            commands::step::run(&model, cases.as_deref(), out.as_deref(), json, backend)
         }
         Command::Tune { model, tables, variants, out, json, backend } => {
             commands::tune::run(&model, tables.as_deref(), variants, out.as_deref(), json, backend)

@@ -34,6 +34,18 @@ impl Findings {
     }
 }
 
+/// A progress bar on standard error for `count` jobs of a parallel run, "N/M `what`, … left".
+pub fn progress(count: usize, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(count as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {what}, {{eta}} left"
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 /// Writes each named file (a figure, a CSV) into `folder`, which must exist; returns the
 /// paths written, in order.
 pub fn write_files(

@@ -3,8 +3,9 @@
 //! load sharing (20) and the model's own point positions keep the front ankle at the origin
 //! and the rear ankle at x = −L at the height the heel-off law gives for where the hip is;
 //! the state runs on across the switch; both feet push on the floor; the first torso law
-//! with the printed gains read as torques swings the torso within the paper's range; and both
-//! backends give the same ρ.
+//! with the printed gains read as torques swings the torso within the paper's range; both
+//! backends give the same ρ; and `exo step` reports the public keys, and a bad case by its
+//! place.
 
 use codegen::interpret::Interpreted;
 use runtime::model::{Model, owned};
@@ -13,6 +14,9 @@ use runtime::walking::full_step::{FullStepSample, FullStepSettings, TorsoChoice,
 use runtime::walking::gait::Gait;
 use runtime::walking::step::{Biped, BipedNames};
 use runtime::walking::torso::{GainUnits, TorsoGains};
+use support::cli::{Scratch, exo, json};
+
+mod support;
 
 const BIPED: &str = include_str!("../model-spec/models/lavrovsky2014_biped.yaml");
 const GAIT: Gait = Gait { height: 0.865, length: 0.5, period: 0.7, swing_height: 0.02 };
@@ -121,4 +125,69 @@ fn compiled_and_interpreted_full_steps_give_the_same_rho() {
     let a = full_step(compiled.as_mut(), &biped, &settings, None).expect("compiled step");
     let b = full_step(&mut interpreted, &biped, &settings, None).expect("interpreted step");
     assert_eq!(a.end.rho, b.end.rho);
+}
+
+/// The paper's cases file with only the cases whose line contains `keep`, and no other
+/// readings.
+fn cases_file(scratch: &Scratch, keep: &str) -> String {
+    let text = include_str!("../model-spec/scenarios/lavrovsky2014_full_step.yaml");
+    let kept: Vec<String> = text
+        .lines()
+        .filter(|line| !line.trim_start().starts_with("- {law:") || line.contains(keep))
+        .map(|line| match line.split_once(':') {
+            Some(("other_horizontal_shares" | "other_heel_off_starts", _)) => {
+                format!("{}: []", line.split_once(':').map_or("", |p| p.0))
+            }
+            _ => line.to_string(),
+        })
+        .collect();
+    let path = scratch.0.join("cases.yaml");
+    std::fs::write(&path, kept.join("\n")).expect("writes the cases");
+    path.display().to_string()
+}
+
+#[test]
+fn exo_step_reports_the_public_keys_and_a_bad_case_by_its_place() {
+    let scratch = Scratch::new("full-step-cli");
+    let cases = cases_file(&scratch, "c_nm: -100,");
+    let model = "model-spec/models/lavrovsky2014_biped.yaml";
+    let out = scratch.0.join("step").display().to_string();
+    let output = exo(&["step", model, "--cases", &cases, "--json", "--out", &out]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let result = json(&output);
+    let rows = result["cases"].as_array().expect("cases");
+    assert_eq!(rows.len(), 2, "the first case of each law");
+    for key in [
+        "law",
+        "c_nm",
+        "beta0_rad",
+        "paper_rho_cm",
+        "rho_cm",
+        "tuned_beta0_rad",
+        "rho_at_tuned_cm",
+        "psi_min_rad",
+        "psi_max_rad",
+        "min_normal_force_front_n",
+        "min_normal_force_rear_n",
+    ] {
+        assert!(rows.iter().all(|row| row[key].is_number()), "`{key}` in {rows:?}");
+    }
+    assert_eq!((rows[0]["law"].as_u64(), rows[1]["law"].as_u64()), (Some(1), Some(2)));
+    for row in rows {
+        // Tuning closes the step; both feet push on the floor (zero at touchdown and lift).
+        assert!(row["rho_at_tuned_cm"].as_f64().is_some_and(|rho| rho < 1e-3), "{row}");
+        for foot in ["min_normal_force_front_n", "min_normal_force_rear_n"] {
+            assert!(row[foot].as_f64().is_some_and(|n| n >= 0.0), "{foot}: {row}");
+        }
+    }
+    for figure in ["fig5_front_reactions.svg", "fig6_torso.svg", "rho_against_beta0.svg"] {
+        assert!(scratch.0.join("step").join(figure).exists(), "{figure}");
+    }
+    // A law the paper does not have: an error that names the case.
+    let text = std::fs::read_to_string(&cases).expect("reads").replace("law: 2", "law: 3");
+    std::fs::write(&cases, text).expect("writes");
+    let output = exo(&["step", model, "--cases", &cases, "--out", &out]);
+    assert_eq!(output.status.code(), Some(1));
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains("case 2") && message.contains("law 3"), "{message}");
 }

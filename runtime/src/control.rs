@@ -8,7 +8,10 @@
 //! gives the torques, the accelerations of the untracked coordinates and the reactions
 //! together. Where the contacts leave the reactions undetermined (two feet on the floor),
 //! linear relations among the reactions close the system (paper B's load sharing (20)): there
-//! must be as many tracked coordinates and relations together as actuators. A constraint
+//! must be as many tracked coordinates and relations together as actuators. The relations
+//! are solved for as many reactions, which then ride on the other reactions' columns, so the
+//! system solved stays the size of the phase's (11 × 11 rather than 13 × 13 for paper B's
+//! double support). A constraint
 //! need not hold its point still: it may follow g(t, q), a target that moves in time or with
 //! the coordinates (a heel that lifts as the hip moves away), φ = g; its row of the system
 //! then reads (J − ∇g)·q̈ = −J̇·q̇ + a with a the rest of g̈ (its part that no q̈ multiplies),
@@ -39,6 +42,10 @@ pub enum ControlError {
     NotSquare { tracked: usize, relations: usize, actuators: usize },
     #[error("phase `{phase}` has no reactions for {relations} reaction relations to weigh")]
     NoReactions { phase: String, relations: usize },
+    #[error(
+        "the reaction relations are dependent at t = {t} s: they do not fix as many reactions as there are relations"
+    )]
+    DependentRelations { t: f64 },
     #[error("the goals give {found} {what}, where the controller needs {expected}")]
     GoalsShape { what: &'static str, expected: usize, found: usize },
     #[error("coordinate {coordinate} is tracked twice or does not exist (the model has {count})")]
@@ -87,9 +94,16 @@ pub struct TrackingController<'m> {
     phase: PhaseId,
     tracked: Vec<Tracking>,
     relations: usize,
-    /// The columns of the mixed system solved for: untracked accelerations, torques,
-    /// reactions, in column order.
+    /// The columns of the mixed system solved for besides reactions: the untracked
+    /// accelerations and the torques, in column order.
     unknowns: Vec<usize>,
+    /// The reactions solved for, and those the relations then give: λ_bound = map·λ_free
+    /// (`map` row by row, one row per bound reaction).
+    free: Vec<usize>,
+    bound: Vec<usize>,
+    map: Vec<f64>,
+    /// The relations' weights brought to reduced row echelon form.
+    echelon: Vec<f64>,
     /// The phase's mixed system row by row, then its right-hand side.
     system: Vec<f64>,
     rhs: DVector<f64>,
@@ -129,19 +143,24 @@ impl<'m> TrackingController<'m> {
             }
         }
         let columns = phase_info.columns.len();
+        let first_reaction = n + actuators;
         let unknowns: Vec<usize> =
-            (0..columns).filter(|c| !tracked.iter().any(|t| t.coordinate == *c)).collect();
+            (0..first_reaction).filter(|c| !tracked.iter().any(|t| t.coordinate == *c)).collect();
+        let reactions = phase_info.reactions.len();
         let rows = n + phase_info.constraints.len();
-        let size = rows + relations;
         Ok(TrackingController {
             model,
             phase,
             tracked,
             relations,
             unknowns,
+            free: (0..reactions).collect(),
+            bound: Vec::with_capacity(relations),
+            map: vec![0.0; relations * reactions],
+            echelon: vec![0.0; relations * reactions],
             system: vec![0.0; rows * columns + rows],
-            rhs: DVector::zeros(size),
-            reduced: vec![0.0; size * size],
+            rhs: DVector::zeros(rows),
+            reduced: vec![0.0; rows * rows],
             loads: Loads {
                 accelerations: vec![0.0; n],
                 torques: vec![0.0; actuators],
@@ -206,7 +225,6 @@ impl<'m> TrackingController<'m> {
         // The system row by row, then its right-hand side: rows are read contiguously below.
         let function = Function::Phase(self.phase, PhaseFunction::MixedSystem);
         self.model.evaluate(function, q, qd, &[], Out::Vector(&mut self.system));
-        let size = self.rhs.len();
         let rows = n + reactions;
         let columns = self.system.len() / rows - 1;
         // The constraint rows read J·q̈ = −J̇·q̇; a moving target g takes ∇g off the
@@ -220,10 +238,10 @@ impl<'m> TrackingController<'m> {
             }
         }
         let (matrix, rhs) = self.system.split_at(rows * columns);
-        let (dynamics, relations) = self.rhs.as_mut_slice().split_at_mut(rows);
-        dynamics.copy_from_slice(rhs);
-        relations.fill(0.0);
-        for (value, acceleration) in dynamics[n..].iter_mut().zip(&goals.constraint_accelerations) {
+        self.rhs.as_mut_slice().copy_from_slice(rhs);
+        for (value, acceleration) in
+            self.rhs.as_mut_slice()[n..].iter_mut().zip(&goals.constraint_accelerations)
+        {
             *value += acceleration;
         }
         for (tracking, [target, rate, acceleration]) in self.tracked.iter().zip(&goals.motion) {
@@ -236,34 +254,114 @@ impl<'m> TrackingController<'m> {
                 *value -= row[k] * commanded;
             }
         }
-        let (upper, lower) = self.reduced.split_at_mut(rows * size);
-        for (reduced, row) in upper.chunks_exact_mut(size).zip(matrix.chunks_exact(columns)) {
-            for (entry, &column) in reduced.iter_mut().zip(&self.unknowns) {
+        if self.relations > 0 {
+            reaction_map(
+                &goals.relations,
+                self.relations,
+                &mut self.echelon,
+                [&mut self.bound, &mut self.free],
+                &mut self.map,
+            )
+            .ok_or(ControlError::DependentRelations { t })?;
+        }
+        // The reactions the relations bind ride on the free ones' columns.
+        let first_reaction = columns - reactions;
+        let free_count = self.free.len();
+        for (reduced, row) in self.reduced.chunks_exact_mut(rows).zip(matrix.chunks_exact(columns))
+        {
+            let (fixed, reaction_entries) = reduced.split_at_mut(self.unknowns.len());
+            for (entry, &column) in fixed.iter_mut().zip(&self.unknowns) {
                 *entry = row[column];
             }
-        }
-        // A relation weighs the reaction columns only (and a phase with relations has
-        // reactions: the count was checked against the weights above).
-        let first_reaction = columns - reactions;
-        for (reduced, weights) in
-            lower.chunks_exact_mut(size).zip(goals.relations.chunks_exact(reactions.max(1)))
-        {
-            for (entry, &column) in reduced.iter_mut().zip(&self.unknowns) {
-                *entry = column.checked_sub(first_reaction).map_or(0.0, |k| weights[k]);
+            for (j, (entry, &f)) in reaction_entries.iter_mut().zip(&self.free).enumerate() {
+                let mut value = row[first_reaction + f];
+                for (k, &b) in self.bound.iter().enumerate() {
+                    value += row[first_reaction + b] * self.map[k * free_count + j];
+                }
+                *entry = value;
             }
         }
         solve_in_place(&mut self.reduced, self.rhs.as_mut_slice())
             .ok_or(ControlError::Singular { t })?;
         let actuators = self.loads.torques.len();
-        for (&column, value) in self.unknowns.iter().zip(self.rhs.iter()) {
-            match column {
-                c if c < n => self.loads.accelerations[c] = *value,
-                c if c < n + actuators => self.loads.torques[c - n] = *value,
-                c => self.loads.reactions[c - n - actuators] = *value,
+        let (fixed, free) = self.rhs.as_slice().split_at(self.unknowns.len());
+        for (&column, value) in self.unknowns.iter().zip(fixed) {
+            if column < n {
+                self.loads.accelerations[column] = *value;
+            } else {
+                self.loads.torques[column - n] = *value;
             }
+        }
+        debug_assert_eq!(n + actuators, first_reaction);
+        for (&f, value) in self.free.iter().zip(free) {
+            self.loads.reactions[f] = *value;
+        }
+        for (k, &b) in self.bound.iter().enumerate() {
+            let weights = &self.map[k * free_count..(k + 1) * free_count];
+            self.loads.reactions[b] = weights.iter().zip(free).map(|(w, v)| w * v).sum();
         }
         Ok(&self.loads)
     }
+}
+
+/// The relations W·λ = 0 (`weights`, r rows over the m reactions) solved for r of the
+/// reactions: Gauss–Jordan elimination with complete pivoting into `echelon` picks the
+/// `bound` reactions, the others are `free`, and `map` (r rows of m − r) gives
+/// λ_bound = map·λ_free. `None` if the relations are dependent to working precision.
+fn reaction_map(
+    weights: &[f64],
+    r: usize,
+    echelon: &mut [f64],
+    [bound, free]: [&mut Vec<usize>; 2],
+    map: &mut [f64],
+) -> Option<()> {
+    let m = weights.len() / r.max(1);
+    echelon.copy_from_slice(weights);
+    let size = weights.iter().fold(0.0f64, |s, w| s.max(w.abs()));
+    bound.clear();
+    for k in 0..r {
+        let mut best = (0.0f64, k, 0);
+        for row in k..r {
+            for column in (0..m).filter(|c| !bound.contains(c)) {
+                let value = echelon[row * m + column].abs();
+                if value > best.0 {
+                    best = (value, row, column);
+                }
+            }
+        }
+        let (value, row, column) = best;
+        // (NaN weights make `size` NaN; the comparison below would pass them.)
+        if value <= size * 1e-12 || !size.is_finite() {
+            return None;
+        }
+        if row != k {
+            for c in 0..m {
+                echelon.swap(row * m + c, k * m + c);
+            }
+        }
+        let inverse = 1.0 / echelon[k * m + column];
+        for c in 0..m {
+            echelon[k * m + c] *= inverse;
+        }
+        for other in (0..r).filter(|&o| o != k) {
+            let factor = echelon[other * m + column];
+            if factor != 0.0 {
+                for c in 0..m {
+                    echelon[other * m + c] -= factor * echelon[k * m + c];
+                }
+            }
+        }
+        bound.push(column);
+    }
+    free.clear();
+    free.extend((0..m).filter(|c| !bound.contains(c)));
+    // Row k reads λ_bound[k] + Σ_f echelon[k][f]·λ_f = 0.
+    for (k, row) in map.chunks_exact_mut((m - r).max(1)).take(r).enumerate() {
+        for (entry, &f) in row.iter_mut().zip(free.iter()) {
+            *entry = -echelon[k * m + f];
+        }
+    }
+    Some(())
 }
 
 /// Solves the square system A·x = b in place: `rows` holds A row by row (and is
@@ -275,7 +373,8 @@ impl<'m> TrackingController<'m> {
 /// contiguous so that the elimination's inner loop vectorizes.
 fn solve_in_place(rows: &mut [f64], x: &mut [f64]) -> Option<()> {
     // The sizes small models meet get a copy each with the size a constant, which the
-    // compiler unrolls (three times faster at 9 × 9); larger ones run the same code looped.
+    // compiler unrolls (three times faster at 9 × 9, paper B's single support; its double
+    // support is 11 × 11); larger ones run the same code looped.
     match x.len() {
         1 => eliminate(rows, x, 1),
         2 => eliminate(rows, x, 2),
@@ -426,4 +525,41 @@ pub fn simulate(
     }
     let (q, qd) = end.split_at(n);
     Ok((q.to_vec(), qd.to_vec()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_reaction_map_satisfies_the_relations_and_dependent_ones_are_refused() {
+        // Two relations over four reactions: −0.6·λ₀ + 0.4·λ₂ = 0 and −0.5·λ₁ + 0.5·λ₃ = 0
+        // (a load sharing), and one with no zero pattern.
+        for weights in
+            [[-0.6, 0.0, 0.4, 0.0, 0.0, -0.5, 0.0, 0.5], [1.0, 2.0, -1.0, 3.0, 0.5, -1.0, 2.0, 1.0]]
+        {
+            let (mut echelon, mut map) = ([0.0; 8], [0.0; 4]);
+            let (mut bound, mut free) = (Vec::new(), Vec::new());
+            reaction_map(&weights, 2, &mut echelon, [&mut bound, &mut free], &mut map)
+                .expect("independent");
+            let mut reactions = [0.0; 4];
+            for (&f, value) in free.iter().zip([3.0, -7.0]) {
+                reactions[f] = value;
+            }
+            for (k, &b) in bound.iter().enumerate() {
+                reactions[b] =
+                    map[2 * k] * reactions[free[0]] + map[2 * k + 1] * reactions[free[1]];
+            }
+            for row in weights.chunks(4) {
+                let residual: f64 = row.iter().zip(&reactions).map(|(w, r)| w * r).sum();
+                assert!(residual.abs() < 1e-14, "{row:?}: {residual}");
+            }
+        }
+        let dependent = [1.0, 2.0, 0.0, 0.0, 2.0, 4.0, 0.0, 0.0];
+        let (mut echelon, mut map) = ([0.0; 8], [0.0; 4]);
+        let (mut bound, mut free) = (Vec::new(), Vec::new());
+        assert!(
+            reaction_map(&dependent, 2, &mut echelon, [&mut bound, &mut free], &mut map).is_none()
+        );
+    }
 }

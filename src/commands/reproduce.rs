@@ -1,12 +1,14 @@
 //! `exo reproduce [--out DIR]`: the main job. Runs every paper reproduction the project has
-//! (paper A's feasibility study, Figs. 2–3; paper B's single-support step, Figs. 2–4, and its
-//! Tables 1 and 2 tuned, with the other readings of the paper as variants) and writes
+//! (paper A's feasibility study, Figs. 2–3; paper B's single-support step, Figs. 2–4, its
+//! Tables 1 and 2 tuned, with the other readings of the paper as variants, and its full step
+//! with double support, the six reported settings and Fig. 6) and writes
 //! `DIR/report.md` with the tables next to the papers' numbers and the figures, each run's
 //! files in a folder of its own. The papers' model files, scenarios and tables are part of
 //! the program, so it runs from any folder.
 
 use crate::backend::Choice;
-use crate::commands::{feasibility, tune, walk};
+use crate::commands::{feasibility, step, tune, walk};
+use crate::full_step_cases::Cases;
 use crate::paper_b::Tables;
 use crate::report::{Failure, output};
 use std::fmt::Write;
@@ -63,8 +65,8 @@ pub fn run(out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Paper B's section: one step of Table 1's first row with the paper's figures, then both
-/// tables tuned, with the variants.
+/// Paper B's section: one step of Table 1's first row with the paper's figures, both tables
+/// tuned with the variants, then the full step's six cases.
 fn paper_b(out: &Path) -> Result<String, Failure> {
     let model = model_spec::load_str(PAPER_B_MODEL.1, PAPER_B_MODEL.0)
         .map_err(|error| Failure::Model { error, json: false })?;
@@ -82,12 +84,16 @@ fn paper_b(out: &Path) -> Result<String, Failure> {
         neutral_angle: first.beta0_rad,
         load: Some(first.load_kg),
     };
-    let (walk_folder, tune_folder) = (out.join("paper_b/walk"), out.join("paper_b/tune"));
+    let cases = Cases::paper().map_err(|message| Failure::Usage { message, json: false })?;
+    let (walk_folder, tune_folder, full_folder) =
+        (out.join("paper_b/walk"), out.join("paper_b/tune"), out.join("paper_b/step"));
     let step = walk::analyse(&model, &flags, &walk_folder, false, Choice::Auto)?;
     let tuning = tune::analyse(&model, &tables, true, &tune_folder, false, Choice::Auto)?;
+    let full = step::analyse(&model, &cases, &full_folder, false, Choice::Auto)?;
     let relative = |text: &str| {
         text.replace(&format!("{}/", walk_folder.display()), "paper_b/walk/")
             .replace(&format!("{}/", tune_folder.display()), "paper_b/tune/")
+            .replace(&format!("{}/", full_folder.display()), "paper_b/step/")
     };
     let mut section = String::from(
         "\n## Paper B — Lavrovsky & Pismennaya (2014): walking with four motors and a passive ankle spring\n\n",
@@ -112,6 +118,21 @@ fn paper_b(out: &Path) -> Result<String, Failure> {
         ("ρ against β1⁰ about row 1's optimum", "rho_band_row1.svg"),
     ] {
         let _ = writeln!(section, "\n![{title}](paper_b/tune/{file})");
+    }
+    let _ = writeln!(
+        section,
+        "\n### The full step: double support, then single support\n\nBoth feet held to τ = 0.17 s with the load passing to the front foot by (20), the rear heel lifting once the rear leg cannot reach the floor, then single support to T; the first torso law (24)–(25) tracks ψ throughout, the second (26)–(27) leaves ψ free on double support and predicts it on single support. The six settings the text reports:\n"
+    );
+    section.push_str(&relative(&full.text));
+    for (title, file) in [
+        ("Fig. 6: ψ under both laws", "fig6_torso.svg"),
+        (
+            "The front foot's reactions (the paper's Fig. 5 shows human gait)",
+            "fig5_front_reactions.svg",
+        ),
+        ("ρ against β₀ for each case", "rho_against_beta0.svg"),
+    ] {
+        let _ = writeln!(section, "\n![{title}](paper_b/step/{file})");
     }
     Ok(section)
 }

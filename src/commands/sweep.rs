@@ -7,7 +7,6 @@
 use crate::backend::{Choice, open};
 use crate::plot::{Series, line_chart};
 use crate::report::{Failure, output};
-use indicatif::{ProgressBar, ProgressStyle};
 use model_spec::load_file;
 use runtime::sweep::{Study, sweep};
 use serde_json::json;
@@ -61,11 +60,7 @@ pub fn run(
         (grid("--rates", rates).map_err(usage)?, grid("--deviations", deviations).map_err(usage)?);
     let cases: Vec<(f64, f64)> =
         rates.iter().flat_map(|&r| deviations.iter().map(move |&s| (r, s))).collect();
-    let bar = ProgressBar::new(cases.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} scenarios, {eta} left")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = crate::report::progress(cases.len(), "scenarios");
     let coordinates = dynamics.info().coordinate_names();
     let study = Study {
         phase: bound.phase,

@@ -12,7 +12,6 @@ use crate::backend::{Choice, open};
 use crate::paper_b::{Row, RowResult, Tables, run_row};
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::report::{Failure, Findings};
-use indicatif::{ProgressBar, ProgressStyle};
 use model_spec::load_file;
 use rayon::prelude::*;
 use runtime::model::{Model, ParameterId};
@@ -127,13 +126,7 @@ fn tune_rows(
     values: &[(ParameterId, f64)],
     what: &str,
 ) -> Result<Vec<RowResult>, WalkError> {
-    let bar = ProgressBar::new(tables.rows.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template(&format!(
-            "{{bar:40}} {{pos}}/{{len}} {what} tuned, {{eta}} left"
-        ))
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = crate::report::progress(tables.rows.len(), &format!("{what} tuned"));
     let results = tables
         .rows
         .par_iter()

@@ -1,7 +1,7 @@
 //! Paper B's double support, 0 ≤ t ≤ τ, and what it hands to single support: how the load
 //! passes from the rear foot to the front one (20), how the rear heel lifts when the rear leg
-//! can no longer reach the floor, and the rear foot's swing from where double support leaves
-//! it.
+//! can no longer reach the floor, and the hip's and the rear foot's paths from where double
+//! support leaves them.
 //!
 //! - Load sharing (20): χ₁ = (τ − t)/τ and χ₂ = k·χ₁ with the rear foot carrying
 //!   R₂ₓ = χ₂·R_x^Σ and R₂ᵧ = χ₁·R_y^Σ of the total reactions. The text prints
@@ -17,14 +17,18 @@
 //!   leg stays within reach whatever the hip does (with the front shin free, the hip does not
 //!   follow (10) exactly): with u the distance the flat foot would have from the hip, the
 //!   hip-to-ankle distance is d = u up to ℓ₀ = `start_reach`·ℓ (the foot flat) and
-//!   d = ℓ₁ − (ℓ₁ − ℓ₀)·exp(−(u − ℓ₀)/(ℓ₁ − ℓ₀)) beyond, ℓ₁ = `longest_reach`·ℓ: the leg
-//!   approaches ℓ₁ and never straightens, and the lift starts at zero speed (d and its
-//!   derivative equal u's there), so the state needs no jump. The constraint that holds the
+//!   d = ℓ₁ − (ℓ₁ − ℓ₀)·(1 + x)·e^(−2x), x = (u − ℓ₀)/(ℓ₁ − ℓ₀), beyond, ℓ₁ =
+//!   `longest_reach`·ℓ: the leg approaches ℓ₁ and never straightens, and the lift starts at
+//!   zero speed and acceleration (d and its first two derivatives in u equal u's there), so
+//!   the state needs no jump and the dynamics none either, which keeps the integrator's
+//!   steps long across heel-off. The constraint that holds the
 //!   ankle at that height moves with the hip ([`crate::control::Goals`]).
-//! - The swing after double support: (11) over the single-support time, x₂ₚ* = −L·cos Ω's,
-//!   y₂ₚ* = δ²·sin² Ω's with s = t − τ and Ω' = π/(T − τ), plus a correction that starts at
-//!   the lifted ankle's offset and rate and vanishes with its rate at T:
-//!   (e₀ + e₁·s)·(1 − r)²·(1 + 2r), r = s/(T − τ).
+//! - The handover to single support: the swing foot follows (11) over the single-support
+//!   time, x₂ₚ* = −L·cos Ω's, y₂ₚ* = δ²·sin² Ω's with s = t − τ and Ω' = π/(T − τ), and the
+//!   hip follows (10); each plus a correction that starts at the offset and the rate
+//!   difference of where double support left it and vanishes with its rate at T,
+//!   (e₀ + e₁·s)·(1 − r)²·(1 + 2r), r = s/(T − τ). The legs' desired angles then start at the
+//!   ones reached, within reach.
 
 use super::gait::{Gait, Path};
 use crate::model::ContactReactions;
@@ -145,11 +149,15 @@ impl RearAnkle {
         let [vx, vy] = rate;
         let u_rate = (along * vx + up * vy) / u;
         let u_curvature = (vx * vx + vy * vy - u_rate * u_rate) / u;
+        // d = ℓ₁ − (ℓ₁ − ℓ₀)·(1 + x)·e^(−2x), x = (u − ℓ₀)/(ℓ₁ − ℓ₀), and its slope in u.
         let span = longest - start;
-        let approach = (-(u - start) / span).exp();
-        let d = longest - span * approach;
+        let x = (u - start) / span;
+        let decay = (-2.0 * x).exp();
+        let d = longest - span * (1.0 + x) * decay;
+        let approach = (1.0 + 2.0 * x) * decay;
+        let bend = -4.0 * x * decay / span;
         let d_rate = approach * u_rate;
-        let d_curvature = approach * (u_curvature - u_rate * u_rate / span);
+        let d_curvature = bend * u_rate * u_rate + approach * u_curvature;
         // The height is y − √w with w = d² − X².
         let w = d * d - along * along;
         let root = w.sqrt();
@@ -178,42 +186,39 @@ impl RearAnkle {
     }
 }
 
-/// The swing foot's path over single support after double support ended at `start` with the
-/// rear ankle at `from` (the module's doc has the law).
+/// A correction that carries a path from where double support left a point to the path
+/// single support wants for it: at `start` it makes up the offset and the rate difference,
+/// and it vanishes with its rate at the step's end (the module's doc has the law).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SwingAfterDoubleSupport {
-    gait: Gait,
+pub struct Handover {
     start: f64,
-    /// e₀ and e₁ per axis: the ankle's offset from (11)'s start, and its rate.
+    duration: f64,
+    /// e₀ and e₁ per axis.
     offset: [f64; 2],
     rate: [f64; 2],
 }
 
-impl SwingAfterDoubleSupport {
-    pub fn new(gait: Gait, start: f64, from: Path) -> SwingAfterDoubleSupport {
-        let offset = [from.position[0] + gait.length, from.position[1]];
-        SwingAfterDoubleSupport { gait, start, offset, rate: from.rate }
+impl Handover {
+    /// From `reached` (where the point is at `start`) onto `wanted` (the path's value there),
+    /// over `start` to `end`.
+    pub fn new([start, end]: [f64; 2], reached: Path, wanted: Path) -> Handover {
+        let minus = |a: [f64; 2], b: [f64; 2]| [a[0] - b[0], a[1] - b[1]];
+        Handover {
+            start,
+            duration: end - start,
+            offset: minus(reached.position, wanted.position),
+            rate: minus(reached.rate, wanted.rate),
+        }
     }
 
-    pub fn at(&self, t: f64) -> Path {
-        let gait = self.gait;
-        let duration = gait.period - self.start;
-        let s = t - self.start;
-        let omega = std::f64::consts::PI / duration;
-        let (sin, cos) = (omega * s).sin_cos();
-        let (sin2, cos2) = (2.0 * omega * s).sin_cos();
-        let (l, height) = (gait.length, gait.swing_height);
-        let base = Path {
-            position: [-l * cos, height * sin * sin],
-            rate: [l * omega * sin, height * omega * sin2],
-            acceleration: [l * omega * omega * cos, 2.0 * height * omega * omega * cos2],
-        };
+    /// `path` at t with the correction added.
+    pub fn apply(&self, t: f64, mut path: Path) -> Path {
+        let (s, duration) = (t - self.start, self.duration);
         // w(r) = (1 − r)²(1 + 2r) and its derivatives in t.
         let r = s / duration;
         let w = (1.0 - r) * (1.0 - r) * (1.0 + 2.0 * r);
         let w_rate = -6.0 * r * (1.0 - r) / duration;
         let w_acceleration = (12.0 * r - 6.0) / (duration * duration);
-        let mut path = base;
         for axis in 0..2 {
             let (e0, e1) = (self.offset[axis], self.rate[axis]);
             let linear = e0 + e1 * s;
@@ -222,6 +227,21 @@ impl SwingAfterDoubleSupport {
             path.acceleration[axis] += 2.0 * e1 * w_rate + linear * w_acceleration;
         }
         path
+    }
+}
+
+/// The swing foot's path (11) over single support after double support ended at `start`:
+/// −L·cos Ω's, δ²·sin² Ω's with s = t − start and Ω' = π/(T − start).
+pub fn swing_after_double_support(gait: Gait, start: f64, t: f64) -> Path {
+    let omega = std::f64::consts::PI / (gait.period - start);
+    let s = t - start;
+    let (sin, cos) = (omega * s).sin_cos();
+    let (sin2, cos2) = (2.0 * omega * s).sin_cos();
+    let (l, height) = (gait.length, gait.swing_height);
+    Path {
+        position: [-l * cos, height * sin * sin],
+        rate: [l * omega * sin, height * omega * sin2],
+        acceleration: [l * omega * omega * cos, 2.0 * height * omega * omega * cos2],
     }
 }
 
@@ -311,15 +331,17 @@ mod tests {
     fn the_swing_starts_at_the_lifted_ankle_and_lands_at_l() {
         let ankle = RearAnkle::new(GAIT, LEG, HeelOff::default()).unwrap();
         let from = ankle.along_desired(0.17);
-        let swing = SwingAfterDoubleSupport::new(GAIT, 0.17, from);
-        let start = swing.at(0.17);
+        let base = |t| swing_after_double_support(GAIT, 0.17, t);
+        let handover = Handover::new([0.17, 0.7], from, base(0.17));
+        let swing = |t| handover.apply(t, base(t));
+        let start = swing(0.17);
         for axis in 0..2 {
             assert!((start.position[axis] - from.position[axis]).abs() < 1e-15);
             assert!((start.rate[axis] - from.rate[axis]).abs() < 1e-15);
         }
-        let end = swing.at(0.7);
+        let end = swing(0.7);
         assert!((end.position[0] - 0.5).abs() < 1e-15 && end.position[1].abs() < 1e-15);
         assert!(end.rate[0].abs() < 1e-12 && end.rate[1].abs() < 1e-12);
-        assert_derivatives(|t| swing.at(t), &[0.2, 0.4, 0.65]);
+        assert_derivatives(swing, &[0.2, 0.4, 0.65]);
     }
 }

@@ -6,11 +6,13 @@
 //! rear leg cannot reach the floor. The controller tracks the front thigh α₁ and either the
 //! torso ψ (the first torso law, (17) with (25)) or the front shin β₁ (the second law, (26),
 //! ψ then moving freely). On single support it tracks α₁, α₂, β₂ and ψ as the
-//! single-support step does ([`super::step`]), the swing foot leaving from where double
-//! support left it, ψ* from the first law or, for the second, predicted at τ so that the
-//! torso's motion is periodic ([`super::torso`]).
+//! single-support step does ([`super::step`]), the hip's and the swing foot's desired paths
+//! handed over from where double support left them, ψ* from the first law or, for the
+//! second, predicted at τ so that the torso's motion is periodic ([`super::torso`]).
 
-use super::double_support::{HeelOff, LoadSharing, RearAnkle, SwingAfterDoubleSupport};
+use super::double_support::{
+    Handover, HeelOff, LoadSharing, RearAnkle, swing_after_double_support,
+};
 use super::gait::{Gait, Path};
 use super::leg::Angle;
 use super::step::{Biped, Desired, StepEnd, StepSettings, WalkError, track, tracked};
@@ -129,7 +131,7 @@ pub fn full_step(
     };
     let double_desired = Desired::with(
         biped,
-        gait,
+        move |t| gait.hip(t),
         move |t| first.map_or(start_torso, |law| law.at(t)),
         move |t| rear.along_desired(t),
     );
@@ -194,7 +196,15 @@ pub fn full_step(
         rate: [0.0, lift.rate],
         acceleration: [0.0, lift.curvature],
     };
-    let swing = SwingAfterDoubleSupport::new(gait, tau, ankle);
+    let reached_hip = Path {
+        position: [q[biped.x], q[biped.y]],
+        rate: [qd[biped.x], qd[biped.y]],
+        acceleration: [0.0; 2],
+    };
+    let span = [tau, gait.period];
+    let hip_handover = Handover::new(span, reached_hip, gait.hip(tau));
+    let swing = move |t| swing_after_double_support(gait, tau, t);
+    let swing_handover = Handover::new(span, ankle, swing(tau));
     let single_torso: Box<dyn Fn(f64) -> Angle> = match (first, settings.torso) {
         (Some(law), _) => Box::new(move |t| law.at(t)),
         (None, TorsoChoice::Second { start: [value, rate] }) => {
@@ -211,7 +221,12 @@ pub fn full_step(
         }
         (None, TorsoChoice::First(_)) => unreachable!("the first law was built above"),
     };
-    let single_desired = Desired::with(biped, gait, single_torso, move |t| swing.at(t));
+    let single_desired = Desired::with(
+        biped,
+        move |t| hip_handover.apply(t, gait.hip(t)),
+        single_torso,
+        move |t| swing_handover.apply(t, swing(t)),
+    );
     let mut controller =
         TrackingController::new(model, biped.single_support, tracked(biped, step, false), 0)?;
     let mut forward = |sample: Sample<'_>| {

@@ -67,11 +67,6 @@ impl Gait {
         }
     }
 
-    /// The stance foot, at the origin.
-    pub fn stance_foot(&self) -> Path {
-        Path { position: [0.0; 2], rate: [0.0; 2], acceleration: [0.0; 2] }
-    }
-
     /// The swing foot's desired path (11).
     pub fn swing_foot(&self, t: f64) -> Path {
         let omega = std::f64::consts::PI / self.period;

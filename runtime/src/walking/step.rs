@@ -253,10 +253,10 @@ pub struct StepEnd {
 
 /// The desired motion of a step: every coordinate's q*, q̇*, q̈* (the untracked ones too, for
 /// the start and for a controller that tracks them), from the hip's path (10), the feet's
-/// paths and a torso law, the legs by inverse kinematics.
+/// paths and a torso law, the legs by inverse kinematics (the front foot at the origin).
 pub struct Desired<'b> {
     biped: &'b Biped,
-    gait: Gait,
+    hip: Box<dyn Fn(f64) -> Path + 'b>,
     torso: Box<dyn Fn(f64) -> Angle + 'b>,
     rear_foot: Box<dyn Fn(f64) -> Path + 'b>,
 }
@@ -265,17 +265,22 @@ impl<'b> Desired<'b> {
     /// The single-support step's comfortable gait: the torso by (12), the swing foot by (11).
     pub fn new(biped: &'b Biped, gait: Gait, torso: Torso) -> Desired<'b> {
         let law: TorsoLaw = gait.torso_law(&torso);
-        Desired::with(biped, gait, move |t| law.at(t), move |t| gait.swing_foot(t))
+        Desired::with(biped, move |t| gait.hip(t), move |t| law.at(t), move |t| gait.swing_foot(t))
     }
 
-    /// The hip by (10), the front foot at the origin, and the given torso law and rear foot.
+    /// The front foot at the origin, and the given hip path, torso law and rear foot path.
     pub fn with(
         biped: &'b Biped,
-        gait: Gait,
+        hip: impl Fn(f64) -> Path + 'b,
         torso: impl Fn(f64) -> Angle + 'b,
         rear_foot: impl Fn(f64) -> Path + 'b,
     ) -> Desired<'b> {
-        Desired { biped, gait, torso: Box::new(torso), rear_foot: Box::new(rear_foot) }
+        Desired {
+            biped,
+            hip: Box::new(hip),
+            torso: Box::new(torso),
+            rear_foot: Box::new(rear_foot),
+        }
     }
 
     /// (x, y, ψ, α₁, α₂, β₁, β₂)* at t, as angles with rates and accelerations, in the
@@ -289,8 +294,9 @@ impl<'b> Desired<'b> {
     /// [`Desired::at`] into `values` (one per coordinate).
     pub fn at_into(&self, t: f64, values: &mut [Angle]) -> Result<(), WalkError> {
         let b = self.biped;
-        let hip: Path = self.gait.hip(t);
-        let legs = [("front", self.gait.stance_foot()), ("rear", (self.rear_foot)(t))];
+        let hip: Path = (self.hip)(t);
+        let front = Path { position: [0.0; 2], rate: [0.0; 2], acceleration: [0.0; 2] };
+        let legs = [("front", front), ("rear", (self.rear_foot)(t))];
         for axis in 0..2 {
             values[[b.x, b.y][axis]] = Angle {
                 value: hip.position[axis],

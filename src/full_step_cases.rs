@@ -1,0 +1,256 @@
+//! Paper B's full-step cases (`model-spec/scenarios/lavrovsky2014_full_step.yaml`): the six
+//! settings its text reports for a step with double support, each run on a model at the
+//! paper's β₀ and with β₀ tuned: ρ, the torso's range and each foot's feasibility.
+
+use runtime::model::{Model, ParameterId};
+use runtime::walking::double_support::{HeelOff, LoadSharing};
+use runtime::walking::full_step::{
+    FullStepSample, FullStepSettings, TorsoChoice, full_step, tune_full_step,
+};
+use runtime::walking::gait::Gait;
+use runtime::walking::step::{Biped, StepSettings, WalkError};
+use runtime::walking::torso::{GainUnits, TorsoGains};
+use runtime::walking::tuning::{Search, Tuned};
+use serde::Deserialize;
+
+/// The cases' file, as built into the program.
+pub const CASES: (&str, &str) = (
+    "model-spec/scenarios/lavrovsky2014_full_step.yaml",
+    include_str!("../model-spec/scenarios/lavrovsky2014_full_step.yaml"),
+);
+
+/// The friction a foot needs is reported where it carries at least this share of the weight:
+/// at touchdown a foot's vertical reaction is zero while its horizontal one need not be, and
+/// the ratio is unbounded there.
+pub const LOADED_SHARE: f64 = 0.05;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cases {
+    pub model: String,
+    pub gait: GaitRow,
+    pub load_parameter: String,
+    pub load_kg: f64,
+    pub double_support_s: f64,
+    pub horizontal_share: f64,
+    pub other_horizontal_shares: Vec<f64>,
+    pub heel_off: HeelOffRow,
+    pub other_heel_off_starts: Vec<f64>,
+    pub cases: Vec<Case>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub struct GaitRow {
+    pub h_cm: f64,
+    pub L_cm: f64,
+    pub T_s: f64,
+    pub swing_height_cm: f64,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeelOffRow {
+    pub start_reach: f64,
+    pub longest_reach: f64,
+}
+
+/// One reported setting, as printed.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    pub law: u8,
+    pub c_nm: f64,
+    pub beta0_rad: f64,
+    /// The first law's gains ξ_d, η_d, ξ_s, η_s as printed.
+    pub gains: Option<Gains>,
+    /// The second law's start (ψ₀, ψ̇₀).
+    pub psi0: Option<[f64; 2]>,
+    pub rho_cm: f64,
+    pub psi_range_rad: Option<[f64; 2]>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gains {
+    pub xi_d: f64,
+    pub eta_d: f64,
+    pub xi_s: f64,
+    pub eta_s: f64,
+}
+
+impl Cases {
+    pub fn parse(text: &str, file: &str) -> Result<Cases, String> {
+        let cases: Cases = serde_saphyr::from_str(text).map_err(|e| format!("{file}: {e}"))?;
+        let g = cases.gait;
+        let positive = [g.h_cm, g.L_cm, g.T_s, g.swing_height_cm, cases.load_kg];
+        if !positive.iter().all(|v| v.is_finite() && *v > 0.0) {
+            return Err(format!("{file}: h, L, T, the swing height and the load must be positive"));
+        }
+        if !(cases.double_support_s > 0.0 && cases.double_support_s < g.T_s) {
+            return Err(format!(
+                "{file}: double support must end within the step (0 < {} < T = {})",
+                cases.double_support_s, g.T_s
+            ));
+        }
+        for (k, case) in cases.cases.iter().enumerate() {
+            let place = format!("{file}: case {}", k + 1);
+            match (case.law, case.gains, case.psi0) {
+                (1, Some(_), None) | (2, None, Some(_)) => {}
+                (1, _, _) => return Err(format!("{place}: law 1 takes `gains` and no `psi0`")),
+                (2, _, _) => return Err(format!("{place}: law 2 takes `psi0` and no `gains`")),
+                (law, _, _) => {
+                    return Err(format!("{place}: law {law}: the paper has laws 1 and 2"));
+                }
+            }
+            if !(case.c_nm.is_finite() && case.beta0_rad.is_finite()) {
+                return Err(format!("{place}: c and beta0 must be numbers"));
+            }
+        }
+        Ok(cases)
+    }
+
+    pub fn paper() -> Result<Cases, String> {
+        Cases::parse(CASES.1, CASES.0)
+    }
+
+    pub fn gait(&self) -> Gait {
+        let g = self.gait;
+        Gait {
+            height: g.h_cm / 100.0,
+            length: g.L_cm / 100.0,
+            period: g.T_s,
+            swing_height: g.swing_height_cm / 100.0,
+        }
+    }
+
+    /// A case's settings at `neutral_angle`, with the file's readings but for `reading`.
+    pub fn settings(&self, case: &Case, neutral_angle: f64, reading: &Reading) -> FullStepSettings {
+        let torso = match (case.gains, case.psi0) {
+            (Some(g), _) => TorsoChoice::First(TorsoGains {
+                double: [g.xi_d, g.eta_d],
+                single: [g.xi_s, g.eta_s],
+                units: reading.units,
+            }),
+            (None, psi0) => TorsoChoice::Second { start: psi0.unwrap_or_default() },
+        };
+        FullStepSettings {
+            step: StepSettings::paper(self.gait(), case.c_nm, neutral_angle),
+            load_sharing: LoadSharing {
+                duration: self.double_support_s,
+                horizontal_factor: reading.horizontal_share.unwrap_or(self.horizontal_share),
+            },
+            heel_off: HeelOff {
+                start_reach: reading.heel_off_start.unwrap_or(self.heel_off.start_reach),
+                longest_reach: self.heel_off.longest_reach,
+            },
+            torso,
+        }
+    }
+}
+
+/// Which reading of what the paper leaves open a run takes; `None` is the file's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reading {
+    pub units: GainUnits,
+    pub horizontal_share: Option<f64>,
+    pub heel_off_start: Option<f64>,
+}
+
+impl Default for Reading {
+    fn default() -> Self {
+        Reading { units: GainUnits::Torque, horizontal_share: None, heel_off_start: None }
+    }
+}
+
+/// One foot along a step: its smallest vertical reaction and the largest |R_x|/R_y where it
+/// carries at least [`LOADED_SHARE`] of the weight (`None` if it never does).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Foot {
+    pub min_normal_force: f64,
+    pub required_friction: Option<f64>,
+}
+
+impl Foot {
+    fn new() -> Foot {
+        Foot { min_normal_force: f64::INFINITY, required_friction: None }
+    }
+
+    fn push(&mut self, [tangential, normal]: [f64; 2], weight: f64) {
+        self.min_normal_force = self.min_normal_force.min(normal);
+        if normal >= LOADED_SHARE * weight {
+            let ratio = tangential.abs() / normal;
+            self.required_friction = Some(self.required_friction.map_or(ratio, |r| r.max(ratio)));
+        }
+    }
+}
+
+/// One full step watched: ψ's range, each foot, and ψ(t) with the front foot's reactions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Watched {
+    pub rho: f64,
+    pub heel_off: f64,
+    pub psi_range: [f64; 2],
+    pub front: Foot,
+    /// Over double support only: the rear foot swings after.
+    pub rear: Foot,
+    /// (t, ψ, R₁ₓ, R₁ᵧ) at every accepted step.
+    pub samples: Vec<[f64; 4]>,
+}
+
+/// Runs one full step and watches it.
+pub fn watch(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &FullStepSettings,
+) -> Result<Watched, WalkError> {
+    let weight = {
+        let torso = biped.torso(model)?;
+        torso.total_mass * torso.gravity
+    };
+    let (mut front, mut rear) = (Foot::new(), Foot::new());
+    let mut psi_range = [f64::INFINITY, f64::NEG_INFINITY];
+    let mut samples = Vec::new();
+    let mut observe = |s: FullStepSample<'_>| {
+        let psi = s.q[biped.psi];
+        psi_range = [psi_range[0].min(psi), psi_range[1].max(psi)];
+        front.push(s.front, weight);
+        if s.double_support {
+            rear.push(s.rear, weight);
+        }
+        samples.push([s.t, psi, s.front[0], s.front[1]]);
+    };
+    let end = full_step(model, biped, settings, Some(&mut observe))?;
+    Ok(Watched { rho: end.end.rho, heel_off: end.heel_off, psi_range, front, rear, samples })
+}
+
+/// Where β₀ is searched for the full step: wider than for single support, since the second
+/// law's printed β₀ reach 0.3 rad.
+pub const SEARCH: Search = Search { range: [-0.8, 0.8], points: 81, tolerance: 1e-6 };
+
+/// A case on the project's model, at the paper's β₀ and tuned.
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    pub case: Case,
+    pub at_paper: Watched,
+    pub tuned: Tuned,
+    pub at_tuned: Watched,
+}
+
+/// Runs `case` on `model` (its load set through `load`) with `reading`.
+pub fn run_case(
+    model: &mut dyn Model,
+    biped: &Biped,
+    cases: &Cases,
+    load: ParameterId,
+    case: &Case,
+    reading: &Reading,
+) -> Result<CaseResult, WalkError> {
+    model.set_parameter(load, cases.load_kg)?;
+    let settings = cases.settings(case, case.beta0_rad, reading);
+    let at_paper = watch(model, biped, &settings)?;
+    let tuned = tune_full_step(model, biped, &settings, &SEARCH)?;
+    let at_tuned = watch(model, biped, &cases.settings(case, tuned.neutral_angle, reading))?;
+    Ok(CaseResult { case: *case, at_paper, tuned, at_tuned })
+}
