@@ -13,7 +13,7 @@ use runtime::feasibility::{ContactSample, Feasibility, assess};
 use runtime::inverse_dynamics::{Trajectory, along_motion};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub fn run(
     path: &Path,
@@ -65,9 +65,7 @@ pub fn analyse(
         .map(|k| ContactSample::of(bound.reactions, trajectory.times[k], trajectory.reactions(k)))
         .collect();
     let report = assess(&samples, friction, half_length).map_err(|e| usage(e.to_string()))?;
-    let folder = out
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("out").join("feasibility").join(&model.name));
+    let folder = super::output_folder(out, "feasibility", &model.name);
     let actuators: Vec<&str> = info.actuators.iter().map(String::as_str).collect();
     let files = write_outputs(&folder, &coordinates, &actuators, scenario, &trajectory, &samples)
         .map_err(usage)?;

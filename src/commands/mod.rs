@@ -1,4 +1,7 @@
-//! One module per `exo` command.
+//! One module per `exo` command, and what several of them share: where they write by
+//! default, and how they read an input file a flag names.
+
+use std::path::{Path, PathBuf};
 
 pub mod check;
 pub mod derive;
@@ -10,3 +13,25 @@ pub mod step;
 pub mod sweep;
 pub mod tune;
 pub mod walk;
+
+/// `out` if given, else `out/<command>/<model>`.
+pub fn output_folder(out: Option<&Path>, command: &str, model: &str) -> PathBuf {
+    out.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("out").join(command).join(model))
+}
+
+/// The file `flag` names, read and parsed, or the built-in (name, text) when none is given.
+pub fn read_input<T>(
+    file: Option<&Path>,
+    flag: &str,
+    builtin: (&str, &str),
+    parse: impl Fn(&str, &str) -> Result<T, String>,
+) -> Result<T, String> {
+    match file {
+        Some(file) => {
+            let text = std::fs::read_to_string(file)
+                .map_err(|e| format!("{flag}: cannot read {}: {e}", file.display()))?;
+            parse(&text, &file.display().to_string())
+        }
+        None => parse(builtin.1, builtin.0),
+    }
+}

@@ -6,7 +6,9 @@
 //! foot's reactions, ψ under both laws) and ρ against β₀ for every case.
 
 use crate::backend::{Choice, open};
-use crate::full_step_cases::{CaseResult, Cases, LOADED_SHARE, Reading, Watched, run_case, watch};
+use crate::full_step_cases::{
+    CASES, CaseResult, Cases, LOADED_SHARE, Reading, Watched, run_case, watch,
+};
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::report::{Failure, Findings, progress};
 use model_spec::load_file;
@@ -17,7 +19,7 @@ use runtime::walking::step::{Biped, BipedNames, WalkError};
 use runtime::walking::torso::{GainUnits, TwoPhaseTorso};
 use serde_json::{Value, json};
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub fn run(
     path: &Path,
@@ -28,17 +30,8 @@ pub fn run(
 ) -> Result<(), Failure> {
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let usage = |message: String| Failure::Usage { message, json };
-    let cases = match cases_file {
-        Some(file) => {
-            let text = std::fs::read_to_string(file)
-                .map_err(|e| usage(format!("cannot read {}: {e}", file.display())))?;
-            Cases::parse(&text, &file.display().to_string()).map_err(usage)?
-        }
-        None => Cases::paper().map_err(usage)?,
-    };
-    let folder = out
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("out").join("step").join(&model.name));
+    let cases = super::read_input(cases_file, "--cases", CASES, Cases::parse).map_err(usage)?;
+    let folder = super::output_folder(out, "step", &model.name);
     analyse(&model, &cases, &folder, json, backend)?.print(json);
     Ok(())
 }

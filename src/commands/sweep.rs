@@ -11,7 +11,7 @@ use model_spec::load_file;
 use runtime::sweep::{Study, sweep};
 use serde_json::json;
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// `FROM:TO:COUNT` as evenly spaced values.
 fn grid(flag: &str, text: &str) -> Result<Vec<f64>, String> {
@@ -86,9 +86,7 @@ pub fn run(
         })
         .collect();
     bar.finish_and_clear();
-    let folder = out
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("out").join("sweep").join(&model.name));
+    let folder = super::output_folder(out, "sweep", &model.name);
     let files = write(&folder, &points, &deviations).map_err(usage)?;
     let worst = |f: fn(&Point) -> f64| points.iter().map(f).fold(f64::MIN, f64::max);
     if json {

@@ -9,7 +9,7 @@
 //! (its variants that leave the load alone) moves the tuned β₁⁰ and ρ.
 
 use crate::backend::{Choice, open};
-use crate::paper_b::{Row, RowResult, Tables, run_row};
+use crate::paper_b::{Row, RowResult, TABLES, Tables, run_row};
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::report::{Failure, Findings};
 use model_spec::load_file;
@@ -19,7 +19,7 @@ use runtime::walking::step::{Biped, BipedNames, StepSettings, WalkError, single_
 use runtime::walking::tuning::band;
 use serde_json::{Value, json};
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub fn run(
     path: &Path,
@@ -31,17 +31,9 @@ pub fn run(
 ) -> Result<(), Failure> {
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
     let usage = |message: String| Failure::Usage { message, json };
-    let tables = match tables_file {
-        Some(file) => {
-            let text = std::fs::read_to_string(file)
-                .map_err(|e| usage(format!("--tables: cannot read {}: {e}", file.display())))?;
-            Tables::parse(&text, &file.display().to_string()).map_err(usage)?
-        }
-        None => Tables::paper().map_err(usage)?,
-    };
-    let folder = out
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("out").join("tune").join(&model.name));
+    let tables =
+        super::read_input(tables_file, "--tables", TABLES, Tables::parse).map_err(usage)?;
+    let folder = super::output_folder(out, "tune", &model.name);
     let tuning = analyse(&model, &tables, variants, &folder, json, backend)?;
     tuning.print(json);
     Ok(())

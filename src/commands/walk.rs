@@ -19,7 +19,7 @@ use runtime::walking::step::{
 };
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The step's settings as given on the command line (SI units); Table 1's first row where
 /// one is not given.
@@ -42,9 +42,7 @@ pub fn run(
     backend: Choice,
 ) -> Result<(), Failure> {
     let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
-    let folder = out
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("out").join("walk").join(&model.name));
+    let folder = super::output_folder(out, "walk", &model.name);
     let walk = analyse(&model, flags, &folder, json, backend)?;
     walk.print(json);
     Ok(())

@@ -230,21 +230,6 @@ impl Handover {
     }
 }
 
-/// The swing foot's path (11) over single support after double support ended at `start`:
-/// −L·cos Ω's, δ²·sin² Ω's with s = t − start and Ω' = π/(T − start).
-pub fn swing_after_double_support(gait: Gait, start: f64, t: f64) -> Path {
-    let omega = std::f64::consts::PI / (gait.period - start);
-    let s = t - start;
-    let (sin, cos) = (omega * s).sin_cos();
-    let (sin2, cos2) = (2.0 * omega * s).sin_cos();
-    let (l, height) = (gait.length, gait.swing_height);
-    Path {
-        position: [-l * cos, height * sin * sin],
-        rate: [l * omega * sin, height * omega * sin2],
-        acceleration: [l * omega * omega * cos, 2.0 * height * omega * omega * cos2],
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -331,7 +316,7 @@ mod tests {
     fn the_swing_starts_at_the_lifted_ankle_and_lands_at_l() {
         let ankle = RearAnkle::new(GAIT, LEG, HeelOff::default()).unwrap();
         let from = ankle.along_desired(0.17);
-        let base = |t| swing_after_double_support(GAIT, 0.17, t);
+        let base = |t| GAIT.swing_from(0.17, t);
         let handover = Handover::new([0.17, 0.7], from, base(0.17));
         let swing = |t| handover.apply(t, base(t));
         let start = swing(0.17);

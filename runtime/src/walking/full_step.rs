@@ -10,9 +10,7 @@
 //! handed over from where double support left them, ψ* from the first law or, for the
 //! second, predicted at τ so that the torso's motion is periodic ([`super::torso`]).
 
-use super::double_support::{
-    Handover, HeelOff, LoadSharing, RearAnkle, swing_after_double_support,
-};
+use super::double_support::{Handover, HeelOff, LoadSharing, RearAnkle};
 use super::gait::{Gait, Path};
 use super::leg::Angle;
 use super::step::{Biped, Desired, StepEnd, StepSettings, WalkError, track, tracked};
@@ -203,7 +201,7 @@ pub fn full_step(
     };
     let span = [tau, gait.period];
     let hip_handover = Handover::new(span, reached_hip, gait.hip(tau));
-    let swing = move |t| swing_after_double_support(gait, tau, t);
+    let swing = move |t| gait.swing_from(tau, t);
     let swing_handover = Handover::new(span, ankle, swing(tau));
     let single_torso: Box<dyn Fn(f64) -> Angle> = match (first, settings.torso) {
         (Some(law), _) => Box::new(move |t| law.at(t)),

@@ -69,9 +69,15 @@ impl Gait {
 
     /// The swing foot's desired path (11).
     pub fn swing_foot(&self, t: f64) -> Path {
-        let omega = std::f64::consts::PI / self.period;
-        let (s, c) = (omega * t).sin_cos();
-        let (s2, c2) = (2.0 * omega * t).sin_cos();
+        self.swing_from(0.0, t)
+    }
+
+    /// (11) over the part of the step from `start` to T, as after double support ends at
+    /// `start`: −L·cos Ω's, δ²·sin² Ω's with s = t − start and Ω' = π/(T − start).
+    pub fn swing_from(&self, start: f64, t: f64) -> Path {
+        let omega = std::f64::consts::PI / (self.period - start);
+        let (s, c) = (omega * (t - start)).sin_cos();
+        let (s2, c2) = (2.0 * omega * (t - start)).sin_cos();
         let (l, d) = (self.length, self.swing_height);
         Path {
             position: [-l * c, d * s * s],
