@@ -10,6 +10,25 @@ use runtime::walking::step::{Biped, StepSettings, WalkError, single_support_step
 use runtime::walking::tuning::{Search, Tuned, tune};
 use serde::Deserialize;
 
+/// A biped laid out as paper B's, opened for evaluation, with the handle of its load
+/// parameter (`load_parameter`, named by the `what` file).
+pub fn open_biped(
+    file: &model_spec::Model,
+    backend: crate::backend::Choice,
+    load_parameter: &str,
+    what: &str,
+    json: bool,
+) -> Result<(Box<dyn Model>, Biped, ParameterId), crate::report::Failure> {
+    use crate::report::Failure;
+    let usage = |message: String| Failure::Usage { message, json };
+    let model = crate::backend::open(file, backend).map_err(|e| Failure::opening(e, json))?;
+    let biped = Biped::new(model.as_ref(), &runtime::walking::step::BipedNames::default())
+        .map_err(|e| usage(e.to_string()))?;
+    let load =
+        model.info().parameter(load_parameter).map_err(|e| usage(format!("{what}' load: {e}")))?;
+    Ok((model, biped, load))
+}
+
 /// The tables' file, as built into the program.
 pub const TABLES: (&str, &str) = (
     "model-spec/scenarios/lavrovsky2014_tables.yaml",

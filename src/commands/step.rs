@@ -5,7 +5,7 @@
 //! reading of what the paper leaves open moves them; the paper's Figs. 5 and 6 (the front
 //! foot's reactions, ψ under both laws) and ρ against β₀ for every case.
 
-use crate::backend::{Choice, open};
+use crate::backend::Choice;
 use crate::full_step_cases::{
     CASES, CaseResult, Cases, LOADED_SHARE, Reading, Watched, run_case, watch,
 };
@@ -15,7 +15,7 @@ use model_spec::load_file;
 use rayon::prelude::*;
 use runtime::model::{Model, ParameterId};
 use runtime::walking::full_step::TorsoChoice;
-use runtime::walking::step::{Biped, BipedNames, WalkError};
+use runtime::walking::step::{Biped, WalkError};
 use runtime::walking::torso::{GainUnits, TwoPhaseTorso};
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -53,12 +53,8 @@ pub fn analyse(
 ) -> Result<Findings, Failure> {
     let usage = |message: String| Failure::Usage { message, json };
     let walk = |error: WalkError| usage(error.to_string());
-    let model = open(file, backend).map_err(|e| Failure::opening(e, json))?;
-    let biped = Biped::new(model.as_ref(), &BipedNames::default()).map_err(walk)?;
-    let load = model
-        .info()
-        .parameter(&cases.load_parameter)
-        .map_err(|e| usage(format!("the cases' load: {e}")))?;
+    let (model, biped, load) =
+        crate::paper_b::open_biped(file, backend, &cases.load_parameter, "the cases", json)?;
     let mut readings = vec![("the file's".to_string(), Reading::default())];
     for &share in &cases.other_horizontal_shares {
         readings.push((

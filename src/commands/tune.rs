@@ -8,14 +8,14 @@
 //! (c = 0), and, with `--variants`, how far each of the model file's other readings of the paper
 //! (its variants that leave the load alone) moves the tuned β₁⁰ and ρ.
 
-use crate::backend::{Choice, open};
+use crate::backend::Choice;
 use crate::paper_b::{Row, RowResult, TABLES, Tables, run_row};
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::report::{Failure, Findings};
 use model_spec::load_file;
 use rayon::prelude::*;
 use runtime::model::{Model, ParameterId};
-use runtime::walking::step::{Biped, BipedNames, StepSettings, WalkError, single_support_step};
+use runtime::walking::step::{Biped, StepSettings, WalkError, single_support_step};
 use runtime::walking::tuning::band;
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -55,12 +55,8 @@ pub fn analyse(
 ) -> Result<Findings, Failure> {
     let usage = |message: String| Failure::Usage { message, json };
     let walk = |error: WalkError| usage(error.to_string());
-    let model = open(file, backend).map_err(|e| Failure::opening(e, json))?;
-    let biped = Biped::new(model.as_ref(), &BipedNames::default()).map_err(walk)?;
-    let load = model
-        .info()
-        .parameter(&tables.load_parameter)
-        .map_err(|e| usage(format!("the tables' load: {e}")))?;
+    let (model, biped, load) =
+        crate::paper_b::open_biped(file, backend, &tables.load_parameter, "the tables", json)?;
     let rows = tune_rows(model.as_ref(), &biped, tables, load, &[], "rows").map_err(walk)?;
     // The band about the first row's optimum where ρ stays under the barrier.
     let first = rows.first().ok_or_else(|| usage("the tables have no rows".into()))?;
