@@ -4,9 +4,6 @@
 //! generated closed form, then the conditions (8), streamed and stored (as `exo feasibility`
 //! runs it), through the compiled module and through the interpreter.
 
-#[path = "../tests/support/paper_a.rs"]
-mod paper_a;
-
 use codegen::interpret::Interpreted;
 use criterion::{Criterion, criterion_group, criterion_main};
 use runtime::feasibility::{Assessor, ContactSample, assess};
@@ -14,6 +11,7 @@ use runtime::inverse_dynamics::{Outputs, along_motion, for_each_instant};
 use runtime::model::Model;
 use runtime::sweep::{Study, sweep};
 use std::hint::black_box;
+use test_support::paper_a;
 
 /// Paper A's stance phase and its floor contact, as the model declares them.
 fn study(model: &dyn Model) -> Study {

@@ -9,6 +9,7 @@ use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
 use support::reference::Reference;
+use test_support::paper_a;
 
 /// (min N, max |F|/N, max |M|/N, M1 at t = 0) along paper A's motion at 1 ms, by the reference.
 fn reference_numbers() -> (f64, f64, f64, f64) {
@@ -16,19 +17,10 @@ fn reference_numbers() -> (f64, f64, f64, f64) {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("model-spec/models/garcia2023_exoskeleton.yaml");
     let model = load_file(&path).expect("loads");
     let reference = Reference::new(&model, ParameterValues::new(&model, &[]).expect("parameters"));
-    let starts = [82f64, 80.0, 78.0].map(f64::to_radians);
-    let target = 90f64.to_radians();
     let (mut min_normal, mut friction, mut length, mut m1_start) = (f64::MAX, 0.0f64, 0.0f64, 0.0);
     for step in 0..=20_000 {
-        let t = step as f64 * 1e-3;
-        let decay = (-0.5 * t).exp();
-        let (mut q, mut qd, mut qdd) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
-        for k in 0..3 {
-            let gap = target - starts[k];
-            q[3 + k] = target - gap * decay;
-            qd[3 + k] = gap * 0.5 * decay;
-            qdd[3 + k] = -gap * 0.25 * decay;
-        }
+        // Eq. (9) in closed form, λ = 0.5 1/s, the paper's deviation.
+        let [q, qd, qdd] = paper_a::state(step as f64 * 1e-3, 0.5, 1.0);
         let e = reference.equations(&q, &qd, &qdd);
         // The actuator pairs of the model file: rows φ1..φ3 read M1 − M2, M2 − M3, M3; row φ0
         // reads M_TP − M1; rows x_o, y_o read F_TP and N.

@@ -9,22 +9,7 @@ use model_spec::{ParameterValues, load_file};
 use runtime::model::{Model, ModelError, owned};
 use std::path::Path;
 use support::reference::Reference;
-
-/// SplitMix64: a small deterministic generator, so failures reproduce.
-struct Random(u64);
-
-impl Random {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn between(&mut self, low: f64, high: f64) -> f64 {
-        low + (high - low) * self.next()
-    }
-}
+use test_support::random::Random;
 
 fn model_of(name: &str) -> (model_spec::Model, Box<dyn Model>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -57,7 +42,7 @@ fn every_generated_model_matches_the_reference_at_1000_states() {
         let reference =
             Reference::new(&model, ParameterValues::new(&model, &[]).expect("parameters"));
         let n = model.coordinates.len();
-        let mut random = Random(0x5EED ^ n as u64);
+        let mut random = Random::new(0x5EED ^ n as u64);
         let mut worst = (0.0f64, 0.0f64, 0.0f64);
         for _ in 0..1000 {
             let q: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
@@ -104,7 +89,7 @@ fn every_generated_model_matches_the_reference_at_1000_states() {
 fn paper_a_closed_form_reactions_match_the_reference_with_the_foot_held() {
     let (model, dynamics) = model_of("garcia2023_exoskeleton");
     let reference = Reference::new(&model, ParameterValues::new(&model, &[]).expect("parameters"));
-    let mut random = Random(7);
+    let mut random = Random::new(7);
     for _ in 0..1000 {
         // x_o = y_o = phi0 = 0 and at rest: the foot held; the leg anywhere, moving.
         let mut q = vec![0.0; 6];

@@ -1,6 +1,8 @@
 //! The mixed inverse-dynamics system of a phase, solved numerically for the unknowns a user
 //! names (here: paper A's stance, the leg's accelerations known), agrees with the closed-form
-//! reactions and torques derived separately, and holds the foot still.
+//! reactions and torques derived separately, holds the foot still, and gives the torques and
+//! reactions that d'Alembert's principle on model-spec's kinematics needs (the hyper-dual
+//! reference, which does not go through the Lagrange equations the system is built from).
 
 use codegen::mechanics::inverse_dynamics::Unknown;
 use codegen::mechanics::{DerivedPhase, derive};
@@ -8,6 +10,9 @@ use codegen::symbolic::SymbolId;
 use model_spec::{ParameterValues, load_file};
 use proptest::prelude::*;
 use std::path::Path;
+use support::reference::Reference;
+
+mod support;
 
 /// Solves a square system by Gaussian elimination with partial pivoting.
 fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
@@ -98,6 +103,28 @@ proptest! {
         let known: Vec<(usize, f64)> = (0..3).map(|k| (3 + k, accelerations[k])).collect();
         let (unknown, solution) = reduced(stance, &at, &known);
         let closed = stance.closed_form.as_ref().expect("closed form");
+        // The reference's generalized forces at the same state, read as the model file's
+        // actuator pairs: rows φ1..φ3 are M1 − M2, M2 − M3, M3; row φ0 is M_TP − M1; rows
+        // x_o, y_o are F_TP and N.
+        let reference = Reference::new(&model, parameters.clone());
+        let mut q = vec![0.0; 6];
+        let (mut qd, mut qdd) = (q.clone(), q.clone());
+        for k in 0..3 {
+            (q[3 + k], qd[3 + k], qdd[3 + k]) = (angles[k], rates[k], accelerations[k]);
+        }
+        let e = reference.equations(&q, &qd, &qdd);
+        let m3 = e[5];
+        let m2 = e[4] + m3;
+        let m1 = e[3] + m2;
+        let independent = [("M1", m1), ("M2", m2), ("M3", m3), ("F_TP", e[0]), ("N", e[1]), ("M_TP", e[2] + m1)];
+        for (column, value) in unknown.iter().zip(&solution) {
+            let (_, symbol) = stance.mixed.columns[*column];
+            let name = d.symbols.symbols.name(symbol).unwrap_or("?");
+            if let Some((_, expected)) = independent.iter().find(|(n, _)| *n == name) {
+                prop_assert!((value - expected).abs() <= 1e-9 * expected.abs().max(1.0), "{name}: {value} vs d'Alembert {expected}");
+            }
+        }
+        prop_assert_eq!(unknown.len() - 3, independent.len(), "three accelerations, six loads");
         for (column, value) in unknown.iter().zip(&solution) {
             let (what, symbol) = stance.mixed.columns[*column];
             let expected = match what {

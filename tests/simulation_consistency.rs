@@ -2,13 +2,11 @@
 //! programme motion, integrated both with fixed-step RK4 and adaptive Dormand–Prince, gives the
 //! same reactions as the inverse computation along the programme (and keeps the foot still).
 
-mod support;
-
 use runtime::integrate::Tolerances;
 use runtime::inverse_dynamics::loads;
 use runtime::model::Model;
 use runtime::simulate::{ComputedTorque, Stepping, simulate};
-use support::paper_a;
+use test_support::paper_a;
 
 fn check(stepping: Stepping, what: &str) {
     let model = generated::garcia2023_exoskeleton::Model::default();

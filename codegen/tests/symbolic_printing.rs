@@ -72,8 +72,19 @@ fn mechanics_layout() -> Result {
          + \\frac{1}{2} l \\mu_{2} \\cos(\\varphi_{1} - \\varphi_{2}) \\dot{\\varphi}_{2}^{2} \
          - g m \\cos(\\varphi_{3})"
     );
-    // Printing is a pure function of the expression: the same bytes every time.
-    assert_eq!(expr.to_text(s), expr.clone().to_text(s));
+    // Printing depends on the expression's value only, not on how it was built: the same
+    // terms added in the opposite order, factors multiplied the other way round and the
+    // bracket expanded print the same bytes.
+    let rebuilt = -(model.phi3.cos(s)? * &model.m * &model.g)
+        + derivative(&model, &model.phi2, 1)?.pow(2)?
+            * (&model.phi2 - &model.phi1).cos(s)?
+            * &model.mu2
+            * &model.l
+            * &half
+        + derivative(&model, &model.phi1, 2)? * &model.j * &quarter
+        + derivative(&model, &model.phi1, 2)? * &model.m1 * model.l.pow(2)?;
+    assert_eq!(rebuilt.to_text(s), expr.to_text(s));
+    assert_eq!(rebuilt.to_latex(s), expr.to_latex(s));
     Ok(())
 }
 

@@ -108,7 +108,8 @@ fn compiled_and_interpreted_models_agree_on_every_function() {
         assert_eq!(interpreted.info(), info, "{}: the descriptions differ", info.name);
         let n = info.coordinates.len();
         let mut worst = 0.0f64;
-        for (k, [q, qd]) in symbolic::random_states(n, STATES, 0x5eed_0010).iter().enumerate() {
+        for (k, [q, qd]) in test_support::random::states(n, STATES, 0x5eed_0010).iter().enumerate()
+        {
             let qdd: Vec<f64> = q.iter().zip(qd).map(|(a, b)| 0.5 * a - b).collect();
             let state = [q.as_slice(), qd.as_slice(), qdd.as_slice()];
             let expected = everything(compiled.as_ref(), state);

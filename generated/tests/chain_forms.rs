@@ -44,7 +44,7 @@ fn assert_chain_agrees_with_lagrange(
         (Function::KineticEnergy, vec![&derivation.kinetic_energy]),
         (Function::PotentialEnergy, vec![&derivation.potential_energy]),
     ];
-    let states = symbolic::random_states(model.coordinates.len(), 10, 0xc4a1_2f0e);
+    let states = test_support::random::states(model.coordinates.len(), 10, 0xc4a1_2f0e);
     symbolic::assert_functions_are(compiled, &model, &derivation.symbols, &calls, &states);
 }
 
@@ -72,7 +72,7 @@ fn absolute_angle_functions_mapped_by_the_public_maps_agree_with_lagrange() {
     let s = &derivation.symbols;
     let p = generated::fixtures::chain8_relative::Params::default();
     let bias = derivation.free.bias();
-    for [q, qd] in symbolic::random_states(model.coordinates.len(), 10, 0x0a55_1e55) {
+    for [q, qd] in test_support::random::states(model.coordinates.len(), 10, 0x0a55_1e55) {
         let (q, qd): ([f64; 10], [f64; 10]) =
             (q.try_into().expect("10 coordinates"), qd.try_into().expect("10 rates"));
         let mut mass = absolute_angles::mass_matrix(&p, &absolute_angles::angles(&q));

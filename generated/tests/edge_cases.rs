@@ -73,7 +73,7 @@ fn edge_cases_agree_with_the_derivation_compiled_and_interpreted() {
         (phase(PhaseFunction::SpringForces), held.equations.spring_forces.iter().collect()),
         (phase(PhaseFunction::MixedSystem), system),
     ];
-    let states = symbolic::random_states(model.coordinates.len(), STATES, 0x0edd_ca5e);
+    let states = test_support::random::states(model.coordinates.len(), STATES, 0x0edd_ca5e);
     let interpreted = Interpreted::new(&model).expect("the fixture interprets");
     for backend in [&compiled as &dyn Model, &interpreted] {
         symbolic::assert_functions_are(backend, &model, s, &calls, &states);

@@ -10,12 +10,13 @@ use model_spec::model::CoordinateKind;
 use std::path::Path;
 
 /// The build's output for each paper's model, and the model file it came from.
-const BUILT: [(&str, &str); 2] = [
+const BUILT: [(&str, &str); 3] = [
     (
         "garcia2023_exoskeleton.yaml",
         include_str!(concat!(env!("OUT_DIR"), "/garcia2023_exoskeleton.rs")),
     ),
     ("lavrovsky2014_biped.yaml", include_str!(concat!(env!("OUT_DIR"), "/lavrovsky2014_biped.rs"))),
+    ("knee_ankle_orthosis.yaml", include_str!(concat!(env!("OUT_DIR"), "/knee_ankle_orthosis.rs"))),
 ];
 
 fn emit(file: &str) -> (String, model_spec::Model) {

@@ -152,6 +152,11 @@ impl TrigTable {
         let mut bases: Vec<_> =
             bases.into_iter().filter(|(_, sin, cos)| sin.is_some() || cos.is_some()).collect();
         self.counts.sin_cos_calls += bases.len();
+        // A base angle is a coordinate scaled by its unit (ψ/2 for a half angle): that
+        // scaling is computed too.
+        for (angle, _, _) in &bases {
+            self.counts += angle.counts();
+        }
         match bases.len() {
             0 => {}
             1 => {

@@ -9,24 +9,6 @@ use codegen::symbolic::{Expr, SymbolId};
 use model_spec::{Model as ModelFile, ParameterValues};
 use runtime::model::{Function, Model, Out};
 
-/// `count` states (q, q̇) of `n` coordinates, q in [−3, 3] and q̇ in [−2, 2], from `seed`.
-pub fn random_states(n: usize, count: usize, seed: u64) -> Vec<[Vec<f64>; 2]> {
-    let mut random = seed;
-    let mut uniform = |low: f64, high: f64| {
-        // A linear congruential step is plenty for a few states.
-        random =
-            random.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        low + (high - low) * ((random >> 11) as f64 / (1u64 << 53) as f64)
-    };
-    (0..count)
-        .map(|_| {
-            let q = (0..n).map(|_| uniform(-3.0, 3.0)).collect();
-            let qd = (0..n).map(|_| uniform(-2.0, 2.0)).collect();
-            [q, qd]
-        })
-        .collect()
-}
-
 /// The entries of `function` at (q, q̇, q̈ = 0), row by row.
 pub fn entries(
     model: &dyn Model,
