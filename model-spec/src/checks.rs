@@ -2,7 +2,7 @@
 //! equations, every expression uses only the symbols its place allows, derived parameters
 //! are computable, and masses, lengths and inertias are physically possible.
 
-use crate::diagnostic::{Diagnostic, ErrorKind, Span, did_you_mean};
+use crate::diagnostic::{Diagnostic, ErrorKind, Span, suggestion};
 use crate::expr::{Expr, Function};
 use crate::load::DeclaredInput;
 use crate::model::{
@@ -278,9 +278,7 @@ impl Checker<'_> {
                 }
                 None => {
                     let candidates = self.allowed_names(allowed);
-                    let suggestion = did_you_mean(name, candidates.iter().map(String::as_str))
-                        .map(|s| format!("{s} "))
-                        .unwrap_or_default();
+                    let suggestion = suggestion(name, candidates.iter().map(String::as_str));
                     self.diagnostics.push(
                         Diagnostic::new(ErrorKind::UnknownSymbol, span, format!("unknown symbol `{name}` in {place}"))
                             .with_hint(format!("{suggestion}declare it under `parameters` or `coordinates`; {place} {}", allowed.describe())),

@@ -222,11 +222,23 @@ fn edit_distance(a: &str, b: &str) -> usize {
 }
 
 /// "did you mean `x`?" for the closest candidate, if any.
-pub fn did_you_mean<'a>(
-    word: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<String> {
+fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
     closest(word, candidates).map(|c| format!("did you mean `{c}`?"))
+}
+
+/// The start of a hint for a name that is not among `candidates`: "did you mean `x`? " when
+/// one is close, else nothing, so that the list of the known names can follow.
+pub fn suggestion<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    did_you_mean(word, candidates).map(|s| format!("{s} ")).unwrap_or_default()
+}
+
+/// "the `what` are: a, b" or, with none, `none`.
+pub fn known_names(what: &str, names: &[&str], none: &str) -> String {
+    if names.is_empty() {
+        none.to_string()
+    } else {
+        format!("the {what} are: {}", names.join(", "))
+    }
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 //! semantic checks of [`crate::checks`] then run over what was read.
 
 use crate::checks;
-use crate::diagnostic::{Diagnostic, ErrorKind, LoadError, Span, did_you_mean};
+use crate::diagnostic::{Diagnostic, ErrorKind, LoadError, Span, known_names, suggestion};
 use crate::expr::Expr;
 use crate::model::*;
 use crate::reader::{Fields, Reader};
@@ -221,9 +221,7 @@ impl Loader<'_> {
         if let (Some(unit), Some(unit_node)) = (&unit, fields.get("unit"))
             && !UNITS.contains(&unit.as_str())
         {
-            let suggestion = did_you_mean(unit, UNITS.iter().copied())
-                .map(|s| format!("{s} "))
-                .unwrap_or_default();
+            let suggestion = suggestion(unit, UNITS.iter().copied());
             self.reader.push(
                 Diagnostic::new(
                     ErrorKind::InvalidValue,
@@ -345,9 +343,7 @@ impl Loader<'_> {
         let text = self.reader.string(node, &format!("`{key}` of {owner}"))?;
         let value = parse(&text);
         if value.is_none() {
-            let suggestion = did_you_mean(&text, names.iter().copied())
-                .map(|s| format!("{s} "))
-                .unwrap_or_default();
+            let suggestion = suggestion(&text, names.iter().copied());
             self.reader.push(
                 Diagnostic::new(
                     ErrorKind::InvalidValue,
@@ -388,10 +384,7 @@ impl Loader<'_> {
                 Value::String(name) => match names.iter().position(|n| n == name) {
                     Some(j) => Some(Some(j)),
                     None => {
-                        let suggestion =
-                            did_you_mean(name, names.iter().copied().chain(["ground"]))
-                                .map(|s| format!("{s} "))
-                                .unwrap_or_default();
+                        let suggestion = suggestion(name, names.iter().copied().chain(["ground"]));
                         self.reader.push(
                             Diagnostic::new(
                                 ErrorKind::UnknownParent,
@@ -616,14 +609,8 @@ impl Loader<'_> {
             Some(point) => Some((point.position.clone(), Some(name.clone()))),
             None => {
                 let names: Vec<&str> = body.points.iter().map(|p| p.name.as_str()).collect();
-                let known = if names.is_empty() {
-                    "it has no named points".to_string()
-                } else {
-                    format!("its points are: {}", names.join(", "))
-                };
-                let suggestion = did_you_mean(name, names.iter().copied())
-                    .map(|s| format!("{s} "))
-                    .unwrap_or_default();
+                let known = known_names("body's points", &names, "it has no named points");
+                let suggestion = suggestion(name, names.iter().copied());
                 self.reader.push(
                     Diagnostic::new(
                         ErrorKind::UnknownPoint,
@@ -658,8 +645,7 @@ impl Loader<'_> {
             return None;
         }
         let names: Vec<&str> = self.declared.bodies.iter().map(String::as_str).collect();
-        let suggestion =
-            did_you_mean(&name, names.iter().copied()).map(|s| format!("{s} ")).unwrap_or_default();
+        let suggestion = suggestion(&name, names.iter().copied());
         let choices = if ground_allowed {
             format!("`ground` or one of: {}", names.join(", "))
         } else {
@@ -781,12 +767,10 @@ impl Loader<'_> {
                             complete = false;
                             let names: Vec<&str> =
                                 self.declared.phases.iter().map(String::as_str).collect();
-                            let suggestion = did_you_mean(&name, names.iter().copied())
-                                .map(|s| format!("{s} "))
-                                .unwrap_or_default();
+                            let suggestion = suggestion(&name, names.iter().copied());
                             self.reader.push(
                                 Diagnostic::new(ErrorKind::UnknownPhase, span, format!("{owner} is active in phase `{name}`, which is not in `phases`"))
-                                    .with_hint(format!("{suggestion}the phases are: {}", names.join(", "))),
+                                    .with_hint(format!("{suggestion}{}", known_names("phases", &names, "the model has no phases"))),
                             );
                         }
                     }
@@ -929,14 +913,8 @@ impl Loader<'_> {
                     complete = false;
                     let names: Vec<&str> =
                         self.declared.contacts.iter().map(String::as_str).collect();
-                    let suggestion = did_you_mean(&name, names.iter().copied())
-                        .map(|s| format!("{s} "))
-                        .unwrap_or_default();
-                    let known = if names.is_empty() {
-                        "the model has no contacts".to_string()
-                    } else {
-                        format!("the contacts are: {}", names.join(", "))
-                    };
+                    let suggestion = suggestion(&name, names.iter().copied());
+                    let known = known_names("contacts", &names, "the model has no contacts");
                     self.reader.push(
                         Diagnostic::new(
                             ErrorKind::UnknownContact,
@@ -981,9 +959,7 @@ impl Loader<'_> {
                 None if self.declared.symbols.contains(&name.name) => {}
                 None => {
                     let names = parameters.iter().map(|p| p.name.as_str());
-                    let suggestion = did_you_mean(&name.name, names)
-                        .map(|s| format!("{s} "))
-                        .unwrap_or_default();
+                    let suggestion = suggestion(&name.name, names);
                     self.reader.push(
                         Diagnostic::new(
                             ErrorKind::UnknownSymbol,

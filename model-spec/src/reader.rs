@@ -2,7 +2,7 @@
 //! expressions, 2-vectors and name lists. Every problem is recorded and reading goes on,
 //! so that one pass reports all the schema mistakes of a file.
 
-use crate::diagnostic::{Diagnostic, ErrorKind, Span, did_you_mean};
+use crate::diagnostic::{Diagnostic, ErrorKind, Span, suggestion};
 use crate::expr::{self, Expr};
 use crate::tree::{Key, Node, Value};
 
@@ -121,9 +121,7 @@ impl<'s> Reader<'s> {
                 continue;
             }
             unknown.push(key.name.clone());
-            let suggestion = did_you_mean(&key.name, allowed.iter().copied())
-                .map(|s| format!("{s} "))
-                .unwrap_or_default();
+            let suggestion = suggestion(&key.name, allowed.iter().copied());
             // `{doc: ankle, horizontal}`: the comma ended the doc and `horizontal` became a key.
             let split_text = value.value == Value::Null && self.text(node.span).starts_with('{');
             let suggestion = if split_text {
