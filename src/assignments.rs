@@ -24,12 +24,9 @@ pub fn parse(
         };
         let name = name.trim();
         if !known.contains(&name) {
-            let hint = model_spec::diagnostic::did_you_mean(name, known.iter().copied())
-                .map(|s| format!(" ({s})"))
-                .unwrap_or_default();
             return Err(format!(
-                "{flag}: `{name}` is not a {kind} of this model{hint}; the {kind}s are: {}",
-                known.join(", ")
+                "{flag}: {}",
+                model_spec::diagnostic::unknown_name(name, kind, known)
             ));
         }
         if assignments.iter().any(|a| a.name == name) {

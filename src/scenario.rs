@@ -72,12 +72,9 @@ impl Scenario {
         if let Some(unknown) =
             self.coordinates.keys().find(|name| !coordinates.contains(&name.as_str()))
         {
-            let hint = model_spec::diagnostic::did_you_mean(unknown, coordinates.iter().copied())
-                .map(|s| format!(" ({s})"))
-                .unwrap_or_default();
             return Err(format!(
-                "scenario: `{unknown}` is not a coordinate of the model{hint}; its coordinates are: {}",
-                coordinates.join(", ")
+                "scenario: {}",
+                model_spec::diagnostic::unknown_name(unknown, "coordinate", coordinates)
             ));
         }
         let laws = coordinates

@@ -117,3 +117,19 @@ fn check_warns_about_a_singular_mass_matrix_and_names_the_coordinates() {
         assert_eq!(json(&output)["warnings"], serde_json::json!([]), "{model}");
     }
 }
+
+#[test]
+fn setting_a_derived_parameter_is_refused_by_check_and_eval() {
+    // `a` is derived (thigh_length/2): setting it would be silently overwritten, so both
+    // commands refuse it and point at what to set instead.
+    let model = "model-spec/models/lavrovsky2014_biped.yaml";
+    let output = exo(&["check", model, "--params", "a=0.3"]);
+    assert_eq!(output.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&output.stderr);
+    assert!(text.contains("`a` is a derived parameter and cannot be set"), "{text}");
+    let output = exo(&["eval", model, "--params", "a=0.3"]);
+    assert_eq!(output.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&output.stderr);
+    assert!(text.contains("`a` is not a given parameter of this model"), "{text}");
+    assert!(text.contains("the given parameters are: g, thigh_length"), "{text}");
+}

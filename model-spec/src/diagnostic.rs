@@ -232,6 +232,17 @@ pub fn suggestion<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>)
     did_you_mean(word, candidates).map(|s| format!("{s} ")).unwrap_or_default()
 }
 
+/// "`name` is not a `kind` of this model; did you mean `x`? the `kind`s are: a, b": the
+/// message for a name given outside a model file (a flag, a scenario) that the model lacks.
+pub fn unknown_name(name: &str, kind: &str, known: &[&str]) -> String {
+    let plural = format!("{kind}s");
+    format!(
+        "`{name}` is not a {kind} of this model; {}{}",
+        suggestion(name, known.iter().copied()),
+        known_names(&plural, known, &format!("it has no {plural}"))
+    )
+}
+
 /// "the `what` are: a, b" or, with none, `none`.
 pub fn known_names(what: &str, names: &[&str], none: &str) -> String {
     if names.is_empty() {

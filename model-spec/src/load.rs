@@ -609,7 +609,11 @@ impl Loader<'_> {
             Some(point) => Some((point.position.clone(), Some(name.clone()))),
             None => {
                 let names: Vec<&str> = body.points.iter().map(|p| p.name.as_str()).collect();
-                let known = known_names("body's points", &names, "it has no named points");
+                let known = if names.is_empty() {
+                    "it has no named points".to_string()
+                } else {
+                    format!("its points are: {}", names.join(", "))
+                };
                 let suggestion = suggestion(name, names.iter().copied());
                 self.reader.push(
                     Diagnostic::new(

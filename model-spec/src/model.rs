@@ -314,6 +314,37 @@ impl Model {
         self.parameters.iter().position(|p| p.name == name).map(ParameterId)
     }
 
+    /// The parameters in the order they can be computed: passes over the file's order, each
+    /// placing every parameter whose inputs are placed (the given ones in the first pass).
+    /// The one order every evaluation of the parameters uses (the numeric values, the
+    /// generated `Params`). Second: what no pass can place, on or behind a cycle.
+    pub fn parameter_order(&self) -> (Vec<ParameterId>, Vec<ParameterId>) {
+        let mut placed = vec![false; self.parameters.len()];
+        let mut order = Vec::with_capacity(self.parameters.len());
+        loop {
+            let before = order.len();
+            for (index, parameter) in self.parameters.iter().enumerate() {
+                let ready = !placed[index]
+                    && match &parameter.definition {
+                        ParameterDefinition::Value(_) => true,
+                        ParameterDefinition::Derived(expr) => expr
+                            .symbols()
+                            .iter()
+                            .all(|(name, _)| self.parameter(name).is_none_or(|id| placed[id.0])),
+                    };
+                if ready {
+                    placed[index] = true;
+                    order.push(ParameterId(index));
+                }
+            }
+            if order.len() == before {
+                break;
+            }
+        }
+        let unplaced = (0..placed.len()).filter(|&k| !placed[k]).map(ParameterId).collect();
+        (order, unplaced)
+    }
+
     pub fn coordinate(&self, name: &str) -> Option<CoordinateId> {
         self.coordinates.iter().position(|c| c.name == name).map(CoordinateId)
     }

@@ -12,8 +12,9 @@ pub struct ParameterValues {
 }
 
 impl ParameterValues {
-    /// The values with `overrides` applied before derived parameters are computed.
-    /// Errors: a derived parameter that depends on itself, or one that is not a finite number.
+    /// The values with `overrides` (of given parameters) applied before derived parameters are
+    /// computed, in [`Model::parameter_order`]. Errors: an override of a derived parameter, a
+    /// derived parameter that depends on itself, or one that is not a finite number.
     pub fn new(
         model: &Model,
         overrides: &[(ParameterId, f64)],
@@ -26,38 +27,33 @@ impl ParameterValues {
                 ParameterDefinition::Derived(_) => None,
             })
             .collect();
-        for &(id, value) in overrides {
-            values[id.0] = Some(value);
-        }
         let mut errors = Vec::new();
-        // Repeatedly compute every derived parameter whose inputs are known; what is left
-        // when nothing more can be computed depends on itself.
-        loop {
-            let mut progressed = false;
-            for (index, parameter) in model.parameters.iter().enumerate() {
-                let ParameterDefinition::Derived(expr) = &parameter.definition else { continue };
-                if values[index].is_some() {
-                    continue;
-                }
-                let ready = expr.symbols().iter().all(|(name, _)| {
-                    model.parameter(name).is_some_and(|id| values[id.0].is_some())
-                });
-                if !ready {
-                    continue;
-                }
-                let lookup = |name: &str| model.parameter(name).and_then(|id| values[id.0]);
-                match expr.eval(&lookup) {
-                    Ok(value) => values[index] = Some(value),
-                    Err(error) => {
-                        errors.push(error);
-                        values[index] = Some(f64::NAN);
-                    }
-                }
-                progressed = true;
+        for &(id, value) in overrides {
+            let parameter = &model.parameters[id.0];
+            if matches!(parameter.definition, ParameterDefinition::Derived(_)) {
+                errors.push(
+                    Diagnostic::new(
+                        ErrorKind::InvalidValue,
+                        parameter.span,
+                        format!("`{}` is a derived parameter and cannot be set", parameter.name),
+                    )
+                    .with_hint("set the parameters it is derived from instead"),
+                );
+            } else {
+                values[id.0] = Some(value);
             }
-            if !progressed {
-                break;
-            }
+        }
+        let (order, _) = model.parameter_order();
+        for id in order {
+            let ParameterDefinition::Derived(expr) = &model.parameters[id.0].definition else {
+                continue;
+            };
+            let lookup = |name: &str| model.parameter(name).and_then(|id| values[id.0]);
+            let value = expr.eval(&lookup).unwrap_or_else(|error| {
+                errors.push(error);
+                f64::NAN
+            });
+            values[id.0] = Some(value);
         }
         // What is left unresolved depends on a cycle; report the parameters on one, not
         // those that merely use them.

@@ -270,7 +270,12 @@ pub(crate) fn params_program(
             }
         }
     }
-    for p in dependency_order(&parameters)? {
+    let (order, cyclic) = model.parameter_order();
+    if !cyclic.is_empty() {
+        let names: Vec<&str> = cyclic.iter().map(|id| parameters[id.0].name).collect();
+        return Err(EmitError::ParameterCycle { names: names.join(", ") });
+    }
+    for p in order.iter().map(|id| &parameters[id.0]) {
         if let (ParameterDefinition::Derived(expr), Some(&local)) =
             (p.definition, derived_locals.get(p.name))
         {
@@ -454,38 +459,6 @@ fn allow_non_snake_case(names: &[&str]) -> TokenStream {
     } else {
         quote!(#[allow(non_snake_case)])
     }
-}
-
-/// Parameters ordered so that each derived one comes after the parameters it uses.
-fn dependency_order<'p, 'm>(
-    parameters: &'p [Parameter<'m>],
-) -> Result<Vec<&'p Parameter<'m>>, EmitError> {
-    let mut done: Vec<&str> = Vec::with_capacity(parameters.len());
-    let mut ordered = Vec::with_capacity(parameters.len());
-    while ordered.len() < parameters.len() {
-        let before = ordered.len();
-        for p in parameters {
-            if done.contains(&p.name) {
-                continue;
-            }
-            let ready = match p.definition {
-                ParameterDefinition::Value(_) => true,
-                ParameterDefinition::Derived(expr) => expr.symbols().iter().all(|(name, _)| {
-                    done.contains(name) || !parameters.iter().any(|q| q.name == *name)
-                }),
-            };
-            if ready {
-                done.push(p.name);
-                ordered.push(p);
-            }
-        }
-        if ordered.len() == before {
-            let names: Vec<&str> =
-                parameters.iter().map(|p| p.name).filter(|name| !done.contains(name)).collect();
-            return Err(EmitError::ParameterCycle { names: names.join(", ") });
-        }
-    }
-    Ok(ordered)
 }
 
 /// A model expression of parameters in f64 arithmetic; `what` names it in errors.
