@@ -1,6 +1,7 @@
 //! Command-line assignments `name=value,name=value`, where a value is a number or a
 //! constant expression (`pi/2`, `82*pi/180`), checked against the names a model declares.
 
+use crate::failure::Problem;
 use model_spec::Span;
 
 /// One `name=value`.
@@ -16,31 +17,35 @@ pub fn parse(
     text: &str,
     known: &[&str],
     kind: &str,
-) -> Result<Vec<Assignment>, String> {
+) -> Result<Vec<Assignment>, Problem> {
     let mut assignments: Vec<Assignment> = Vec::new();
     for item in text.split(',').map(str::trim).filter(|item| !item.is_empty()) {
         let Some((name, value_text)) = item.split_once('=') else {
-            return Err(format!("{flag}: `{item}` is not `name=value`"));
+            return Err(Problem::flag(flag, format!("`{item}` is not `name=value`")));
         };
         let name = name.trim();
         if !known.contains(&name) {
-            return Err(format!(
-                "{flag}: {}",
-                model_spec::diagnostic::unknown_name(name, kind, known)
+            return Err(Problem::flag(
+                flag,
+                model_spec::diagnostic::unknown_name(name, kind, known),
             ));
         }
         if assignments.iter().any(|a| a.name == name) {
-            return Err(format!("{flag}: `{name}` is given twice"));
+            return Err(Problem::flag(flag, format!("`{name}` is given twice")));
         }
-        let value = model_spec::expr::parse(value_text.trim(), Span::default())
+        let value_text = value_text.trim();
+        let value = model_spec::expr::parse(value_text, Span::default())
             .and_then(|expr| expr.eval(&|_| None))
             .map_err(|d| {
-                format!(
-                    "{flag}: the value of `{name}`, `{}`, is not a number: {}",
-                    value_text.trim(),
-                    d.message
+                Problem::flag(
+                    flag,
+                    format!(
+                        "the value of `{name}`, `{value_text}`, is not a number: {}",
+                        d.message
+                    ),
                 )
             })?;
+
         assignments.push(Assignment { name: name.to_string(), value });
     }
     Ok(assignments)
@@ -59,12 +64,16 @@ mod tests {
 
     #[test]
     fn unknown_names_and_bad_values_are_explained() {
-        let error = parse("--q", "phi9=1", &["phi1"], "coordinate").unwrap_err();
-        assert!(error.contains("`phi9` is not a coordinate") && error.contains("phi1"), "{error}");
-        assert!(
-            parse("--q", "phi1=abc", &["phi1"], "coordinate").unwrap_err().contains("not a number")
-        );
-        assert!(parse("--q", "phi1", &["phi1"], "coordinate").unwrap_err().contains("name=value"));
-        assert!(parse("--q", "phi1=1/0", &["phi1"], "coordinate").is_err());
+        let message = |text: &str| {
+            let error = parse("--q", text, &["phi1"], "coordinate").unwrap_err();
+            assert_eq!((error.code, error.place.flag.as_deref()), ("flag", Some("--q")));
+            error.message
+        };
+        let unknown = message("phi9=1");
+        assert!(unknown.contains("`phi9` is not a coordinate") && unknown.contains("phi1"));
+        assert!(message("phi1=abc").contains("not a number"));
+        assert!(message("phi1").contains("name=value"));
+        assert!(message("phi1=1/0").contains("division by zero"), "{}", message("phi1=1/0"));
+        assert!(message("phi1=1e308*10").contains("does not evaluate to a finite number"));
     }
 }

@@ -2,6 +2,7 @@
 //! settings its text reports for a step with double support, each run on a model at the
 //! paper's β₀ and with β₀ tuned: ρ, the torso's range and each foot's feasibility.
 
+use crate::failure::Problem;
 use runtime::model::{Model, ParameterId};
 use runtime::walking::double_support::{HeelOff, LoadSharing};
 use runtime::walking::full_step::{
@@ -81,37 +82,65 @@ pub struct Gains {
 }
 
 impl Cases {
-    pub fn parse(text: &str, file: &str) -> Result<Cases, String> {
-        let cases: Cases = serde_saphyr::from_str(text).map_err(|e| format!("{file}: {e}"))?;
+    pub fn parse(text: &str, file: &str) -> Result<Cases, Problem> {
+        let cases: Cases = crate::input::yaml(text, file)?;
         let g = cases.gait;
         let positive = [g.h_cm, g.L_cm, g.T_s, g.swing_height_cm, cases.load_kg];
         if !positive.iter().all(|v| v.is_finite() && *v > 0.0) {
-            return Err(format!("{file}: h, L, T, the swing height and the load must be positive"));
+            return Err(Problem::input(
+                file,
+                None,
+                "h, L, T, the swing height and the load must be positive",
+            ));
         }
         if !(cases.double_support_s > 0.0 && cases.double_support_s < g.T_s) {
-            return Err(format!(
-                "{file}: double support must end within the step (0 < {} < T = {})",
-                cases.double_support_s, g.T_s
+            return Err(Problem::input(
+                file,
+                None,
+                format!(
+                    "double support must end within the step (0 < {} < T = {})",
+                    cases.double_support_s, g.T_s
+                ),
             ));
         }
         for (k, case) in cases.cases.iter().enumerate() {
-            let place = format!("{file}: case {}", k + 1);
+            let place = format!("case {}", k + 1);
             match (case.law, case.gains, case.psi0) {
                 (1, Some(_), None) | (2, None, Some(_)) => {}
-                (1, _, _) => return Err(format!("{place}: law 1 takes `gains` and no `psi0`")),
-                (2, _, _) => return Err(format!("{place}: law 2 takes `psi0` and no `gains`")),
+                (1, _, _) => {
+                    return Err(Problem::input(
+                        file,
+                        None,
+                        format!("{place}: law 1 takes `gains` and no `psi0`"),
+                    ));
+                }
+                (2, _, _) => {
+                    return Err(Problem::input(
+                        file,
+                        None,
+                        format!("{place}: law 2 takes `psi0` and no `gains`"),
+                    ));
+                }
                 (law, _, _) => {
-                    return Err(format!("{place}: law {law}: the paper has laws 1 and 2"));
+                    return Err(Problem::input(
+                        file,
+                        None,
+                        format!("{place}: law {law}: the paper has laws 1 and 2"),
+                    ));
                 }
             }
             if !(case.c_nm.is_finite() && case.beta0_rad.is_finite()) {
-                return Err(format!("{place}: c and beta0 must be numbers"));
+                return Err(Problem::input(
+                    file,
+                    None,
+                    format!("{place}: c and beta0 must be numbers"),
+                ));
             }
         }
         Ok(cases)
     }
 
-    pub fn paper() -> Result<Cases, String> {
+    pub fn paper() -> Result<Cases, Problem> {
         Cases::parse(CASES.1, CASES.0)
     }
 

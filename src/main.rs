@@ -7,7 +7,11 @@
 mod assignments;
 mod backend;
 mod commands;
+mod failure;
+mod files;
 mod full_step_cases;
+mod input;
+mod limits;
 mod paper_b;
 mod plot;
 mod report;
@@ -193,6 +197,9 @@ enum Command {
         /// structure, else interpreted), `compiled` or `interpreted`.
         #[arg(long, value_enum, default_value = "auto")]
         backend: backend::Choice,
+        /// Refuse a sweep of more instants than this, over all its motions (default 1e9).
+        #[arg(long, value_name = "N", default_value_t = limits::SWEEP_INSTANTS)]
+        max_instants: u64,
     },
     /// Reproduce the papers' headline results: tables and figures into a report.
     Reproduce {
@@ -218,6 +225,9 @@ enum Command {
         /// structure, else interpreted), `compiled` or `interpreted`.
         #[arg(long, value_enum, default_value = "auto")]
         backend: backend::Choice,
+        /// Refuse a scenario of more instants than this (default 1e6).
+        #[arg(long, value_name = "N", default_value_t = limits::MOTION_INSTANTS)]
+        max_instants: u64,
     },
 }
 
@@ -228,8 +238,63 @@ enum DeriveFormat {
     Rust,
 }
 
+impl Command {
+    /// Whether the user asked for JSON, errors included.
+    fn json(&self) -> bool {
+        match self {
+            Command::Check { json, .. }
+            | Command::Eval { json, .. }
+            | Command::Sweep { json, .. }
+            | Command::Feasibility { json, .. }
+            | Command::Walk { json, .. }
+            | Command::Step { json, .. }
+            | Command::Tune { json, .. } => *json,
+            Command::Draw { .. } | Command::Derive { .. } | Command::Reproduce { .. } => false,
+        }
+    }
+}
+
+/// The command line, parsed; a malformed one exits with clap's code 2, its error as JSON
+/// (code `flag`, the flag named) when `--json` was asked for, else as clap prints it.
+fn parse_command_line() -> Result<Cli, ExitCode> {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    let error = match Cli::try_parse() {
+        Ok(cli) => return Ok(cli),
+        Err(error) => error,
+    };
+    let informational = matches!(
+        error.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    );
+    if informational || !std::env::args().any(|argument| argument == "--json") {
+        error.exit();
+    }
+    let flag = match error.get(ContextKind::InvalidArg) {
+        Some(ContextValue::String(argument)) => {
+            argument.split_whitespace().next().map(String::from)
+        }
+        _ => None,
+    };
+    // clap's first paragraph, without its "error: " and the usage lines after it.
+    let rendered = error.to_string();
+    let paragraph: Vec<&str> =
+        rendered.lines().take_while(|line| !line.trim().is_empty()).map(str::trim).collect();
+    let message = paragraph.join(" ").trim_start_matches("error: ").to_string();
+    let mut problem = failure::Problem::flag(flag.as_deref().unwrap_or(""), message)
+        .with_hint("see `exo <command> --help`");
+    problem.place.flag = flag;
+    failure::Failure::from(problem).print(true);
+    Err(ExitCode::from(2))
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match parse_command_line() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
+    let json = cli.command.json();
     let outcome = match cli.command {
         Command::Check { model, json, params, q } => {
             commands::check::run(&model, json, params.as_deref(), q.as_deref())
@@ -263,19 +328,29 @@ fn main() -> ExitCode {
         Command::Tune { model, tables, variants, out, json, backend } => {
             commands::tune::run(&model, tables.as_deref(), variants, out.as_deref(), json, backend)
         }
-        Command::Sweep { model, scenario, rates, deviations, out, json, backend } => {
+        Command::Sweep { model, scenario, rates, deviations, out, json, backend, max_instants } => {
             commands::sweep::run(
                 &model,
+                &commands::sweep::Request {
+                    scenario: scenario.as_deref(),
+                    rates: &rates,
+                    deviations: &deviations,
+                    out: out.as_deref(),
+                    json,
+                    backend,
+                    max_instants,
+                },
+            )
+        }
+        Command::Feasibility { model, scenario, out, json, backend, max_instants } => {
+            commands::feasibility::run(
+                &model,
                 scenario.as_deref(),
-                &rates,
-                &deviations,
                 out.as_deref(),
                 json,
                 backend,
+                max_instants,
             )
-        }
-        Command::Feasibility { model, scenario, out, json, backend } => {
-            commands::feasibility::run(&model, scenario.as_deref(), out.as_deref(), json, backend)
         }
         Command::Eval { model, phase, q, qd, qdd, params, torque_limits, json, backend } => {
             commands::eval::run(
@@ -296,7 +371,7 @@ fn main() -> ExitCode {
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
-            failure.print();
+            failure.print(json);
             ExitCode::FAILURE
         }
     }

@@ -3,6 +3,7 @@
 //! minimises ρ, ρ there, at that angle rounded to three decimals as the paper prints it, and
 //! at the paper's angle; with the stance foot's feasibility along the tuned step.
 
+use crate::failure::Problem;
 use runtime::control::Sample;
 use runtime::model::{ContactReactions, Model, ParameterId};
 use runtime::walking::gait::Gait;
@@ -17,15 +18,15 @@ pub fn open_biped(
     backend: crate::backend::Choice,
     load_parameter: &str,
     what: &str,
-    json: bool,
-) -> Result<(Box<dyn Model>, Biped, ParameterId), crate::report::Failure> {
-    use crate::report::Failure;
-    let usage = |message: String| Failure::Usage { message, json };
-    let model = crate::backend::open(file, backend).map_err(|e| Failure::opening(e, json))?;
+) -> Result<(Box<dyn Model>, Biped, ParameterId), crate::failure::Failure> {
+    use crate::failure::Failure;
+    let model = crate::backend::open(file, backend)?;
     let biped = Biped::new(model.as_ref(), &runtime::walking::step::BipedNames::default())
-        .map_err(|e| usage(e.to_string()))?;
-    let load =
-        model.info().parameter(load_parameter).map_err(|e| usage(format!("{what}' load: {e}")))?;
+        .map_err(|e| Failure::from(e.to_string()))?;
+    let load = model
+        .info()
+        .parameter(load_parameter)
+        .map_err(|e| Failure::from(format!("{what}' load: {e}")))?;
     Ok((model, biped, load))
 }
 
@@ -64,14 +65,18 @@ pub struct Row {
 }
 
 impl Tables {
-    pub fn parse(text: &str, file: &str) -> Result<Tables, String> {
-        let tables: Tables = serde_saphyr::from_str(text).map_err(|e| format!("{file}: {e}"))?;
+    pub fn parse(text: &str, file: &str) -> Result<Tables, Problem> {
+        let tables: Tables = crate::input::yaml(text, file)?;
         for row in &tables.rows {
             let positive = [row.h_cm, row.L_cm, row.T_s, row.load_kg];
             if !positive.iter().all(|v| v.is_finite() && *v > 0.0) || !row.beta0_rad.is_finite() {
-                return Err(format!(
-                    "{file}: table {} row {}: h, L, T and the load must be positive numbers",
-                    row.table, row.row
+                return Err(Problem::input(
+                    file,
+                    None,
+                    format!(
+                        "table {} row {}: h, L, T and the load must be positive numbers",
+                        row.table, row.row
+                    ),
                 ));
             }
         }
@@ -79,7 +84,7 @@ impl Tables {
     }
 
     /// The built-in tables.
-    pub fn paper() -> Result<Tables, String> {
+    pub fn paper() -> Result<Tables, Problem> {
         Tables::parse(TABLES.1, TABLES.0)
     }
 }

@@ -133,3 +133,72 @@ fn setting_a_derived_parameter_is_refused_by_check_and_eval() {
     assert!(text.contains("`a` is not a given parameter of this model"), "{text}");
     assert!(text.contains("the given parameters are: g, thigh_length"), "{text}");
 }
+
+#[test]
+fn a_parameter_override_obeys_the_rules_of_the_files_own_values() {
+    // J = -100 kg·m² would print a mass matrix with a negative diagonal entry.
+    let model = "model-spec/models/garcia2023_exoskeleton.yaml";
+    for command in ["check", "eval"] {
+        let output = exo(&[command, model, "--params", "J=-100", "--json"]);
+        assert_eq!(output.status.code(), Some(1), "{command}");
+        let error = &json(&output)["errors"][0];
+        assert_eq!(
+            (error["code"].as_str(), error["flag"].as_str()),
+            (Some("flag"), Some("--params"))
+        );
+        let message = error["message"].as_str().unwrap();
+        assert!(
+            message.contains("inertia of body `upper_body`") && message.contains("-100"),
+            "{message}"
+        );
+    }
+}
+
+#[test]
+fn check_warns_about_dependent_coincident_and_immobilising_contacts() {
+    // Two point contacts at the foot hold it twice (4 constraints, rank 2); a flat clamp on
+    // the thigh and the foot's point leave nothing free (5 constraints, rank 4 = 4
+    // coordinates).
+    let base = std::fs::read_to_string("tests/models/fixture_base.yaml").expect("the fixture");
+    let contacts = "contacts:\n  sole: {body: shank, point: foot, kind: point, reactions: {tangential: F, normal: N}}\n\
+        \x20 sole2: {body: shank, point: foot, kind: point, reactions: {tangential: F2, normal: N2}}\n\
+        \x20 clamp: {body: thigh, point: [0, 0], kind: flat, half_length: l, reactions: {tangential: F3, normal: N3, moment: M3}}\n\
+        phases:\n  twice: [sole, sole2]\n  held: [clamp, sole]\n  stance: [sole]\n";
+    let model = base[..base.find("contacts:").expect("a contacts section")].to_string() + contacts;
+    let scratch = support::cli::Scratch::new("check-contacts");
+    let file = scratch.0.join("contacts.yaml");
+    std::fs::write(&file, model).expect("writes the model");
+    let output = exo(&["check", &file.display().to_string(), "--json"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stdout));
+    let warnings: Vec<(String, String)> = json(&output)["warnings"]
+        .as_array()
+        .expect("warnings")
+        .iter()
+        .map(|w| {
+            (w["code"].as_str().unwrap().to_string(), w["message"].as_str().unwrap().to_string())
+        })
+        .collect();
+    let codes: Vec<&str> = warnings.iter().map(|(code, _)| code.as_str()).collect();
+    assert_eq!(
+        codes,
+        [
+            "dependent_contacts",
+            "coincident_contacts",
+            "dependent_contacts",
+            "no_degrees_of_freedom"
+        ],
+        "{warnings:?}"
+    );
+    assert!(
+        warnings[0].1.contains("phase `twice`")
+            && warnings[0].1.contains("4 constraints")
+            && warnings[0].1.contains("only 2")
+    );
+    assert!(warnings[1].1.contains("`sole` and `sole2`"));
+    assert!(
+        warnings[2].1.contains("phase `held`")
+            && warnings[2].1.contains("5 constraints")
+            && warnings[2].1.contains("only 4")
+    );
+    assert!(warnings[3].1.contains("phase `held`"));
+}

@@ -92,6 +92,8 @@ fn every_error_class_has_a_fixture() {
         "expression_syntax",
         "not_a_number",
         "convention_mismatch",
+        "unsupported_expression",
+        "invalid_name",
     ] {
         assert!(codes.iter().any(|c| c == code), "no fixture expects `{code}`");
     }

@@ -8,6 +8,7 @@ use crate::load::DeclaredInput;
 use crate::model::{
     AngleReference, ContactKind, CoordinateKind, Model, ParameterDefinition, RotationSense,
 };
+use crate::names::{CENTRE_OF_MASS_POINT, MODULE_ITEMS, name_problem};
 use crate::values::ParameterValues;
 
 /// Parameter values that replace the file's.
@@ -15,6 +16,9 @@ type Overrides = Vec<(crate::model::ParameterId, f64)>;
 
 /// The suffix that names a coordinate's rate in torque laws: `beta1_dot`.
 pub const RATE_SUFFIX: &str = "_dot";
+
+/// The suffix that names a coordinate's acceleration in the equations: `beta1_ddot`.
+pub const ACCELERATION_SUFFIX: &str = "_ddot";
 
 /// Names that cannot be declared, because expressions or the tree give them a meaning.
 const RESERVED: &[&str] = &["pi", "ground", "t"];
@@ -74,6 +78,21 @@ pub fn check_physics(model: &Model) -> Vec<Diagnostic> {
     checker.diagnostics
 }
 
+/// The same physics with `overrides` in place of the file's values (a `--params` flag): an
+/// override obeys the rules the file's own values do.
+pub fn check_overrides(
+    model: &Model,
+    overrides: &[(crate::model::ParameterId, f64)],
+) -> Vec<Diagnostic> {
+    let values = match ParameterValues::new(model, overrides) {
+        Ok(values) => values,
+        Err(errors) => return errors,
+    };
+    let mut checker = Checker { model, inputs: &[], declared: &[], diagnostics: Vec::new() };
+    checker.physical_with(&values, Some("the values given"));
+    checker.diagnostics
+}
+
 struct Checker<'m> {
     model: &'m Model,
     inputs: &'m [DeclaredInput],
@@ -110,6 +129,14 @@ impl Checker<'_> {
                             .with_hint(format!("`{base}{RATE_SUFFIX}` is written in torque laws for the rate of `{base}`; choose another name")),
                     );
             }
+            if let Some(base) = name.strip_suffix(ACCELERATION_SUFFIX)
+                && self.model.coordinate(base).is_some()
+            {
+                self.diagnostics.push(
+                        Diagnostic::new(ErrorKind::DuplicateName, *span, format!("`{name}` is the acceleration of coordinate `{base}` and cannot name {what}"))
+                            .with_hint(format!("the equations call the acceleration of `{base}` `{base}{ACCELERATION_SUFFIX}`; choose another name")),
+                    );
+            }
             if let Some((_, first_span, first_what)) =
                 declared[..index].iter().find(|(n, _, _)| n == name)
             {
@@ -120,6 +147,7 @@ impl Checker<'_> {
                 );
             }
         }
+        self.names();
         let mut bodies: Vec<&str> = Vec::new();
         for body in &self.model.bodies {
             if body.name == "ground" {
@@ -143,6 +171,44 @@ impl Checker<'_> {
                     ));
                 }
                 points.push(&point.name);
+            }
+        }
+    }
+
+    /// Every name the file declares (but the model's own, which the loader checks where it
+    /// reads it) follows [`name_rule`]; phases and points also stay clear of the names the
+    /// generated code gives them.
+    fn names(&mut self) {
+        let model = self.model;
+        let mut named: Vec<(&str, Span, &str)> = Vec::new();
+        named.extend(model.parameters.iter().map(|p| (p.name.as_str(), p.span, "a parameter")));
+        named.extend(model.coordinates.iter().map(|c| (c.name.as_str(), c.span, "a coordinate")));
+        for body in &model.bodies {
+            named.push((&body.name, body.span, "a body"));
+            named.extend(body.points.iter().map(|p| (p.name.as_str(), p.span, "a point")));
+        }
+        named.extend(model.point_masses.iter().map(|p| (p.name.as_str(), p.span, "a point mass")));
+        // Actuators, springs and reactions are the declared inputs.
+        named.extend(self.inputs.iter().map(|i| (i.name.as_str(), i.span, i.what)));
+        named.extend(model.contacts.iter().map(|c| (c.name.as_str(), c.span, "a contact")));
+        named.extend(model.phases.iter().map(|p| (p.name.as_str(), p.span, "a phase")));
+        for (name, span, what) in named {
+            self.diagnostics.extend(name_rule(name, span, what));
+        }
+        for phase in &model.phases {
+            if MODULE_ITEMS.contains(&phase.name.as_str()) {
+                self.diagnostics.push(
+                    Diagnostic::new(ErrorKind::InvalidName, phase.span, format!("a phase cannot be called `{}`: the generated module of the model has an item of that name", phase.name))
+                        .with_hint(format!("each phase becomes a submodule of the generated code, next to {}; choose another name", MODULE_ITEMS.join(", "))),
+                );
+            }
+        }
+        for body in &model.bodies {
+            for point in body.points.iter().filter(|p| p.name == CENTRE_OF_MASS_POINT) {
+                self.diagnostics.push(
+                    Diagnostic::new(ErrorKind::InvalidName, point.span, format!("a point of body `{}` cannot be called `{CENTRE_OF_MASS_POINT}`", body.name))
+                        .with_hint(format!("`{}.{CENTRE_OF_MASS_POINT}` is already the body's centre of mass in the list of points; choose another name", body.name)),
+                );
             }
         }
     }
@@ -316,7 +382,8 @@ impl Checker<'_> {
                 }
             };
             let before = self.diagnostics.len();
-            self.physical_with(&values, variant);
+            let other_values = variant.map(|v| format!("variant `{v}`"));
+            self.physical_with(&values, other_values.as_deref());
             if variant.is_some() && self.diagnostics.len() > before {
                 // One variant's problems are enough to show; the same places would repeat.
                 break;
@@ -324,9 +391,12 @@ impl Checker<'_> {
         }
     }
 
-    fn physical_with(&mut self, values: &ParameterValues, variant: Option<&str>) {
+    /// The physical rules with `values`; `other_values` names values that are not the file's
+    /// own (a variant, overrides), whose messages say so and whose conventions were checked
+    /// with the file's.
+    fn physical_with(&mut self, values: &ParameterValues, other_values: Option<&str>) {
         let model = self.model;
-        let suffix = variant.map(|v| format!(" (with variant `{v}`)")).unwrap_or_default();
+        let suffix = other_values.map(|v| format!(" (with {v})")).unwrap_or_default();
         let lookup = |name: &str| model.parameter(name).map(|id| values.get(id));
         let before_parameters = self.diagnostics.len();
         for p in &model.parameters {
@@ -348,7 +418,7 @@ impl Checker<'_> {
             // A parameter out of range makes every quantity built from it out of range too.
             return;
         }
-        if variant.is_none() {
+        if other_values.is_none() {
             self.conventions(values);
         }
         for quantity in physical_quantities(model) {
@@ -372,6 +442,15 @@ impl Checker<'_> {
             }
         }
     }
+}
+
+/// The diagnostic for a name, declared at `span` as `what` (`a parameter`), that breaks the
+/// rule of [`crate::names::name_problem`], if it does.
+pub fn name_rule(name: &str, span: Span, what: &str) -> Option<Diagnostic> {
+    name_problem(name).map(|why| {
+        Diagnostic::new(ErrorKind::InvalidName, span, format!("`{name}` cannot name {what}: {why}"))
+            .with_hint("every name becomes a symbol of the equations or part of an identifier in the generated Rust code: use ASCII letters, digits and `_`, starting with a letter, and none of `self`, `Self`, `super`, `crate`")
+    })
 }
 
 /// A bound a physical quantity must keep.

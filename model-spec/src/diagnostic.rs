@@ -37,6 +37,10 @@ pub enum ErrorKind {
     /// exactly (a square root in a body's geometry, a constant angle offset that is not a
     /// multiple of π).
     UnsupportedExpression,
+    /// A name that cannot become a symbol of the equations or an identifier of the
+    /// generated code (`self`, `2a`, `φ`), or that the generated code gives another meaning
+    /// (a phase `Model`, a point `com`).
+    InvalidName,
 }
 
 impl ErrorKind {
@@ -65,6 +69,7 @@ impl ErrorKind {
             ErrorKind::NotANumber => "not_a_number",
             ErrorKind::ConventionMismatch => "convention_mismatch",
             ErrorKind::UnsupportedExpression => "unsupported_expression",
+            ErrorKind::InvalidName => "invalid_name",
         }
     }
 }

@@ -39,15 +39,37 @@ pub struct MassElement<T = f64> {
     pub angle: T,
 }
 
+/// What a name in an expression stands for at a pose.
+#[derive(Debug, Clone, Copy)]
+enum Symbol {
+    Parameter(f64),
+    Coordinate(usize),
+}
+
 /// A model with numeric parameter values, ready to be evaluated at poses.
 pub struct Evaluator<'m> {
     model: &'m Model,
     parameters: ParameterValues,
+    /// Every parameter and coordinate by name, looked up (never iterated) once per symbol
+    /// of every expression evaluated: a scan of the model's lists instead made `exo check`
+    /// cubic in the number of bodies.
+    symbols: std::collections::HashMap<&'m str, Symbol>,
 }
 
 impl<'m> Evaluator<'m> {
     pub fn new(model: &'m Model, parameters: ParameterValues) -> Evaluator<'m> {
-        Evaluator { model, parameters }
+        let coordinates = model
+            .coordinates
+            .iter()
+            .enumerate()
+            .map(|(k, c)| (c.name.as_str(), Symbol::Coordinate(k)));
+        // Parameters after coordinates, so that they win a clash, as `model.parameter` did
+        // when it was asked first (the loader refuses clashes anyway).
+        let parameters_by_name = model.parameters.iter().enumerate().map(|(k, p)| {
+            (p.name.as_str(), Symbol::Parameter(parameters.get(crate::model::ParameterId(k))))
+        });
+        let symbols = coordinates.chain(parameters_by_name).collect();
+        Evaluator { model, parameters, symbols }
     }
 
     pub fn parameters(&self) -> &ParameterValues {
@@ -61,11 +83,9 @@ impl<'m> Evaluator<'m> {
     }
 
     fn value<T: Scalar>(&self, expr: &crate::expr::Expr, pose: &[T]) -> Result<T, Diagnostic> {
-        let lookup = |name: &str| {
-            self.model
-                .parameter(name)
-                .map(|id| T::constant(self.parameters.get(id)))
-                .or_else(|| self.model.coordinate(name).and_then(|id| pose.get(id.0).copied()))
+        let lookup = |name: &str| match self.symbols.get(name)? {
+            Symbol::Parameter(value) => Some(T::constant(*value)),
+            Symbol::Coordinate(k) => pose.get(*k).copied(),
         };
         expr.eval_as(&lookup)
     }
@@ -135,24 +155,8 @@ impl<'m> Evaluator<'m> {
     /// numbers, one coordinate at a time): no derivation needed.
     pub fn mass_matrix(&self, pose: &[f64]) -> Result<Vec<Vec<f64>>, Diagnostic> {
         let n = pose.len();
-        // jacobians[element][coordinate] = ∂(x, y, angle)/∂q_coordinate.
-        let mut jacobians: Vec<Vec<[f64; 3]>> = Vec::new();
-        let mut masses: Vec<(f64, f64)> = Vec::new();
-        for i in 0..n {
-            let dual: Vec<HyperDual> = (0..n)
-                .map(|k| HyperDual::new(pose[k], if k == i { 1.0 } else { 0.0 }, 0.0))
-                .collect();
-            let elements = self.mass_elements(&dual)?;
-            if i == 0 {
-                masses = elements.iter().map(|e| (e.mass, e.inertia)).collect();
-                jacobians = vec![Vec::with_capacity(n); elements.len()];
-            }
-            for (jacobian, e) in jacobians.iter_mut().zip(&elements) {
-                jacobian.push([e.position[0].e1, e.position[1].e1, e.angle.e1]);
-            }
-        }
         let mut m = vec![vec![0.0; n]; n];
-        for ((mass, inertia), jacobian) in masses.iter().zip(&jacobians) {
+        for ((mass, inertia), jacobian) in self.jacobians(pose)? {
             for (i, a) in jacobian.iter().enumerate() {
                 for (j, b) in jacobian.iter().enumerate() {
                     m[i][j] += mass * (a[0] * b[0] + a[1] * b[1]) + inertia * a[2] * b[2];
@@ -160,6 +164,40 @@ impl<'m> Evaluator<'m> {
             }
         }
         Ok(m)
+    }
+
+    /// The diagonal of [`Evaluator::mass_matrix`], in time quadratic in the size of the model
+    /// rather than cubic: M_kk is zero exactly when coordinate k carries no inertia.
+    pub fn mass_matrix_diagonal(&self, pose: &[f64]) -> Result<Vec<f64>, Diagnostic> {
+        let mut diagonal = vec![0.0; pose.len()];
+        for ((mass, inertia), jacobian) in self.jacobians(pose)? {
+            for (entry, a) in diagonal.iter_mut().zip(&jacobian) {
+                *entry += mass * (a[0] * a[0] + a[1] * a[1]) + inertia * a[2] * a[2];
+            }
+        }
+        Ok(diagonal)
+    }
+
+    /// For every mass element, its (mass, inertia) and its Jacobian:
+    /// `jacobian[coordinate] = ∂(x, y, angle)/∂q_coordinate`.
+    #[allow(clippy::type_complexity)]
+    fn jacobians(&self, pose: &[f64]) -> Result<Vec<((f64, f64), Vec<[f64; 3]>)>, Diagnostic> {
+        let n = pose.len();
+        let mut elements_jacobians: Vec<((f64, f64), Vec<[f64; 3]>)> = Vec::new();
+        for i in 0..n {
+            let dual: Vec<HyperDual> = (0..n)
+                .map(|k| HyperDual::new(pose[k], if k == i { 1.0 } else { 0.0 }, 0.0))
+                .collect();
+            let elements = self.mass_elements(&dual)?;
+            if i == 0 {
+                elements_jacobians =
+                    elements.iter().map(|e| ((e.mass, e.inertia), Vec::with_capacity(n))).collect();
+            }
+            for ((_, jacobian), e) in elements_jacobians.iter_mut().zip(&elements) {
+                jacobian.push([e.position[0].e1, e.position[1].e1, e.angle.e1]);
+            }
+        }
+        Ok(elements_jacobians)
     }
 
     /// Centre of mass of the whole mechanism at `pose`, in the world.
@@ -175,15 +213,32 @@ impl<'m> Evaluator<'m> {
     fn constraints(&self, phase: PhaseId, pose: &[f64]) -> Result<Vec<f64>, Diagnostic> {
         let frames = self.frames(pose)?;
         let mut values = Vec::new();
-        for contact in self.model.phases[phase.0].contacts.iter().map(|c| &self.model.contacts[c.0])
-        {
-            let frame = frames[contact.body.0];
-            values.extend(frame.apply(self.vector(&contact.point, pose)?));
+        for &id in &self.model.phases[phase.0].contacts {
+            let contact = &self.model.contacts[id.0];
+            values.extend(self.contact_point(&frames, id, pose)?);
             if let ContactKind::Flat { .. } = contact.kind {
-                values.push(frame.angle);
+                values.push(frames[contact.body.0].angle);
             }
         }
         Ok(values)
+    }
+
+    /// Where every contact's point is at `pose`, in the world, in model order.
+    pub fn contact_positions(&self, pose: &[f64]) -> Result<Vec<[f64; 2]>, Diagnostic> {
+        let frames = self.frames(pose)?;
+        (0..self.model.contacts.len())
+            .map(|k| self.contact_point(&frames, crate::model::ContactId(k), pose))
+            .collect()
+    }
+
+    fn contact_point(
+        &self,
+        frames: &[Frame],
+        contact: crate::model::ContactId,
+        pose: &[f64],
+    ) -> Result<[f64; 2], Diagnostic> {
+        let contact = &self.model.contacts[contact.0];
+        Ok(frames[contact.body.0].apply(self.vector(&contact.point, pose)?))
     }
 
     /// Degrees of freedom a phase leaves at `pose`: coordinates less the rank of the

@@ -3,7 +3,8 @@
 //!
 //! The flow is one function, [`load_file`] (or [`load_str`]): YAML text → node tree with
 //! positions ([`tree`]) → schema reading ([`load`], via [`reader`]) → semantic checks
-//! ([`checks`]) → a [`Model`] whose names are resolved to typed handles. Every mistake found
+//! ([`checks`], with the rule for names in [`names`] and what the exact derivation can
+//! represent in [`exact`]) → a [`Model`] whose names are resolved to typed handles. Every mistake found
 //! on the way is collected; a file that has any comes back as a [`LoadError`] listing them
 //! all with file, line, column and a hint. Numeric helpers for summaries (parameter values,
 //! kinematics at a pose, total mass) are in [`values`] and [`kinematics`].
@@ -13,10 +14,12 @@
 pub mod chain;
 pub mod checks;
 pub mod diagnostic;
+pub mod exact;
 pub mod expr;
 pub mod kinematics;
 pub mod load;
 pub mod model;
+pub mod names;
 mod reader;
 pub mod scalar;
 pub mod tree;

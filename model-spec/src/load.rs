@@ -5,6 +5,7 @@
 
 use crate::checks;
 use crate::diagnostic::{Diagnostic, ErrorKind, LoadError, Span, known_names, suggestion};
+use crate::exact;
 use crate::expr::Expr;
 use crate::model::*;
 use crate::reader::{Fields, Reader};
@@ -40,8 +41,12 @@ pub fn load_str(text: &str, path: &str) -> Result<Model, LoadError> {
     let mut diagnostics = loader.reader.diagnostics;
     if let Some(model) = &model {
         diagnostics.extend(checks::check_names(model, &loader.inputs, &loader.declared.symbols));
-        // Physical checks evaluate expressions, which needs every entry read and every
-        // name resolved; otherwise they would only repeat the problems already reported.
+        // What the derivation can represent, and then the physical checks, which evaluate
+        // expressions: both need every entry read and every name resolved, or they would
+        // only repeat the problems already reported.
+        if diagnostics.is_empty() {
+            diagnostics.extend(exact::check(model));
+        }
         if diagnostics.is_empty() {
             diagnostics.extend(checks::check_physics(model));
         }
@@ -150,7 +155,11 @@ impl Loader<'_> {
             "name",
             "the model's name, e.g. `garcia2023_exoskeleton`",
         );
-        let name = name.and_then(|n| self.reader.string(n, "`name`"));
+        let name = name.and_then(|node| {
+            let name = self.reader.string(node, "`name`")?;
+            self.reader.diagnostics.extend(checks::name_rule(&name, node.span, "the model"));
+            Some(name)
+        });
         let description = self.optional_string(&top, "description");
         let gravity = top
             .required(&mut self.reader, "gravity", "the gravity vector in m/s², e.g. `[0, -g]`")

@@ -49,21 +49,33 @@ impl Value {
     }
 }
 
+/// The options every YAML file of the project is read with (model files, and the CLI's
+/// scenarios and tables): YAML 1.2 booleans only, so that a normal force `N` or a coordinate
+/// `y` stays a name instead of becoming the YAML 1.1 boolean `false`/`true`; the parser's
+/// default budgets against alias bombs and deep nesting.
+pub fn yaml_options() -> Options {
+    let mut options = Options::default();
+    options.strict_booleans = true;
+    options
+}
+
+/// A YAML error's first line, without the parser's source snippet (the caller shows its own).
+pub fn yaml_error_message(error: &serde_saphyr::Error) -> String {
+    let message = error.without_snippet().to_string();
+    message.lines().next().unwrap_or("invalid YAML").to_string()
+}
+
 /// Parses a YAML document into a [`Node`] tree.
 pub fn parse_document(source: &str) -> Result<Node, Diagnostic> {
-    let mut options = Options::default();
+    let mut options = yaml_options();
     // Duplicates reach the schema reader, which names both places.
     options.duplicate_keys = DuplicateKeyPolicy::PassThrough;
-    // YAML 1.2 booleans only: a normal force `N` or a coordinate `y` must stay a name, not
-    // become the YAML 1.1 boolean `false`/`true`.
-    options.strict_booleans = true;
     let raw: Spanned<RawValue> =
         serde_saphyr::from_str_with_options(source, options).map_err(|error| {
             let span = error.location().map_or(Span::default(), |l| {
                 Span::new(offset_of(source, l.line() as usize, l.column() as usize), 0)
             });
-            let message = error.without_snippet().to_string();
-            let message = message.lines().next().unwrap_or("invalid YAML").to_string();
+            let message = yaml_error_message(&error);
             Diagnostic::new(ErrorKind::YamlSyntax, span, format!("invalid YAML: {message}"))
                 .with_hint("check indentation, colons after keys, and matching brackets")
         })?;

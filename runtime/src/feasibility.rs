@@ -46,6 +46,16 @@ pub struct Feasibility {
     pub required_half_length: Option<AtInstant>,
     /// With the given f and a: the first instant a condition fails, and which.
     pub first_violation: Option<Violation>,
+    /// The conditions that could not be checked, for want of f (slipping) or of a for a
+    /// contact with a moment reaction (tipping): never reported as met.
+    pub unchecked: Vec<&'static str>,
+}
+
+impl Feasibility {
+    /// Every condition was checked and none failed.
+    pub fn feasible(&self) -> bool {
+        self.first_violation.is_none() && self.unchecked.is_empty()
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -65,6 +75,11 @@ pub enum FeasibilityError {
     #[error("a reaction is not finite at t = {t} s (a singular pose?)")]
     NotFinite { t: f64 },
 }
+
+/// The no-slipping condition, as reports name it.
+pub const SLIPPING: &str = "|F| <= f*N (the foot slips)";
+/// The no-tipping condition, as reports name it.
+pub const TIPPING: &str = "|M| <= a*N (the foot tips)";
 
 /// Assesses a motion's contact reactions; `friction` and `half_length` are the given f and a.
 pub fn assess(
@@ -106,6 +121,7 @@ impl Assessor {
             required_friction: AtInstant { value: 0.0, t: s.t },
             required_half_length: None,
             first_violation: None,
+            unchecked: Vec::new(),
         });
         if s.normal < report.min_normal_force.value {
             report.min_normal_force = AtInstant { value: s.normal, t: s.t };
@@ -122,19 +138,24 @@ impl Assessor {
             if report.first_violation.is_none()
                 && self.half_length.is_some_and(|a| length_ratio > a)
             {
-                report.first_violation =
-                    Some(Violation { t: s.t, condition: "|M| <= a*N (the foot tips)" });
+                report.first_violation = Some(Violation { t: s.t, condition: TIPPING });
             }
         }
         if report.first_violation.is_none() && self.friction.is_some_and(|f| friction_ratio > f) {
-            report.first_violation =
-                Some(Violation { t: s.t, condition: "|F| <= f*N (the foot slips)" });
+            report.first_violation = Some(Violation { t: s.t, condition: SLIPPING });
         }
         Ok(())
     }
 
     pub fn finish(self) -> Result<Feasibility, FeasibilityError> {
-        self.report.ok_or(FeasibilityError::Empty)
+        let mut report = self.report.ok_or(FeasibilityError::Empty)?;
+        if self.friction.is_none() {
+            report.unchecked.push(SLIPPING);
+        }
+        if self.half_length.is_none() && report.required_half_length.is_some() {
+            report.unchecked.push(TIPPING);
+        }
+        Ok(report)
     }
 }
 
@@ -164,6 +185,25 @@ mod tests {
         );
         let generous = assess(&samples, Some(0.02), Some(0.2)).unwrap();
         assert_eq!(generous.first_violation, None);
+        assert!(generous.feasible());
+    }
+
+    #[test]
+    fn a_condition_without_its_coefficient_is_not_checked_and_never_feasible() {
+        // 4/400 = 0.01 would fail any f below it; with no f it is unknown, not met.
+        let samples = [sample(0.0, 500.0, 2.0, 60.0), sample(1.0, 400.0, -4.0, 40.0)];
+        let no_friction = assess(&samples, None, Some(0.2)).unwrap();
+        assert_eq!(
+            (no_friction.first_violation.clone(), no_friction.unchecked.clone()),
+            (None, vec![SLIPPING])
+        );
+        assert!(!no_friction.feasible());
+        let neither = assess(&samples, None, None).unwrap();
+        assert_eq!(neither.unchecked, vec![SLIPPING, TIPPING]);
+        // A point contact has no moment, so no tipping to check.
+        let point = ContactSample { t: 0.0, normal: 10.0, tangential: 1.0, moment: None };
+        let report = assess(&[point], Some(0.5), None).unwrap();
+        assert!(report.unchecked.is_empty() && report.feasible());
     }
 
     #[test]

@@ -22,10 +22,15 @@ pub struct Loads {
 pub enum InverseDynamicsError {
     #[error(transparent)]
     Model(#[from] ModelError),
-    #[error("the phase's system cannot be solved at t = {t} s: {reason}")]
-    Unsolvable { t: f64, reason: String },
-    #[error("the torques or reactions are not finite at t = {t} s (a singular pose?)")]
-    NotFinite { t: f64 },
+    #[error("the phase's system cannot be solved {}: {reason}", at(*t))]
+    Unsolvable { t: Option<f64>, reason: String },
+    #[error("the torques or reactions are not finite {} (a singular pose?)", at(*t))]
+    NotFinite { t: Option<f64> },
+}
+
+/// "at t = 0.5 s" along a motion; "at this state" for one state.
+fn at(t: Option<f64>) -> String {
+    t.map_or_else(|| "at this state".to_string(), |t| format!("at t = {t} s"))
 }
 
 /// Torques and reactions of `phase` at (q, q̇, q̈).
@@ -45,7 +50,7 @@ pub fn loads(
         residual: 0.0,
     };
     loads.residual =
-        solver.loads_into(f64::NAN, [q, qd, qdd], &mut loads.reactions, &mut loads.torques)?;
+        solver.loads_into(None, [q, qd, qdd], &mut loads.reactions, &mut loads.torques)?;
     Ok(loads)
 }
 
@@ -78,10 +83,10 @@ impl<'d> PhaseSolver<'d> {
 
     /// The reactions and torques at (q, q̇, q̈) into caller-owned slices (`torques` empty:
     /// reactions only, where the closed form allows), and the residual of the solve (zero
-    /// in closed form); errors name the time `t`.
+    /// in closed form); errors name the time `t` along a motion (`None`: one state).
     pub fn loads_into(
         &mut self,
-        t: f64,
+        t: Option<f64>,
         [q, qd, qdd]: [&[f64]; 3],
         reactions: &mut [f64],
         torques: &mut [f64],
@@ -94,10 +99,26 @@ impl<'d> PhaseSolver<'d> {
             let n = q.len();
             let rhs = &self.rhs - self.matrix.columns(0, n) * DVector::from_row_slice(qdd);
             let unknowns = self.matrix.columns(n, self.matrix.ncols() - n).into_owned();
-            let solution =
-                unknowns.clone().svd(true, true).solve(&rhs, 1e-12).map_err(|reason| {
-                    InverseDynamicsError::Unsolvable { t, reason: reason.to_string() }
-                })?;
+            let svd = unknowns.clone().svd(true, true);
+            // Dependent columns (a straight leg in double support, two actuators on one joint)
+            // leave some torques and reactions undetermined: a least-squares pick among them
+            // would be printed as if it were the answer.
+            let largest = svd.singular_values.max();
+            let rank = svd.singular_values.iter().filter(|&&sigma| sigma > 1e-10 * largest).count();
+            if rank < unknowns.ncols() || largest == 0.0 {
+                return Err(InverseDynamicsError::Unsolvable {
+                    t,
+                    reason: format!(
+                        "the dynamics do not determine its {} torques and reactions (rank \
+                         {rank}): the pose is singular, or the phase needs more relations, as \
+                         double support needs a load-sharing law",
+                        unknowns.ncols()
+                    ),
+                });
+            }
+            let solution = svd.solve(&rhs, 1e-12).map_err(|reason| {
+                InverseDynamicsError::Unsolvable { t, reason: reason.to_string() }
+            })?;
             let residual = (&unknowns * &solution - &rhs).norm();
             let actuators = self.d.info().actuators.len();
             for (slot, value) in torques.iter_mut().zip(solution.iter().take(actuators)) {
@@ -196,7 +217,7 @@ pub fn for_each_instant(
     for k in 0..=steps {
         let t = duration * k as f64 / steps.max(1) as f64;
         motion.at_into(t, &mut q, &mut qd, &mut qdd);
-        solver.loads_into(t, [&q, &qd, &qdd], &mut reactions, &mut torques)?;
+        solver.loads_into(Some(t), [&q, &qd, &qdd], &mut reactions, &mut torques)?;
         visit(t, &q, &torques, &reactions);
     }
     Ok(())
@@ -246,7 +267,7 @@ pub fn along_motion(
         let torques = &mut trajectory.torque_values[k * actuators..(k + 1) * actuators];
         let reactions =
             &mut trajectory.reaction_values[k * reaction_count..(k + 1) * reaction_count];
-        trajectory.residuals[k] = solver.loads_into(t, [q, qd, qdd], reactions, torques)?;
+        trajectory.residuals[k] = solver.loads_into(Some(t), [q, qd, qdd], reactions, torques)?;
     }
     Ok(trajectory)
 }

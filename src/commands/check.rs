@@ -2,7 +2,8 @@
 //! summarise it, or list all its errors.
 
 use crate::assignments;
-use crate::report::{Failure, output};
+use crate::failure::{Failure, Problem};
+use crate::report::output;
 use model_spec::kinematics::Evaluator;
 use model_spec::model::{Attachment, ContactKind, CoordinateKind, Model, ParameterId, PhaseId};
 use model_spec::{ParameterValues, load_file};
@@ -16,18 +17,16 @@ pub fn run(
     params: Option<&str>,
     pose: Option<&str>,
 ) -> Result<(), Failure> {
-    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
-    let usage = |message: String| Failure::Usage { message, json };
+    let model = load_file(path)?;
     let parameter_names: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
     let overrides: Vec<(ParameterId, f64)> = match params {
-        Some(text) => assignments::parse("--params", text, &parameter_names, "parameter")
-            .map_err(usage)?
+        Some(text) => assignments::parse("--params", text, &parameter_names, "parameter")?
             .into_iter()
             .filter_map(|a| model.parameter(&a.name).map(|id| (id, a.value)))
             .collect(),
         None => Vec::new(),
     };
-    let summary = Summary::new(&model, &overrides, pose).map_err(usage)?;
+    let summary = Summary::new(&model, &overrides, pose)?;
     if json {
         output(&format!(
             "{}\n",
@@ -46,33 +45,49 @@ struct Warning {
     hint: &'static str,
 }
 
-/// Warnings about the mass matrix at `pose`: a coordinate that carries no inertia (its row
-/// of M is zero), or else the directions in which M is singular.
-fn mass_matrix_warnings(model: &Model, mass: &[Vec<f64>], pose_name: &str) -> Vec<Warning> {
+/// Up to this many coordinates `exo check` also looks for combinations of coordinates that
+/// carry no inertia, from M's eigenvalues (time cubic in the size of the model); above it,
+/// only for single coordinates, from M's diagonal (quadratic), so that a model of hundreds
+/// of bodies is checked in well under a second.
+const SINGULAR_COMBINATIONS_UP_TO: usize = 64;
+
+/// Warnings about the mass matrix at `pose`: a coordinate that carries no inertia (its
+/// diagonal entry of M, and so its row, is zero), or else the directions in which M is
+/// singular.
+fn mass_matrix_warnings(
+    model: &Model,
+    evaluator: &Evaluator<'_>,
+    pose: &[f64],
+    pose_name: &str,
+) -> Result<Vec<Warning>, model_spec::Diagnostic> {
     use runtime::nalgebra::{DMatrix, SymmetricEigen};
-    let n = mass.len();
-    let matrix = DMatrix::from_fn(n, n, |i, j| mass[i][j]);
-    let scale = matrix.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if n == 0 || !matrix.iter().all(|v| v.is_finite()) {
-        return Vec::new();
+    let n = pose.len();
+    let diagonal = evaluator.mass_matrix_diagonal(pose)?;
+    // M is positive semi-definite: its largest entry is on its diagonal.
+    let scale = diagonal.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if n == 0 || !diagonal.iter().all(|v| v.is_finite()) {
+        return Ok(Vec::new());
     }
     let tolerance = 1e-12 * scale.max(f64::MIN_POSITIVE);
     let name = |k: usize| model.coordinates[k].name.as_str();
-    let empty: Vec<&str> =
-        (0..n).filter(|&k| matrix.row(k).iter().all(|v| v.abs() <= tolerance)).map(name).collect();
+    let empty: Vec<&str> = (0..n).filter(|&k| diagonal[k].abs() <= tolerance).map(name).collect();
     let hint = "add mass or inertia that moves with it, remove the coordinate, or hold it with a phase's contacts (then the phase's system may still be regular)";
     if !empty.is_empty() {
         let list = empty.iter().map(|c| format!("`{c}`")).collect::<Vec<_>>().join(", ");
-        return vec![Warning {
+        return Ok(vec![Warning {
             code: "singular_mass_matrix",
             message: format!(
                 "the mass matrix is singular at the {pose_name}: {list} carr{} no inertia",
                 if empty.len() == 1 { "ies" } else { "y" }
             ),
             hint,
-        }];
+        }]);
     }
-    let eigen = SymmetricEigen::new(matrix);
+    if n > SINGULAR_COMBINATIONS_UP_TO {
+        return Ok(Vec::new());
+    }
+    let mass = evaluator.mass_matrix(pose)?;
+    let eigen = SymmetricEigen::new(DMatrix::from_fn(n, n, |i, j| mass[i][j]));
     let mut warnings = Vec::new();
     for (k, value) in eigen.eigenvalues.iter().enumerate() {
         if value.abs() > 1e-10 * scale {
@@ -91,6 +106,60 @@ fn mass_matrix_warnings(model: &Model, mass: &[Vec<f64>], pose_name: &str) -> Ve
             ),
             hint,
         });
+    }
+    Ok(warnings)
+}
+
+/// Warnings about each phase at `pose`: contacts that hold the same motion twice (their
+/// reactions are then not all determined by the dynamics), a phase in which nothing can move,
+/// and two of its contacts at one point. `phases` are (degrees of freedom, constraints) and
+/// `contacts` every contact's world position.
+fn phase_warnings(
+    model: &Model,
+    phases: &[(usize, usize)],
+    contacts: &[[f64; 2]],
+    coordinates: usize,
+    pose_name: &str,
+) -> Vec<Warning> {
+    let mut warnings = Vec::new();
+    let scale = contacts.iter().flatten().fold(1.0f64, |m, v| m.max(v.abs()));
+    for (phase, &(freedom, constraints)) in model.phases.iter().zip(phases) {
+        let independent = coordinates - freedom;
+        if constraints > independent {
+            warnings.push(Warning {
+                code: "dependent_contacts",
+                message: format!(
+                    "phase `{}`: its contacts impose {constraints} constraints at the {pose_name}, of which only {independent} are independent, so the dynamics do not determine all their reactions",
+                    phase.name
+                ),
+                hint: "drop a contact, make a flat one a point contact, or give the phase a load-sharing relation (as paper B's double support has)",
+            });
+        }
+        if freedom == 0 && coordinates > 0 {
+            warnings.push(Warning {
+                code: "no_degrees_of_freedom",
+                message: format!(
+                    "phase `{}` leaves no degree of freedom at the {pose_name}: its contacts hold every coordinate",
+                    phase.name
+                ),
+                hint: "nothing can move in this phase; check its contacts and the bodies they hold",
+            });
+        }
+        for (k, &first) in phase.contacts.iter().enumerate() {
+            for &second in &phase.contacts[k + 1..] {
+                let (a, b) = (contacts[first.0], contacts[second.0]);
+                if (a[0] - b[0]).hypot(a[1] - b[1]) <= 1e-9 * scale {
+                    warnings.push(Warning {
+                        code: "coincident_contacts",
+                        message: format!(
+                            "phase `{}`: contacts `{}` and `{}` are at one point at the {pose_name}",
+                            phase.name, model.contacts[first.0].name, model.contacts[second.0].name
+                        ),
+                        hint: "two contacts at one point hold it twice; move one, or check the pose",
+                    });
+                }
+            }
+        }
     }
     warnings
 }
@@ -113,10 +182,18 @@ impl Summary {
         model: &Model,
         overrides: &[(ParameterId, f64)],
         pose_text: Option<&str>,
-    ) -> Result<Summary, String> {
-        let describe = |d: model_spec::Diagnostic| d.message;
+    ) -> Result<Summary, Failure> {
+        // A value the file's expressions cannot give at the pose: reported at its line.
+        let describe = |d: model_spec::Diagnostic| Failure::in_model(model, vec![d]);
+        let joined = |errors: Vec<model_spec::Diagnostic>| {
+            errors.into_iter().map(|d| d.message).collect::<Vec<_>>().join("; ")
+        };
+        let problems = model_spec::checks::check_overrides(model, overrides);
+        if !problems.is_empty() {
+            return Err(Problem::flag("--params", joined(problems)).into());
+        }
         let values = ParameterValues::new(model, overrides)
-            .map_err(|errors| errors.into_iter().map(describe).collect::<Vec<_>>().join("; "))?;
+            .map_err(|errors| Problem::flag("--params", joined(errors)))?;
         let evaluator = Evaluator::new(model, values);
         let mut pose = evaluator.reference_pose().map_err(describe)?;
         if let Some(text) = pose_text {
@@ -145,7 +222,10 @@ impl Summary {
                 overrides.iter().filter(|(id, _)| !variant.values.iter().any(|(v, _)| v == id)),
             );
             let values = ParameterValues::new(model, &merged).map_err(|errors| {
-                errors.into_iter().map(describe).collect::<Vec<_>>().join("; ")
+                Problem::flag(
+                    "--params",
+                    format!("with variant `{}`: {}", variant.name, joined(errors)),
+                )
             })?;
             let evaluator = Evaluator::new(model, values);
             variants.push((
@@ -154,12 +234,23 @@ impl Summary {
             ));
         }
         let pose_name = if pose_text.is_some() { "pose given by --q" } else { "reference pose" };
-        let mass = evaluator.mass_matrix(&pose).map_err(describe)?;
-        let warnings = mass_matrix_warnings(model, &mass, pose_name);
+        let center_of_mass = evaluator.center_of_mass(&pose).map_err(describe)?;
+        let printed = center_of_mass.iter().chain(variants.iter().flat_map(|(_, com)| com));
+        if !printed.chain(&pose).all(|v| v.is_finite()) {
+            return Err(Problem::non_finite(format!(
+                "the centre of mass at the {pose_name} is not a finite number"
+            ))
+            .with_hint("a coordinate given by --q is too large for the model's geometry")
+            .into());
+        }
+        let mut warnings =
+            mass_matrix_warnings(model, &evaluator, &pose, pose_name).map_err(describe)?;
+        let contacts = evaluator.contact_positions(&pose).map_err(describe)?;
+        warnings.extend(phase_warnings(model, &phases, &contacts, pose.len(), pose_name));
         Ok(Summary {
             warnings,
             total_mass: evaluator.total_mass().map_err(describe)?,
-            center_of_mass: evaluator.center_of_mass(&pose).map_err(describe)?,
+            center_of_mass,
             pose,
             body_masses,
             phases,

@@ -2,10 +2,11 @@
 //! energies, mass matrix, biases, input map, and per phase the Lagrange equations, constraints
 //! and closed-form reactions — or the Rust module generated from them.
 
-use crate::report::{Failure, output};
+use crate::failure::Failure;
+use crate::report::output;
 use codegen::mechanics::derive;
 use codegen::mechanics::print::{Format, listing};
-use model_spec::{LoadError, load_file};
+use model_spec::load_file;
 use std::path::Path;
 
 /// What to print.
@@ -15,15 +16,9 @@ pub enum Output {
 }
 
 pub fn run(path: &Path, what: Output) -> Result<(), Failure> {
-    let model = load_file(path).map_err(|error| Failure::Model { error, json: false })?;
-    let derivation = derive(&model).map_err(|diagnostic| Failure::Model {
-        error: LoadError {
-            file: model.source.path.clone(),
-            source: model.source.text.clone(),
-            diagnostics: vec![diagnostic],
-        },
-        json: false,
-    })?;
+    let model = load_file(path)?;
+    let derivation =
+        derive(&model).map_err(|diagnostic| Failure::in_model(&model, vec![diagnostic]))?;
     match what {
         Output::Listing(format) => output(&listing(&derivation, format)),
         Output::Rust => {
@@ -33,10 +28,7 @@ pub fn run(path: &Path, what: Output) -> Result<(), Failure> {
                 &model.source.path,
                 &model.source.text,
             )
-            .map_err(|error| Failure::Usage {
-                message: format!("{}: {error}", model.source.path),
-                json: false,
-            })?;
+            .map_err(|error| Failure::from(format!("{}: {error}", model.source.path)))?;
             output(&source);
         }
     }

@@ -34,7 +34,8 @@
 //! error naming the body (or coordinate) and no file is written.
 
 use crate::assignments;
-use crate::report::{Failure, output};
+use crate::failure::{Failure, Problem};
+use crate::report::output;
 use model_spec::expr::Expr;
 use model_spec::kinematics::Evaluator;
 use model_spec::model::{ContactKind, CoordinateKind, Model, RotationSense, Vector};
@@ -44,23 +45,17 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 pub fn run(path: &Path, pose: Option<&str>, out: Option<&Path>) -> Result<(), Failure> {
-    let model = load_file(path).map_err(|error| Failure::Model { error, json: false })?;
-    let usage = |message: String| Failure::Usage { message, json: false };
-    let scene = Scene::new(&model, pose).map_err(usage)?;
+    let model = load_file(path)?;
+    let scene = Scene::new(&model, pose)?;
     let title = match pose {
         Some(text) => format!("{}: reference pose with --q {}", model.name, text.trim()),
         None => format!("{}: reference pose", model.name),
     };
-    let svg = scene.to_svg(&model, &title).map_err(usage)?;
+    let svg = scene.to_svg(&model, &title)?;
     let file = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("out/draw").join(format!("{}.svg", model.name)));
-    if let Some(folder) = file.parent().filter(|folder| !folder.as_os_str().is_empty()) {
-        std::fs::create_dir_all(folder)
-            .map_err(|e| usage(format!("cannot create {}: {e}", folder.display())))?;
-    }
-    std::fs::write(&file, svg)
-        .map_err(|e| usage(format!("cannot write {}: {e}", file.display())))?;
+    crate::files::write_file(&file, &svg)?;
     output(&format!("wrote {}\n", file.display()));
     Ok(())
 }
@@ -116,12 +111,11 @@ struct AngleMark<'m> {
 }
 
 impl<'m> Scene<'m> {
-    fn new(model: &'m Model, pose_text: Option<&str>) -> Result<Scene<'m>, String> {
-        let values = ParameterValues::new(model, &[]).map_err(|errors| {
-            errors.iter().map(|d| located(model, d)).collect::<Vec<_>>().join("; ")
-        })?;
+    fn new(model: &'m Model, pose_text: Option<&str>) -> Result<Scene<'m>, Failure> {
+        let values =
+            ParameterValues::new(model, &[]).map_err(|errors| Failure::in_model(model, errors))?;
         let evaluator = Evaluator::new(model, values);
-        let mut pose = evaluator.reference_pose().map_err(|d| located(model, &d))?;
+        let mut pose = evaluator.reference_pose().map_err(|d| Failure::in_model(model, vec![d]))?;
         if let Some(text) = pose_text {
             let names: Vec<&str> = model.coordinates.iter().map(|c| c.name.as_str()).collect();
             for assignment in assignments::parse("--q", text, &names, "coordinate")? {
@@ -134,19 +128,26 @@ impl<'m> Scene<'m> {
             Some(text) => format!("{message} at this pose (--q {})", text.trim()),
             None => format!("{message} at the reference pose"),
         };
-        let frames = evaluator.frames(&pose).map_err(|d| at_this_pose(located(model, &d)))?;
-        let masses =
-            evaluator.mass_elements(&pose).map_err(|d| at_this_pose(located(model, &d)))?;
+        // A value the file's expressions cannot give at this pose (a division by zero): the
+        // line of the expression, named by its owner.
+        let at_line = |d: Diagnostic| {
+            let message = at_this_pose(located(model, &d));
+            Failure::in_model(model, vec![Diagnostic { message, ..d }])
+        };
+        let frames = evaluator.frames(&pose).map_err(at_line)?;
+        let masses = evaluator.mass_elements(&pose).map_err(at_line)?;
         let parameter = |name: &str| model.parameter(name).map(|id| evaluator.parameters().get(id));
-        let constant = |expr: &Expr| expr.eval(&parameter).map_err(|d| located(model, &d));
-        let local = |vector: &Vector| -> Result<[f64; 2], String> {
+        let constant = |expr: &Expr| expr.eval(&parameter).map_err(at_line);
+        let local = |vector: &Vector| -> Result<[f64; 2], Failure> {
             Ok([constant(&vector[0])?, constant(&vector[1])?])
         };
         let finite = |owner: String, what: &str, position: [f64; 2]| {
             if position.iter().all(|v| v.is_finite()) {
                 Ok(position)
             } else {
-                Err(at_this_pose(format!("{owner}: {what} is not at a finite position")))
+                Err(Failure::from(Problem::non_finite(at_this_pose(format!(
+                    "{owner}: {what} is not at a finite position"
+                )))))
             }
         };
 

@@ -5,7 +5,8 @@
 
 use crate::assignments;
 use crate::backend::{Choice, open};
-use crate::report::{Failure, output};
+use crate::failure::{Failure, Problem};
+use crate::report::output;
 use model_spec::load_file;
 use runtime::model::{Model, PhaseId, owned};
 use runtime::nalgebra::{DMatrix, DVector};
@@ -28,12 +29,11 @@ pub struct Request<'a> {
 
 pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {
     let json = request.json;
-    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
-    let usage = |message: String| Failure::Usage { message, json };
-    let mut dynamics = open(&model, request.backend).map_err(|e| Failure::opening(e, json))?;
+    let model = load_file(path)?;
+    let mut dynamics = open(&model, request.backend)?;
     let info = dynamics.info().clone();
     let names = info.coordinate_names();
-    let vector = |flag: &str, text: Option<&str>| -> Result<Vec<f64>, String> {
+    let vector = |flag: &str, text: Option<&str>| -> Result<Vec<f64>, Problem> {
         let mut values = vec![0.0; names.len()];
         for a in assignments::parse(flag, text.unwrap_or(""), &names, "coordinate")? {
             if let Some(i) = names.iter().position(|n| *n == a.name) {
@@ -42,26 +42,27 @@ pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {
         }
         Ok(values)
     };
-    let q = vector("--q", request.q).map_err(usage)?;
-    let qd = vector("--qd", request.qd).map_err(usage)?;
-    let qdd = vector("--qdd", request.qdd).map_err(usage)?;
+    let q = vector("--q", request.q)?;
+    let qd = vector("--qd", request.qd)?;
+    let qdd = vector("--qdd", request.qdd)?;
     if let Some(text) = request.params {
         let given = info.given_parameter_names();
         let mut changes = Vec::new();
-        for a in assignments::parse("--params", text, &given, "given parameter").map_err(usage)? {
-            let id = info.parameter(&a.name).map_err(|e| usage(format!("--params: {e}")))?;
+        for a in assignments::parse("--params", text, &given, "given parameter")? {
+            let id =
+                info.parameter(&a.name).map_err(|e| Problem::flag("--params", e.to_string()))?;
             changes.push((id, a.value));
         }
-        dynamics.set_parameters(&changes).map_err(|e| usage(format!("--params: {e}")))?;
+        dynamics.set_parameters(&changes).map_err(|e| Problem::flag("--params", e.to_string()))?;
     }
     let phase = match request.phase {
         None => None,
-        Some(name) => Some(info.phase(name).map_err(|e| usage(format!("--phase: {e}")))?),
+        Some(name) => Some(info.phase(name).map_err(|e| Problem::flag("--phase", e.to_string()))?),
     };
-    let mut evaluation = evaluate(dynamics.as_ref(), phase, &q, &qd, &qdd).map_err(usage)?;
+    let mut evaluation = evaluate(dynamics.as_ref(), phase, &q, &qd, &qdd)?;
     if request.torque_limits {
-        let phase = phase.ok_or_else(|| usage("--torque-limits needs --phase".into()))?;
-        evaluation.limits = torque_limits(dynamics.as_ref(), phase, &q, &qd).map_err(usage)?;
+        let phase = phase.ok_or_else(|| Problem::flag("--torque-limits", "needs --phase"))?;
+        evaluation.limits = torque_limits(dynamics.as_ref(), phase, &q, &qd)?;
     }
     if json {
         output(&format!(
@@ -104,8 +105,8 @@ fn evaluate(
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
-) -> Result<Evaluation, String> {
-    let text = |e: runtime::model::ModelError| e.to_string();
+) -> Result<Evaluation, Problem> {
+    let text = |e: runtime::model::ModelError| Problem::from(e.to_string());
     let phase = match phase {
         None => None,
         Some(phase) => Some(evaluate_phase(d, phase, q, qd, qdd)?),
@@ -121,11 +122,37 @@ fn evaluate(
         phase,
         limits: Vec::new(),
     };
-    let finite = evaluation.mass_matrix.iter().chain(evaluation.bias.iter()).all(|v| v.is_finite());
-    if !finite {
-        return Err("the equations are not finite at this state (check the parameters)".into());
+    if let Some(quantity) = evaluation.first_non_finite() {
+        return Err(Problem::non_finite(format!(
+            "{quantity} is not a finite number at this state"
+        ))
+        .with_hint("the values given by --q, --qd, --qdd or --params are too large for the model, or reach a division by zero in it"));
     }
     Ok(evaluation)
+}
+
+impl Evaluation {
+    /// The first quantity this command would print that is not finite.
+    fn first_non_finite(&self) -> Option<&'static str> {
+        let finite = |values: &[f64]| values.iter().all(|v| v.is_finite());
+        let loads: Vec<f64> = self
+            .phase
+            .iter()
+            .flat_map(|p| p.reactions.iter().chain(&p.torques).map(|(_, v)| *v).chain([p.residual]))
+            .collect();
+        [
+            ("the mass matrix M", finite(self.mass_matrix.as_slice())),
+            ("the bias h", finite(self.bias.as_slice())),
+            ("the velocity bias", finite(self.velocity_bias.as_slice())),
+            ("the gravity bias", finite(self.gravity_bias.as_slice())),
+            ("the input map B", finite(self.input_map.as_slice())),
+            ("the energies", finite(&[self.kinetic_energy, self.potential_energy])),
+            ("a reaction or torque of the phase", finite(&loads)),
+        ]
+        .into_iter()
+        .find(|(_, ok)| !ok)
+        .map(|(name, _)| name)
+    }
 }
 
 /// The phase's reactions and torques (closed form, or least squares on its system).
@@ -165,8 +192,8 @@ fn torque_limits(
     let (a, b) = owned::mixed_system(d, phase, q, qd).map_err(|e| e.to_string())?;
     let (n, actuators) = (q.len(), info.actuators.len());
     let inputs: Vec<usize> = (n..n + actuators).collect();
-    let response =
-        AffineResponse::new(&a, &b, &inputs).map_err(|e| format!("--torque-limits: {e}"))?;
+    let response = AffineResponse::new(&a, &b, &inputs)
+        .map_err(|e| format!("the torque limits cannot be computed here: {e}"))?;
     let first = phase_info.first_reaction_column();
     let row = |k: usize| {
         response.row_of(first + k).ok_or_else(|| "a reaction column is an input".to_string())

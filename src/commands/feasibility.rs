@@ -1,13 +1,15 @@
-//! `exo feasibility MODEL.yaml [--scenario FILE] [--out DIR] [--json]`: can a programme motion
-//! be done without the foot lifting off, slipping or tipping, and with which torques? Paper A's
-//! conditions (8) along the motion, the friction coefficient and half foot length it needs, a
-//! table of the paper's claims next to the project's numbers, and CSV and SVG files of the
-//! paper's Figs. 2–3 in the output folder.
+//! `exo feasibility MODEL.yaml [--scenario FILE] [--out DIR] [--json] [--max-instants N]`: can
+//! a programme motion be done without the foot lifting off, slipping or tipping, and with which
+//! torques? Paper A's conditions (8) along the motion, the friction coefficient and half foot
+//! length it needs, a table of the paper's claims next to the project's numbers, and CSV and
+//! SVG files of the paper's Figs. 2–3 in the output folder. The motion's size is checked
+//! against `--max-instants` before it is computed.
 
 use crate::backend::{Choice, open};
+use crate::failure::Failure;
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
-use crate::report::{Failure, Findings};
-use crate::scenario::{Claim, Scenario, constant};
+use crate::report::Findings;
+use crate::scenario::{Claim, Scenario};
 use model_spec::load_file;
 use runtime::feasibility::{ContactSample, Feasibility, assess};
 use runtime::inverse_dynamics::{Trajectory, along_motion};
@@ -21,38 +23,34 @@ pub fn run(
     out: Option<&Path>,
     json: bool,
     backend: Choice,
+    max_instants: u64,
 ) -> Result<(), Failure> {
-    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
-    let analysis = analyse(&model, scenario_file, out, json, backend)?;
+    let model = load_file(path)?;
+    let analysis = analyse(&model, scenario_file, out, backend, max_instants)?;
     analysis.print(json);
     Ok(())
 }
 
-/// Runs the scenario on the model and writes the CSV and figures into `out`.
+/// Runs the scenario on the model, if it has at most `max_instants` instants, and writes the
+/// CSV and figures into `out`.
 pub fn analyse(
     model: &model_spec::Model,
     scenario_file: Option<&Path>,
     out: Option<&Path>,
-    json: bool,
     backend: Choice,
+    max_instants: u64,
 ) -> Result<Findings, Failure> {
-    let usage = |message: String| Failure::Usage { message, json };
-    let dynamics = open(model, backend).map_err(|e| Failure::opening(e, json))?;
+    let dynamics = open(model, backend)?;
     let info = dynamics.info();
-    let bound = crate::scenario::bind(dynamics.as_ref(), scenario_file).map_err(usage)?;
+    let bound = crate::scenario::bind(dynamics.as_ref(), scenario_file)?;
     let scenario = &bound.scenario;
     // The friction coefficient and half-length to check: the scenario's, else the contact's.
     let limits = dynamics.contact_limits(bound.contact);
-    let friction = match &scenario.friction {
-        Some(text) => Some(constant(text, "friction").map_err(usage)?),
-        None => limits.friction,
-    };
-    let half_length = match &scenario.half_length {
-        Some(text) => Some(constant(text, "half_length").map_err(usage)?),
-        None => limits.half_length,
-    };
+    let friction = scenario.friction.or(limits.friction);
+    let half_length = scenario.half_length.or(limits.half_length);
+    crate::limits::within(scenario.instants(), max_instants, "scenario", "--max-instants")?;
     let coordinates = info.coordinate_names();
-    let motion = scenario.motion(&coordinates).map_err(usage)?;
+    let motion = scenario.motion(&coordinates);
     let trajectory = along_motion(
         dynamics.as_ref(),
         bound.phase,
@@ -60,15 +58,15 @@ pub fn analyse(
         scenario.duration_s,
         scenario.steps(),
     )
-    .map_err(|e| usage(e.to_string()))?;
+    .map_err(|e| Failure::from(e.to_string()))?;
     let samples: Vec<ContactSample> = (0..trajectory.len())
         .map(|k| ContactSample::of(bound.reactions, trajectory.times[k], trajectory.reactions(k)))
         .collect();
-    let report = assess(&samples, friction, half_length).map_err(|e| usage(e.to_string()))?;
+    let report =
+        assess(&samples, friction, half_length).map_err(|e| Failure::from(e.to_string()))?;
     let folder = super::output_folder(out, "feasibility", &model.name);
     let actuators: Vec<&str> = info.actuators.iter().map(String::as_str).collect();
-    let files = write_outputs(&folder, &coordinates, &actuators, scenario, &trajectory, &samples)
-        .map_err(usage)?;
+    let files = write_outputs(&folder, &coordinates, &actuators, scenario, &trajectory, &samples)?;
     let worst_residual = trajectory.worst_residual();
     let summary = Summary {
         report,
@@ -121,7 +119,8 @@ impl<'a> Summary<'a> {
             "friction_coefficient_checked": self.friction,
             "half_foot_length_checked_m": self.half_length,
             "first_violation": r.first_violation.as_ref().map(|v| json!({"t_s": v.t, "condition": v.condition})),
-            "feasible": r.first_violation.is_none(),
+            "feasible": r.feasible(),
+            "unchecked_conditions": r.unchecked,
             "paper_claims": claims,
             "worst_residual": self.worst_residual,
             "backend": self.backend,
@@ -178,9 +177,16 @@ impl<'a> Summary<'a> {
             self.half_length.map_or("-".into(), |a| format!("{a} m"))
         );
         match &r.first_violation {
-            None => {
+            None if r.unchecked.is_empty() => {
                 let _ =
                     writeln!(out, "\nwith {checked}: feasible (no lift-off, slipping or tipping)");
+            }
+            None => {
+                let _ = writeln!(
+                    out,
+                    "\nwith {checked}: no lift-off, and no checked condition fails; not checked: {} (give `friction` or `half_length` in the scenario or the model's contact)",
+                    r.unchecked.join(", ")
+                );
             }
             Some(v) => {
                 let _ = writeln!(
@@ -210,9 +216,7 @@ fn write_outputs(
     scenario: &Scenario,
     trajectory: &Trajectory,
     samples: &[ContactSample],
-) -> Result<Vec<String>, String> {
-    std::fs::create_dir_all(folder)
-        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+) -> Result<Vec<String>, crate::failure::Problem> {
     let moving: Vec<usize> = scenario
         .coordinates
         .keys()
@@ -293,7 +297,7 @@ fn write_outputs(
             panels("Fig. 3: friction force and moment over the normal force", "t, s", &ratios),
         ),
     ];
-    crate::report::write_files(folder, files)
+    crate::files::write_files(folder, files)
 }
 
 /// A number for the CSV, or an empty cell where it is not finite (a ratio at N = 0), so that

@@ -1,6 +1,7 @@
 //! One module per `exo` command, and what several of them share: where they write by
 //! default, and how they read an input file a flag names.
 
+use crate::failure::Problem;
 use std::path::{Path, PathBuf};
 
 pub mod check;
@@ -24,12 +25,13 @@ pub fn read_input<T>(
     file: Option<&Path>,
     flag: &str,
     builtin: (&str, &str),
-    parse: impl Fn(&str, &str) -> Result<T, String>,
-) -> Result<T, String> {
+    parse: impl Fn(&str, &str) -> Result<T, Problem>,
+) -> Result<T, Problem> {
     match file {
         Some(file) => {
-            let text = std::fs::read_to_string(file)
-                .map_err(|e| format!("{flag}: cannot read {}: {e}", file.display()))?;
+            let text = std::fs::read_to_string(file).map_err(|e| {
+                Problem::io(format!("cannot read {}: {e}", file.display())).for_flag(flag)
+            })?;
             parse(&text, &file.display().to_string())
         }
         None => parse(builtin.1, builtin.0),

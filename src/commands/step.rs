@@ -6,11 +6,12 @@
 //! foot's reactions, ψ under both laws) and ρ against β₀ for every case.
 
 use crate::backend::Choice;
+use crate::failure::Failure;
 use crate::full_step_cases::{
     CASES, CaseResult, Cases, LOADED_SHARE, Reading, Watched, run_case, watch,
 };
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
-use crate::report::{Failure, Findings, progress};
+use crate::report::{Findings, progress};
 use model_spec::load_file;
 use rayon::prelude::*;
 use runtime::model::{Model, ParameterId};
@@ -28,11 +29,10 @@ pub fn run(
     json: bool,
     backend: Choice,
 ) -> Result<(), Failure> {
-    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
-    let usage = |message: String| Failure::Usage { message, json };
-    let cases = super::read_input(cases_file, "--cases", CASES, Cases::parse).map_err(usage)?;
+    let model = load_file(path)?;
+    let cases = super::read_input(cases_file, "--cases", CASES, Cases::parse)?;
     let folder = super::output_folder(out, "step", &model.name);
-    analyse(&model, &cases, &folder, json, backend)?.print(json);
+    analyse(&model, &cases, &folder, backend)?.print(json);
     Ok(())
 }
 
@@ -48,13 +48,11 @@ pub fn analyse(
     file: &model_spec::Model,
     cases: &Cases,
     folder: &Path,
-    json: bool,
     backend: Choice,
 ) -> Result<Findings, Failure> {
-    let usage = |message: String| Failure::Usage { message, json };
-    let walk = |error: WalkError| usage(error.to_string());
+    let walk = |error: WalkError| Failure::from(error.to_string());
     let (model, biped, load) =
-        crate::paper_b::open_biped(file, backend, &cases.load_parameter, "the cases", json)?;
+        crate::paper_b::open_biped(file, backend, &cases.load_parameter, "the cases")?;
     let mut readings = vec![("the file's".to_string(), Reading::default())];
     for &share in &cases.other_horizontal_shares {
         readings.push((
@@ -83,8 +81,7 @@ pub fn analyse(
                 .map(|result| ((r, c), result))
                 .map_err(|error| format!("case {} with {} reading: {error}", c + 1, readings[r].0))
         })
-        .collect::<Result<_, String>>()
-        .map_err(usage)?;
+        .collect::<Result<_, String>>()?;
     bar.finish_and_clear();
     for ((r, _), result) in solved {
         results[r].push(result);
@@ -97,7 +94,7 @@ pub fn analyse(
     let others: Vec<ReadingResults> = readings_out.collect();
     let units = gain_readings(model.as_ref(), &biped, cases).map_err(walk)?;
     let curves = rho_curves(model.as_ref(), &biped, cases, load).map_err(walk)?;
-    let files = write_figures(folder, cases, &own, &curves).map_err(usage)?;
+    let files = write_figures(folder, cases, &own, &curves)?;
     let report = Report { cases, own: &own, others: &others, units: &units };
     let mut text = report.text();
     let _ = writeln!(text, "\nwrote {}", files.join(", "));
@@ -193,9 +190,7 @@ fn write_figures(
     cases: &Cases,
     own: &[CaseResult],
     curves: &[Vec<(f64, f64)>],
-) -> Result<Vec<String>, String> {
-    std::fs::create_dir_all(folder)
-        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+) -> Result<Vec<String>, crate::failure::Problem> {
     // Figs. 5 and 6 for each law's first case, at the paper's β₀.
     let firsts: Vec<usize> =
         [1, 2].iter().filter_map(|law| own.iter().position(|r| r.case.law == *law)).collect();
@@ -248,7 +243,7 @@ fn write_figures(
             line_chart("rho against beta0 for each case", "beta0, rad", "rho, cm", &curve_series),
         ),
     ];
-    crate::report::write_files(folder, figures)
+    crate::files::write_files(folder, figures)
 }
 
 /// The results, for the text and JSON reports.

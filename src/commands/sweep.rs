@@ -1,12 +1,14 @@
 //! `exo sweep MODEL.yaml [--scenario FILE] [--rates FROM:TO:COUNT] [--deviations FROM:TO:COUNT]
-//! [--out DIR] [--json]`: the friction coefficient and half foot length a programme motion
+//! [--out DIR] [--json] [--max-instants N]`: the friction coefficient and half foot length a programme motion
 //! needs, over a grid of approach rates λ and scalings of the initial deviation (1 is the
 //! scenario's own start). Scenarios run in parallel (`runtime::sweep`) with a progress bar; the grid is
 //! written as CSV and drawn as SVG.
 
 use crate::backend::{Choice, open};
+use crate::failure::{Failure, Problem};
 use crate::plot::{Series, line_chart};
-use crate::report::{Failure, output};
+use crate::report::output;
+use crate::scenario::constant;
 use model_spec::load_file;
 use runtime::sweep::{Study, sweep};
 use serde_json::json;
@@ -14,50 +16,55 @@ use std::fmt::Write;
 use std::path::Path;
 
 /// `FROM:TO:COUNT` as evenly spaced values.
-fn grid(flag: &str, text: &str) -> Result<Vec<f64>, String> {
+fn grid(flag: &str, text: &str) -> Result<Vec<f64>, Problem> {
+    let bad = |message: String| Problem::flag(flag, message);
     let parts: Vec<&str> = text.split(':').collect();
     let [from, to, count] = parts.as_slice() else {
-        return Err(format!("{flag}: `{text}` is not FROM:TO:COUNT"));
+        return Err(bad(format!("`{text}` is not FROM:TO:COUNT")));
     };
-    let value = |t: &str| crate::scenario::constant(t, flag);
-    let (from, to) = (value(from)?, value(to)?);
+    let (from, to) = (constant(from).map_err(bad)?, constant(to).map_err(bad)?);
     let count: usize = count
         .trim()
         .parse()
-        .map_err(|_| format!("{flag}: `{count}` is not a whole number of points"))?;
+        .map_err(|_| bad(format!("`{count}` is not a whole number of points")))?;
     if count == 0 || count > 10_000 || !(from > 0.0 && to >= from) {
-        return Err(format!("{flag}: needs 0 < FROM <= TO and 1 to 10,000 points, got {text}"));
+        return Err(bad(format!("needs 0 < FROM <= TO and 1 to 10,000 points, got {text}")));
     }
     Ok((0..count)
         .map(|k| if count == 1 { from } else { from + (to - from) * k as f64 / (count - 1) as f64 })
         .collect())
 }
 
-/// One grid point's result.
+/// One grid point's result; `half_length` is `None` for a contact with no moment reaction.
 struct Point {
     rate: f64,
     deviation: f64,
     friction: f64,
-    half_length: f64,
+    half_length: Option<f64>,
     min_normal: f64,
 }
 
-pub fn run(
-    path: &Path,
-    scenario_file: Option<&Path>,
-    rates: &str,
-    deviations: &str,
-    out: Option<&Path>,
-    json: bool,
-    backend: Choice,
-) -> Result<(), Failure> {
-    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
-    let usage = |message: String| Failure::Usage { message, json };
-    let dynamics = open(&model, backend).map_err(|e| Failure::opening(e, json))?;
-    let bound = crate::scenario::bind(dynamics.as_ref(), scenario_file).map_err(usage)?;
+/// What `exo sweep` was asked for.
+pub struct Request<'a> {
+    pub scenario: Option<&'a Path>,
+    pub rates: &'a str,
+    pub deviations: &'a str,
+    pub out: Option<&'a Path>,
+    pub json: bool,
+    pub backend: Choice,
+    pub max_instants: u64,
+}
+
+pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {
+    let json = request.json;
+    let model = load_file(path)?;
+    let dynamics = open(&model, request.backend)?;
+    let bound = crate::scenario::bind(dynamics.as_ref(), request.scenario)?;
     let scenario = &bound.scenario;
     let (rates, deviations) =
-        (grid("--rates", rates).map_err(usage)?, grid("--deviations", deviations).map_err(usage)?);
+        (grid("--rates", request.rates)?, grid("--deviations", request.deviations)?);
+    let instants = rates.len() as f64 * deviations.len() as f64 * scenario.instants();
+    crate::limits::within(instants, request.max_instants, "sweep", "--max-instants")?;
     let cases: Vec<(f64, f64)> =
         rates.iter().flat_map(|&r| deviations.iter().map(move |&s| (r, s))).collect();
     let bar = crate::report::progress(cases.len(), "scenarios");
@@ -70,10 +77,9 @@ pub fn run(
     };
     let motion_of = |index: usize| {
         let (rate, deviation) = cases[index];
-        scenario.varied_motion(&coordinates, rate, deviation)
+        Ok(scenario.varied_motion(&coordinates, rate, deviation))
     };
-    let results =
-        sweep(dynamics.as_ref(), &study, cases.len(), &motion_of, &|| bar.inc(1)).map_err(usage)?;
+    let results = sweep(dynamics.as_ref(), &study, cases.len(), &motion_of, &|| bar.inc(1))?;
     let points: Vec<Point> = cases
         .iter()
         .zip(results)
@@ -81,34 +87,39 @@ pub fn run(
             rate,
             deviation,
             friction: report.required_friction.value,
-            half_length: report.required_half_length.map_or(f64::NAN, |a| a.value),
+            half_length: report.required_half_length.map(|a| a.value),
             min_normal: report.min_normal_force.value,
         })
         .collect();
     bar.finish_and_clear();
-    let folder = super::output_folder(out, "sweep", &model.name);
-    let files = write(&folder, &points, &deviations).map_err(usage)?;
-    let worst = |f: fn(&Point) -> f64| points.iter().map(f).fold(f64::MIN, f64::max);
+    let folder = super::output_folder(request.out, "sweep", &model.name);
+    let files = write(&folder, &points, &deviations)?;
+    let worst = |f: fn(&Point) -> Option<f64>| points.iter().filter_map(f).reduce(f64::max);
     if json {
         let grid: Vec<_> = points.iter().map(|p| json!({"rate": p.rate, "deviation": p.deviation, "required_friction_coefficient": p.friction, "required_half_foot_length_m": p.half_length, "min_normal_force_n": p.min_normal})).collect();
         output(&format!("{}\n", json!({"scenarios": points.len(), "grid": grid, "files": files})));
     } else {
+        let half_length = match worst(|p| p.half_length) {
+            Some(a) => format!("required a up to {:.2} cm", a * 100.0),
+            None => "no half foot length (the contact has no moment reaction)".into(),
+        };
         output(&format!(
-            "{} scenarios ({} rates x {} deviation scales): required f up to {:.5}, required a up to {:.2} cm\nwrote {}\n",
+            "{} scenarios ({} rates x {} deviation scales): required f up to {:.5}, {half_length}\nwrote {}\n",
             points.len(),
             rates.len(),
             deviations.len(),
-            worst(|p| p.friction),
-            worst(|p| p.half_length) * 100.0,
+            worst(|p| Some(p.friction)).unwrap_or(0.0),
             files.join(", ")
         ));
     }
     Ok(())
 }
 
-fn write(folder: &Path, points: &[Point], deviations: &[f64]) -> Result<Vec<String>, String> {
-    std::fs::create_dir_all(folder)
-        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+fn write(
+    folder: &Path,
+    points: &[Point],
+    deviations: &[f64],
+) -> Result<Vec<String>, crate::failure::Problem> {
     let mut csv = String::from(
         "rate_per_s,deviation_scale,required_friction,required_half_length_m,min_normal_force_n\n",
     );
@@ -116,7 +127,11 @@ fn write(folder: &Path, points: &[Point], deviations: &[f64]) -> Result<Vec<Stri
         let _ = writeln!(
             csv,
             "{},{},{},{},{}",
-            p.rate, p.deviation, p.friction, p.half_length, p.min_normal
+            p.rate,
+            p.deviation,
+            p.friction,
+            p.half_length.map(|a| a.to_string()).unwrap_or_default(),
+            p.min_normal
         );
     }
     // A line per deviation scale (at most six, evenly picked), against the rate.
@@ -126,7 +141,7 @@ fn write(folder: &Path, points: &[Point], deviations: &[f64]) -> Result<Vec<Stri
         (0..6).map(|k| deviations[k * (deviations.len() - 1) / 5]).collect()
     };
     let labels: Vec<String> = picks.iter().map(|s| format!("deviation × {s:.2}")).collect();
-    let series = |value: fn(&Point) -> f64| -> Vec<Series<'_>> {
+    let series = |value: fn(&Point) -> Option<f64>| -> Vec<Series<'_>> {
         picks
             .iter()
             .zip(&labels)
@@ -135,14 +150,25 @@ fn write(folder: &Path, points: &[Point], deviations: &[f64]) -> Result<Vec<Stri
                 points: points
                     .iter()
                     .filter(|p| p.deviation == *s)
-                    .map(|p| (p.rate, value(p)))
+                    .filter_map(|p| Some((p.rate, value(p)?)))
                     .collect(),
             })
             .collect()
     };
-    let files = [
+    let mut files = vec![
         ("sweep.csv", csv),
         (
+            "required_friction.svg",
+            line_chart(
+                "Required friction coefficient max |F|/N",
+                "approach rate λ, 1/s",
+                "f",
+                &series(|p| Some(p.friction)),
+            ),
+        ),
+    ];
+    if points.iter().any(|p| p.half_length.is_some()) {
+        files.push((
             "required_half_length.svg",
             line_chart(
                 "Required half foot length max |M|/N",
@@ -150,16 +176,7 @@ fn write(folder: &Path, points: &[Point], deviations: &[f64]) -> Result<Vec<Stri
                 "a, m",
                 &series(|p| p.half_length),
             ),
-        ),
-        (
-            "required_friction.svg",
-            line_chart(
-                "Required friction coefficient max |F|/N",
-                "approach rate λ, 1/s",
-                "f",
-                &series(|p| p.friction),
-            ),
-        ),
-    ];
-    crate::report::write_files(folder, files)
+        ));
+    }
+    crate::files::write_files(folder, files)
 }

@@ -9,9 +9,10 @@
 //! (its variants that leave the load alone) moves the tuned β₁⁰ and ρ.
 
 use crate::backend::Choice;
+use crate::failure::Failure;
 use crate::paper_b::{Row, RowResult, TABLES, Tables, run_row};
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
-use crate::report::{Failure, Findings};
+use crate::report::Findings;
 use model_spec::load_file;
 use rayon::prelude::*;
 use runtime::model::{Model, ParameterId};
@@ -29,12 +30,10 @@ pub fn run(
     json: bool,
     backend: Choice,
 ) -> Result<(), Failure> {
-    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
-    let usage = |message: String| Failure::Usage { message, json };
-    let tables =
-        super::read_input(tables_file, "--tables", TABLES, Tables::parse).map_err(usage)?;
+    let model = load_file(path)?;
+    let tables = super::read_input(tables_file, "--tables", TABLES, Tables::parse)?;
     let folder = super::output_folder(out, "tune", &model.name);
-    let tuning = analyse(&model, &tables, variants, &folder, json, backend)?;
+    let tuning = analyse(&model, &tables, variants, &folder, backend)?;
     tuning.print(json);
     Ok(())
 }
@@ -50,18 +49,16 @@ pub fn analyse(
     tables: &Tables,
     with_variants: bool,
     folder: &Path,
-    json: bool,
     backend: Choice,
 ) -> Result<Findings, Failure> {
-    let usage = |message: String| Failure::Usage { message, json };
-    let walk = |error: WalkError| usage(error.to_string());
+    let walk = |error: WalkError| Failure::from(error.to_string());
     let (model, biped, load) =
-        crate::paper_b::open_biped(file, backend, &tables.load_parameter, "the tables", json)?;
+        crate::paper_b::open_biped(file, backend, &tables.load_parameter, "the tables")?;
     let rows = tune_rows(model.as_ref(), &biped, tables, load, &[], "rows").map_err(walk)?;
     // The band about the first row's optimum where ρ stays under the barrier.
-    let first = rows.first().ok_or_else(|| usage("the tables have no rows".into()))?;
+    let first = rows.first().ok_or_else(|| Failure::from("the tables have no rows".to_string()))?;
     let mut first_model = model.clone_box();
-    first_model.set_parameter(load, first.row.load_kg).map_err(|e| usage(e.to_string()))?;
+    first_model.set_parameter(load, first.row.load_kg).map_err(|e| Failure::from(e.to_string()))?;
     let settings = StepSettings::paper(
         first.row.gait(tables.swing_height_cm),
         tables.stiffness_nm,
@@ -92,7 +89,7 @@ pub fn analyse(
             variant_rows.push((variant.name, results));
         }
     }
-    let files = write_figures(folder, &rows, &curve, barrier).map_err(usage)?;
+    let files = write_figures(folder, &rows, &curve, barrier)?;
     let report =
         Report { tables, rows: &rows, band: ends, no_spring: &no_spring, variants: &variant_rows };
     let mut text = report.text();
@@ -164,9 +161,7 @@ fn write_figures(
     rows: &[RowResult],
     curve: &[(f64, f64)],
     barrier: f64,
-) -> Result<Vec<String>, String> {
-    std::fs::create_dir_all(folder)
-        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+) -> Result<Vec<String>, crate::failure::Problem> {
     let index = |r: &RowResult| f64::from(r.row.row) + if r.row.table == 2 { 25.0 } else { 0.0 };
     let angles = [
         Series {
@@ -199,7 +194,7 @@ fn write_figures(
             panels("rho against beta0 about Table 1 row 1's optimum", "beta0, rad", &[rho_panel]),
         ),
     ];
-    crate::report::write_files(folder, figures)
+    crate::files::write_files(folder, figures)
 }
 
 /// The results, for the text and JSON reports.

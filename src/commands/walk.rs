@@ -7,9 +7,10 @@
 //! reactions; a stick figure of the step; and every sample as CSV.
 
 use crate::backend::{Choice, open};
+use crate::failure::{Failure, Problem};
 use crate::paper_b::{StanceFoot, Tables};
 use crate::plot::{Series, line_chart};
-use crate::report::{Failure, Findings};
+use crate::report::Findings;
 use model_spec::load_file;
 use runtime::control::Sample;
 use runtime::model::{Model, owned};
@@ -41,9 +42,9 @@ pub fn run(
     json: bool,
     backend: Choice,
 ) -> Result<(), Failure> {
-    let model = load_file(path).map_err(|error| Failure::Model { error, json })?;
+    let model = load_file(path)?;
     let folder = super::output_folder(out, "walk", &model.name);
-    let walk = analyse(&model, flags, &folder, json, backend)?;
+    let walk = analyse(&model, flags, &folder, backend)?;
     walk.print(json);
     Ok(())
 }
@@ -60,30 +61,32 @@ pub fn analyse(
     file: &model_spec::Model,
     flags: &Flags,
     folder: &Path,
-    json: bool,
     backend: Choice,
 ) -> Result<Findings, Failure> {
-    let usage = |message: String| Failure::Usage { message, json };
-    let mut model = open(file, backend).map_err(|e| Failure::opening(e, json))?;
-    let biped =
-        Biped::new(model.as_ref(), &BipedNames::default()).map_err(|e| usage(e.to_string()))?;
+    let mut model = open(file, backend)?;
+    let biped = Biped::new(model.as_ref(), &BipedNames::default())
+        .map_err(|e| Failure::from(e.to_string()))?;
     for (flag, value) in [("--h", flags.height), ("--L", flags.length), ("--T", flags.period)] {
         if !(value.is_finite() && value > 0.0) {
-            return Err(usage(format!("{flag} must be a positive number, not {value}")));
+            return Err(
+                Problem::flag(flag, format!("must be a positive number, not `{value}`")).into()
+            );
         }
     }
     for (flag, value) in [("--c", flags.stiffness), ("--beta0", flags.neutral_angle)] {
         if !value.is_finite() {
-            return Err(usage(format!("{flag} must be a finite number, not {value}")));
+            return Err(
+                Problem::flag(flag, format!("must be a finite number, not `{value}`")).into()
+            );
         }
     }
     if let Some(load) = flags.load {
-        let tables = Tables::paper().map_err(usage)?;
+        let tables = Tables::paper()?;
         let parameter = model
             .info()
             .parameter(&tables.load_parameter)
-            .map_err(|e| usage(format!("--load: {e}")))?;
-        model.set_parameter(parameter, load).map_err(|e| usage(format!("--load: {e}")))?;
+            .map_err(|e| Problem::flag("--load", e.to_string()))?;
+        model.set_parameter(parameter, load).map_err(|e| Problem::flag("--load", e.to_string()))?;
     }
     let gait = Gait {
         height: flags.height,
@@ -107,12 +110,11 @@ pub fn analyse(
         record.reactions.push(sample.loads.reactions.clone());
     };
     let end = single_support_step(model.as_mut(), &biped, &settings, false, Some(&mut observe))
-        .map_err(|e| usage(e.to_string()))?;
+        .map_err(|e| Failure::from(e.to_string()))?;
     let times: Vec<f64> = (0..=100).map(|k| gait.period * k as f64 / 100.0).collect();
     let nominal = required_ankle_torques(model.as_mut(), &biped, gait, &times)
-        .map_err(|e| usage(e.to_string()))?;
-    let files = write_outputs(folder, model.as_ref(), &biped, &settings, &record, &nominal)
-        .map_err(usage)?;
+        .map_err(|e| Failure::from(e.to_string()))?;
+    let files = write_outputs(folder, model.as_ref(), &biped, &settings, &record, &nominal)?;
     let summary = Summary {
         settings: &settings,
         end: &end,
@@ -214,9 +216,7 @@ fn write_outputs(
     settings: &StepSettings,
     record: &Record,
     nominal: &[(f64, f64)],
-) -> Result<Vec<String>, String> {
-    std::fs::create_dir_all(folder)
-        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+) -> Result<Vec<String>, crate::failure::Problem> {
     let info = model.info();
     let gait = settings.gait;
     let torso = biped.torso(model).map_err(|e| e.to_string())?;
@@ -315,7 +315,7 @@ fn write_outputs(
         ),
         ("stick_figure.svg", stick_figure(model, biped, record)?),
     ];
-    crate::report::write_files(folder, figures)
+    crate::files::write_files(folder, figures)
 }
 
 /// The biped at nine instants of the step, drawn over each other: the legs as lines through

@@ -10,6 +10,9 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
+// The largest power of a coordinate or rate that is written out as repeated products; the
+// loader bounds the model's powers by it.
+use model_spec::exact::MAX_EMITTED_POWER as MAX_POWER;
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
@@ -23,9 +26,6 @@ use super::split::{Group, split};
 use super::trig::{Coordinates, TrigTable};
 use crate::mechanics::lower::ModelSymbols;
 use crate::symbolic::{Expr, Monomial, SymbolId, Trig};
-
-/// The largest power of a coordinate or rate that is written out as repeated products.
-const MAX_POWER: i32 = 16;
 
 /// A function to generate.
 #[derive(Debug, Clone)]

@@ -210,9 +210,17 @@ mod tests {
     #[test]
     fn a_name_rust_cannot_spell_is_an_error() {
         let text = FIXTURE.replace("name: pendulum", "name: self");
-        let model = model_spec::load_str(&text, "bad.yaml").expect("the model loads");
-        let derivation = derive(&model).expect("derives");
+        let refused = model_spec::load_str(&text, "bad.yaml").expect_err("the loader refuses it");
+        assert_eq!(refused.diagnostics[0].kind, model_spec::ErrorKind::InvalidName);
+        // A model built in code skips the loader; the emitter refuses the name by itself.
+        let (mut model, derivation) = fixture();
+        model.name = "self".to_string();
         let error = emit_model(&model, &derivation, "bad.yaml", &text);
         assert!(matches!(error, Err(EmitError::Identifier { .. })), "{error:?}");
+    }
+
+    #[test]
+    fn the_loader_keeps_phases_off_every_module_item_the_emitter_writes() {
+        assert!(model_spec::names::MODULE_ITEMS.contains(&program::ABSOLUTE_MODULE));
     }
 }

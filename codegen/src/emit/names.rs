@@ -1,33 +1,27 @@
-//! Names in the generated code: model names checked before they become Rust identifiers
-//! (`proc_macro2::Ident::new` panics on an invalid one), the snake-case test that decides
+//! Names in the generated code: model names checked by the loader's rule before they become
+//! Rust identifiers (`proc_macro2::Ident::new` panics on an invalid one), the snake-case test that decides
 //! whether an item needs `#[allow(non_snake_case)]`, and unique local names per function.
 
 use std::collections::BTreeSet;
 
 use proc_macro2::{Ident, Span};
 
+use model_spec::names::name_problem;
+
 use super::error::EmitError;
 
-/// Identifiers that cannot be written even as raw identifiers (`r#self` is not Rust).
-const NOT_RAW: [&str; 5] = ["self", "Self", "super", "crate", "_"];
-
-/// The identifier for a model name: the name itself, a raw identifier for a keyword
-/// (`r#type`), or an error for a name Rust cannot spell. Only ASCII names are accepted, so
-/// that generated names never trip the `non_ascii_idents` family of lints.
+/// The identifier for a model name: the name itself, or a raw identifier for a keyword
+/// (`r#type`). A name the loader's rule ([`model_spec::names::name_problem`]) refuses is an
+/// error, not a panic of `proc_macro2::Ident::new`: the rule admits only ASCII names, so that
+/// generated names never trip the `non_ascii_idents` family of lints.
 pub(crate) fn identifier(name: &str, what: &'static str) -> Result<Ident, EmitError> {
-    let error = |why| EmitError::Identifier { what, name: name.to_string(), why };
-    if !is_ascii_identifier(name) {
-        return Err(error(
-            "a Rust identifier is a letter or `_` followed by letters, digits and `_` (ASCII)",
-        ));
-    }
-    if NOT_RAW.contains(&name) {
-        return Err(error("it is a Rust keyword that cannot be used as a name"));
+    if let Some(why) = name_problem(name) {
+        return Err(EmitError::Identifier { what, name: name.to_string(), why });
     }
     if syn::parse_str::<syn::Ident>(name).is_ok() {
         Ok(Ident::new(name, Span::call_site()))
     } else {
-        // syn rejects keywords as plain identifiers; every other keyword can be raw.
+        // syn rejects keywords as plain identifiers; every keyword the rule admits can be raw.
         Ok(Ident::new_raw(name, Span::call_site()))
     }
 }
@@ -35,13 +29,6 @@ pub(crate) fn identifier(name: &str, what: &'static str) -> Result<Ident, EmitEr
 /// An identifier the emitter made itself from checked parts (`s_phi1`, `qd3_qd4`, `k_12`).
 pub(crate) fn local(name: &str) -> Ident {
     Ident::new(name, Span::call_site())
-}
-
-/// Whether `name` is an ASCII identifier that is not a lone `_`.
-pub(crate) fn is_ascii_identifier(name: &str) -> bool {
-    let mut chars = name.chars();
-    let starts_well = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
-    starts_well && name != "_" && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 /// rustc's test for the `non_snake_case` lint: no upper-case letters and no `__` inside the

@@ -4,6 +4,7 @@
 //! reactions and torques.
 
 use model_spec::model::Phase;
+use model_spec::names::MODULE_ITEMS;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
@@ -16,9 +17,6 @@ use super::program::{Array, Naming, Shape};
 use crate::mechanics::DerivedPhase;
 use crate::mechanics::reactions::ClosedForm;
 use crate::symbolic::{Expr, SymbolId};
-
-/// Items a phase module must not be called, because they share its namespace.
-const TYPE_ITEMS: [&str; 5] = ["Given", "Params", "UnknownParameter", "Model", "Equations"];
 
 /// One phase's functions and the names behind their indices.
 #[derive(Debug, Clone)]
@@ -56,7 +54,8 @@ pub(crate) fn phase_ir(
     actuators: usize,
 ) -> Result<PhaseIr, EmitError> {
     let module = identifier(&phase.name, "the phase")?;
-    if TYPE_ITEMS.contains(&phase.name.as_str()) {
+    // The loader refuses these names; the module must not be built with one regardless.
+    if MODULE_ITEMS.contains(&phase.name.as_str()) {
         return Err(EmitError::DuplicateName { what: "the phase name", name: phase.name.clone() });
     }
     let n = context.n;

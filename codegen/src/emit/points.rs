@@ -5,6 +5,7 @@
 use std::collections::BTreeSet;
 
 use model_spec::Model;
+use model_spec::names::CENTRE_OF_MASS_POINT;
 
 use super::error::EmitError;
 use crate::mechanics::Derivation;
@@ -30,7 +31,8 @@ pub(crate) fn points(model: &Model, derivation: &Derivation) -> Result<Points, E
             let local = lowered(&name, vector(s, &point.position))?;
             named.push((name, motion.world(&local)));
         }
-        named.push((format!("{}.com", body.name), motion.center_of_mass.clone()));
+        named
+            .push((format!("{}.{CENTRE_OF_MASS_POINT}", body.name), motion.center_of_mass.clone()));
     }
     for point in &model.point_masses {
         let motion = derivation.bodies.get(point.body.0).ok_or_else(|| EmitError::Lowering {

@@ -1,13 +1,15 @@
 //! From a loaded model to the symbolic engine: one symbol per parameter, coordinate and
 //! input (torques and reactions), and the model's expressions lowered to exact [`Expr`]s,
-//! body angles to [`LinearForm`]s. A model expression the engine cannot represent exactly is
-//! a diagnostic that points at it in the model file.
+//! body angles to [`LinearForm`]s, by `model_spec::exact`'s walk, for which the engine is an
+//! [`Algebra`]. The loader runs the same walk over shapes first, so a model that loaded
+//! lowers; an engine error is still a diagnostic that points at the expression in the file.
 
 use crate::symbolic::{Expr, LinearForm, Rational, SymbolId, SymbolicError, Symbols};
 use model_spec::checks::RATE_SUFFIX;
-use model_spec::expr::{BinaryOp, Expr as Syntax, ExprKind, Function};
+use model_spec::exact::{self, Algebra, Trig};
+use model_spec::expr::Expr as Syntax;
 use model_spec::model::{ContactKind, CoordinateKind, Model};
-use model_spec::{Diagnostic, ErrorKind};
+use model_spec::{Diagnostic, ErrorKind, Span};
 
 /// The symbols of a model's equations, in a fixed order: parameters, coordinates (each with
 /// its rate and acceleration), actuator torques, spring torques, contact reactions.
@@ -118,130 +120,113 @@ impl ModelSymbols {
         self.symbols.by_name(name)
     }
 
-    /// The exact symbolic form of a model expression.
+    /// The exact symbolic form of a model expression, by the walk that decides what the
+    /// derivation can represent (the loader's checks run the same walk).
     pub fn expr(&self, syntax: &Syntax) -> Result<Expr, Diagnostic> {
-        let unsupported = |message: String, hint: &str| {
-            Diagnostic::new(ErrorKind::UnsupportedExpression, syntax.span, message).with_hint(hint)
-        };
-        let engine = |error: SymbolicError| engine_error(error, syntax.span);
-        match &syntax.kind {
-            ExprKind::Number { literal, .. } => Expr::from_decimal(literal).map_err(engine),
-            ExprKind::Pi => Err(unsupported(
-                "π can only be part of an angle (a body's `angle`, or inside sin/cos)".into(),
-                "a length or mass involving π is a number: make it a derived parameter",
-            )),
-            ExprKind::Symbol(name) => self.lookup(name).map(Expr::symbol).ok_or_else(|| {
-                Diagnostic::new(
-                    ErrorKind::UnknownSymbol,
-                    syntax.span,
-                    format!("unknown symbol `{name}`"),
-                )
-            }),
-            ExprKind::Neg(inner) => Ok(-self.expr(inner)?),
-            ExprKind::Binary { op, lhs, rhs } => {
-                let left = self.expr(lhs)?;
-                match op {
-                    BinaryOp::Add => Ok(left + self.expr(rhs)?),
-                    BinaryOp::Sub => Ok(left - self.expr(rhs)?),
-                    BinaryOp::Mul => left.checked_mul(&self.expr(rhs)?).map_err(engine),
-                    BinaryOp::Div => left.divide(&self.expr(rhs)?, &self.symbols).map_err(engine),
-                    BinaryOp::Pow => {
-                        let exponent = integer_exponent(rhs).ok_or_else(|| {
-                            unsupported(
-                                format!("the exponent `{rhs}` is not a whole number"),
-                                "the equations are polynomials: use whole-number powers, or a derived parameter",
-                            )
-                        })?;
-                        let magnitude = exponent.unsigned_abs();
-                        let power = left.pow(magnitude).map_err(engine)?;
-                        if exponent >= 0 {
-                            Ok(power)
-                        } else {
-                            Expr::one().divide(&power, &self.symbols).map_err(engine)
-                        }
-                    }
-                }
-            }
-            ExprKind::Call { function: Function::Sin, argument } => {
-                Ok(Expr::sin_of(&self.angle(argument)?))
-            }
-            ExprKind::Call { function: Function::Cos, argument } => {
-                Ok(Expr::cos_of(&self.angle(argument)?))
-            }
-            ExprKind::Call { function: Function::Sqrt, .. } => Err(unsupported(
-                "`sqrt` is not available in the symbolic equations".into(),
-                "compute it once in a derived parameter (`derived: sqrt(...)`) and use that",
-            )),
-        }
+        exact::lower(self, syntax)
     }
 
     /// An angle: a linear combination of angle coordinates and parameters plus a rational
     /// multiple of π.
     pub fn angle(&self, syntax: &Syntax) -> Result<LinearForm, Diagnostic> {
-        let not_linear = |why: String| {
-            Diagnostic::new(ErrorKind::UnsupportedExpression, syntax.span, format!("`{syntax}` is not an angle the equations can use: {why}"))
-                .with_hint("an angle is a sum of angle coordinates and parameters with rational factors, plus a multiple of pi, e.g. `pi/2 - psi`")
-        };
-        match &syntax.kind {
-            ExprKind::Pi => Ok(LinearForm::pi_times(Rational::from(1))),
-            ExprKind::Number { value, .. } if *value == 0.0 => Ok(LinearForm::zero()),
-            ExprKind::Number { literal, .. } => Err(not_linear(format!(
-                "the constant {literal} rad is not a multiple of pi (exact values of its sine and cosine are unknown)"
-            ))),
-            ExprKind::Symbol(name) => {
-                let id =
-                    self.lookup(name).ok_or_else(|| not_linear(format!("`{name}` is unknown")))?;
-                LinearForm::angle(id, &self.symbols).map_err(|e| engine_error(e, syntax.span))
-            }
-            ExprKind::Neg(inner) => Ok(-self.angle(inner)?),
-            ExprKind::Binary { op: BinaryOp::Add, lhs, rhs } => {
-                Ok(self.angle(lhs)? + self.angle(rhs)?)
-            }
-            ExprKind::Binary { op: BinaryOp::Sub, lhs, rhs } => {
-                Ok(self.angle(lhs)? - self.angle(rhs)?)
-            }
-            ExprKind::Binary { op: BinaryOp::Mul, lhs, rhs } => {
-                match (self.rational(lhs), self.rational(rhs)) {
-                    (Some(factor), _) => Ok(self.angle(rhs)?.scaled(&factor)),
-                    (_, Some(factor)) => Ok(self.angle(lhs)?.scaled(&factor)),
-                    _ => Err(not_linear("a product of two non-constant factors".into())),
-                }
-            }
-            ExprKind::Binary { op: BinaryOp::Div, lhs, rhs } => {
-                let divisor = self
-                    .rational(rhs)
-                    .ok_or_else(|| not_linear("division by a non-constant".into()))?;
-                let factor = divisor.recip().map_err(|e| engine_error(e, rhs.span))?;
-                Ok(self.angle(lhs)?.scaled(&factor))
-            }
-            ExprKind::Binary { op: BinaryOp::Pow, .. } => Err(not_linear("a power".into())),
-            ExprKind::Call { function, .. } => {
-                Err(not_linear(format!("a call of `{}`", function.name())))
-            }
-        }
+        exact::lower_angle(self, syntax)
     }
 
-    /// The value of a constant expression (no symbols), if it is one.
-    fn rational(&self, syntax: &Syntax) -> Option<Rational> {
-        if !syntax.symbols().is_empty() {
-            return None;
-        }
-        self.expr(syntax).ok().and_then(|e| e.as_rational())
+    fn unknown(name: &str, span: Span) -> Diagnostic {
+        Diagnostic::new(ErrorKind::UnknownSymbol, span, format!("unknown symbol `{name}`"))
     }
 }
 
-/// `n` in `x^n`, when the exponent is written as a whole number (possibly negative).
-fn integer_exponent(syntax: &Syntax) -> Option<i32> {
-    match &syntax.kind {
-        ExprKind::Number { value, .. } if value.fract() == 0.0 && value.abs() <= 64.0 => {
-            Some(*value as i32)
+/// The exact engine behind the loader's walk over model expressions.
+impl Algebra for ModelSymbols {
+    type Value = Expr;
+    type Angle = LinearForm;
+    type Factor = Rational;
+
+    fn number(&self, literal: &str, _value: f64, span: Span) -> Result<Expr, Diagnostic> {
+        Expr::from_decimal(literal).map_err(|e| engine_error(e, span))
+    }
+
+    fn symbol(&self, name: &str, span: Span) -> Result<Expr, Diagnostic> {
+        self.lookup(name).map(Expr::symbol).ok_or_else(|| Self::unknown(name, span))
+    }
+
+    fn negate(&self, value: Expr) -> Expr {
+        -value
+    }
+
+    fn add(&self, lhs: Expr, rhs: Expr) -> Expr {
+        lhs + rhs
+    }
+
+    fn subtract(&self, lhs: Expr, rhs: Expr) -> Expr {
+        lhs - rhs
+    }
+
+    fn multiply(&self, lhs: Expr, rhs: Expr, span: Span) -> Result<Expr, Diagnostic> {
+        lhs.checked_mul(&rhs).map_err(|e| engine_error(e, span))
+    }
+
+    fn divide(&self, lhs: Expr, rhs: Expr, divisor: &Syntax) -> Result<Expr, Diagnostic> {
+        lhs.divide(&rhs, &self.symbols).map_err(|e| engine_error(e, divisor.span))
+    }
+
+    fn power(&self, base: Expr, exponent: i32, syntax: &Syntax) -> Result<Expr, Diagnostic> {
+        let engine = |error| engine_error(error, syntax.span);
+        let power = base.pow(exponent.unsigned_abs()).map_err(engine)?;
+        if exponent >= 0 {
+            Ok(power)
+        } else {
+            Expr::one().divide(&power, &self.symbols).map_err(engine)
         }
-        ExprKind::Neg(inner) => integer_exponent(inner).map(|n| -n),
-        _ => None,
+    }
+
+    fn trig(&self, function: Trig, angle: &LinearForm) -> Expr {
+        match function {
+            Trig::Sin => Expr::sin_of(angle),
+            Trig::Cos => Expr::cos_of(angle),
+        }
+    }
+
+    fn factor(&self, value: &Expr) -> Option<Rational> {
+        value.as_rational()
+    }
+
+    fn reciprocal(&self, factor: Rational, span: Span) -> Result<Rational, Diagnostic> {
+        factor.recip().map_err(|e| engine_error(e, span))
+    }
+
+    fn pi(&self) -> LinearForm {
+        LinearForm::pi_times(Rational::from(1))
+    }
+
+    fn zero_angle(&self) -> LinearForm {
+        LinearForm::zero()
+    }
+
+    fn angle_symbol(&self, name: &str, span: Span) -> Result<LinearForm, Diagnostic> {
+        let id = self.lookup(name).ok_or_else(|| Self::unknown(name, span))?;
+        LinearForm::angle(id, &self.symbols).map_err(|e| engine_error(e, span))
+    }
+
+    fn negate_angle(&self, angle: LinearForm) -> LinearForm {
+        -angle
+    }
+
+    fn add_angles(&self, lhs: LinearForm, rhs: LinearForm) -> LinearForm {
+        lhs + rhs
+    }
+
+    fn subtract_angles(&self, lhs: LinearForm, rhs: LinearForm) -> LinearForm {
+        lhs - rhs
+    }
+
+    fn scale_angle(&self, angle: LinearForm, factor: &Rational) -> LinearForm {
+        angle.scaled(factor)
     }
 }
 
-fn engine_error(error: SymbolicError, span: model_spec::Span) -> Diagnostic {
+fn engine_error(error: SymbolicError, span: Span) -> Diagnostic {
     Diagnostic::new(ErrorKind::UnsupportedExpression, span, error.to_string())
         .with_hint("rewrite the expression, or move the part the equations cannot hold into a derived parameter")
 }

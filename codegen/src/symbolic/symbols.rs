@@ -7,6 +7,7 @@
 //! Creating a coordinate `q` also creates its velocity `q_dot` and acceleration `q_ddot`
 //! (consecutive ids), which is what the time derivative maps `q` and `q_dot` to.
 
+use model_spec::checks::{ACCELERATION_SUFFIX, RATE_SUFFIX};
 use std::collections::BTreeMap;
 
 use super::error::SymbolicError;
@@ -264,8 +265,9 @@ impl Symbols {
     }
 
     fn add_coordinate(&mut self, name: &str, angle: bool) -> Result<SymbolId, SymbolicError> {
-        let velocity_name = format!("{name}_dot");
-        let acceleration_name = format!("{name}_ddot");
+        // The model files' spelling, which the loader keeps free of other names.
+        let velocity_name = format!("{name}{RATE_SUFFIX}");
+        let acceleration_name = format!("{name}{ACCELERATION_SUFFIX}");
         // Check every name before inserting any, so a failure leaves the registry unchanged.
         for candidate in [name, &velocity_name, &acceleration_name] {
             self.check_new_name(candidate)?;
@@ -309,12 +311,9 @@ impl Symbols {
 
     fn check_new_name(&self, name: &str) -> Result<(), SymbolicError> {
         let invalid = |reason| SymbolicError::InvalidName { name: name.to_string(), reason };
-        let mut characters = name.chars();
-        if !characters.next().is_some_and(|first| first.is_ascii_alphabetic()) {
-            return Err(invalid("names start with an ASCII letter"));
-        }
-        if !characters.all(|c| c.is_ascii_alphanumeric() || c == '_') {
-            return Err(invalid("names contain only ASCII letters, digits and '_'"));
+        // The model files' rule for names, so that every name a model loads with is a symbol.
+        if let Some(why) = model_spec::names::symbol_spelling(name) {
+            return Err(invalid(why));
         }
         if name == "pi" {
             return Err(invalid("`pi` is reserved for the constant π in printed expressions"));

@@ -1,0 +1,311 @@
+//! Why a command failed, and how the user is told: a model file's errors with the offending
+//! line (through miette) or as JSON, and every other failure as a [`Problem`] with a code, the
+//! flag or the file and line it is about, and a hint. With `--json` both are one object of
+//! the same shape, `{"file", "errors": [{"code", "message", "line", "column", "hint"}]}`.
+
+use miette::{
+    GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource, Report,
+};
+use model_spec::LoadError;
+use serde_json::json;
+use std::io::IsTerminal;
+
+/// Why a command failed, printed by `main` before it exits with code 1.
+pub enum Failure {
+    /// A model file that did not load.
+    Model(LoadError),
+    /// Anything else: a flag, an input file, a limit, a request the model cannot carry out.
+    Problem(Problem),
+}
+
+/// One failure that is not a model file's, with what the user needs to find and mend it.
+#[derive(Debug)]
+pub struct Problem {
+    /// One of [`CODES`].
+    pub code: &'static str,
+    pub message: String,
+    /// Where it is and what to do, boxed: errors travel up through every command's
+    /// `Result`, which should stay small.
+    pub place: Box<Place>,
+}
+
+/// The flag or file a [`Problem`] is about, and a hint.
+#[derive(Debug, Default)]
+pub struct Place {
+    /// The flag whose value is at fault (`--q`).
+    pub flag: Option<String>,
+    /// The input file at fault, and the line and column in it (1-based) when known.
+    pub file: Option<String>,
+    pub line: Option<u64>,
+    pub column: Option<u64>,
+    pub hint: Option<String>,
+}
+
+/// Every code a [`Problem`] can carry, with what it means (the README lists them).
+pub const CODES: [(&str, &str); 6] = [
+    ("flag", "a flag's value cannot be used: not a number, a name the model lacks, out of range"),
+    (
+        "input",
+        "an input file (scenario, tables, cases) is malformed or asks for what the model lacks",
+    ),
+    ("limit", "the work asked for is past a limit; the message names the flag that raises it"),
+    (
+        "non_finite",
+        "a result would not be a finite number; the message names the input that made it so",
+    ),
+    (
+        "request",
+        "the model cannot do what was asked: a singular system, a pose out of reach, no compiled code",
+    ),
+    ("io", "a file cannot be read or written"),
+];
+
+impl Problem {
+    fn new(code: &'static str, message: impl Into<String>) -> Problem {
+        debug_assert!(CODES.iter().any(|(known, _)| *known == code), "undocumented code {code}");
+        Problem { code, message: message.into(), place: Box::default() }
+    }
+
+    /// The value of `flag` cannot be used.
+    pub fn flag(flag: &str, message: impl Into<String>) -> Problem {
+        let mut problem = Problem::new("flag", message);
+        problem.place.flag = Some(flag.to_string());
+        problem
+    }
+
+    /// An input file is at fault, at `location` (line, column) when known.
+    pub fn input(file: &str, location: Option<(u64, u64)>, message: impl Into<String>) -> Problem {
+        let mut problem = Problem::new("input", message);
+        *problem.place = Place {
+            file: Some(file.to_string()),
+            line: location.map(|(line, _)| line),
+            column: location.map(|(_, column)| column),
+            ..Place::default()
+        };
+        problem
+    }
+
+    /// The work asked for is past a limit.
+    pub fn limit(message: impl Into<String>) -> Problem {
+        Problem::new("limit", message)
+    }
+
+    /// A result would not be finite.
+    pub fn non_finite(message: impl Into<String>) -> Problem {
+        Problem::new("non_finite", message)
+    }
+
+    /// A file cannot be read or written.
+    pub fn io(message: impl Into<String>) -> Problem {
+        Problem::new("io", message)
+    }
+
+    pub fn with_hint(mut self, hint: impl Into<String>) -> Problem {
+        self.place.hint = Some(hint.into());
+        self
+    }
+
+    /// The problem blamed on `flag`, unless it already names a flag or a file.
+    pub fn for_flag(mut self, flag: &str) -> Problem {
+        if self.place.flag.is_some() || self.place.file.is_some() {
+            return self;
+        }
+        self.place.flag = Some(flag.to_string());
+        if self.code == "request" {
+            self.code = "flag";
+        }
+        self
+    }
+
+    /// "file:line:column: --flag: message", as much of it as is known.
+    fn to_text(&self) -> String {
+        let place = &self.place;
+        let mut text = String::new();
+        if let Some(file) = &place.file {
+            text.push_str(file);
+            if let (Some(line), Some(column)) = (place.line, place.column) {
+                text.push_str(&format!(":{line}:{column}"));
+            }
+            text.push_str(": ");
+        }
+        if let Some(flag) = &place.flag {
+            text.push_str(&format!("{flag}: "));
+        }
+        text.push_str(&self.message);
+        text
+    }
+}
+
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.to_text())
+    }
+}
+
+/// A request the model cannot carry out, in the runtime's or a command's words.
+impl From<String> for Problem {
+    fn from(message: String) -> Problem {
+        Problem::new("request", message)
+    }
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Failure {
+        Failure::Problem(message.into())
+    }
+}
+
+impl From<Problem> for Failure {
+    fn from(problem: Problem) -> Failure {
+        Failure::Problem(problem)
+    }
+}
+
+impl From<LoadError> for Failure {
+    fn from(error: LoadError) -> Failure {
+        Failure::Model(error)
+    }
+}
+
+impl From<crate::backend::OpenError> for Failure {
+    fn from(error: crate::backend::OpenError) -> Failure {
+        match error {
+            crate::backend::OpenError::Model(error) => Failure::Model(error),
+            crate::backend::OpenError::Usage(message) => Failure::Problem(message.into()),
+        }
+    }
+}
+
+impl Failure {
+    /// Diagnostics that point into `model`'s file (a value that cannot be computed at a pose),
+    /// reported with their lines as the file's load errors are.
+    pub fn in_model(
+        model: &model_spec::Model,
+        diagnostics: Vec<model_spec::Diagnostic>,
+    ) -> Failure {
+        Failure::Model(LoadError {
+            file: model.source.path.clone(),
+            source: model.source.text.clone(),
+            diagnostics,
+        })
+    }
+
+    /// On standard error for a person; as one JSON object on standard output with `--json`.
+    pub fn print(&self, json: bool) {
+        match (self, json) {
+            (Failure::Model(error), true) => {
+                crate::report::output(&format!("{}\n", model_errors_json(error)))
+            }
+            (Failure::Model(error), false) => eprint!("{}", render_model_errors(error)),
+            (Failure::Problem(problem), true) => {
+                crate::report::output(&format!("{}\n", problem_json(problem)))
+            }
+            (Failure::Problem(problem), false) => {
+                eprintln!("error: {problem}");
+                if let Some(hint) = &problem.place.hint {
+                    eprintln!("  help: {hint}");
+                }
+            }
+        }
+    }
+}
+
+/// `{"file", "errors": [{"code", "message", "line", "column", "hint", "flag"}]}`.
+fn problem_json(problem: &Problem) -> serde_json::Value {
+    let place = &problem.place;
+    json!({
+        "file": place.file,
+        "errors": [{
+            "code": problem.code,
+            "message": problem.to_text(),
+            "line": place.line,
+            "column": place.column,
+            "hint": place.hint,
+            "flag": place.flag,
+        }],
+    })
+}
+
+/// `{"file": …, "errors": [{"code", "message", "line", "column", "hint"}, …]}`.
+pub fn model_errors_json(error: &LoadError) -> serde_json::Value {
+    let errors: Vec<serde_json::Value> = error
+        .located()
+        .iter()
+        .map(|l| {
+            json!({
+                "code": l.diagnostic.kind.code(),
+                "message": l.diagnostic.message,
+                "line": l.line,
+                "column": l.column,
+                "hint": l.diagnostic.hint,
+            })
+        })
+        .collect();
+    json!({ "file": error.file, "errors": errors })
+}
+
+/// Every diagnostic with its source line and a caret, then a count.
+pub fn render_model_errors(error: &LoadError) -> String {
+    let colour = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+    let theme = if colour { GraphicalTheme::unicode() } else { GraphicalTheme::unicode_nocolor() };
+    let handler = GraphicalReportHandler::new_themed(theme);
+    let mut out = String::new();
+    let located = error.located();
+    for l in &located {
+        let d = l.diagnostic;
+        let mut diagnostic =
+            MietteDiagnostic::new(format!("{}:{}:{}: {}", error.file, l.line, l.column, d.message))
+                .with_code(d.kind.code())
+                .with_label(LabeledSpan::at(d.span.offset..d.span.offset + d.span.len, "here"));
+        if let Some(hint) = &d.hint {
+            diagnostic = diagnostic.with_help(hint.clone());
+        }
+        let report = Report::new(diagnostic)
+            .with_source_code(NamedSource::new(error.file.clone(), error.source.clone()));
+        if handler.render_report(&mut out, report.as_ref()).is_err() {
+            out.push_str(&format!("{}:{}:{}: {}\n", error.file, l.line, l.column, d.message));
+        }
+    }
+    let count = located.len();
+    out.push_str(&format!(
+        "{} error{} in {}\n",
+        count,
+        if count == 1 { "" } else { "s" },
+        error.file
+    ));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_readme_lists_every_code_with_its_meaning() {
+        let readme = include_str!("../README.md");
+        for (code, meaning) in CODES {
+            let row = format!("| `{code}` | {meaning} |");
+            assert!(readme.contains(&row), "README lacks the row {row}");
+        }
+    }
+
+    #[test]
+    fn json_errors_have_every_key_and_text_errors_their_place() {
+        let problem = Problem::input("s.yaml", Some((7, 11)), "friction must be zero or positive")
+            .with_hint("f >= 0");
+        assert_eq!(problem.to_string(), "s.yaml:7:11: friction must be zero or positive");
+        let value = problem_json(&problem);
+        assert_eq!(value["file"], "s.yaml");
+        let error = &value["errors"][0];
+        assert_eq!((error["code"].as_str(), error["line"].as_u64()), (Some("input"), Some(7)));
+        assert_eq!((error["column"].as_u64(), error["hint"].as_str()), (Some(11), Some("f >= 0")));
+        assert!(error.get("flag").is_some_and(|flag| flag.is_null()));
+        let flag = Problem::flag("--q", "`phi9` is not a coordinate");
+        assert_eq!(flag.to_string(), "--q: `phi9` is not a coordinate");
+        assert_eq!(problem_json(&flag)["errors"][0]["flag"], "--q");
+        // A request's error blamed on a flag becomes that flag's, unless it names a file.
+        let request = Problem::from("the pose is out of reach".to_string()).for_flag("--h");
+        assert_eq!((request.code, request.place.flag.as_deref()), ("flag", Some("--h")));
+        assert_eq!(problem.for_flag("--scenario").code, "input");
+    }
+}
