@@ -4,6 +4,7 @@
 //! in-process and interpreted. A one-line note on standard error says which ran and, when
 //! it was the interpreter, how to get compiled speed.
 
+use crate::failure::{Failure, Problem};
 use codegen::interpret::{InterpretError, Interpreted};
 use model_spec::model::ParameterDefinition;
 use runtime::model::Model;
@@ -21,17 +22,34 @@ pub enum Choice {
     Interpreted,
 }
 
-/// Why a model file could not be opened.
-pub enum OpenError {
-    /// The derivation refused an expression of the file: reported with its place.
-    Model(model_spec::LoadError),
-    Usage(String),
+/// Which backend, and how large a derivation the interpreter may take on: the flags every
+/// command that evaluates a model has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::Args)]
+pub struct Backend {
+    /// Which code evaluates the model: `auto` (compiled when a built module has the file's
+    /// structure, else interpreted), `compiled` or `interpreted`.
+    #[arg(long = "backend", value_name = "BACKEND", value_enum, default_value = "auto")]
+    pub choice: Choice,
+    /// Refuse to interpret a model whose derivation is predicted to exceed this many terms of
+    /// its kinetic energy (`codegen::mechanics::size`; default 2e6, about a 35-link chain in
+    /// joint angles or a 180-link one in absolute angles).
+    #[arg(long, value_name = "N", default_value_t = MAX_TERMS)]
+    pub max_terms: u64,
 }
 
-/// The model of `file` behind the runtime's interface, by `choice`; the note goes to
+/// The default of `--max-terms`: about a minute of derivation in a debug build.
+pub const MAX_TERMS: u64 = 2_000_000;
+
+impl Default for Backend {
+    fn default() -> Backend {
+        Backend { choice: Choice::Auto, max_terms: MAX_TERMS }
+    }
+}
+
+/// The model of `file` behind the runtime's interface, by `backend`; the note goes to
 /// standard error.
-pub fn open(file: &model_spec::Model, choice: Choice) -> Result<Box<dyn Model>, OpenError> {
-    let (model, note) = choose(file, choice)?;
+pub fn open(file: &model_spec::Model, backend: Backend) -> Result<Box<dyn Model>, Failure> {
+    let (model, note) = choose(file, backend)?;
     eprintln!("exo: {note}");
     Ok(model)
 }
@@ -39,8 +57,9 @@ pub fn open(file: &model_spec::Model, choice: Choice) -> Result<Box<dyn Model>, 
 /// The model and the note, without printing it.
 pub fn choose(
     file: &model_spec::Model,
-    choice: Choice,
-) -> Result<(Box<dyn Model>, String), OpenError> {
+    backend: Backend,
+) -> Result<(Box<dyn Model>, String), Failure> {
+    let choice = backend.choice;
     let structure = codegen::fingerprint::fingerprint(file);
     let name = &file.name;
     if choice != Choice::Interpreted
@@ -57,7 +76,7 @@ pub fn choose(
                 ParameterDefinition::Derived(_) => None,
             })
             .collect();
-        compiled.set_parameters(&changes).map_err(|e| OpenError::Usage(e.to_string()))?;
+        compiled.set_parameters(&changes).map_err(|e| e.to_string())?;
         let note = format!(
             "model `{name}`: compiled code (the build's structure), with the parameter values of {}",
             file.source.path
@@ -81,18 +100,21 @@ pub fn choose(
         }
     };
     if choice == Choice::Compiled {
-        return Err(OpenError::Usage(format!(
-            "--backend compiled: model `{name}` has no compiled code: {why}"
-        )));
+        return Err(Problem::flag(
+            "--backend",
+            format!("compiled: model `{name}` has no compiled code: {why}"),
+        )
+        .into());
     }
-    let interpreted = Interpreted::new(file).map_err(|error| match error {
-        InterpretError::Derivation(diagnostic) => OpenError::Model(model_spec::LoadError {
-            file: file.source.path.clone(),
-            source: file.source.text.clone(),
-            diagnostics: vec![diagnostic],
-        }),
-        InterpretError::Emit(error) => OpenError::Usage(format!("{}: {error}", file.source.path)),
-    })?;
+    let interpreted =
+        crate::limits::derivation(file, backend.max_terms, || Interpreted::new(file))?.map_err(
+            |error| match error {
+                InterpretError::Derivation(diagnostic) => Failure::in_model(file, vec![diagnostic]),
+                InterpretError::Emit(error) => {
+                    Failure::from(format!("{}: {error}", file.source.path))
+                }
+            },
+        )?;
     Ok((Box::new(interpreted), format!("model `{name}`: interpreted ({why})")))
 }
 

@@ -167,15 +167,6 @@ impl From<LoadError> for Failure {
     }
 }
 
-impl From<crate::backend::OpenError> for Failure {
-    fn from(error: crate::backend::OpenError) -> Failure {
-        match error {
-            crate::backend::OpenError::Model(error) => Failure::Model(error),
-            crate::backend::OpenError::Usage(message) => Failure::Problem(message.into()),
-        }
-    }
-}
-
 impl Failure {
     /// Diagnostics that point into `model`'s file (a value that cannot be computed at a pose),
     /// reported with their lines as the file's load errors are.

@@ -15,6 +15,34 @@ pub const SWEEP_INSTANTS: u64 = 1_000_000_000;
 
 use crate::failure::Problem;
 
+/// Runs `derivation` of `model` if it is predicted (`codegen::mechanics::size`) at no more
+/// than `limit` terms, with a spinner on standard error when it will take seconds; else the
+/// error says both numbers and how to go on.
+pub fn derivation<T>(
+    model: &model_spec::Model,
+    limit: u64,
+    derivation: impl FnOnce() -> T,
+) -> Result<T, Problem> {
+    let terms = codegen::mechanics::size::kinetic_energy_terms(model);
+    if terms <= limit as f64 {
+        let spinner = (terms > 1e5).then(|| {
+            crate::report::spinner(&format!("deriving `{}` (about {terms:.1e} terms)", model.name))
+        });
+        let result = derivation();
+        if let Some(spinner) = spinner {
+            spinner.finish_and_clear();
+        }
+        return Ok(result);
+    }
+    Err(Problem::limit(format!(
+        "the derivation of this model is predicted at {terms:.2e} terms of its kinetic energy, more than the limit of {:.0e}",
+        limit as f64
+    ))
+    .with_hint(
+        "joint angles (`measured_from: parent_axis`) make a chain's equations grow as n⁵; absolute angles grow as n³. Raise the limit with --max-terms N",
+    ))
+}
+
 /// `Ok` when `count` (of `what`) is within `limit`; else the error says both numbers and the
 /// flag to raise it. `count` is a float so that a product of sizes cannot overflow first.
 pub fn within(count: f64, limit: u64, what: &str, flag: &str) -> Result<(), Problem> {

@@ -89,9 +89,8 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// Which code evaluates the model: `auto`, `compiled` or `interpreted`.
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: backend::Choice,
+        #[command(flatten)]
+        backend: backend::Backend,
     },
     /// Paper B's full step, double support then single support, for the six settings its
     /// text reports: rho at the paper's beta0 and tuned, the torso's range, both feet's
@@ -108,9 +107,8 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// Which code evaluates the model: `auto`, `compiled` or `interpreted`.
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: backend::Choice,
+        #[command(flatten)]
+        backend: backend::Backend,
     },
     /// Paper B's Tables 1 and 2: every row's ankle-spring neutral angle tuned for the most
     /// accurate step, next to the paper's, in parallel.
@@ -130,9 +128,8 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// Which code evaluates the model: `auto`, `compiled` or `interpreted`.
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: backend::Choice,
+        #[command(flatten)]
+        backend: backend::Backend,
     },
     /// Print the derived equations of a model, or the Rust generated from them.
     Derive {
@@ -141,6 +138,10 @@ enum Command {
         /// `text` (readable, what the snapshots pin), `latex`, or `rust` (the generated module).
         #[arg(long, value_enum, default_value = "text")]
         format: DeriveFormat,
+        /// Refuse a derivation predicted to exceed this many terms of the kinetic energy
+        /// (default 2e6; see `--max-terms` of the evaluating commands).
+        #[arg(long, value_name = "N", default_value_t = backend::MAX_TERMS)]
+        max_terms: u64,
     },
     /// Evaluate the generated equations at one state: M, h, B, energies, and with --phase
     /// the phase's reactions.
@@ -168,10 +169,8 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// Which code evaluates the model: `auto` (compiled when a built module has the file's
-        /// structure, else interpreted), `compiled` or `interpreted`.
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: backend::Choice,
+        #[command(flatten)]
+        backend: backend::Backend,
     },
     /// The friction and foot length a motion needs, over a grid of approach rates and initial
     /// deviations, in parallel; CSV and SVG into the output folder.
@@ -193,10 +192,8 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// Which code evaluates the model: `auto` (compiled when a built module has the file's
-        /// structure, else interpreted), `compiled` or `interpreted`.
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: backend::Choice,
+        #[command(flatten)]
+        backend: backend::Backend,
         /// Refuse a sweep of more instants than this, over all its motions (default 1e9).
         #[arg(long, value_name = "N", default_value_t = limits::SWEEP_INSTANTS)]
         max_instants: u64,
@@ -221,10 +218,8 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// Which code evaluates the model: `auto` (compiled when a built module has the file's
-        /// structure, else interpreted), `compiled` or `interpreted`.
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: backend::Choice,
+        #[command(flatten)]
+        backend: backend::Backend,
         /// Refuse a scenario of more instants than this (default 1e6).
         #[arg(long, value_name = "N", default_value_t = limits::MOTION_INSTANTS)]
         max_instants: u64,
@@ -302,13 +297,14 @@ fn main() -> ExitCode {
         Command::Draw { model, q, out } => {
             commands::draw::run(&model, q.as_deref(), out.as_deref())
         }
-        Command::Derive { model, format } => commands::derive::run(
+        Command::Derive { model, format, max_terms } => commands::derive::run(
             &model,
             match format {
                 DeriveFormat::Text => commands::derive::Output::Listing(Format::Text),
                 DeriveFormat::Latex => commands::derive::Output::Listing(Format::Latex),
                 DeriveFormat::Rust => commands::derive::Output::Rust,
             },
+            max_terms,
         ),
         Command::Reproduce { out } => commands::reproduce::run(&out),
         Command::Walk { model, h, length, period, c, beta0, load, out, json, backend } => {

@@ -15,7 +15,7 @@ use serde::Deserialize;
 /// parameter (`load_parameter`, named by the `what` file).
 pub fn open_biped(
     file: &model_spec::Model,
-    backend: crate::backend::Choice,
+    backend: crate::backend::Backend,
     load_parameter: &str,
     what: &str,
 ) -> Result<(Box<dyn Model>, Biped, ParameterId), crate::failure::Failure> {

@@ -37,3 +37,15 @@ pub fn progress(count: usize, what: &str) -> indicatif::ProgressBar {
     );
     bar
 }
+
+/// A spinner on standard error with `what` and the time so far, for work of unknown length.
+pub fn spinner(what: &str) -> indicatif::ProgressBar {
+    let spinner = indicatif::ProgressBar::new_spinner();
+    spinner.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {msg}, {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+    );
+    spinner.set_message(what.to_string());
+    spinner.enable_steady_tick(std::time::Duration::from_millis(100));
+    spinner
+}

@@ -1,4 +1,4 @@
-//! `exo derive MODEL.yaml [--format text|latex|rust]`: the derived equations of a model —
+//! `exo derive MODEL.yaml [--format text|latex|rust] [--max-terms N]`: the derived equations of a model —
 //! energies, mass matrix, biases, input map, and per phase the Lagrange equations, constraints
 //! and closed-form reactions — or the Rust module generated from them.
 
@@ -15,10 +15,10 @@ pub enum Output {
     Rust,
 }
 
-pub fn run(path: &Path, what: Output) -> Result<(), Failure> {
+pub fn run(path: &Path, what: Output, max_terms: u64) -> Result<(), Failure> {
     let model = load_file(path)?;
-    let derivation =
-        derive(&model).map_err(|diagnostic| Failure::in_model(&model, vec![diagnostic]))?;
+    let derivation = crate::limits::derivation(&model, max_terms, || derive(&model))?
+        .map_err(|diagnostic| Failure::in_model(&model, vec![diagnostic]))?;
     match what {
         Output::Listing(format) => output(&listing(&derivation, format)),
         Output::Rust => {

@@ -4,7 +4,7 @@
 //! given are 0; parameters not given take the model's values.
 
 use crate::assignments;
-use crate::backend::{Choice, open};
+use crate::backend::{Backend, open};
 use crate::failure::{Failure, Problem};
 use crate::report::output;
 use model_spec::load_file;
@@ -24,7 +24,7 @@ pub struct Request<'a> {
     /// Also print the torques that keep the phase's contacts feasible, as G·u ≤ g.
     pub torque_limits: bool,
     pub json: bool,
-    pub backend: Choice,
+    pub backend: Backend,
 }
 
 pub fn run(path: &Path, request: &Request<'_>) -> Result<(), Failure> {

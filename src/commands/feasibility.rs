@@ -5,7 +5,7 @@
 //! SVG files of the paper's Figs. 2–3 in the output folder. The motion's size is checked
 //! against `--max-instants` before it is computed.
 
-use crate::backend::{Choice, open};
+use crate::backend::{Backend, open};
 use crate::failure::Failure;
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::report::Findings;
@@ -22,7 +22,7 @@ pub fn run(
     scenario_file: Option<&Path>,
     out: Option<&Path>,
     json: bool,
-    backend: Choice,
+    backend: Backend,
     max_instants: u64,
 ) -> Result<(), Failure> {
     let model = load_file(path)?;
@@ -37,7 +37,7 @@ pub fn analyse(
     model: &model_spec::Model,
     scenario_file: Option<&Path>,
     out: Option<&Path>,
-    backend: Choice,
+    backend: Backend,
     max_instants: u64,
 ) -> Result<Findings, Failure> {
     let dynamics = open(model, backend)?;

@@ -6,7 +6,7 @@
 //! files in a folder of its own. The papers' model files, scenarios and tables are part of
 //! the program, so it runs from any folder.
 
-use crate::backend::Choice;
+use crate::backend::Backend;
 use crate::commands::{feasibility, step, tune, walk};
 use crate::failure::Failure;
 use crate::full_step_cases::Cases;
@@ -34,7 +34,7 @@ pub fn run(out: &Path) -> Result<(), Failure> {
         &paper_a_model,
         None,
         Some(&paper_a_folder),
-        Choice::Auto,
+        Backend::default(),
         crate::limits::MOTION_INSTANTS,
     )?;
     let mut report = String::from(
@@ -87,9 +87,9 @@ fn paper_b(out: &Path) -> Result<String, Failure> {
     let cases = Cases::paper()?;
     let (walk_folder, tune_folder, full_folder) =
         (out.join("paper_b/walk"), out.join("paper_b/tune"), out.join("paper_b/step"));
-    let step = walk::analyse(&model, &flags, &walk_folder, Choice::Auto)?;
-    let tuning = tune::analyse(&model, &tables, true, &tune_folder, Choice::Auto)?;
-    let full = step::analyse(&model, &cases, &full_folder, Choice::Auto)?;
+    let step = walk::analyse(&model, &flags, &walk_folder, Backend::default())?;
+    let tuning = tune::analyse(&model, &tables, true, &tune_folder, Backend::default())?;
+    let full = step::analyse(&model, &cases, &full_folder, Backend::default())?;
     let relative = |text: &str| {
         text.replace(&format!("{}/", walk_folder.display()), "paper_b/walk/")
             .replace(&format!("{}/", tune_folder.display()), "paper_b/tune/")
@@ -149,7 +149,7 @@ fn paper_a_discussion(
     };
     let (friction, length) =
         (number("required_friction_coefficient")?, number("required_half_foot_length_m")?);
-    let (dynamics, _) = crate::backend::choose(model, Choice::Auto)?;
+    let (dynamics, _) = crate::backend::choose(model, Backend::default())?;
     let bound = crate::scenario::bind(dynamics.as_ref(), None)?;
     let start = bound.scenario.motion(&dynamics.info().coordinate_names()).at(0.0);
     let rest = vec![0.0; start.q.len()];

@@ -5,7 +5,7 @@
 //! reading of what the paper leaves open moves them; the paper's Figs. 5 and 6 (the front
 //! foot's reactions, ψ under both laws) and ρ against β₀ for every case.
 
-use crate::backend::Choice;
+use crate::backend::Backend;
 use crate::failure::Failure;
 use crate::full_step_cases::{
     CASES, CaseResult, Cases, LOADED_SHARE, Reading, Watched, run_case, watch,
@@ -27,7 +27,7 @@ pub fn run(
     cases_file: Option<&Path>,
     out: Option<&Path>,
     json: bool,
-    backend: Choice,
+    backend: Backend,
 ) -> Result<(), Failure> {
     let model = load_file(path)?;
     let cases = super::read_input(cases_file, "--cases", CASES, Cases::parse)?;
@@ -48,7 +48,7 @@ pub fn analyse(
     file: &model_spec::Model,
     cases: &Cases,
     folder: &Path,
-    backend: Choice,
+    backend: Backend,
 ) -> Result<Findings, Failure> {
     let walk = |error: WalkError| Failure::from(error.to_string());
     let (model, biped, load) =

@@ -4,7 +4,7 @@
 //! scenario's own start). Scenarios run in parallel (`runtime::sweep`) with a progress bar; the grid is
 //! written as CSV and drawn as SVG.
 
-use crate::backend::{Choice, open};
+use crate::backend::{Backend, open};
 use crate::failure::{Failure, Problem};
 use crate::plot::{Series, line_chart};
 use crate::report::output;
@@ -51,7 +51,7 @@ pub struct Request<'a> {
     pub deviations: &'a str,
     pub out: Option<&'a Path>,
     pub json: bool,
-    pub backend: Choice,
+    pub backend: Backend,
     pub max_instants: u64,
 }
 

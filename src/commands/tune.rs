@@ -8,7 +8,7 @@
 //! (c = 0), and, with `--variants`, how far each of the model file's other readings of the paper
 //! (its variants that leave the load alone) moves the tuned β₁⁰ and ρ.
 
-use crate::backend::Choice;
+use crate::backend::Backend;
 use crate::failure::Failure;
 use crate::paper_b::{Row, RowResult, TABLES, Tables, run_row};
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
@@ -28,7 +28,7 @@ pub fn run(
     variants: bool,
     out: Option<&Path>,
     json: bool,
-    backend: Choice,
+    backend: Backend,
 ) -> Result<(), Failure> {
     let model = load_file(path)?;
     let tables = super::read_input(tables_file, "--tables", TABLES, Tables::parse)?;
@@ -49,7 +49,7 @@ pub fn analyse(
     tables: &Tables,
     with_variants: bool,
     folder: &Path,
-    backend: Choice,
+    backend: Backend,
 ) -> Result<Findings, Failure> {
     let walk = |error: WalkError| Failure::from(error.to_string());
     let (model, biped, load) =

@@ -6,7 +6,7 @@
 //! swing foot's path (Fig. 4), each with the desired motion; the torques and the stance foot's
 //! reactions; a stick figure of the step; and every sample as CSV.
 
-use crate::backend::{Choice, open};
+use crate::backend::{Backend, open};
 use crate::failure::{Failure, Problem};
 use crate::paper_b::{StanceFoot, Tables};
 use crate::plot::{Series, line_chart};
@@ -40,7 +40,7 @@ pub fn run(
     flags: &Flags,
     out: Option<&Path>,
     json: bool,
-    backend: Choice,
+    backend: Backend,
 ) -> Result<(), Failure> {
     let model = load_file(path)?;
     let folder = super::output_folder(out, "walk", &model.name);
@@ -61,7 +61,7 @@ pub fn analyse(
     file: &model_spec::Model,
     flags: &Flags,
     folder: &Path,
-    backend: Choice,
+    backend: Backend,
 ) -> Result<Findings, Failure> {
     let mut model = open(file, backend)?;
     let biped = Biped::new(model.as_ref(), &BipedNames::default())

@@ -20,6 +20,7 @@ pub mod lower;
 pub mod newton_euler;
 pub mod print;
 pub mod reactions;
+pub mod size;
 
 use absolute_angles::AbsoluteAngles;
 use constraints::PhaseEquations;
