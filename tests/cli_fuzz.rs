@@ -159,8 +159,30 @@ fn run(args: &[&str]) {
     assert_well_behaved(args, &output, start.elapsed());
 }
 
+/// 48 cases a test in CI; `PROPTEST_CASES=1000` for a longer hunt.
+fn config() -> ProptestConfig {
+    let cases = if std::env::var_os("PROPTEST_CASES").is_some() {
+        ProptestConfig::default().cases
+    } else {
+        48
+    };
+    ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
+}
+
+/// Inputs the fuzz test found printing `inf`: `a=1e308` makes the derived `I0` overflow,
+/// `f=-1e308` overflowed while rounded for the message, and a pose of 1e308 rad has no
+/// degree value.
+#[test]
+fn inputs_the_fuzz_test_found_print_no_inf() {
+    run(&["eval", PAPER_A, "--params", "a=1e308"]);
+    run(&["eval", PAPER_A, "--params", "a=1e308", "--json"]);
+    run(&["check", PAPER_A, "--params", "f=-1e308", "--json"]);
+    run(&["check", PAPER_A, "--q", "phi1=1e308"]);
+    run(&["check", PAPER_A, "--q", "x_o=-1e308", "--json"]);
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(config())]
 
     #[test]
     fn eval_with_random_states_and_overrides(q in assignments(), qd in assignments(), params in assignments(), phase in prop::bool::ANY, json in prop::bool::ANY) {

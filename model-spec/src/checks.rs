@@ -625,6 +625,27 @@ impl Checker<'_> {
 }
 
 /// A value for a message: rounded to 9 decimals, so float noise does not show.
+/// A value for a message: rounded to nine decimals, large ones in exponent form (rounding
+/// them would overflow), and never `inf` or `NaN`.
 fn show(value: f64) -> String {
-    format!("{}", (value * 1e9).round() / 1e9)
+    if !value.is_finite() {
+        "not a finite number".to_string()
+    } else if value.abs() >= 1e9 {
+        format!("{value:e}")
+    } else {
+        format!("{}", (value * 1e9).round() / 1e9)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::show;
+
+    /// Found by the CLI fuzz test: `--params f=-1e308` was reported as `-inf`.
+    #[test]
+    fn values_in_messages_stay_finite() {
+        assert_eq!(show(-1e308), "-1e308");
+        assert_eq!(show(0.1 + 0.2), "0.3");
+        assert_eq!(show(f64::NAN), "not a finite number");
+    }
 }

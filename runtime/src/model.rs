@@ -407,8 +407,11 @@ pub enum ModelError {
         "parameter `{name}` of model `{model}` is derived from others; set the parameters it is computed from"
     )]
     Derived { model: String, name: String },
-    #[error("parameter `{name}` of model `{model}` would be {value}; give a finite number")]
-    NotFinite { model: String, name: String, value: f64 },
+    /// Printed without the value: the message names what overflowed, never as `inf`.
+    #[error(
+        "{what} of model `{model}` would not be a finite number; give values that keep it finite"
+    )]
+    NotFinite { model: String, what: String },
     #[error("{what} of model `{model}` would be {value}, but must be {rule}")]
     OutOfRange { model: String, what: String, value: f64, rule: &'static str },
 }
@@ -709,8 +712,7 @@ pub fn validate(
         if !value.is_finite() {
             return Err(ModelError::NotFinite {
                 model: model(),
-                name: parameter.name.clone(),
-                value,
+                what: format!("parameter `{}`", parameter.name),
             });
         }
         if parameter.positive && value <= 0.0 {
@@ -719,7 +721,10 @@ pub fn validate(
         }
     }
     for (quantity, &value) in info.quantities.iter().zip(quantities) {
-        if !(value.is_finite() && quantity.rule.admits(value)) {
+        if !value.is_finite() {
+            return Err(ModelError::NotFinite { model: model(), what: quantity.what.clone() });
+        }
+        if !quantity.rule.admits(value) {
             return Err(ModelError::OutOfRange {
                 model: model(),
                 what: quantity.what.clone(),
@@ -729,11 +734,9 @@ pub fn validate(
         }
     }
     if !coefficients_finite {
-        return Err(ModelError::OutOfRange {
+        return Err(ModelError::NotFinite {
             model: model(),
             what: "a precomputed coefficient of the equations".into(),
-            value: f64::INFINITY,
-            rule: "finite",
         });
     }
     Ok(())
@@ -764,8 +767,7 @@ pub fn changed_given(
         if !value.is_finite() {
             return Err(ModelError::NotFinite {
                 model: info.name.clone(),
-                name: parameter_info.name.clone(),
-                value,
+                what: format!("parameter `{}`", parameter_info.name),
             });
         }
         *slot = value;

@@ -334,14 +334,14 @@ impl Summary {
         let _ = writeln!(out, "\ncoordinates ({}):", model.coordinates.len());
         for (c, value) in model.coordinates.iter().zip(&self.pose) {
             let (kind, pose) = match c.kind {
-                CoordinateKind::Length => ("length".to_string(), format!("{value:.4} m")),
+                CoordinateKind::Length => ("length".to_string(), pose_value(*value, "m")),
                 CoordinateKind::Angle(convention) => (
                     format!(
                         "angle from {}, {}",
                         convention.from.name().replace('_', " "),
                         convention.positive.name()
                     ),
-                    format!("{value:.4} rad ({:.2}°)", value.to_degrees()),
+                    angle_pose(*value),
                 ),
             };
             let _ = writeln!(out, "  {:<10} {:<48} pose {pose}", c.name, kind);
@@ -435,4 +435,17 @@ impl Summary {
         }
         out
     }
+}
+
+/// A pose value with its unit: four decimals, or the exponent form for a value so large
+/// that fixed decimals would print hundreds of digits.
+fn pose_value(value: f64, unit: &str) -> String {
+    if value.abs() < 1e9 { format!("{value:.4} {unit}") } else { format!("{value:e} {unit}") }
+}
+
+/// An angle of the pose in radians and degrees (degrees only where they stay finite: a
+/// pose of 1e308 rad has no degree value in f64).
+fn angle_pose(value: f64) -> String {
+    let radians = pose_value(value, "rad");
+    if value.abs() < 1e9 { format!("{radians} ({:.2}°)", value.to_degrees()) } else { radians }
 }

@@ -257,6 +257,10 @@ impl<'m> Scene<'m> {
             .zip(&self.pose)
             .map(|(coordinate, value)| match coordinate.kind {
                 CoordinateKind::Length => format!("{} = {} m", coordinate.name, readable(*value)),
+                // Degrees only where they stay finite (1e308 rad has none in f64).
+                CoordinateKind::Angle(_) if !value.to_degrees().is_finite() => {
+                    format!("{} = {} rad", coordinate.name, readable(*value))
+                }
                 CoordinateKind::Angle(_) => format!(
                     "{} = {} rad ({}°)",
                     coordinate.name,
