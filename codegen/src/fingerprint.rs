@@ -5,7 +5,9 @@
 //! Two model files with the same fingerprint have the same generated functions of
 //! (parameters, q, q̇, q̈), so compiled code built from one runs the other with the other's
 //! parameter values: a file that differs from a built one only in its numbers needs no
-//! rebuild. Every field of the model is named below (destructured, so that a new field
+//! rebuild. (The sign a precomputed coefficient is written with follows the file's values,
+//! but it is the same in the coefficient's definition and in its uses, so either file's
+//! code computes the same functions.) Every field of the model is named below (destructured, so that a new field
 //! does not compile until it is placed on one side or the other); a field that is left out
 //! is so on purpose, with the reason.
 
@@ -17,12 +19,12 @@ use model_spec::model::{
 };
 use sha2::{Digest, Sha256};
 
-/// The fingerprint, as `structure-v1:<hex>`. The version changes whenever the emitter's
+/// The fingerprint, as `structure-v2:<hex>`. The version changes whenever the emitter's
 /// output for the same structure changes, so that old compiled code is never matched.
 pub fn fingerprint(model: &Model) -> String {
     let digest: String =
         Sha256::digest(canonical(model).as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
-    format!("structure-v1:{digest}")
+    format!("structure-v2:{digest}")
 }
 
 /// The canonical text the fingerprint hashes, one item per line.

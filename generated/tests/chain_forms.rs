@@ -60,7 +60,7 @@ fn relative_angle_chain_evaluated_in_absolute_angles_agrees_with_lagrange() {
     assert_chain_agrees_with_lagrange(
         AngleStyle::Relative,
         &compiled,
-        &["let q = &absolute_angles::angles(q);", "let m_2_2 =", "let joint_link1_x"],
+        &["] = absolute_angles::angles(", "let m_2_2 =", "let joint_link1_x"],
     );
 }
 

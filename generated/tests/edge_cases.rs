@@ -28,9 +28,9 @@ fn edge_cases_agree_with_the_derivation_compiled_and_interpreted() {
         .expect("the fixture emits");
     // What the special cases must have produced.
     assert!(source.contains("pub r#type: f64"), "a keyword becomes a raw identifier");
-    assert!(source.contains("pub k1_0: f64"), "coefficient fields avoid `k_1`");
+    assert!(source.contains("pub k_mm_0_0_2: f64"), "coefficient fields avoid `k_mm_0_0`");
     assert!(source.contains("#[allow(non_snake_case)]"), "`Phi` needs the allowance");
-    assert!(source.contains("(q[2] / 2.0).sin()"), "the half angle is a base angle");
+    assert!(source.contains("(psi / 2.0).sin()"), "the half angle is a base angle");
 
     let s = &derivation.symbols;
     let free = &derivation.free;

@@ -2,7 +2,7 @@
 //! [`model`] is the interface every model implements, compiled ([`compiled`], the one adapter
 //! for generated modules) or interpreted (`codegen::interpret`), with typed handles for
 //! phases, contacts and parameters; [`kernel`] the sine–cosine kernel both backends call;
-//! [`integrate`] has fixed-step and adaptive integrators, [`motion`] the programme motions
+//! [`names`] words a name the model lacks; [`integrate`] has fixed-step and adaptive integrators, [`motion`] the programme motions
 //! (paper A's exponential approach law and any user law), [`inverse_dynamics`] the torques and
 //! reactions along them, [`feasibility`] the contact conditions along a motion (no lift-off, no
 //! slipping, no tipping).
@@ -16,6 +16,7 @@ pub mod kernel;
 pub mod linear_response;
 pub mod model;
 pub mod motion;
+pub mod names;
 pub mod simulate;
 pub mod sweep;
 pub mod walking;

@@ -243,7 +243,7 @@ impl ModelInfo {
             model: self.name.clone(),
             what,
             name: name.to_string(),
-            known: names.collect::<Vec<_>>().join(", "),
+            known: names.map(str::to_string).collect(),
         })
     }
 
@@ -395,8 +395,8 @@ pub enum ModelError {
         found_rows: usize,
         found_columns: usize,
     },
-    #[error("model `{model}` has no {what} `{name}`; its {what}s are: {known}")]
-    Unknown { model: String, what: &'static str, name: String, known: String },
+    #[error("model `{model}`: {}", crate::names::unknown_name(.name, .what, &.known.iter().map(String::as_str).collect::<Vec<_>>()))]
+    Unknown { model: String, what: &'static str, name: String, known: Vec<String> },
     #[error("a {what} handle from another model: model `{model}` has {count} {what}s")]
     ForeignHandle { model: String, what: &'static str, count: usize },
     #[error(

@@ -15,7 +15,6 @@
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
-use super::coefficients::Coefficients;
 use super::constants::doc_lines;
 use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
@@ -52,7 +51,7 @@ pub(crate) fn absolute_functions(
     }
     let change = Change { steps: &absolute.steps, n: context.n };
     // The absolute-angle functions share the model's coefficient fields.
-    let coefficients = std::mem::replace(&mut context.coefficients, Coefficients::new(&[], &[]));
+    let coefficients = std::mem::take(&mut context.coefficients);
     let mut inner = Context::new(&absolute.sweep.symbols, coefficients);
     let functions = dynamics.functions(&mut inner)?;
     let map = CoordinateMap { steps: &absolute.steps };

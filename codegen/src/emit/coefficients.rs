@@ -1,11 +1,21 @@
 //! The parameter-only coefficients of the whole model, hash-consed: every distinct
-//! coefficient polynomial (up to sign) becomes one field `k_<n>` of `Params`, computed once
-//! from the parameters; the equations then multiply precomputed numbers by trig factors and
-//! rates. A coefficient that is ±1 needs no field, and one that is a parameter itself uses
-//! that parameter's field.
+//! coefficient polynomial (up to sign) becomes one field of `Params`, computed once from the
+//! parameters; the equations then multiply precomputed numbers by trig factors and rates. A
+//! coefficient that is ±1 needs no field, and one that is a parameter, or the definition of
+//! a derived parameter, uses that parameter's field.
+//!
+//! The table is built for reviewable diffs: an edit of the model that adds terms to
+//! coefficients (a point mass, a moved centre of mass) changes their definitions in `Params`
+//! and nothing else. So a coefficient's sign is chosen by its value at the model file's
+//! values (positive), not by whichever term happens to sort first, and its name says where
+//! it is first used (`k_mm_3_4`: `mass_matrix`, row 3, column 4), not how many coefficients
+//! came before it.
 
 use std::collections::BTreeMap;
 
+use proc_macro2::Ident;
+
+use super::names::LocalNames;
 use super::program::Operand;
 use crate::symbolic::{Expr, SymbolId, Trig};
 
@@ -14,98 +24,211 @@ use crate::symbolic::{Expr, SymbolId, Trig};
 pub(crate) enum Coefficient {
     /// The coefficient is ±1: nothing to multiply by.
     One,
-    /// `p.<field>`: a parameter ([`Operand::Parameter`]) or a precomputed `k_<n>`
+    /// `p.<field>`: a parameter ([`Operand::Parameter`]) or a precomputed coefficient
     /// ([`Operand::Coefficient`]).
     Field(Operand),
 }
 
-/// The coefficient table, in order of first use (so numbering is deterministic).
+/// One precomputed coefficient: its value in the parameters, its field and where it is
+/// first used.
 #[derive(Debug, Clone)]
+pub(crate) struct Entry {
+    pub(crate) value: Expr,
+    pub(crate) field: Ident,
+    /// `mass_matrix[3][4]`: the first place that reads it, for the field's doc.
+    pub(crate) first_use: String,
+}
+
+/// The coefficient table, in order of first use.
+#[derive(Debug, Clone, Default)]
 pub(crate) struct Coefficients {
-    /// The prefix of the field names: `k`, unless a parameter is called `k_<digits>`.
-    prefix: String,
     index: BTreeMap<Expr, usize>,
-    entries: Vec<Expr>,
-    /// Parameter symbols and their places in the model file.
-    parameters: BTreeMap<SymbolId, usize>,
+    entries: Vec<Entry>,
+    /// The names `Params` already has or has handed out (parameters, then coefficients).
+    taken: LocalNames,
+    /// Parameter symbols, their places in the model file and their values there.
+    parameters: BTreeMap<SymbolId, (usize, f64)>,
+    /// The definitions of derived parameters, with the sign rule applied: the parameter's
+    /// place and whether the definition was negated to get there.
+    definitions: BTreeMap<Expr, (usize, bool)>,
+}
+
+/// Where a coefficient is read: the name its field gets if it is new there, and the same
+/// place in words for the field's doc.
+#[derive(Debug, Clone)]
+pub(crate) struct Place {
+    pub(crate) name: String,
+    pub(crate) description: String,
+}
+
+impl Place {
+    /// The place of the term with trig factor `trig`: `_c` for a cosine, `_s` for a sine,
+    /// so that a term added to an entry (a sine beside its cosine) leaves the names of the
+    /// entry's other coefficients alone.
+    pub(crate) fn of_term(&self, trig: &Trig) -> Place {
+        let suffix = match trig {
+            Trig::One => "",
+            Trig::Cos(_) => "_c",
+            Trig::Sin(_) => "_s",
+        };
+        let description = match trig {
+            Trig::One => self.description.clone(),
+            Trig::Cos(_) => format!("{} (a cosine term)", self.description),
+            Trig::Sin(_) => format!("{} (a sine term)", self.description),
+        };
+        Place { name: format!("{}{suffix}", self.name), description }
+    }
 }
 
 impl Coefficients {
-    /// A table for a model whose parameters have these symbols and names (in model order).
-    pub(crate) fn new(symbols: &[SymbolId], names: &[String]) -> Self {
-        let parameters =
-            symbols.iter().enumerate().map(|(index, &symbol)| (symbol, index)).collect();
-        let prefix = field_prefix(names);
-        Coefficients { prefix, index: BTreeMap::new(), entries: Vec::new(), parameters }
+    /// A table for a model whose parameters have these symbols, names and values (in model
+    /// order, derived ones included), and whose derived parameters have these definitions.
+    pub(crate) fn new(
+        symbols: &[SymbolId],
+        names: &[String],
+        values: &[f64],
+        definitions: &[(usize, Expr)],
+    ) -> Self {
+        let parameters = symbols
+            .iter()
+            .enumerate()
+            .map(|(index, &symbol)| (symbol, (index, values.get(index).copied().unwrap_or(0.0))))
+            .collect();
+        let mut table = Coefficients {
+            taken: LocalNames::new(&names.iter().map(String::as_str).collect::<Vec<_>>()),
+            parameters,
+            ..Coefficients::default()
+        };
+        for (index, definition) in definitions {
+            let negative = table.is_negative(definition);
+            let canonical = if negative { -definition } else { definition.clone() };
+            table.definitions.entry(canonical).or_insert((*index, negative));
+        }
+        table
     }
 
-    /// The field for `coefficient` (non-zero) and whether it enters negated.
-    pub(crate) fn intern(&mut self, coefficient: &Expr) -> (bool, Coefficient) {
-        let negative = coefficient.terms().first().is_some_and(|t| t.coefficient().is_negative());
+    /// The sign rule: whether `coefficient` enters negated. Its value at the model file's
+    /// values decides (a coefficient is written positive there); a coefficient that is zero
+    /// there, or not finite, falls back to the sign of its first term.
+    pub(crate) fn is_negative(&self, coefficient: &Expr) -> bool {
+        let value = coefficient
+            .eval(|symbol| self.parameters.get(&symbol).map_or(f64::NAN, |&(_, value)| value));
+        if value.is_finite() && value != 0.0 {
+            return value < 0.0;
+        }
+        coefficient.terms().first().is_some_and(|t| t.coefficient().is_negative())
+    }
+
+    /// The field for `coefficient` (non-zero) read at `place`, and whether it enters negated.
+    pub(crate) fn intern(&mut self, coefficient: &Expr, place: &Place) -> (bool, Coefficient) {
+        let negative = self.is_negative(coefficient);
         let canonical = if negative { -coefficient } else { coefficient.clone() };
         if canonical.as_rational().is_some_and(|value| value.is_one()) {
             return (negative, Coefficient::One);
         }
-        if let Some(index) = self.parameter_field(&canonical) {
-            return (negative, Coefficient::Field(Operand::Parameter(index)));
+        if let Some((index, negated)) = self.parameter_field(&canonical) {
+            return (negative ^ negated, Coefficient::Field(Operand::Parameter(index)));
         }
-        let next = self.entries.len();
-        let number = *self.index.entry(canonical.clone()).or_insert(next);
-        if number == next {
-            self.entries.push(canonical);
+        if let Some(&number) = self.index.get(&canonical) {
+            return (negative, Coefficient::Field(Operand::Coefficient(number)));
         }
+        let number = self.entries.len();
+        // `name`, or `name_2`, `name_3`, … if `Params` has that field already.
+        let field = self.taken.fresh(&place.name);
+        self.index.insert(canonical.clone(), number);
+        self.entries.push(Entry { value: canonical, field, first_use: place.description.clone() });
         (negative, Coefficient::Field(Operand::Coefficient(number)))
     }
 
-    /// The precomputed coefficients, in field order (`k_0`, `k_1`, …).
-    pub(crate) fn entries(&self) -> &[Expr] {
+    /// The precomputed coefficients, in field order.
+    pub(crate) fn entries(&self) -> &[Entry] {
         &self.entries
     }
 
-    /// The prefix of the field names (`k` for `k_0`).
-    pub(crate) fn prefix(&self) -> &str {
-        &self.prefix
+    /// The field of each coefficient, by number.
+    pub(crate) fn fields(&self) -> Vec<Ident> {
+        self.entries.iter().map(|entry| entry.field.clone()).collect()
     }
 
-    /// The parameter a coefficient is exactly.
-    fn parameter_field(&self, coefficient: &Expr) -> Option<usize> {
-        let [term] = coefficient.terms() else { return None };
-        let [(atom, 1)] = term.monomial().factors() else { return None };
-        if !term.coefficient().is_one() || term.trig() != &Trig::One {
-            return None;
+    /// The parameter a canonical coefficient is exactly, and whether it is its negative: a
+    /// parameter symbol (negative when the parameter's value is), or a derived parameter's
+    /// definition.
+    fn parameter_field(&self, coefficient: &Expr) -> Option<(usize, bool)> {
+        if let [term] = coefficient.terms()
+            && let [(atom, 1)] = term.monomial().factors()
+            && term.trig() == &Trig::One
+            && term.coefficient().abs().is_one()
+            && let Some(&(index, _)) = self.parameters.get(atom)
+        {
+            return Some((index, term.coefficient().is_negative()));
         }
-        self.parameters.get(atom).cloned()
+        self.definitions.get(coefficient).copied()
     }
 }
 
-/// `k`, or `k1`, `k2`, … if a parameter name has the form `<prefix>_<digits>` (a spring
-/// stiffness `k_1` is a plausible name), so that coefficient fields never clash with
-/// parameter fields.
-fn field_prefix(parameter_names: &[String]) -> String {
-    let clashes = |prefix: &str| {
-        parameter_names.iter().any(|name| {
-            name.strip_prefix(prefix).and_then(|rest| rest.strip_prefix('_')).is_some_and(
-                |digits| !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()),
-            )
-        })
-    };
-    let mut prefix = "k".to_string();
-    let mut attempt = 1;
-    while clashes(&prefix) {
-        prefix = format!("k{attempt}");
-        attempt += 1;
-    }
-    prefix
+/// The name stem of a function's coefficients: the initials of its name (`mm` for
+/// `mass_matrix`), after the phase it belongs to (`stance_ms` for `stance::mixed_system`);
+/// the absolute-angle submodule adds nothing, as it shares the model's functions' names.
+pub(crate) fn function_stem(path: &str) -> String {
+    let mut segments: Vec<&str> =
+        path.split("::").filter(|segment| *segment != super::program::ABSOLUTE_MODULE).collect();
+    let name = segments.pop().unwrap_or_default();
+    let initials: String = name.split('_').filter_map(|word| word.chars().next()).collect();
+    segments.push(&initials);
+    segments.join("_").to_lowercase()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::symbolic::Symbols;
 
     #[test]
-    fn coefficient_fields_avoid_parameter_names() {
-        assert_eq!(field_prefix(&["m".into(), "k".into(), "k_a".into()]), "k");
-        assert_eq!(field_prefix(&["k_1".into()]), "k1");
-        assert_eq!(field_prefix(&["k_1".into(), "k1_0".into()]), "k2");
+    fn stems_name_the_function_and_its_phase() {
+        assert_eq!(function_stem("mass_matrix"), "mm");
+        assert_eq!(function_stem("absolute_angles::mass_matrix_and_bias"), "mmab");
+        assert_eq!(function_stem("stance::mixed_system"), "stance_ms");
+    }
+
+    /// The bug this pins: the sign of a coefficient followed its first term, so adding a
+    /// term that sorts first (a point mass) flipped it and every use of it.
+    #[test]
+    fn the_sign_follows_the_value_not_the_first_term() {
+        let mut symbols = Symbols::new();
+        let small = symbols.add_parameter("small").expect("symbol");
+        let large = symbols.add_parameter("large").expect("symbol");
+        let names = ["small".to_string(), "large".to_string()];
+        let table = Coefficients::new(&[small, large], &names, &[1.0, 5.0], &[]);
+        // small − large < 0 and large − small > 0, whichever term is first.
+        let difference = Expr::symbol(small) - Expr::symbol(large);
+        assert!(table.is_negative(&difference));
+        assert!(!table.is_negative(&-difference));
+    }
+
+    #[test]
+    fn a_derived_parameter_and_names_by_place() {
+        let mut symbols = Symbols::new();
+        let a = symbols.add_parameter("a").expect("symbol");
+        let b = symbols.add_parameter("b").expect("symbol");
+        let total = symbols.add_parameter("total").expect("symbol");
+        let names = ["a".to_string(), "b".to_string(), "total".to_string()];
+        let sum = Expr::symbol(a) + Expr::symbol(b);
+        let mut table =
+            Coefficients::new(&[a, b, total], &names, &[1.0, 2.0, 3.0], &[(2, sum.clone())]);
+        let place = |name: &str| Place { name: name.into(), description: name.into() };
+        assert_eq!(
+            table.intern(&-sum.clone(), &place("k_mm_0_0")),
+            (true, Coefficient::Field(Operand::Parameter(2)))
+        );
+        let product = &Expr::symbol(a) * &Expr::symbol(b);
+        assert_eq!(
+            table.intern(&product, &place("k_mm_0_1")),
+            (false, Coefficient::Field(Operand::Coefficient(0)))
+        );
+        let twice = product.scaled(&crate::symbolic::Rational::from(2));
+        table.intern(&twice, &place("k_mm_0_1"));
+        table.intern(&product, &place("k_gb_0"));
+        let fields: Vec<String> = table.fields().iter().map(|f| f.to_string()).collect();
+        assert_eq!(fields, ["k_mm_0_1", "k_mm_0_1_2"]);
     }
 }

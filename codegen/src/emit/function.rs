@@ -17,7 +17,7 @@ use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
 use super::arith::{Counts, Node};
-use super::coefficients::{Coefficient, Coefficients};
+use super::coefficients::{Coefficient, Coefficients, Place, function_stem};
 use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
 use super::names::{LocalNames, local};
@@ -194,7 +194,10 @@ struct Builder<'c, 'a> {
     locals: BTreeMap<SymbolId, Local>,
     /// Each distinct output (up to sign) and its split form.
     distinct: Vec<(Expr, Vec<Group>)>,
-    index: BTreeMap<Expr, usize>,
+    /// Per output: whether it enters negated and which distinct output it is (none for 0).
+    signs: Vec<Option<(bool, usize)>>,
+    /// `k_mm`: the stem of the names of coefficients first read here.
+    stem: String,
 }
 
 /// A fresh local named after `base` (made unique among the function's names).
@@ -211,17 +214,43 @@ impl<'c, 'a> Builder<'c, 'a> {
     ) -> Result<Self, EmitError> {
         let mut index: BTreeMap<Expr, usize> = BTreeMap::new();
         let mut distinct: Vec<(Expr, Vec<Group>)> = Vec::new();
+        let mut signs = Vec::with_capacity(function.outputs.len());
         for output in &function.outputs {
-            let (_, canonical) = canonical(output);
-            if canonical.is_zero() || index.contains_key(&canonical) {
+            if output.is_zero() {
+                signs.push(None);
                 continue;
             }
-            let groups = split(&canonical, context.symbols, &function.path)?;
+            let mut groups = split(output, context.symbols, &function.path)?;
+            // The sign rule of the coefficients, applied to the output's first one: an output
+            // and its negative (the two triangles of a matrix) are one value.
+            let negative = groups
+                .first()
+                .and_then(|(_, items)| items.first())
+                .is_some_and(|(_, coefficient)| context.coefficients.is_negative(coefficient));
+            let canonical = if negative { -*output } else { (*output).clone() };
+            if let Some(&i) = index.get(&canonical) {
+                signs.push(Some((negative, i)));
+                continue;
+            }
+            if negative {
+                for (_, items) in &mut groups {
+                    for (_, coefficient) in items.iter_mut() {
+                        *coefficient = -&*coefficient;
+                    }
+                }
+            }
+            signs.push(Some((negative, distinct.len())));
             index.insert(canonical.clone(), distinct.len());
             distinct.push((canonical, groups));
         }
         let mut names = LocalNames::new(&["p", "q", "qd", "qdd"]);
         let mut program = Program::default();
+        for &array in function.arrays {
+            let inputs = (0..context.n)
+                .map(|index| names.fresh(&context.input_name(array, index)))
+                .collect();
+            program.inputs.push((array, inputs));
+        }
         if map.is_some() {
             program
                 .statements
@@ -263,7 +292,8 @@ impl<'c, 'a> Builder<'c, 'a> {
             monomials: BTreeMap::new(),
             locals,
             distinct,
-            index,
+            signs,
+            stem: format!("k_{}", function_stem(&function.path)),
         };
         for (monomial, uses) in monomial_uses {
             if uses > 1 && degree(&monomial) > 1 {
@@ -276,7 +306,12 @@ impl<'c, 'a> Builder<'c, 'a> {
             }
         }
         for (symbol, groups) in &steps {
-            let node = body.node(groups)?;
+            let step = body.program.name(body.locals[symbol]).to_string();
+            let place = Place {
+                name: format!("{}_{step}", body.stem),
+                description: format!("`{}`, step `{step}`", body.path),
+            };
+            let node = body.node(groups, &place)?;
             body.counts += node.counts();
             let name = body.locals[symbol];
             body.program.statements.push(Statement::Let(name, node));
@@ -294,8 +329,8 @@ impl<'c, 'a> Builder<'c, 'a> {
     ) -> Result<(), EmitError> {
         let mut uses = vec![0usize; self.distinct.len()];
         let mut first_position = vec![0usize; self.distinct.len()];
-        for (position, output) in function.outputs.iter().enumerate() {
-            if let Some(&i) = self.index.get(&canonical(output).1) {
+        for (position, sign) in self.signs.iter().enumerate() {
+            if let Some((_, i)) = *sign {
                 if uses[i] == 0 {
                     first_position[i] = position;
                 }
@@ -305,7 +340,8 @@ impl<'c, 'a> Builder<'c, 'a> {
         let mut values: Vec<Node> = Vec::with_capacity(self.distinct.len());
         for i in 0..self.distinct.len() {
             let groups = self.distinct[i].1.clone();
-            let node = self.node(&groups)?;
+            let place = self.place(function.shape, first_position[i]);
+            let node = self.node(&groups, &place)?;
             // Counted once: a value used twice is bound, and a trivial one costs nothing.
             self.counts += node.counts();
             if (uses[i] > 1 || map.is_some()) && !node.is_trivial() {
@@ -317,16 +353,13 @@ impl<'c, 'a> Builder<'c, 'a> {
                 values.push(node);
             }
         }
-        let mut entries: Vec<Node> = function
-            .outputs
+        let mut entries: Vec<Node> = self
+            .signs
             .iter()
-            .map(|output| {
-                let (negative, canonical) = canonical(output);
+            .map(|sign| match *sign {
                 // A sign is distributed into a sum rather than written before parentheses.
-                match self.index.get(&canonical) {
-                    Some(&i) => Node::sum(vec![(negative, values[i].clone())]),
-                    None => Node::Literal(0.0),
-                }
+                Some((negative, i)) => Node::sum(vec![(negative, values[i].clone())]),
+                None => Node::Literal(0.0),
             })
             .collect();
         if let Some(map) = map {
@@ -363,14 +396,37 @@ impl<'c, 'a> Builder<'c, 'a> {
         }
     }
 
-    /// Σ over monomials m · Σ ±K·t: a distinct output or a step.
-    fn node(&mut self, groups: &[Group]) -> Result<Node, EmitError> {
+    /// Where the output at `position` is, as the name of a coefficient first read there
+    /// (`k_mm_3_4`) and in words (`mass_matrix[3][4]`).
+    fn place(&self, shape: Shape, position: usize) -> Place {
+        let path = &self.path;
+        let cell = |columns: usize| {
+            let (row, column) = (position / columns.max(1), position % columns.max(1));
+            (format!("_{row}_{column}"), format!("`{path}[{row}][{column}]`"))
+        };
+        let (label, description) = match shape {
+            Shape::Scalar => (String::new(), format!("`{path}`")),
+            Shape::Vector(_) => (format!("_{position}"), format!("`{path}[{position}]`")),
+            Shape::Matrix(_, columns) => cell(columns),
+            Shape::System { rows, columns } if position < rows * columns => cell(columns),
+            Shape::System { rows, columns } => {
+                let entry = position - rows * columns;
+                (format!("_rhs_{entry}"), format!("the right-hand side of `{path}`, entry {entry}"))
+            }
+        };
+        Place { name: format!("{}{label}", self.stem), description }
+    }
+
+    /// Σ over monomials m · Σ ±K·t: a distinct output or a step, read at `place`.
+    fn node(&mut self, groups: &[Group], place: &Place) -> Result<Node, EmitError> {
         let mut terms: Vec<(bool, Node)> = Vec::new();
         for (monomial, items) in groups {
             // Each item is ±(coefficient field)·(trig value), either factor possibly absent.
             let mut inner: Vec<(bool, Vec<Node>)> = Vec::with_capacity(items.len());
             for (trig, coefficient) in items {
-                let (mut negative, coefficient) = self.context.coefficients.intern(coefficient);
+                let place = place.of_term(trig);
+                let (mut negative, coefficient) =
+                    self.context.coefficients.intern(coefficient, &place);
                 let mut factors = Vec::with_capacity(2);
                 if let Coefficient::Field(field) = coefficient {
                     factors.push(Node::read(field));
@@ -468,7 +524,19 @@ impl Context<'_> {
         Node::product(factors)
     }
 
-    /// `qd3_qd4`, `qd3_qd3`: the name of a monomial's `let`.
+    /// `phi1`, `phi1_dot`, `phi1_ddot`: the name of element `index` of `array` (a
+    /// coordinate, its rate, its acceleration), as the model's expressions spell them.
+    fn input_name(&self, array: Array, index: usize) -> String {
+        let coordinate = self.symbols.coordinates.get(index);
+        let name = coordinate.and_then(|&q| self.symbols.symbols.name(q)).unwrap_or("q");
+        match array {
+            Array::Q => name.to_string(),
+            Array::Qd => format!("{name}_dot"),
+            Array::Qdd => format!("{name}_ddot"),
+        }
+    }
+
+    /// `phi1_dot_phi2_dot`, `phi1_dot_sq`: the name of a monomial's `let`.
     fn monomial_name(
         &self,
         monomial: &Monomial,
@@ -478,22 +546,18 @@ impl Context<'_> {
         let mut parts = Vec::new();
         for &(atom, exponent) in monomial.factors() {
             let part = match (self.variables.get(&atom), locals.get(&atom)) {
-                (Some(&(array, index)), _) => format!("{}{index}", array.name()),
+                (Some(&(array, index)), _) => self.input_name(array, index),
                 (None, Some(name)) => program.name(*name).to_string(),
                 (None, None) => continue,
             };
-            for _ in 0..exponent {
-                parts.push(part.clone());
-            }
+            parts.push(match exponent {
+                1 => part,
+                2 => format!("{part}_sq"),
+                _ => format!("{part}_pow{exponent}"),
+            });
         }
         parts.join("_")
     }
-}
-
-/// The output with a positive leading coefficient, and whether it was negated to get there.
-fn canonical(output: &Expr) -> (bool, Expr) {
-    let negative = output.terms().first().is_some_and(|term| term.coefficient().is_negative());
-    (negative, if negative { -output } else { output.clone() })
 }
 
 fn degree(monomial: &Monomial) -> i64 {

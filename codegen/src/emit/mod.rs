@@ -195,7 +195,7 @@ mod tests {
     fn one_sin_cos_per_angle_and_no_per_call_parameter_arithmetic() {
         let (model, derivation) = fixture();
         let source = emit_model(&model, &derivation, "pendulum.yaml", FIXTURE).expect("emits");
-        assert!(source.contains("let (s_theta, c_theta) = q[1].sin_cos();"), "{source}");
+        assert!(source.contains("let (s_theta, c_theta) = theta.sin_cos();"), "{source}");
         let counts = operation_counts(&model, &derivation).expect("counts");
         let mass_matrix = counts.iter().find(|(name, _)| name == "mass_matrix").map(|c| c.1);
         // M = [[m, −(ml/2)·sin θ], [·, ml²/4 + I]]: one product with a precomputed

@@ -2,6 +2,7 @@
 //! submodule per phase, and the operation-count table, in that order.
 
 use model_spec::Model;
+use model_spec::model::ParameterDefinition;
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
@@ -80,8 +81,24 @@ pub(crate) fn build(model: &Model, derivation: &Derivation) -> Result<ModuleIr, 
         .collect::<Result<_, _>>()?;
     let names: Vec<String> = model.parameters.iter().map(|p| p.name.clone()).collect();
     // The sweep's symbols are the model's plus those of its steps.
-    let mut context =
-        Context::new(&derivation.sweep.symbols, Coefficients::new(&s.parameters, &names));
+    // The coefficients' signs follow their values at the file's numbers, and a coefficient
+    // equal to a derived parameter's definition reads that parameter.
+    let values = model_spec::values::ParameterValues::new(model, &[])
+        .map(|values| values.as_slice().to_vec())
+        .unwrap_or_default();
+    let definitions: Vec<(usize, Expr)> = model
+        .parameters
+        .iter()
+        .enumerate()
+        .filter_map(|(index, p)| match &p.definition {
+            ParameterDefinition::Derived(definition) => {
+                s.expr(definition).ok().map(|value| (index, value))
+            }
+            ParameterDefinition::Value(_) => None,
+        })
+        .collect();
+    let coefficients = Coefficients::new(&s.parameters, &names, &values, &definitions);
+    let mut context = Context::new(&derivation.sweep.symbols, coefficients);
     for coordinate in &model.coordinates {
         // Coordinate names become parts of local names (`s_phi1`).
         identifier(&coordinate.name, "the coordinate")?;
@@ -221,11 +238,9 @@ pub(crate) fn build(model: &Model, derivation: &Derivation) -> Result<ModuleIr, 
 fn print(model: &Model, derivation: &Derivation, ir: &ModuleIr) -> Result<TokenStream, EmitError> {
     let s = &derivation.symbols;
     let n = s.coordinates.len();
-    let naming = Naming {
-        parameters: &ir.fields,
-        coefficient_prefix: ir.coefficients.prefix(),
-        locals: &[],
-    };
+    let coefficients = ir.coefficients.fields();
+    let naming =
+        Naming { parameters: &ir.fields, coefficients: &coefficients, locals: &[], inputs: &[] };
     let mut items: Vec<TokenStream> =
         ir.dynamics.functions().iter().map(|function| function.item(&naming, n)).collect();
     if let DynamicsIr::InAbsoluteAngles(absolute) = &ir.dynamics {

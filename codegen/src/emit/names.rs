@@ -38,8 +38,9 @@ pub(crate) fn is_snake_case(name: &str) -> bool {
     !inner.chars().any(char::is_uppercase) && !inner.contains("__")
 }
 
-/// Local variable names of one generated function, each handed out once.
-#[derive(Debug, Default)]
+/// Local variable names of one generated function (or the fields of `Params`), each handed
+/// out once.
+#[derive(Debug, Clone, Default)]
 pub(crate) struct LocalNames {
     taken: BTreeSet<String>,
 }

@@ -18,7 +18,7 @@ use super::coefficients::Coefficients;
 use super::error::EmitError;
 use super::function::fresh;
 use super::names::{LocalNames, is_snake_case};
-use super::program::{Local, Naming, Operand, Program, Statement, coefficient_field};
+use super::program::{Local, Naming, Operand, Program, Statement};
 use crate::symbolic::{Expr, LinearForm, Rational, SymbolId, Trig};
 
 /// Names of the module's items, which a local binding must not shadow (`let N = …` with a
@@ -135,13 +135,9 @@ fn unknown_parameter() -> TokenStream {
 
         impl core::fmt::Display for UnknownParameter {
             fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                write!(
-                    f,
-                    "`{}` is not a given parameter of {}; the given parameters are: {}",
-                    self.name,
-                    NAME,
-                    PARAMETERS.join(", ")
-                )
+                let message =
+                    ::runtime::names::unknown_name(&self.name, "given parameter", &PARAMETERS);
+                write!(f, "model `{}`: {}", NAME, message)
             }
         }
 
@@ -288,9 +284,9 @@ pub(crate) fn params_program(
         .filter_map(|p| reads.get(p.name).map(|read| (p.symbol, read.clone())))
         .collect();
     program.outputs = parameters.iter().filter_map(|p| reads.get(p.name).cloned()).collect();
-    for (number, expr) in coefficients.entries().iter().enumerate() {
-        let field = coefficient_field(coefficients.prefix(), number).to_string();
-        program.outputs.push(coefficient_node(expr, &by_symbol, &field)?);
+    for entry in coefficients.entries() {
+        let field = entry.field.to_string();
+        program.outputs.push(coefficient_node(&entry.value, &by_symbol, &field)?);
     }
     Ok(program)
 }
@@ -318,10 +314,12 @@ fn params_items(
     describe: impl Fn(&Expr) -> String,
 ) -> Result<TokenStream, EmitError> {
     let fields: Vec<Ident> = parameters.iter().map(|p| p.field.clone()).collect();
+    let coefficient_fields = coefficients.fields();
     let naming = Naming {
         parameters: &fields,
-        coefficient_prefix: coefficients.prefix(),
+        coefficients: &coefficient_fields,
         locals: &program.locals,
+        inputs: &[],
     };
     let mut near_constant = false;
     let mut statements = Vec::new();
@@ -348,12 +346,14 @@ fn params_items(
             }
         });
     }
-    for ((number, expr), value) in
-        coefficients.entries().iter().enumerate().zip(&program.outputs[parameters.len()..])
-    {
-        let field = coefficient_field(coefficients.prefix(), number);
+    for (entry, value) in coefficients.entries().iter().zip(&program.outputs[parameters.len()..]) {
+        let field = entry.field.clone();
         near_constant |= value.has_near_constant();
-        field_docs.push(format!(" Precomputed coefficient `{}`.", describe(expr)));
+        field_docs.push(format!(
+            " Precomputed coefficient `{}`, first read in {}.",
+            describe(&entry.value),
+            entry.first_use
+        ));
         let value = value.tokens(&naming);
         initialisers.push(quote!(#field: #value));
         field_names.push(field);
@@ -388,7 +388,8 @@ fn params_items(
     let finite = if field_names.is_empty() {
         quote!(true)
     } else {
-        quote!(#(self.#field_names.is_finite())&&*)
+        // One field per line, so that a new parameter adds a line and reflows nothing.
+        quote!([#(self.#field_names),*].iter().all(|value| value.is_finite()))
     };
     let positive: Vec<(&str, &Ident)> =
         parameters.iter().filter(|p| p.positive).map(|p| (p.name, &p.field)).collect();
@@ -523,7 +524,10 @@ fn coefficient_node(
         })
     };
     let mut terms = Vec::with_capacity(expr.term_count());
-    for term in expr.terms() {
+    // In the order the text printer uses (the doc line above the field): the terms of a
+    // parameter declared later come later, so a new parameter's terms extend a definition
+    // at its end.
+    for term in expr.terms().iter().rev() {
         let coefficient = term.coefficient();
         let (mut top, mut bottom) = (Vec::new(), Vec::new());
         let numerator = coefficient.numerator().abs();

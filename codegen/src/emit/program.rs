@@ -8,6 +8,8 @@
 //! entries. Shared subexpressions are bound once; nothing is left for either backend to
 //! decide, so the printed Rust and the interpreter cannot compute different things.
 
+use std::collections::BTreeSet;
+
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
@@ -96,6 +98,10 @@ pub(crate) enum Statement {
 pub(crate) struct Program {
     /// The name of each local, by [`Local`].
     pub(crate) locals: Vec<Ident>,
+    /// The name of each element of an argument array (`phi1`, `phi1_dot`), which the Rust
+    /// printer binds at the top (`let [x, _, phi1] = *q;`) so that a body reads by name and
+    /// an edit of the model does not renumber it.
+    pub(crate) inputs: Vec<(Array, Vec<Ident>)>,
     pub(crate) statements: Vec<Statement>,
     pub(crate) outputs: Vec<Node>,
 }
@@ -114,18 +120,13 @@ impl Program {
     /// Whether the body reads the parameters, and each array.
     pub(crate) fn reads(&self) -> Reads {
         let mut reads = Reads::default();
-        let mut operands = Vec::new();
         for statement in &self.statements {
-            match statement {
-                Statement::Let(_, value) => value.operands(&mut operands),
-                Statement::SinCos { angle, .. } => angle.operands(&mut operands),
-                Statement::SinCosBatch(angles) => {
-                    angles.iter().for_each(|(angle, _, _)| angle.operands(&mut operands))
-                }
-                Statement::AbsoluteAngles(array) => reads.arrays.push(*array),
+            if let Statement::AbsoluteAngles(array) = statement {
+                reads.arrays.push(*array);
             }
         }
-        self.outputs.iter().for_each(|output| output.operands(&mut operands));
+        let mut operands = Vec::new();
+        self.operands(&mut operands);
         for operand in operands {
             match operand {
                 Operand::Parameter(_) | Operand::Coefficient(_) => reads.parameters = true,
@@ -136,15 +137,73 @@ impl Program {
         reads
     }
 
-    /// `{ statements; returned }` with operands spelled by `naming`.
+    /// `{ inputs; statements; returned }` with operands spelled by `naming`.
     pub(crate) fn block(&self, naming: &Naming<'_>, shape: Shape) -> TokenStream {
-        let naming = Naming { locals: &self.locals, ..*naming };
-        let statements =
-            self.statements.iter().map(|statement| statement_tokens(statement, &naming));
+        let naming = Naming { locals: &self.locals, inputs: &self.inputs, ..*naming };
+        let read = self.inputs_read();
+        let pattern = |array: Array| {
+            let names = self.inputs.iter().find(|(a, _)| *a == array).map(|(_, names)| names);
+            let elements = names.into_iter().flatten().enumerate().map(|(index, name)| {
+                if read.contains(&(array, index)) { quote!(#name) } else { quote!(_) }
+            });
+            quote!([#(#elements),*])
+        };
+        let mapped: Vec<Array> = self
+            .statements
+            .iter()
+            .filter_map(|statement| match statement {
+                Statement::AbsoluteAngles(array) => Some(*array),
+                _ => None,
+            })
+            .collect();
+        let bindings = self
+            .inputs
+            .iter()
+            .filter(|(array, _)| !mapped.contains(array) && read.iter().any(|(a, _)| a == array));
+        let bindings = bindings.map(|(array, _)| {
+            let (pattern, argument) = (pattern(*array), local(array.name()));
+            quote!(let #pattern = *#argument;)
+        });
+        let statements = self.statements.iter().map(|statement| match statement {
+            Statement::AbsoluteAngles(array) => {
+                let (pattern, module, argument) =
+                    (pattern(*array), local(ABSOLUTE_MODULE), local(array.name()));
+                quote!(let #pattern = #module::angles(#argument);)
+            }
+            statement => statement_tokens(statement, &naming),
+        });
         let entries: Vec<TokenStream> =
             self.outputs.iter().map(|output| output.tokens(&naming)).collect();
         let returned = arrange(shape, &entries);
-        quote!({ #(#statements)* #returned })
+        quote!({ #(#bindings)* #(#statements)* #returned })
+    }
+
+    /// The array elements the body reads.
+    fn inputs_read(&self) -> BTreeSet<(Array, usize)> {
+        let mut operands = Vec::new();
+        self.operands(&mut operands);
+        operands
+            .into_iter()
+            .filter_map(|operand| match operand {
+                Operand::Input(array, index) => Some((array, index)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Every operand the statements and outputs read.
+    fn operands(&self, operands: &mut Vec<Operand>) {
+        for statement in &self.statements {
+            match statement {
+                Statement::Let(_, value) => value.operands(operands),
+                Statement::SinCos { angle, .. } => angle.operands(operands),
+                Statement::SinCosBatch(angles) => {
+                    angles.iter().for_each(|(angle, _, _)| angle.operands(operands))
+                }
+                Statement::AbsoluteAngles(_) => {}
+            }
+        }
+        self.outputs.iter().for_each(|output| output.operands(operands));
     }
 }
 
@@ -160,16 +219,18 @@ pub(crate) struct Reads {
 pub(crate) struct Naming<'a> {
     /// The `Params` field of each parameter, in model order.
     pub(crate) parameters: &'a [Ident],
-    /// The prefix of coefficient fields (`k` for `k_3`).
-    pub(crate) coefficient_prefix: &'a str,
+    /// The `Params` field of each precomputed coefficient, by number.
+    pub(crate) coefficients: &'a [Ident],
     /// The locals of the program being printed.
     pub(crate) locals: &'a [Ident],
+    /// The names of its inputs (an array without names is read by index, `q[3]`).
+    pub(crate) inputs: &'a [(Array, Vec<Ident>)],
 }
 
 impl Naming<'static> {
     /// For trees without operands (literals).
     pub(crate) const CONSTANTS: Naming<'static> =
-        Naming { parameters: &[], coefficient_prefix: "", locals: &[] };
+        Naming { parameters: &[], coefficients: &[], locals: &[], inputs: &[] };
 }
 
 impl Naming<'_> {
@@ -180,7 +241,7 @@ impl Naming<'_> {
                 quote!(p.#field)
             }
             Operand::Coefficient(number) => {
-                let field = coefficient_field(self.coefficient_prefix, number);
+                let field = &self.coefficients[number];
                 quote!(p.#field)
             }
             Operand::Given(index) => {
@@ -188,6 +249,10 @@ impl Naming<'_> {
                 quote!(given.#field)
             }
             Operand::Input(array, index) => {
+                let named = self.inputs.iter().find(|(a, _)| *a == array);
+                if let Some(name) = named.and_then(|(_, names)| names.get(index)) {
+                    return quote!(#name);
+                }
                 let array = local(array.name());
                 let index = Literal::usize_unsuffixed(index);
                 quote!(#array[#index])
@@ -199,11 +264,6 @@ impl Naming<'_> {
             Operand::Pi => quote!(core::f64::consts::PI),
         }
     }
-}
-
-/// The field name of coefficient `number`.
-pub(crate) fn coefficient_field(prefix: &str, number: usize) -> Ident {
-    local(&format!("{prefix}_{number}"))
 }
 
 /// The submodule that holds the absolute-angle map `angles` (p from q).
@@ -252,11 +312,8 @@ fn statement_tokens(statement: &Statement, naming: &Naming<'_>) -> TokenStream {
                     ::runtime::kernel::sin_cos_batch([#(#angles),*]);
             }
         }
-        Statement::AbsoluteAngles(array) => {
-            let module = local(ABSOLUTE_MODULE);
-            let array = local(array.name());
-            quote!(let #array = &#module::angles(#array);)
-        }
+        // Printed by `Program::block`, which binds the mapped array's names.
+        Statement::AbsoluteAngles(_) => quote!(),
     }
 }
 

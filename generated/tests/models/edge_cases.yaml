@@ -2,7 +2,7 @@
 # parameter and by pi/3, a half angle in a spring law, a damper, a length coordinate, and
 # names the generated code must spell carefully: a Rust keyword (`type`), an upper-case
 # coordinate (`Phi`), a derived parameter called like the module constant `N`, and a
-# parameter `k_1` that looks like a coefficient field.
+# parameter `k_mm_0_0` that has the name of a coefficient field.
 name: edge_cases
 description: Cart with a two-link arm; every construct the emitter has a special case for.
 gravity: [0, -g]
@@ -13,7 +13,7 @@ parameters:
   m_cart: {value: 4, unit: kg}
   l: {value: 0.7, unit: m}
   type: {value: 0.3, unit: m, doc: a keyword as a name (the tip's offset)}
-  k_1: {value: 40, unit: N*m/rad}
+  k_mm_0_0: {value: 40, unit: N*m/rad}
   theta0: {value: 0.2, unit: rad, doc: fixed offset of the arm}
   N: {derived: 2*m*l^2 + sqrt(type)/10, unit: kg*m^2, doc: a name the module also uses}
   I: {derived: m*l^2/12 + N/100, unit: kg*m^2}
@@ -46,7 +46,7 @@ actuators:
   drive: {between: [cart, arm]}
 
 springs:
-  twist: {between: [arm, link], torque: -k_1*sin(psi/2) - type*psi_dot}
+  twist: {between: [arm, link], torque: -k_mm_0_0*sin(psi/2) - type*psi_dot}
 
 contacts:
   end: {body: link, point: end, kind: point, reactions: {tangential: F, normal: R}}

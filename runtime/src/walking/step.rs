@@ -120,7 +120,7 @@ impl Biped {
                     model: info.name.clone(),
                     what: "coordinate",
                     name: name.to_string(),
-                    known: info.coordinate_names().join(", "),
+                    known: info.coordinate_names().iter().map(|name| name.to_string()).collect(),
                 }
             })
         };
