@@ -48,10 +48,10 @@ fn derive_text(text: &str) -> codegen::mechanics::Derivation {
 
 /// Terms of T, M (all entries) and h (both parts).
 fn term_counts(d: &codegen::mechanics::Derivation) -> (usize, usize, usize) {
-    let mass = d.free.mass_matrix.iter().flatten().map(|e| e.term_count()).sum();
-    let bias =
-        d.free.velocity_bias.iter().chain(&d.free.gravity_bias).map(|e| e.term_count()).sum();
-    (d.kinetic_energy.term_count(), mass, bias)
+    let form = d.in_coordinates().expect("in coordinates");
+    let mass = form.free.mass_matrix.iter().flatten().map(|e| e.term_count()).sum();
+    let bias = form.free.velocity_bias.iter().chain(&form.free.gravity_bias);
+    (form.kinetic_energy.term_count(), mass, bias.map(|e| e.term_count()).sum())
 }
 
 fn print_scaling_table() {
@@ -89,7 +89,17 @@ fn benchmarks(c: &mut Criterion) {
     print_scaling_table();
     c.bench_function("derive both papers' models (file text to all equations)", |b| {
         b.iter(|| {
-            PAPERS.iter().map(|(_, text)| derive_text(text).free.mass_matrix.len()).sum::<usize>()
+            PAPERS
+                .iter()
+                .map(|(_, text)| {
+                    derive_text(text)
+                        .in_coordinates()
+                        .expect("in coordinates")
+                        .free
+                        .mass_matrix
+                        .len()
+                })
+                .sum::<usize>()
         })
     });
     let mut group = c.benchmark_group("derive n-link chain");

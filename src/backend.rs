@@ -106,15 +106,15 @@ pub fn choose(
         )
         .into());
     }
+    let terms = codegen::mechanics::size::evaluated_terms(file);
     let interpreted =
-        crate::limits::derivation(file, backend.max_terms, || Interpreted::new(file))?.map_err(
-            |error| match error {
+        crate::limits::derivation(file, terms, backend.max_terms, || Interpreted::new(file))?
+            .map_err(|error| match error {
                 InterpretError::Derivation(diagnostic) => Failure::in_model(file, vec![diagnostic]),
                 InterpretError::Emit(error) => {
                     Failure::from(format!("{}: {error}", file.source.path))
                 }
-            },
-        )?;
+            })?;
     Ok((Box::new(interpreted), format!("model `{name}`: interpreted ({why})")))
 }
 

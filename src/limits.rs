@@ -15,15 +15,15 @@ pub const SWEEP_INSTANTS: u64 = 1_000_000_000;
 
 use crate::failure::Problem;
 
-/// Runs `derivation` of `model` if it is predicted (`codegen::mechanics::size`) at no more
-/// than `limit` terms, with a spinner on standard error when it will take seconds; else the
-/// error says both numbers and how to go on.
+/// Runs `derivation` of `model`, predicted (`codegen::mechanics::size`) at `terms`, if that
+/// is no more than `limit`, with a spinner on standard error when it will take seconds; else
+/// the error says both numbers and how to go on.
 pub fn derivation<T>(
     model: &model_spec::Model,
+    terms: f64,
     limit: u64,
     derivation: impl FnOnce() -> T,
 ) -> Result<T, Problem> {
-    let terms = codegen::mechanics::size::kinetic_energy_terms(model);
     if terms <= limit as f64 {
         let spinner = (terms > 1e5).then(|| {
             crate::report::spinner(&format!("deriving `{}` (about {terms:.1e} terms)", model.name))

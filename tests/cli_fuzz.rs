@@ -256,23 +256,20 @@ fn work_past_the_limits_is_refused_before_it_starts() {
     // 10⁶ motions of 20,001 instants each.
     assert!(error["message"].as_str().unwrap().contains("2.000e10 instants"), "{error}");
     assert!(error["hint"].as_str().unwrap().contains("--max-instants"), "{error}");
-    // A 60-link chain in joint angles: Σ_b (b(b+1)/2 + 2)² ≈ 4.2·10⁷ predicted terms, which
-    // took minutes and aborted at 5.3 GB when it was simply started.
+    // A 60-link chain in joint angles: its equations in those angles have
+    // Σ_b (b(b+1)/2 + 2)² ≈ 4.2·10⁷ predicted terms, which took minutes and aborted at 5.3 GB
+    // when it was simply started. Printing them is refused at once; evaluating the chain
+    // derives its absolute-angle form only (`chain_forms.rs` checks that on 40 links).
     let chain = scratch.0.join("chain60.yaml");
     let text = model_spec::chain::chain_model(60, model_spec::chain::AngleStyle::Relative);
     std::fs::write(&chain, text).expect("written");
     let chain = chain.display().to_string();
-    for args in [vec!["eval", &chain, "--json"], vec!["derive", &chain]] {
+    for format in ["text", "latex"] {
         let start = Instant::now();
-        let output = exo(&args);
-        assert!(start.elapsed() < Duration::from_secs(5), "{args:?}");
-        assert_eq!(output.status.code(), Some(1), "{args:?}");
-        let text = String::from_utf8_lossy(if args[0] == "eval" {
-            &output.stdout
-        } else {
-            &output.stderr
-        })
-        .into_owned();
+        let output = exo(&["derive", &chain, "--format", format]);
+        assert!(start.elapsed() < Duration::from_secs(5), "{format}");
+        assert_eq!(output.status.code(), Some(1), "{format}");
+        let text = String::from_utf8_lossy(&output.stderr).into_owned();
         assert!(text.contains("4.24e7 terms") && text.contains("--max-terms"), "{text}");
     }
 }

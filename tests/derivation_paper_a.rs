@@ -93,7 +93,7 @@ fn kinetic_energy_equals_eq_2() {
         + pair(p.gamma12(), 1, 2)
         + pair(p.gamma13(), 1, 3)
         + pair(p.gamma13(), 2, 3);
-    assert_zero(&d.kinetic_energy - &t, &d, "T");
+    assert_zero(&d.in_coordinates().expect("in coordinates").kinetic_energy - &t, &d, "T");
 }
 
 /// Σ_k B_ik·u_k + (Jᵀλ)_i − ∂V/∂q_i: the generalized forces of the stance phase.
@@ -106,7 +106,10 @@ fn generalized_forces(d: &Derivation) -> Vec<Expr> {
                 .actuators
                 .iter()
                 .enumerate()
-                .map(|(k, &u)| &d.free.input_map[i][k] * &Expr::symbol(u))
+                .map(|(k, &u)| {
+                    &d.in_coordinates().expect("in coordinates").free.input_map[i][k]
+                        * &Expr::symbol(u)
+                })
                 .sum();
             let reactions: Expr = stance
                 .equations
@@ -114,7 +117,7 @@ fn generalized_forces(d: &Derivation) -> Vec<Expr> {
                 .iter()
                 .map(|c| &c.jacobian[i] * &Expr::symbol(c.reaction))
                 .sum();
-            actuated + reactions - &d.free.gravity_bias[i]
+            actuated + reactions - &d.in_coordinates().expect("in coordinates").free.gravity_bias[i]
         })
         .collect()
 }

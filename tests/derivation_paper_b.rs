@@ -162,6 +162,10 @@ fn the_hip_torque_enters_psi_and_alpha_with_the_same_sign() {
         .iter()
         .position(|&u| d.symbols.symbols.name(u) == Some("M13"))
         .expect("M13");
-    let entry = |row: usize| d.free.input_map[row][hip].as_rational().expect("a constant");
+    let entry = |row: usize| {
+        d.in_coordinates().expect("in coordinates").free.input_map[row][hip]
+            .as_rational()
+            .expect("a constant")
+    };
     assert_eq!((entry(psi), entry(alpha1)), (Rational::from(-1), Rational::from(-1)));
 }

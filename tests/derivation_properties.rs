@@ -76,13 +76,20 @@ fn check_state(name: &str, state: &[f64]) {
     for i in 0..n {
         for j in 0..n {
             assert_eq!(
-                d.free.mass_matrix[i][j], d.free.mass_matrix[j][i],
+                d.in_coordinates().expect("in coordinates").free.mass_matrix[i][j],
+                d.in_coordinates().expect("in coordinates").free.mass_matrix[j][i],
                 "M is symmetric exactly"
             );
         }
     }
-    let mass: Vec<Vec<f64>> =
-        d.free.mass_matrix.iter().map(|row| row.iter().map(|e| e.eval(&at)).collect()).collect();
+    let mass: Vec<Vec<f64>> = d
+        .in_coordinates()
+        .expect("in coordinates")
+        .free
+        .mass_matrix
+        .iter()
+        .map(|row| row.iter().map(|e| e.eval(&at)).collect())
+        .collect();
     assert!(is_positive_definite(&mass), "{name}: M is not positive definite at {q:?}");
     let exact = reference.mass_matrix(q);
     let scale = exact.iter().flatten().fold(1.0f64, |m, v| m.max(v.abs()));
@@ -99,8 +106,8 @@ fn check_state(name: &str, state: &[f64]) {
     let ours: Vec<f64> = (0..n)
         .map(|i| {
             (0..n).map(|j| mass[i][j] * qdd[j]).sum::<f64>()
-                + d.free.velocity_bias[i].eval(&at)
-                + d.free.gravity_bias[i].eval(&at)
+                + d.in_coordinates().expect("in coordinates").free.velocity_bias[i].eval(&at)
+                + d.in_coordinates().expect("in coordinates").free.gravity_bias[i].eval(&at)
         })
         .collect();
     let exact = reference.equations(q, qd, qdd);
@@ -121,7 +128,7 @@ fn check_state(name: &str, state: &[f64]) {
         );
     }
     // The velocity bias is exactly the acceleration-free part: M·q̈ + h_v has no other q̈ terms.
-    for h in &d.free.velocity_bias {
+    for h in &d.in_coordinates().expect("in coordinates").free.velocity_bias {
         assert!(d.symbols.accelerations.iter().all(|&a| !h.contains(a)));
     }
 }

@@ -8,7 +8,7 @@ use std::path::Path;
 fn listing_of(name: &str, format: Format) -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("model-spec/models").join(name);
     let model = model_spec::load_file(&path).expect("model loads");
-    listing(&derive(&model).expect("model derives"), format)
+    listing(&derive(&model).expect("model derives"), format).expect("listed")
 }
 
 #[test]

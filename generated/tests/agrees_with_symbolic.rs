@@ -161,7 +161,7 @@ macro_rules! check_module {
     ($reference:expr, $module:path, phases: [$($phase:ident),*], closed: [$($closed:ident),*]) => {{
         use $module as g;
         let reference: &Reference = $reference;
-        let (d, model, free) = (&reference.derivation, &reference.model, &reference.derivation.free);
+        let (d, model, free) = (&reference.derivation, &reference.model, &reference.derivation.in_coordinates().expect("in coordinates").free);
         assert_eq!((g::NAME, g::N, g::NA), (model.name.as_str(), model.coordinates.len(), model.actuators.len()));
         assert_eq!(strings(&g::COORDINATES), names(model.coordinates.iter().map(|c| &c.name)));
         assert_eq!(strings(&g::ACTUATORS), names(model.actuators.iter().map(|a| &a.name)));
@@ -196,8 +196,8 @@ macro_rules! check_module {
             compare("gravity_bias", free.gravity_bias.iter().collect(), g::gravity_bias(&p, q).to_vec());
             compare("bias", bias.iter().collect(), g::bias(&p, q, qd).to_vec());
             compare("input_map", free.input_map.iter().flatten().collect(), flat(&g::input_map(&p, q)));
-            compare("kinetic_energy", vec![&d.kinetic_energy], vec![g::kinetic_energy(&p, q, qd)]);
-            compare("potential_energy", vec![&d.potential_energy], vec![g::potential_energy(&p, q)]);
+            compare("kinetic_energy", vec![&d.in_coordinates().expect("in coordinates").kinetic_energy], vec![g::kinetic_energy(&p, q, qd)]);
+            compare("potential_energy", vec![&d.in_coordinates().expect("in coordinates").potential_energy], vec![g::potential_energy(&p, q)]);
             let point_positions = g::point_positions(&p, q);
             compare("point_positions", flat_points(&positions), flat(&point_positions));
             let point_velocities = flat(&g::point_velocities(&p, q, qd));

@@ -32,7 +32,8 @@ fn assert_chain_agrees_with_lagrange(
     for expected in expected_in_source {
         assert!(source.contains(expected), "the source has `{expected}`");
     }
-    let free = &derivation.free;
+    let form = derivation.in_coordinates().expect("in coordinates");
+    let free = &form.free;
     let bias = free.bias();
     let mass_matrix: Vec<&Expr> = free.mass_matrix.iter().flatten().collect();
     let calls = vec![
@@ -41,8 +42,8 @@ fn assert_chain_agrees_with_lagrange(
         (Function::GravityBias, free.gravity_bias.iter().collect()),
         (Function::Bias, bias.iter().collect()),
         (Function::MassMatrixAndBias, mass_matrix.iter().copied().chain(&bias).collect()),
-        (Function::KineticEnergy, vec![&derivation.kinetic_energy]),
-        (Function::PotentialEnergy, vec![&derivation.potential_energy]),
+        (Function::KineticEnergy, vec![&form.kinetic_energy]),
+        (Function::PotentialEnergy, vec![&form.potential_energy]),
     ];
     let states = test_support::random::states(model.coordinates.len(), 10, 0xc4a1_2f0e);
     symbolic::assert_functions_are(compiled, &model, &derivation.symbols, &calls, &states);
@@ -71,7 +72,7 @@ fn absolute_angle_functions_mapped_by_the_public_maps_agree_with_lagrange() {
     let (model, derivation, _) = chain(AngleStyle::Relative);
     let s = &derivation.symbols;
     let p = generated::fixtures::chain8_relative::Params::default();
-    let bias = derivation.free.bias();
+    let bias = derivation.in_coordinates().expect("in coordinates").free.bias();
     for [q, qd] in test_support::random::states(model.coordinates.len(), 10, 0x0a55_1e55) {
         let (q, qd): ([f64; 10], [f64; 10]) =
             (q.try_into().expect("10 coordinates"), qd.try_into().expect("10 rates"));
@@ -82,8 +83,44 @@ fn absolute_angle_functions_mapped_by_the_public_maps_agree_with_lagrange() {
         absolute_angles::forces_to_coordinates(&mut h);
         let values = symbolic::symbol_values(&model, s, &q, &qd);
         let value = |id: SymbolId| values[id.index()];
-        let mass_exprs: Vec<&Expr> = derivation.free.mass_matrix.iter().flatten().collect();
+        let free = &derivation.in_coordinates().expect("in coordinates").free;
+        let mass_exprs: Vec<&Expr> = free.mass_matrix.iter().flatten().collect();
         symbolic::assert_values_are("mapped M", mass.as_flattened(), &mass_exprs, &value);
         symbolic::assert_values_are("mapped h", &h, &bias.iter().collect::<Vec<_>>(), &value);
+    }
+}
+
+/// The bug this pins: a long chain in joint angles was derived in its own coordinates first,
+/// O(n⁵) terms (60 links ran for minutes and aborted at 5.3 GB), although only its
+/// absolute-angle form is evaluated. Now that form alone is derived, and the interpreted
+/// 40-link joint-angle chain gives the absolute chain's equations (derived separately, in
+/// its own coordinates) mapped by p = A·q: M_q = Aᵀ·M_p·A and h_q = Aᵀ·h_p.
+#[test]
+fn a_long_joint_angle_chain_is_evaluated_through_the_absolute_chain() {
+    use codegen::interpret::Interpreted;
+    use runtime::nalgebra::{DMatrix, DVector};
+    let links = 40;
+    let load = |style| model_spec::load_str(&chain_model(links, style), "chain").expect("loads");
+    let relative = Interpreted::new(&load(AngleStyle::Relative)).expect("interprets");
+    let absolute = Interpreted::new(&load(AngleStyle::Absolute)).expect("interprets");
+    let n = links + 2;
+    // p = A·q: x and y as they are, each absolute angle the sum of the joint angles up to it.
+    let map = DMatrix::from_fn(n, n, |row, column| {
+        let angle_sum = row >= 2 && column >= 2 && column <= row;
+        if row == column || angle_sum { 1.0 } else { 0.0 }
+    });
+    for [q, qd] in test_support::random::states(n, 3, 0x104e_c4a1) {
+        let (p, pd) = (&map * DVector::from_vec(q.clone()), &map * DVector::from_vec(qd.clone()));
+        let (mut mass_q, mut bias_q) = (DMatrix::zeros(n, n), DVector::zeros(n));
+        relative.mass_matrix_and_bias(&q, &qd, &mut mass_q, &mut bias_q).expect("evaluates");
+        let (mut mass_p, mut bias_p) = (DMatrix::zeros(n, n), DVector::zeros(n));
+        absolute
+            .mass_matrix_and_bias(p.as_slice(), pd.as_slice(), &mut mass_p, &mut bias_p)
+            .expect("evaluates");
+        let mapped_mass = map.transpose() * &mass_p * &map;
+        let mapped_bias = map.transpose() * &bias_p;
+        let scale = mass_p.amax().max(bias_p.amax());
+        assert!((mass_q - mapped_mass).amax() < 1e-12 * scale, "M_q = Aᵀ·M_p·A");
+        assert!((bias_q - mapped_bias).amax() < 1e-12 * scale, "h_q = Aᵀ·h_p");
     }
 }

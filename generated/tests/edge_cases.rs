@@ -33,7 +33,8 @@ fn edge_cases_agree_with_the_derivation_compiled_and_interpreted() {
     assert!(source.contains("(psi / 2.0).sin()"), "the half angle is a base angle");
 
     let s = &derivation.symbols;
-    let free = &derivation.free;
+    let form = derivation.in_coordinates().expect("in coordinates");
+    let free = &form.free;
     let bias = free.bias();
     let mut positions = Vec::new();
     for (body, motion) in model.bodies.iter().zip(&derivation.bodies) {
@@ -60,8 +61,8 @@ fn edge_cases_agree_with_the_derivation_compiled_and_interpreted() {
         (Function::Bias, bias.iter().collect()),
         (Function::MassMatrixAndBias, free.mass_matrix.iter().flatten().chain(&bias).collect()),
         (Function::InputMap, free.input_map.iter().flatten().collect()),
-        (Function::KineticEnergy, vec![&derivation.kinetic_energy]),
-        (Function::PotentialEnergy, vec![&derivation.potential_energy]),
+        (Function::KineticEnergy, vec![&form.kinetic_energy]),
+        (Function::PotentialEnergy, vec![&form.potential_energy]),
         (Function::PointPositions, positions.iter().flatten().collect()),
         (Function::PointVelocities, velocities.iter().flatten().collect()),
         (Function::SpringTorques, springs.iter().collect()),

@@ -17,20 +17,26 @@ pub enum Output {
 
 pub fn run(path: &Path, what: Output, max_terms: u64) -> Result<(), Failure> {
     let model = load_file(path)?;
-    let derivation = crate::limits::derivation(&model, max_terms, || derive(&model))?
-        .map_err(|diagnostic| Failure::in_model(&model, vec![diagnostic]))?;
-    match what {
-        Output::Listing(format) => output(&listing(&derivation, format)),
-        Output::Rust => {
-            let source = codegen::emit::emit_model(
+    let in_model = |diagnostic| Failure::in_model(&model, vec![diagnostic]);
+    // A listing prints the equations in the model's coordinates; the Rust module needs only
+    // what it evaluates (for a joint-angle chain without phases, its absolute-angle form).
+    let terms = match what {
+        Output::Listing(_) => codegen::mechanics::size::kinetic_energy_terms(&model),
+        Output::Rust => codegen::mechanics::size::evaluated_terms(&model),
+    };
+    let text = crate::limits::derivation(&model, terms, max_terms, || {
+        let derivation = derive(&model).map_err(in_model)?;
+        match what {
+            Output::Listing(format) => listing(&derivation, format).map_err(in_model),
+            Output::Rust => codegen::emit::emit_model(
                 &model,
                 &derivation,
                 &model.source.path,
                 &model.source.text,
             )
-            .map_err(|error| Failure::from(format!("{}: {error}", model.source.path)))?;
-            output(&source);
+            .map_err(|error| Failure::from(format!("{}: {error}", model.source.path))),
         }
-    }
+    })??;
+    output(&text);
     Ok(())
 }

@@ -219,6 +219,18 @@ mod tests {
         assert!(matches!(error, Err(EmitError::Identifier { .. })), "{error:?}");
     }
 
+    /// The emitter evaluates a joint-angle chain in absolute angles and never asks for its
+    /// equations in the joint angles (O(n⁵) terms).
+    #[test]
+    fn a_joint_angle_chain_emits_without_its_joint_angle_equations() {
+        use model_spec::chain::{AngleStyle, chain_model};
+        let text = chain_model(4, AngleStyle::Relative);
+        let model = model_spec::load_str(&text, "chain.yaml").expect("loads");
+        let derivation = derive(&model).expect("derives");
+        emit_model(&model, &derivation, "chain.yaml", &text).expect("emits");
+        assert!(!derivation.has_in_coordinates());
+    }
+
     #[test]
     fn the_loader_keeps_phases_off_every_module_item_the_emitter_writes() {
         assert!(model_spec::names::MODULE_ITEMS.contains(&program::ABSOLUTE_MODULE));

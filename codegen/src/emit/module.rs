@@ -17,8 +17,9 @@ use super::params;
 use super::phase::{PhaseIr, phase_ir};
 use super::points::points;
 use super::program::{Array, Naming, Program, Shape};
-use crate::mechanics::Derivation;
+use crate::mechanics::absolute_angles::AbsoluteAngles;
 use crate::mechanics::newton_euler::Sweep;
+use crate::mechanics::{Derivation, InCoordinates};
 use crate::symbolic::Expr;
 use crate::symbolic::SymbolId;
 
@@ -57,6 +58,14 @@ impl DynamicsIr {
             DynamicsIr::InAbsoluteAngles(absolute) => &absolute.wrappers,
         }
     }
+}
+
+/// Which equations the dynamics functions evaluate: those in the model's coordinates (and
+/// the sweep's symbols), or those in absolute angles.
+#[derive(Clone, Copy)]
+enum Form<'d> {
+    Coordinates(&'d InCoordinates),
+    AbsoluteAngles(&'d AbsoluteAngles),
 }
 
 /// The tokens of a module and the operation counts of its functions.
@@ -98,13 +107,27 @@ pub(crate) fn build(model: &Model, derivation: &Derivation) -> Result<ModuleIr, 
         })
         .collect();
     let coefficients = Coefficients::new(&s.parameters, &names, &values, &definitions);
-    let mut context = Context::new(&derivation.sweep.symbols, coefficients);
+    // Without an absolute-angle form the functions are the equations in the coordinates,
+    // and the sweep's symbols are the model's plus those of its steps.
+    let form = match &derivation.absolute {
+        Some(absolute) => Form::AbsoluteAngles(absolute),
+        None => {
+            Form::Coordinates(derivation.in_coordinates().map_err(|d| EmitError::Lowering {
+                what: "the equations in the model's coordinates".into(),
+                message: d.message,
+            })?)
+        }
+    };
+    let symbols = match form {
+        Form::Coordinates(equations) => &equations.sweep.symbols,
+        Form::AbsoluteAngles(_) => &derivation.symbols,
+    };
+    let mut context = Context::new(symbols, coefficients);
     for coordinate in &model.coordinates {
         // Coordinate names become parts of local names (`s_phi1`).
         identifier(&coordinate.name, "the coordinate")?;
     }
 
-    let free = &derivation.free;
     let (n, na, ns) = (s.coordinates.len(), s.actuators.len(), s.springs.len());
     let points = points(model, derivation)?;
     let springs: Vec<Expr> = model
@@ -118,34 +141,27 @@ pub(crate) fn build(model: &Model, derivation: &Derivation) -> Result<ModuleIr, 
         })
         .collect::<Result<_, _>>()?;
     let np = points.names.len();
-    let in_coordinates = Dynamics {
-        mass_matrix: &free.mass_matrix,
-        velocity_bias: &free.velocity_bias,
-        gravity_bias: &free.gravity_bias,
-        bias: free.bias(),
-        sweep: &derivation.sweep,
-        kinetic_energy: &derivation.kinetic_energy,
-        potential_energy: &derivation.potential_energy,
-    };
-    let dynamics = match &derivation.absolute {
-        None => {
+    let dynamics = match form {
+        Form::Coordinates(form) => {
+            let free = &form.free;
+            let in_coordinates = Dynamics::new(
+                (&free.mass_matrix, &free.velocity_bias, &free.gravity_bias),
+                &form.sweep,
+                (&form.kinetic_energy, &form.potential_energy),
+            );
             let mut functions = Vec::new();
             for function in &in_coordinates.functions(&mut context)? {
                 functions.push(context.function(function)?);
             }
             DynamicsIr::Direct(functions)
         }
-        Some(absolute) => {
+        Form::AbsoluteAngles(absolute) => {
             let equations = &absolute.equations;
-            let in_absolute_angles = Dynamics {
-                mass_matrix: &equations.mass_matrix,
-                velocity_bias: &equations.velocity_bias,
-                gravity_bias: &equations.gravity_bias,
-                bias: equations.bias(),
-                sweep: &absolute.sweep,
-                kinetic_energy: &absolute.kinetic_energy,
-                potential_energy: &absolute.potential_energy,
-            };
+            let in_absolute_angles = Dynamics::new(
+                (&equations.mass_matrix, &equations.velocity_bias, &equations.gravity_bias),
+                &absolute.sweep,
+                (&absolute.kinetic_energy, &absolute.potential_energy),
+            );
             DynamicsIr::InAbsoluteAngles(absolute_functions(
                 &mut context,
                 absolute,
@@ -164,7 +180,7 @@ pub(crate) fn build(model: &Model, derivation: &Derivation) -> Result<ModuleIr, 
             ],
             arrays: &[Array::Q],
             shape: Shape::Matrix(n, na),
-            outputs: free.input_map.iter().flatten().collect(),
+            outputs: derivation.input_map.iter().flatten().collect(),
             steps: &[],
         },
         Function {
@@ -281,6 +297,24 @@ pub(crate) struct Dynamics<'e> {
 }
 
 impl<'e> Dynamics<'e> {
+    /// From M, h_v and h_g, the sweep, and T and V.
+    pub(crate) fn new(
+        (mass_matrix, velocity_bias, gravity_bias): (&'e [Vec<Expr>], &'e [Expr], &'e [Expr]),
+        sweep: &'e Sweep,
+        (kinetic_energy, potential_energy): (&'e Expr, &'e Expr),
+    ) -> Self {
+        let bias = crate::mechanics::lagrange::total_bias(velocity_bias, gravity_bias);
+        Dynamics {
+            mass_matrix,
+            velocity_bias,
+            gravity_bias,
+            bias,
+            sweep,
+            kinetic_energy,
+            potential_energy,
+        }
+    }
+
     /// `mass_matrix`, the biases, `mass_matrix_and_bias` and the energies, for n coordinates,
     /// with h in whichever form, Lagrange or Newton–Euler, costs fewer operations (the sweep
     /// is O(n) but has a constant overhead that small models do not repay).

@@ -118,7 +118,9 @@ bodies:
         let derivation = derive(&model).expect("derives");
         let s = &derivation.symbols;
         // V = m·g·l·sin(φ + θ0 + π/3): one group per trig factor of φ alone.
-        let groups = split(&derivation.potential_energy, s, "V").expect("splits");
+        let groups =
+            split(&derivation.in_coordinates().expect("in coordinates").potential_energy, s, "V")
+                .expect("splits");
         let [(monomial, items)] = groups.as_slice() else { panic!("{groups:?}") };
         assert!(monomial.is_one());
         // sin(φ + c) = sin φ·cos c + cos φ·sin c, with c = θ0 + π/3 in the coefficients.

@@ -150,6 +150,12 @@ pub fn absolute_angles(
 
 /// The steps and, for each, the first body whose angle it is; `None` when the body angles
 /// are single coordinates already or no forest of steps produces them.
+/// Whether the model's angles are sums of coordinates, so that it has an absolute-angle form
+/// (what [`absolute_angles`] derives when it does).
+pub(crate) fn applies(s: &ModelSymbols, motions: &[BodyMotion]) -> bool {
+    find_steps(s, motions).is_some()
+}
+
 fn find_steps(s: &ModelSymbols, motions: &[BodyMotion]) -> Option<(Vec<AngleStep>, Vec<usize>)> {
     let position = |atom: SymbolId| s.coordinates.iter().position(|&q| q == atom);
     let angle_coordinates = s
@@ -291,13 +297,22 @@ mod tests {
                     }
                 }
                 assert!(
-                    (transformed - &derivation.free.mass_matrix[i][j]).is_zero(),
+                    (transformed
+                        - &derivation.in_coordinates().expect("in coordinates").free.mass_matrix
+                            [i][j])
+                        .is_zero(),
                     "M[{i}][{j}]"
                 );
             }
             for (absolute_bias, bias) in [
-                (&equations.velocity_bias, &derivation.free.velocity_bias),
-                (&equations.gravity_bias, &derivation.free.gravity_bias),
+                (
+                    &equations.velocity_bias,
+                    &derivation.in_coordinates().expect("in coordinates").free.velocity_bias,
+                ),
+                (
+                    &equations.gravity_bias,
+                    &derivation.in_coordinates().expect("in coordinates").free.gravity_bias,
+                ),
             ] {
                 let transformed: Expr = (0..n).map(|k| scale(k, i, &back(&absolute_bias[k]))).sum();
                 assert!((transformed - &bias[i]).is_zero(), "h[{i}]");

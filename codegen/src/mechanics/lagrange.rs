@@ -102,7 +102,8 @@ impl LagrangeRows {
     }
 }
 
-fn total_bias(velocity_bias: &[Expr], gravity_bias: &[Expr]) -> Vec<Expr> {
+/// h = h_v + h_g, entry by entry.
+pub(crate) fn total_bias(velocity_bias: &[Expr], gravity_bias: &[Expr]) -> Vec<Expr> {
     velocity_bias.iter().zip(gravity_bias).map(|(v, g)| v + g).collect()
 }
 
@@ -113,18 +114,23 @@ pub fn free_equations(
     motions: &[BodyMotion],
     energies: &Energies,
 ) -> Result<FreeEquations, Diagnostic> {
-    let n = s.coordinates.len();
     let rows = lagrange_rows(s, energies).map_err(|e| at(e, model.bodies[0].span))?;
-    let columns: Vec<Vec<Expr>> =
-        model.actuators.iter().map(|a| torque_direction(&a.between, s, motions)).collect();
-    let input_map =
-        (0..n).map(|i| columns.iter().map(|column| column[i].clone()).collect()).collect();
     Ok(FreeEquations {
         mass_matrix: rows.mass_matrix,
         velocity_bias: rows.velocity_bias,
         gravity_bias: rows.gravity_bias,
-        input_map,
+        input_map: input_map(model, s, motions),
     })
+}
+
+/// B(q): column k is how actuator k's torque enters the equations (its direction in the
+/// coordinates). It needs no energies, so every form of the equations has it at once.
+pub fn input_map(model: &Model, s: &ModelSymbols, motions: &[BodyMotion]) -> Vec<Vec<Expr>> {
+    let columns: Vec<Vec<Expr>> =
+        model.actuators.iter().map(|a| torque_direction(&a.between, s, motions)).collect();
+    (0..s.coordinates.len())
+        .map(|i| columns.iter().map(|column| column[i].clone()).collect())
+        .collect()
 }
 
 /// The left-hand side of the Lagrange equations in the coordinates of `s`:

@@ -225,7 +225,8 @@ mod tests {
 
     fn assert_sweep_is_the_lagrange_bias(text: &str) {
         let derivation = derivation(text);
-        assert_sweep_is(&derivation.sweep, derivation.free.bias());
+        let form = derivation.in_coordinates().expect("in coordinates");
+        assert_sweep_is(&form.sweep, form.free.bias());
     }
 
     #[test]

@@ -3,6 +3,7 @@
 
 use super::Derivation;
 use crate::symbolic::{Expr, SymbolId, Symbols};
+use model_spec::Diagnostic;
 use std::fmt::Write;
 
 /// Text or LaTeX.
@@ -59,8 +60,10 @@ impl Printer<'_> {
     }
 }
 
-/// The whole derivation as a listing.
-pub fn listing(derivation: &Derivation, format: Format) -> String {
+/// The whole derivation as a listing, in the model's coordinates (derived now if they were
+/// left for first use).
+pub fn listing(derivation: &Derivation, format: Format) -> Result<String, Diagnostic> {
+    let form = derivation.in_coordinates()?;
     let s = &derivation.symbols;
     let mut p = Printer { symbols: &s.symbols, format, out: String::new() };
     let q: Vec<String> = s.coordinates.iter().map(|&c| p.name(c)).collect();
@@ -74,16 +77,16 @@ pub fn listing(derivation: &Derivation, format: Format) -> String {
         p.out.push_str("\\begin{align*}\n");
     }
     p.heading("kinetic energy");
-    let t = p.expr(&derivation.kinetic_energy);
+    let t = p.expr(&form.kinetic_energy);
     p.equation("T", &t);
     p.heading("potential energy");
-    let v = p.expr(&derivation.potential_energy);
+    let v = p.expr(&form.potential_energy);
     p.equation("V", &v);
     p.heading("mass matrix M(q) (upper triangle; M is symmetric)");
     let n = s.coordinates.len();
     for i in 0..n {
         for j in i..n {
-            let entry = &derivation.free.mass_matrix[i][j];
+            let entry = &form.free.mass_matrix[i][j];
             if !entry.is_zero() {
                 let (left, right) =
                     (p.indexed("M", "M", &[s.coordinates[i], s.coordinates[j]]), p.expr(entry));
@@ -93,24 +96,20 @@ pub fn listing(derivation: &Derivation, format: Format) -> String {
     }
     p.heading("velocity bias h_v(q, q̇)");
     for i in 0..n {
-        let (left, right) = (
-            p.indexed("h_v", "h^{v}", &[s.coordinates[i]]),
-            p.expr(&derivation.free.velocity_bias[i]),
-        );
+        let (left, right) =
+            (p.indexed("h_v", "h^{v}", &[s.coordinates[i]]), p.expr(&form.free.velocity_bias[i]));
         p.equation(&left, &right);
     }
     p.heading("gravity bias h_g(q) = ∂V/∂q");
     for i in 0..n {
-        let (left, right) = (
-            p.indexed("h_g", "h^{g}", &[s.coordinates[i]]),
-            p.expr(&derivation.free.gravity_bias[i]),
-        );
+        let (left, right) =
+            (p.indexed("h_g", "h^{g}", &[s.coordinates[i]]), p.expr(&form.free.gravity_bias[i]));
         p.equation(&left, &right);
     }
     p.heading("input map B (generalized force of each actuator)");
     for i in 0..n {
         for (k, &u) in s.actuators.iter().enumerate() {
-            let entry = &derivation.free.input_map[i][k];
+            let entry = &form.free.input_map[i][k];
             if !entry.is_zero() {
                 let (left, right) = (p.indexed("B", "B", &[s.coordinates[i], u]), p.expr(entry));
                 p.equation(&left, &right);
@@ -125,15 +124,14 @@ pub fn listing(derivation: &Derivation, format: Format) -> String {
         ));
         for i in 0..n {
             let inertial: Expr = (0..n)
-                .map(|j| &derivation.free.mass_matrix[i][j] * &Expr::symbol(s.accelerations[j]))
+                .map(|j| &form.free.mass_matrix[i][j] * &Expr::symbol(s.accelerations[j]))
                 .sum();
-            let left =
-                inertial + &derivation.free.velocity_bias[i] + &derivation.free.gravity_bias[i];
+            let left = inertial + &form.free.velocity_bias[i] + &form.free.gravity_bias[i];
             let actuated: Expr = s
                 .actuators
                 .iter()
                 .enumerate()
-                .map(|(k, &u)| &derivation.free.input_map[i][k] * &Expr::symbol(u))
+                .map(|(k, &u)| &form.free.input_map[i][k] * &Expr::symbol(u))
                 .sum();
             let reactions: Expr =
                 e.constraints.iter().map(|c| &c.jacobian[i] * &Expr::symbol(c.reaction)).sum();
@@ -195,5 +193,5 @@ pub fn listing(derivation: &Derivation, format: Format) -> String {
     if format == Format::Latex {
         p.out.push_str("\\end{align*}\n");
     }
-    p.out
+    Ok(p.out)
 }

@@ -14,8 +14,27 @@
 use model_spec::Model;
 use model_spec::model::Attachment;
 
-/// The predicted number of terms of the kinetic energy before collection, Σ_b S_b².
+/// The predicted number of terms of the kinetic energy in the model's coordinates before
+/// collection, Σ_b S_b²: the work of the equations `exo derive` prints.
 pub fn kinetic_energy_terms(model: &Model) -> f64 {
+    path_sums_squared(model, false)
+}
+
+/// The same prediction for what evaluating the model derives (the interpreter, the
+/// emitter): a model whose angles are sums of coordinates and that has no phases is derived
+/// in absolute angles only ([`super::Derivation::in_coordinates`] is left for first use),
+/// where each body's angle is one coordinate; any other model in its own coordinates.
+pub fn evaluated_terms(model: &Model) -> f64 {
+    let in_absolute_angles = model.phases.is_empty()
+        && super::lower::ModelSymbols::new(model).ok().is_some_and(|symbols| {
+            super::kinematics::body_motions(model, &symbols)
+                .is_ok_and(|motions| super::absolute_angles::applies(&symbols, &motions))
+        });
+    path_sums_squared(model, in_absolute_angles)
+}
+
+/// Σ_b S_b², with each body's angle counted as one coordinate if `angle_as_one`.
+fn path_sums_squared(model: &Model, angle_as_one: bool) -> f64 {
     let moving = |names: Vec<&str>| {
         let mut coordinates: Vec<&str> =
             names.into_iter().filter(|name| model.coordinate(name).is_some()).collect();
@@ -25,8 +44,11 @@ pub fn kinetic_energy_terms(model: &Model) -> f64 {
     };
     let mut path_sums: Vec<f64> = Vec::with_capacity(model.bodies.len());
     for body in &model.bodies {
-        let expressions = body.joint.iter().chain(&body.com).chain([&body.angle]);
-        let own = moving(expressions.flat_map(|e| e.symbols()).map(|(name, _)| name).collect());
+        let angle = moving(body.angle.symbols().into_iter().map(|(name, _)| name).collect());
+        let angle = if angle_as_one { angle.min(1.0) } else { angle };
+        let expressions = body.joint.iter().chain(&body.com);
+        let position = expressions.flat_map(|e| e.symbols()).map(|(name, _)| name).collect();
+        let own = moving(position) + angle;
         let parent = match body.parent {
             Attachment::Ground => 0.0,
             Attachment::Body(parent) => path_sums[parent.0],
@@ -60,5 +82,13 @@ mod tests {
         // 60 joint-angle links: about 4·10⁷ terms, 500 times the absolute chain's.
         assert!(terms(60, AngleStyle::Relative) > 3.9e7);
         assert!(terms(60, AngleStyle::Relative) / terms(60, AngleStyle::Absolute) > 500.0);
+    }
+
+    #[test]
+    fn a_joint_angle_chain_is_evaluated_at_the_absolute_chains_size() {
+        let load = |style| model_spec::load_str(&chain_model(60, style), "chain").expect("loads");
+        let (relative, absolute) = (load(AngleStyle::Relative), load(AngleStyle::Absolute));
+        assert_eq!(evaluated_terms(&relative), kinetic_energy_terms(&absolute));
+        assert_eq!(evaluated_terms(&absolute), kinetic_energy_terms(&absolute));
     }
 }
