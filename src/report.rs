@@ -16,6 +16,22 @@ pub struct Findings {
 }
 
 impl Findings {
+    /// A report of `text` and `json` (an object) with the files written and the backend that
+    /// ran: "wrote …" after the text, `backend` and `files` in the JSON.
+    pub fn with_files(
+        mut text: String,
+        mut json: serde_json::Value,
+        backend: &str,
+        files: Vec<String>,
+    ) -> Findings {
+        text.push_str(&format!("\nwrote {}\n", files.join(", ")));
+        if let serde_json::Value::Object(map) = &mut json {
+            map.insert("backend".into(), serde_json::json!(backend));
+            map.insert("files".into(), serde_json::json!(files));
+        }
+        Findings { text, json }
+    }
+
     /// Prints the JSON object (pretty) with `--json`, else the text.
     pub fn print(&self, json: bool) {
         if json {

@@ -96,14 +96,7 @@ pub fn analyse(
     let curves = rho_curves(model.as_ref(), &biped, cases, load).map_err(walk)?;
     let files = write_figures(folder, cases, &own, &curves)?;
     let report = Report { cases, own: &own, others: &others, units: &units };
-    let mut text = report.text();
-    let _ = writeln!(text, "\nwrote {}", files.join(", "));
-    let mut json_value = report.json();
-    if let Value::Object(map) = &mut json_value {
-        map.insert("backend".into(), json!(model.backend().name()));
-        map.insert("files".into(), json!(files));
-    }
-    Ok(Findings { text, json: json_value })
+    Ok(Findings::with_files(report.text(), report.json(), model.backend().name(), files))
 }
 
 /// The first law's desired torso range for the first law-1 case under each reading of the
@@ -119,7 +112,8 @@ fn gain_readings(
     biped: &Biped,
     cases: &Cases,
 ) -> Result<Vec<UnitsResult>, WalkError> {
-    let Some(case) = cases.cases.iter().find(|c| c.law == 1) else {
+    // The first law's case: the one with gains (the scenario file's check ties them to law 1).
+    let Some(case) = cases.cases.iter().find(|c| c.gains.is_some()) else {
         return Ok(Vec::new());
     };
     let torso = biped.torso(model)?;
@@ -130,7 +124,7 @@ fn gain_readings(
             let reading = Reading { units, ..Reading::default() };
             let settings = cases.settings(case, case.beta0_rad, &reading);
             let TorsoChoice::First(gains) = settings.torso else {
-                unreachable!("a law-1 case has gains")
+                return Err(WalkError::Geometry("the first law's case has no gains".into()));
             };
             let law = TwoPhaseTorso::new(gait, &torso, cases.double_support_s, &gains)
                 .ok_or_else(|| WalkError::Geometry("no periodic first law".into()))?;

@@ -92,14 +92,7 @@ pub fn analyse(
     let files = write_figures(folder, &rows, &curve, barrier)?;
     let report =
         Report { tables, rows: &rows, band: ends, no_spring: &no_spring, variants: &variant_rows };
-    let mut text = report.text();
-    let _ = writeln!(text, "\nwrote {}", files.join(", "));
-    let mut json_value = report.json();
-    if let Value::Object(map) = &mut json_value {
-        map.insert("backend".into(), json!(model.backend().name()));
-        map.insert("files".into(), json!(files));
-    }
-    Ok(Findings { text, json: json_value })
+    Ok(Findings::with_files(report.text(), report.json(), model.backend().name(), files))
 }
 
 /// Every row tuned, in parallel (one model copy per row), with `values` set first.

@@ -65,7 +65,7 @@ impl Place {
     /// The place of the term with trig factor `trig`: `_c` for a cosine, `_s` for a sine,
     /// so that a term added to an entry (a sine beside its cosine) leaves the names of the
     /// entry's other coefficients alone.
-    pub(crate) fn of_term(&self, trig: &Trig) -> Place {
+    fn of_term(&self, trig: &Trig) -> Place {
         let suffix = match trig {
             Trig::One => "",
             Trig::Cos(_) => "_c",
@@ -119,8 +119,14 @@ impl Coefficients {
         coefficient.terms().first().is_some_and(|t| t.coefficient().is_negative())
     }
 
-    /// The field for `coefficient` (non-zero) read at `place`, and whether it enters negated.
-    pub(crate) fn intern(&mut self, coefficient: &Expr, place: &Place) -> (bool, Coefficient) {
+    /// The field for `coefficient` (non-zero) read at `place` in its term with trig factor
+    /// `trig`, and whether it enters negated.
+    pub(crate) fn intern(
+        &mut self,
+        coefficient: &Expr,
+        place: &Place,
+        trig: &Trig,
+    ) -> (bool, Coefficient) {
         let negative = self.is_negative(coefficient);
         let canonical = if negative { -coefficient } else { coefficient.clone() };
         if canonical.as_rational().is_some_and(|value| value.is_one()) {
@@ -133,10 +139,11 @@ impl Coefficients {
             return (negative, Coefficient::Field(Operand::Coefficient(number)));
         }
         let number = self.entries.len();
+        let place = place.of_term(trig);
         // `name`, or `name_2`, `name_3`, … if `Params` has that field already.
         let field = self.taken.fresh(&place.name);
         self.index.insert(canonical.clone(), number);
-        self.entries.push(Entry { value: canonical, field, first_use: place.description.clone() });
+        self.entries.push(Entry { value: canonical, field, first_use: place.description });
         (negative, Coefficient::Field(Operand::Coefficient(number)))
     }
 
@@ -217,17 +224,17 @@ mod tests {
             Coefficients::new(&[a, b, total], &names, &[1.0, 2.0, 3.0], &[(2, sum.clone())]);
         let place = |name: &str| Place { name: name.into(), description: name.into() };
         assert_eq!(
-            table.intern(&-sum.clone(), &place("k_mm_0_0")),
+            table.intern(&-sum.clone(), &place("k_mm_0_0"), &Trig::One),
             (true, Coefficient::Field(Operand::Parameter(2)))
         );
         let product = &Expr::symbol(a) * &Expr::symbol(b);
         assert_eq!(
-            table.intern(&product, &place("k_mm_0_1")),
+            table.intern(&product, &place("k_mm_0_1"), &Trig::One),
             (false, Coefficient::Field(Operand::Coefficient(0)))
         );
         let twice = product.scaled(&crate::symbolic::Rational::from(2));
-        table.intern(&twice, &place("k_mm_0_1"));
-        table.intern(&product, &place("k_gb_0"));
+        table.intern(&twice, &place("k_mm_0_1"), &Trig::One);
+        table.intern(&product, &place("k_gb_0"), &Trig::One);
         let fields: Vec<String> = table.fields().iter().map(|f| f.to_string()).collect();
         assert_eq!(fields, ["k_mm_0_1", "k_mm_0_1_2"]);
     }

@@ -220,6 +220,17 @@ impl<'c, 'a> Builder<'c, 'a> {
                 signs.push(None);
                 continue;
             }
+            // An output seen before (the other triangle of a matrix, J and −Jᵀ) is not split
+            // again: the index holds each value in the sign the rule below chose for it.
+            if let Some(&i) = index.get(*output) {
+                signs.push(Some((false, i)));
+                continue;
+            }
+            let negated = -*output;
+            if let Some(&i) = index.get(&negated) {
+                signs.push(Some((true, i)));
+                continue;
+            }
             let mut groups = split(output, context.symbols, &function.path)?;
             // The sign rule of the coefficients, applied to the output's first one: an output
             // and its negative (the two triangles of a matrix) are one value.
@@ -227,11 +238,7 @@ impl<'c, 'a> Builder<'c, 'a> {
                 .first()
                 .and_then(|(_, items)| items.first())
                 .is_some_and(|(_, coefficient)| context.coefficients.is_negative(coefficient));
-            let canonical = if negative { -*output } else { (*output).clone() };
-            if let Some(&i) = index.get(&canonical) {
-                signs.push(Some((negative, i)));
-                continue;
-            }
+            let canonical = if negative { negated } else { (*output).clone() };
             if negative {
                 for (_, items) in &mut groups {
                     for (_, coefficient) in items.iter_mut() {
@@ -424,9 +431,8 @@ impl<'c, 'a> Builder<'c, 'a> {
             // Each item is ±(coefficient field)·(trig value), either factor possibly absent.
             let mut inner: Vec<(bool, Vec<Node>)> = Vec::with_capacity(items.len());
             for (trig, coefficient) in items {
-                let place = place.of_term(trig);
                 let (mut negative, coefficient) =
-                    self.context.coefficients.intern(coefficient, &place);
+                    self.context.coefficients.intern(coefficient, place, trig);
                 let mut factors = Vec::with_capacity(2);
                 if let Coefficient::Field(field) = coefficient {
                     factors.push(Node::read(field));

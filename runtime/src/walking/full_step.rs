@@ -19,6 +19,14 @@ use super::tuning::{Search, Tuned, tune_by};
 use crate::control::{Goals, Sample, Tracking, TrackingController};
 use crate::model::Model;
 
+/// The torso law a full step runs, built from its [`TorsoChoice`]: the first law's ψ*(t),
+/// or the second law's start (ψ₀, ψ̇₀).
+#[derive(Debug, Clone, Copy)]
+enum TorsoLaw {
+    First(TwoPhaseTorso),
+    Second([f64; 2]),
+}
+
 /// The torso's law over the full step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum TorsoChoice {
@@ -115,22 +123,25 @@ pub fn full_step(
     let torso = biped.torso(model)?;
     let leg_length = biped.legs[1].thigh + biped.legs[1].shin;
     let rear = RearAnkle::new(gait, leg_length, settings.heel_off).map_err(WalkError::Geometry)?;
-    let first = match settings.torso {
+    let torso_law = match settings.torso {
         TorsoChoice::First(gains) => {
-            Some(TwoPhaseTorso::new(gait, &torso, tau, &gains).ok_or_else(|| {
+            TorsoLaw::First(TwoPhaseTorso::new(gait, &torso, tau, &gains).ok_or_else(|| {
                 WalkError::Geometry("the first torso law has no periodic solution".to_string())
             })?)
         }
-        TorsoChoice::Second { .. } => None,
+        TorsoChoice::Second { start } => TorsoLaw::Second(start),
     };
-    let start_torso = match settings.torso {
-        TorsoChoice::First(_) => first.map(|law| law.at(0.0)).unwrap_or_default(),
-        TorsoChoice::Second { start: [value, rate] } => Angle { value, rate, acceleration: 0.0 },
+    let start_torso = match torso_law {
+        TorsoLaw::First(law) => law.at(0.0),
+        TorsoLaw::Second([value, rate]) => Angle { value, rate, acceleration: 0.0 },
     };
     let double_desired = Desired::with(
         biped,
         move |t| gait.hip(t),
-        move |t| first.map_or(start_torso, |law| law.at(t)),
+        move |t| match torso_law {
+            TorsoLaw::First(law) => law.at(t),
+            TorsoLaw::Second(_) => start_torso,
+        },
         move |t| rear.along_desired(t),
     );
     let start = double_desired.at(0.0, n)?;
@@ -203,9 +214,9 @@ pub fn full_step(
     let hip_handover = Handover::new(span, reached_hip, gait.hip(tau));
     let swing = move |t| gait.swing_from(tau, t);
     let swing_handover = Handover::new(span, ankle, swing(tau));
-    let single_torso: Box<dyn Fn(f64) -> Angle> = match (first, settings.torso) {
-        (Some(law), _) => Box::new(move |t| law.at(t)),
-        (None, TorsoChoice::Second { start: [value, rate] }) => {
+    let single_torso: Box<dyn Fn(f64) -> Angle> = match torso_law {
+        TorsoLaw::First(law) => Box::new(move |t| law.at(t)),
+        TorsoLaw::Second([value, rate]) => {
             let omega = gait.torso_law(&torso).omega;
             let reached = [q[biped.psi], qd[biped.psi]];
             let law = PredictedTorso::fit(omega, [tau, gait.period], reached, [value, rate])
@@ -217,7 +228,6 @@ pub fn full_step(
                 })?;
             Box::new(move |t| law.at(t))
         }
-        (None, TorsoChoice::First(_)) => unreachable!("the first law was built above"),
     };
     let single_desired = Desired::with(
         biped,
