@@ -78,7 +78,7 @@ impl<E: Equations> Params<E> {
     fn computed(given: E::Given) -> Self {
         let (values, precomputed) = E::precompute(&given);
         let mut params = Params { given, values, precomputed, quantities: Vec::new() };
-        let quantities: Vec<f64> = E::quantities(&params).entries().collect();
+        let quantities: Vec<f64> = E::quantities(&params).slices().concat();
         params.quantities = quantities;
         params
     }
@@ -189,39 +189,40 @@ impl<E: Equations> std::ops::Deref for Params<E> {
     }
 }
 
-/// What a generated function returns, as entries row by row.
+/// What a generated function returns: its entries row by row, as one or two slices (a
+/// system's matrix, then its right-hand side).
 pub trait Values {
-    fn entries(&self) -> impl Iterator<Item = f64>;
+    fn slices(&self) -> [&[f64]; 2];
 }
 
 impl Values for f64 {
-    fn entries(&self) -> impl Iterator<Item = f64> {
-        std::iter::once(*self)
+    fn slices(&self) -> [&[f64]; 2] {
+        [std::slice::from_ref(self), &[]]
     }
 }
 
 impl<const N: usize> Values for [f64; N] {
-    fn entries(&self) -> impl Iterator<Item = f64> {
-        self.iter().copied()
+    fn slices(&self) -> [&[f64]; 2] {
+        [self, &[]]
     }
 }
 
 impl<const R: usize, const C: usize> Values for [[f64; C]; R] {
-    fn entries(&self) -> impl Iterator<Item = f64> {
-        self.as_flattened().iter().copied()
+    fn slices(&self) -> [&[f64]; 2] {
+        [self.as_flattened(), &[]]
     }
 }
 
 impl<const R: usize, const C: usize> Values for ([[f64; C]; R], [f64; R]) {
-    fn entries(&self) -> impl Iterator<Item = f64> {
-        self.0.as_flattened().iter().chain(&self.1).copied()
+    fn slices(&self) -> [&[f64]; 2] {
+        [self.0.as_flattened(), &self.1]
     }
 }
 
 impl Call<'_> {
     /// Writes a generated function's result.
     pub fn write_values(self, values: &impl Values) {
-        self.write(values.entries())
+        self.write_slices(values.slices())
     }
 }
 

@@ -1,10 +1,12 @@
 //! Programs lowered to register instructions ([`Code`]): every tree of a statement becomes
 //! instructions in the order Rust evaluates the printed expression (sums and products from
-//! left to right), so the interpreter computes exactly what the compiled code computes.
+//! left to right), so the interpreter computes exactly what the compiled code computes; then
+//! [`schedule`] groups them into runs.
 
 use std::collections::BTreeMap;
 
-use super::machine::{Code, Instruction, Source};
+use super::machine::{Code, Instruction, Kind, Source};
+use super::schedule::schedule;
 use crate::ir::{Array, Local, Method, Node, Operand, ParamsIr, Program, Statement};
 use crate::mechanics::absolute_angles::AngleStep;
 
@@ -43,6 +45,7 @@ impl<'l, 'a> Lowering<'l, 'a> {
         Lowering {
             layout,
             code: Code::default(),
+            instructions: Vec::new(),
             operands: BTreeMap::new(),
             constants: BTreeMap::new(),
             locals: vec![0; program.locals.len()],
@@ -56,6 +59,7 @@ impl<'l, 'a> Lowering<'l, 'a> {
         }
         let outputs: Vec<u32> = program.outputs.iter().map(|output| self.node(output)).collect();
         self.code.outputs = outputs;
+        self.code.runs = schedule(&self.instructions);
         self.code
     }
 }
@@ -63,6 +67,9 @@ impl<'l, 'a> Lowering<'l, 'a> {
 struct Lowering<'l, 'a> {
     layout: &'l Layout<'a>,
     code: Code,
+    /// The instructions in the order Rust evaluates the printed expressions, before
+    /// [`schedule`] groups them.
+    instructions: Vec<Instruction>,
     /// The register of each operand read so far.
     operands: BTreeMap<Operand, u32>,
     /// Constants by their bits.
@@ -85,7 +92,7 @@ impl Lowering<'_, '_> {
 
     fn emit(&mut self, instruction: impl FnOnce(u32) -> Instruction) -> u32 {
         let out = self.fresh();
-        self.code.instructions.push(instruction(out));
+        self.instructions.push(instruction(out));
         out
     }
 
@@ -100,16 +107,16 @@ impl Lowering<'_, '_> {
                 match (sin, cos) {
                     (Some(s), Some(c)) => {
                         let (sin, cos) = (self.fresh(), self.fresh());
-                        self.code.instructions.push(Instruction::SinCos { sin, cos, a });
+                        self.instructions.push(Instruction::sin_cos(sin, cos, a));
                         self.bind(*s, sin);
                         self.bind(*c, cos);
                     }
                     (Some(s), None) => {
-                        let sin = self.emit(|out| Instruction::Sin { out, a });
+                        let sin = self.emit(|out| Instruction::unary(Kind::Sin, out, a));
                         self.bind(*s, sin);
                     }
                     (None, Some(c)) => {
-                        let cos = self.emit(|out| Instruction::Cos { out, a });
+                        let cos = self.emit(|out| Instruction::unary(Kind::Cos, out, a));
                         self.bind(*c, cos);
                     }
                     (None, None) => {}
@@ -123,9 +130,9 @@ impl Lowering<'_, '_> {
                 self.code.registers += 3 * values.len();
                 for (lane, a) in values.into_iter().enumerate() {
                     let out = start + lane as u32;
-                    self.code.instructions.push(Instruction::Copy { out, a });
+                    self.instructions.push(Instruction::unary(Kind::Copy, out, a));
                 }
-                self.code.instructions.push(Instruction::SinCosBatch { start, count });
+                self.instructions.push(Instruction::sin_cos_batch(start, count));
                 for (lane, (_, sin, cos)) in angles.iter().enumerate() {
                     if let Some(sin) = sin {
                         self.bind(*sin, start + count + lane as u32);
@@ -152,12 +159,12 @@ impl Lowering<'_, '_> {
         for step in self.layout.steps {
             let j = theta[step.coordinate];
             let instruction = match (step.parent.map(|parent| theta[parent]), step.negated) {
-                (Some(parent), false) => Instruction::Add { out: j, a: j, b: parent },
-                (Some(parent), true) => Instruction::Sub { out: j, a: parent, b: j },
-                (None, true) => Instruction::Neg { out: j, a: j },
+                (Some(parent), false) => Instruction::binary(Kind::Add, j, j, parent),
+                (Some(parent), true) => Instruction::binary(Kind::Sub, j, parent, j),
+                (None, true) => Instruction::unary(Kind::Neg, j, j),
                 (None, false) => continue,
             };
-            self.code.instructions.push(instruction);
+            self.instructions.push(instruction);
         }
         for (k, register) in theta.into_iter().enumerate() {
             self.operands.insert(Operand::Input(array, k), register);
@@ -201,7 +208,7 @@ impl Lowering<'_, '_> {
                 let Some((negative, first)) = terms.next() else { return self.constant(0.0) };
                 let first = self.node(first);
                 let mut sum = if *negative {
-                    self.emit(|out| Instruction::Neg { out, a: first })
+                    self.emit(|out| Instruction::unary(Kind::Neg, out, first))
                 } else {
                     first
                 };
@@ -209,9 +216,9 @@ impl Lowering<'_, '_> {
                     let b = self.node(term);
                     let a = sum;
                     sum = if *negative {
-                        self.emit(|out| Instruction::Sub { out, a, b })
+                        self.emit(|out| Instruction::binary(Kind::Sub, out, a, b))
                     } else {
-                        self.emit(|out| Instruction::Add { out, a, b })
+                        self.emit(|out| Instruction::binary(Kind::Add, out, a, b))
                     };
                 }
                 sum
@@ -223,32 +230,32 @@ impl Lowering<'_, '_> {
                 for factor in factors {
                     let b = self.node(factor);
                     let a = product;
-                    product = self.emit(|out| Instruction::Mul { out, a, b });
+                    product = self.emit(|out| Instruction::binary(Kind::Mul, out, a, b));
                 }
                 product
             }
             Node::Quotient(numerator, denominator) => {
                 let a = self.node(numerator);
                 let b = self.node(denominator);
-                self.emit(|out| Instruction::Div { out, a, b })
+                self.emit(|out| Instruction::binary(Kind::Div, out, a, b))
             }
             Node::Negative(inner) => {
                 let a = self.node(inner);
-                self.emit(|out| Instruction::Neg { out, a })
+                self.emit(|out| Instruction::unary(Kind::Neg, out, a))
             }
             Node::Method { receiver, method } => {
                 let a = self.node(receiver);
                 match method {
-                    Method::Sin => self.emit(|out| Instruction::Sin { out, a }),
-                    Method::Cos => self.emit(|out| Instruction::Cos { out, a }),
-                    Method::Sqrt => self.emit(|out| Instruction::Sqrt { out, a }),
+                    Method::Sin => self.emit(|out| Instruction::unary(Kind::Sin, out, a)),
+                    Method::Cos => self.emit(|out| Instruction::unary(Kind::Cos, out, a)),
+                    Method::Sqrt => self.emit(|out| Instruction::unary(Kind::Sqrt, out, a)),
                     Method::Powi(power) => {
                         let power = *power;
-                        self.emit(|out| Instruction::Powi { out, a, power })
+                        self.emit(|out| Instruction::powi(out, a, power))
                     }
                     Method::Powf(exponent) => {
                         let b = self.node(exponent);
-                        self.emit(|out| Instruction::Powf { out, a, b })
+                        self.emit(|out| Instruction::binary(Kind::Powf, out, a, b))
                     }
                 }
             }

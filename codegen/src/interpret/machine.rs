@@ -1,6 +1,7 @@
 //! The register machine that runs a lowered program: loads fill registers from the
-//! parameters, the state and constants, then each instruction writes one register from
-//! others, in the order the generated Rust computes the same values.
+//! parameters, the state and constants, then runs of instructions of one kind write
+//! registers from others. Every register gets the value the generated Rust computes, by the
+//! same operation on the same operands, so the two backends agree to the bit.
 //!
 //! Registers live in a per-thread scratch buffer that grows to the largest program once and
 //! is reused, so a call allocates nothing (and parallel sweeps share no state).
@@ -21,70 +22,88 @@ pub(crate) enum Source {
     Constant(f64),
 }
 
-/// One step: `out = a ∘ b`, and the trig calls.
+/// What an instruction does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum Kind {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Powf,
+    Neg,
+    Copy,
+    Sqrt,
+    Sin,
+    Cos,
+    Powi,
+    SinCos,
+    SinCosBatch,
+}
+
+/// One step: its kind and three registers, whose meaning the kind gives: `[out, a, b]` for
+/// `out = a ∘ b` (Add, Sub, Mul, Div, Powf), `[out, a, _]` for `out = f(a)` (Neg, Copy,
+/// Sqrt, Sin, Cos), `[out, a, power]` for Powi (the power's bits), `[sin, cos, a]` for
+/// SinCos, and `[start, count, _]` for the kernel on the `count` angles in registers
+/// `start..`, whose sines go to the next `count` registers and cosines to the `count` after
+/// those.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Instruction {
-    Add {
-        out: u32,
-        a: u32,
-        b: u32,
-    },
-    Sub {
-        out: u32,
-        a: u32,
-        b: u32,
-    },
-    Mul {
-        out: u32,
-        a: u32,
-        b: u32,
-    },
-    Div {
-        out: u32,
-        a: u32,
-        b: u32,
-    },
-    Neg {
-        out: u32,
-        a: u32,
-    },
-    Copy {
-        out: u32,
-        a: u32,
-    },
-    Sqrt {
-        out: u32,
-        a: u32,
-    },
-    Powi {
-        out: u32,
-        a: u32,
-        power: i32,
-    },
-    Powf {
-        out: u32,
-        a: u32,
-        b: u32,
-    },
-    Sin {
-        out: u32,
-        a: u32,
-    },
-    Cos {
-        out: u32,
-        a: u32,
-    },
-    SinCos {
-        sin: u32,
-        cos: u32,
-        a: u32,
-    },
-    /// The kernel on `count` angles in registers `start..`; sines go to the next `count`
-    /// registers, cosines to the `count` after those.
-    SinCosBatch {
-        start: u32,
-        count: u32,
-    },
+pub(crate) struct Instruction {
+    pub(crate) kind: Kind,
+    pub(crate) registers: [u32; 3],
+}
+
+impl Instruction {
+    pub(crate) fn binary(kind: Kind, out: u32, a: u32, b: u32) -> Instruction {
+        Instruction { kind, registers: [out, a, b] }
+    }
+
+    pub(crate) fn unary(kind: Kind, out: u32, a: u32) -> Instruction {
+        Instruction { kind, registers: [out, a, 0] }
+    }
+
+    pub(crate) fn powi(out: u32, a: u32, power: i32) -> Instruction {
+        Instruction { kind: Kind::Powi, registers: [out, a, power as u32] }
+    }
+
+    pub(crate) fn sin_cos(sin: u32, cos: u32, a: u32) -> Instruction {
+        Instruction { kind: Kind::SinCos, registers: [sin, cos, a] }
+    }
+
+    pub(crate) fn sin_cos_batch(start: u32, count: u32) -> Instruction {
+        Instruction { kind: Kind::SinCosBatch, registers: [start, count, 0] }
+    }
+
+    /// The registers it reads.
+    pub(crate) fn reads(&self) -> Vec<u32> {
+        let [first, second, third] = self.registers;
+        match self.kind {
+            Kind::Add | Kind::Sub | Kind::Mul | Kind::Div | Kind::Powf => vec![second, third],
+            Kind::Neg | Kind::Copy | Kind::Sqrt | Kind::Sin | Kind::Cos | Kind::Powi => {
+                vec![second]
+            }
+            Kind::SinCos => vec![third],
+            Kind::SinCosBatch => (first..first + second).collect(),
+        }
+    }
+
+    /// The registers it writes.
+    pub(crate) fn writes(&self) -> Vec<u32> {
+        let [first, second, _] = self.registers;
+        match self.kind {
+            Kind::SinCos => vec![first, second],
+            Kind::SinCosBatch => (first + second..first + 3 * second).collect(),
+            _ => vec![first],
+        }
+    }
+}
+
+/// Instructions of one kind, none reading what another of the run writes: the machine
+/// dispatches once per run rather than once per instruction, and the processor overlaps the
+/// loop's independent iterations.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Run {
+    pub(crate) kind: Kind,
+    pub(crate) registers: Vec<[u32; 3]>,
 }
 
 /// A lowered program.
@@ -92,7 +111,7 @@ pub(crate) enum Instruction {
 pub(crate) struct Code {
     pub(crate) registers: usize,
     pub(crate) loads: Vec<(u32, Source)>,
-    pub(crate) instructions: Vec<Instruction>,
+    pub(crate) runs: Vec<Run>,
     /// The register of each output entry, row by row.
     pub(crate) outputs: Vec<u32>,
 }
@@ -106,24 +125,37 @@ pub(crate) struct Inputs<'a> {
     pub(crate) state: [&'a [f64]; 3],
 }
 
+/// A program's output entries, read from its registers after a run.
+#[derive(Clone, Copy)]
+pub(crate) struct Outputs<'a> {
+    registers: &'a [f64],
+    outputs: &'a [u32],
+}
+
+impl Outputs<'_> {
+    /// Entry k.
+    pub(crate) fn entry(&self, k: usize) -> f64 {
+        self.outputs.get(k).map_or(0.0, |&register| self.registers[register as usize])
+    }
+
+    pub(crate) fn to_vec(self) -> Vec<f64> {
+        self.outputs.iter().map(|&register| self.registers[register as usize]).collect()
+    }
+}
+
 thread_local! {
     static REGISTERS: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
 
 impl Code {
     /// Runs the program and hands its output entries to `read`.
-    pub(crate) fn run<R>(
-        &self,
-        inputs: Inputs<'_>,
-        read: impl FnOnce(&mut dyn Iterator<Item = f64>) -> R,
-    ) -> R {
+    pub(crate) fn run<R>(&self, inputs: Inputs<'_>, read: impl FnOnce(Outputs<'_>) -> R) -> R {
         REGISTERS.with_borrow_mut(|registers| {
             if registers.len() < self.registers {
                 registers.resize(self.registers, 0.0);
             }
             self.execute(inputs, registers);
-            let mut outputs = self.outputs.iter().map(|&r| registers[r as usize]);
-            read(&mut outputs)
+            read(Outputs { registers, outputs: &self.outputs })
         })
     }
 
@@ -137,25 +169,38 @@ impl Code {
                 Source::Constant(constant) => constant,
             };
         }
-        for instruction in &self.instructions {
-            match *instruction {
-                Instruction::Add { out, a, b } => r[out as usize] = r[a as usize] + r[b as usize],
-                Instruction::Sub { out, a, b } => r[out as usize] = r[a as usize] - r[b as usize],
-                Instruction::Mul { out, a, b } => r[out as usize] = r[a as usize] * r[b as usize],
-                Instruction::Div { out, a, b } => r[out as usize] = r[a as usize] / r[b as usize],
-                Instruction::Neg { out, a } => r[out as usize] = -r[a as usize],
-                Instruction::Copy { out, a } => r[out as usize] = r[a as usize],
-                Instruction::Sqrt { out, a } => r[out as usize] = r[a as usize].sqrt(),
-                Instruction::Powi { out, a, power } => r[out as usize] = r[a as usize].powi(power),
-                Instruction::Powf { out, a, b } => {
-                    r[out as usize] = r[a as usize].powf(r[b as usize])
+        for run in &self.runs {
+            run.execute(r);
+        }
+    }
+}
+
+impl Run {
+    pub(crate) fn execute(&self, r: &mut [f64]) {
+        let ops = &self.registers;
+        match self.kind {
+            Kind::Add => binary(ops, r, |a, b| a + b),
+            Kind::Sub => binary(ops, r, |a, b| a - b),
+            Kind::Mul => binary(ops, r, |a, b| a * b),
+            Kind::Div => binary(ops, r, |a, b| a / b),
+            Kind::Powf => binary(ops, r, f64::powf),
+            Kind::Neg => unary(ops, r, |a| -a),
+            Kind::Copy => unary(ops, r, |a| a),
+            Kind::Sqrt => unary(ops, r, f64::sqrt),
+            Kind::Sin => unary(ops, r, f64::sin),
+            Kind::Cos => unary(ops, r, f64::cos),
+            Kind::Powi => {
+                for &[out, a, power] in ops {
+                    r[out as usize] = r[a as usize].powi(power as i32);
                 }
-                Instruction::Sin { out, a } => r[out as usize] = r[a as usize].sin(),
-                Instruction::Cos { out, a } => r[out as usize] = r[a as usize].cos(),
-                Instruction::SinCos { sin, cos, a } => {
-                    (r[sin as usize], r[cos as usize]) = r[a as usize].sin_cos()
+            }
+            Kind::SinCos => {
+                for &[sin, cos, a] in ops {
+                    (r[sin as usize], r[cos as usize]) = r[a as usize].sin_cos();
                 }
-                Instruction::SinCosBatch { start, count } => {
+            }
+            Kind::SinCosBatch => {
+                for &[start, count, _] in ops {
                     let (start, count) = (start as usize, count as usize);
                     let (angles, rest) = r[start..].split_at_mut(count);
                     let (sines, rest) = rest.split_at_mut(count);
@@ -163,5 +208,17 @@ impl Code {
                 }
             }
         }
+    }
+}
+
+fn binary(ops: &[[u32; 3]], r: &mut [f64], f: impl Fn(f64, f64) -> f64) {
+    for &[out, a, b] in ops {
+        r[out as usize] = f(r[a as usize], r[b as usize]);
+    }
+}
+
+fn unary(ops: &[[u32; 3]], r: &mut [f64], f: impl Fn(f64) -> f64) {
+    for &[out, a, _] in ops {
+        r[out as usize] = f(r[a as usize]);
     }
 }

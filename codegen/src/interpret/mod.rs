@@ -3,12 +3,14 @@
 //!
 //! It runs the very instruction list the Rust printer prints (`ir`: shared
 //! subexpressions bound once, one kernel call for the sines and cosines of a function's
-//! angles), lowered to register instructions (`lower`) that a small machine executes
-//! (`machine`) in the order the compiled code computes. The two backends cannot drift
+//! angles), lowered to register instructions (`lower`), grouped into runs of one kind
+//! (`schedule`) that a small machine executes (`machine`), each register computed as the
+//! compiled code computes it. The two backends cannot drift
 //! apart: they share the programs, the description and the parameter rules.
 
 mod lower;
 mod machine;
+mod schedule;
 
 use std::sync::Arc;
 
@@ -85,9 +87,9 @@ impl Interpreted {
     /// `Params` and the quantities for these given values.
     fn computed(&self, given: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let inputs = Inputs { params: &[], given, state: [&[], &[], &[]] };
-        let params: Vec<f64> = self.code.params.run(inputs, |entries| entries.collect());
+        let params: Vec<f64> = self.code.params.run(inputs, |outputs| outputs.to_vec());
         let inputs = Inputs { params: &params, given, state: [&[], &[], &[]] };
-        let quantities = self.code.quantities.run(inputs, |entries| entries.collect());
+        let quantities = self.code.quantities.run(inputs, |outputs| outputs.to_vec());
         (params, quantities)
     }
 }
@@ -200,7 +202,7 @@ impl Model for Interpreted {
             });
         };
         let inputs = Inputs { params: &self.params, given: &self.given, state: call.state() };
-        code.run(inputs, |entries| call.write(entries));
+        code.run(inputs, |outputs| call.write_each(|k| outputs.entry(k)));
         Ok(())
     }
 }
