@@ -104,14 +104,16 @@ impl Problem {
 
     /// An input file is at fault, at `location` (line, column) when known.
     pub fn input(file: &str, location: Option<(u64, u64)>, message: impl Into<String>) -> Problem {
-        let mut problem = Problem::new(Code::Input, message);
-        *problem.place = Place {
-            file: Some(file.to_string()),
-            line: location.map(|(line, _)| line),
-            column: location.map(|(_, column)| column),
-            ..Place::default()
-        };
-        problem
+        Problem::new(Code::Input, message).in_file(file, location)
+    }
+
+    /// The problem placed in an input file, at `location` (line, column) when known.
+    pub fn in_file(mut self, file: &str, location: Option<(u64, u64)>) -> Problem {
+        let place = &mut self.place;
+        place.file = Some(file.to_string());
+        place.line = location.map(|(line, _)| line);
+        place.column = location.map(|(_, column)| column);
+        self
     }
 
     /// The model cannot do what was asked.

@@ -1,8 +1,9 @@
 //! The files commands write (figures, CSV, reports), written so that a reader never sees half
-//! of one: each goes to a temporary file in its folder and is renamed over the target, which
-//! replaces a symlink of that name instead of writing through it to wherever it points, and
-//! leaves the old file whole if the run stops before the rename; an interrupt removes the
-//! temporary file ([`crate::interrupt`]).
+//! of one, nor a folder of old and new ones mixed: each goes to a temporary file in its
+//! folder, and once all of a folder's are written they are renamed over their targets
+//! together, which replaces a symlink of that name instead of writing through it to wherever
+//! it points, and leaves the old files whole if the run stops before; an interrupt removes
+//! the temporary files ([`crate::interrupt`]).
 
 use crate::failure::Problem;
 use crate::interrupt::Pending;
@@ -10,7 +11,29 @@ use std::path::Path;
 
 /// Writes `text` to `path` atomically, creating its folder.
 pub fn write_file(path: &Path, text: &str) -> Result<(), Problem> {
-    use std::io::Write;
+    commit(vec![stage(path, text)?])
+}
+
+/// Writes each named file (a figure, a CSV) into `folder`, all of them or none: every file
+/// is written to its temporary file first, then all are renamed together. Returns the paths
+/// written, in order. The names are the command's own, never a path a user typed.
+pub fn write_files(
+    folder: &Path,
+    files: impl IntoIterator<Item = (&'static str, String)>,
+) -> Result<Vec<String>, Problem> {
+    let mut staged = Vec::new();
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let path = folder.join(name);
+        staged.push(stage(&path, &text)?);
+        written.push(path.display().to_string());
+    }
+    commit(staged)?;
+    Ok(written)
+}
+
+/// `text` in a temporary file beside `path`, creating the folder.
+fn stage(path: &Path, text: &str) -> Result<Pending, Problem> {
     let folder = match path.parent() {
         Some(folder) if !folder.as_os_str().is_empty() => folder,
         _ => Path::new("."),
@@ -27,27 +50,15 @@ pub fn write_file(path: &Path, text: &str) -> Result<(), Problem> {
     // as the user's umask allows.
     #[cfg(unix)]
     builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-    let (mut temporary, _registered) = Pending::temporary_file(&builder, folder).map_err(cannot)?;
-    temporary.write_all(text.as_bytes()).and_then(|()| temporary.flush()).map_err(cannot)?;
-    // Registered until the function returns: an interrupt before the rename removes the
-    // temporary file; one after it finds nothing at that path to remove.
-    temporary.persist(path).map_err(|e| cannot(e.error))?;
-    Ok(())
+    let mut staged = Pending::create(&builder, folder, path).map_err(cannot)?;
+    staged.write_all(text.as_bytes()).map_err(cannot)?;
+    Ok(staged)
 }
 
-/// Writes each named file (a figure, a CSV) into `folder`; returns the paths written, in order.
-/// The names are the command's own, never a path a user typed.
-pub fn write_files(
-    folder: &Path,
-    files: impl IntoIterator<Item = (&'static str, String)>,
-) -> Result<Vec<String>, Problem> {
-    let mut written = Vec::new();
-    for (name, text) in files {
-        let path = folder.join(name);
-        write_file(&path, &text)?;
-        written.push(path.display().to_string());
-    }
-    Ok(written)
+/// Renames the staged files over their targets, together ([`crate::interrupt::commit`]).
+fn commit(staged: Vec<Pending>) -> Result<(), Problem> {
+    crate::interrupt::commit(staged)
+        .map_err(|(path, e)| Problem::io(format!("cannot write {}: {e}", path.display())))
 }
 
 #[cfg(test)]

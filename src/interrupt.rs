@@ -1,7 +1,9 @@
 //! What an interrupted command leaves behind: nothing of its own. The files a command writes
 //! go to temporary files first ([`crate::files`]); each is registered here while it exists,
-//! and SIGINT, SIGTERM or SIGHUP removes every registered one before the process exits, so an
-//! output folder holds the old or the new version of each file and never a `.partial`.
+//! and SIGINT, SIGTERM or SIGHUP removes every registered one before the process exits. A
+//! folder's files are renamed over their targets together, under the same lock the handler
+//! takes ([`commit`]), so an output folder holds all the old files or all the new ones, and
+//! never a `.partial`.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -32,30 +34,72 @@ pub fn install() {
     });
 }
 
-/// A temporary file, registered from its creation until it is renamed over its target or
-/// removed. Creating it under the list's lock means the handler never runs between the
-/// file's appearance and its registration.
+/// A temporary file for a target, registered from its creation until it is renamed over
+/// the target or removed. Creating it under the list's lock means the handler never runs
+/// between the file's appearance and its registration.
 pub struct Pending {
+    /// `None` once renamed.
+    file: Option<tempfile::NamedTempFile>,
     path: PathBuf,
+    target: PathBuf,
 }
 
 impl Pending {
-    /// A temporary file made by `builder` in `folder`, created with the list locked and
-    /// registered.
-    pub fn temporary_file(
+    /// A temporary file made by `builder` in `folder`, to become `target`, created with the
+    /// list locked and registered.
+    pub fn create(
         builder: &tempfile::Builder<'_, '_>,
         folder: &Path,
-    ) -> std::io::Result<(tempfile::NamedTempFile, Pending)> {
+        target: &Path,
+    ) -> std::io::Result<Pending> {
         let mut list = pending();
         let file = builder.tempfile_in(folder)?;
         let path = file.path().to_path_buf();
         list.insert(path.clone());
-        Ok((file, Pending { path }))
+        Ok(Pending { file: Some(file), path, target: target.to_path_buf() })
+    }
+
+    /// Writes all of `bytes` to the temporary file.
+    pub fn write_all(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        use std::io::Write;
+        let file = self.file.as_mut().ok_or_else(|| std::io::Error::other("already renamed"))?;
+        file.write_all(bytes).and_then(|()| file.flush())
     }
 }
 
 impl Drop for Pending {
     fn drop(&mut self) {
+        // The file goes before its registration: an interrupt in between finds it listed.
+        drop(self.file.take());
         pending().remove(&self.path);
     }
+}
+
+/// Renames every file of `batch` over its target with the list locked, so that an
+/// interrupt either comes before the first rename (and removes every temporary file: the
+/// targets stay as they were) or waits for the last (the targets are all new). On an error
+/// the renames stop there, and the files not renamed are removed; the error names the
+/// target.
+pub fn commit(batch: Vec<Pending>) -> Result<(), (PathBuf, std::io::Error)> {
+    let mut list = pending();
+    let mut outcome = Ok(());
+    let mut finished = Vec::with_capacity(batch.len());
+    for mut entry in batch {
+        if let (Ok(()), Some(file)) = (&outcome, entry.file.take()) {
+            match file.persist(&entry.target) {
+                Ok(_) => {
+                    list.remove(&entry.path);
+                }
+                Err(error) => {
+                    outcome = Err((entry.target.clone(), error.error));
+                    entry.file = Some(error.file);
+                }
+            }
+        }
+        finished.push(entry);
+    }
+    // Unlocked first: dropping an entry takes the lock to unregister it.
+    drop(list);
+    drop(finished);
+    outcome
 }

@@ -25,7 +25,7 @@ pub const CASES: u64 = 100;
 /// limit, 16 MiB, far past any file written by hand.
 pub const INPUT_BYTES: u64 = exo_model_spec::load::MAX_FILE_BYTES;
 
-use crate::failure::Problem;
+use crate::failure::{Code, Failure, Problem};
 use exo_model_spec::load::ReadError;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -43,21 +43,30 @@ pub fn input_limit() -> u64 {
     *INPUT_LIMIT.get().unwrap_or(&INPUT_BYTES)
 }
 
-/// The model file at `path`, loaded within the input size limit.
-pub fn load_model(path: &Path) -> Result<exo_model_spec::Model, exo_model_spec::LoadError> {
-    exo_model_spec::load_file_within(path, input_limit())
+/// The model file at `path`, read within the input size limit and loaded: a file that
+/// cannot be read is an `io` error, one past the limit a `limit` error, as for every other
+/// input file; what is wrong inside it, the model format's errors.
+pub fn load_model(path: &Path) -> Result<exo_model_spec::Model, Failure> {
+    let text = read_text(path).map_err(|problem| match problem.code {
+        Code::Io => problem.with_hint("check the path; model files live in model-spec/models/"),
+        _ => problem,
+    })?;
+    Ok(exo_model_spec::load_str(&text, &path.display().to_string())?)
 }
 
-/// The text of the input file at `path`, read no further than the input size limit.
+/// The text of the input file at `path`, read no further than the input size limit; the
+/// error names the file.
 pub fn read_text(path: &Path) -> Result<String, Problem> {
-    exo_model_spec::load::read_text(path, input_limit()).map_err(|error| match error {
-        ReadError::Io(e) => Problem::io(format!("cannot read {}: {e}", path.display())),
-        ReadError::TooLarge { limit } => Problem::limit(format!(
-            "{} is larger than the input size limit of {limit} bytes",
-            path.display()
-        ))
-        .with_hint("is it the file you meant? raise the limit with --max-input-bytes N"),
-    })
+    let mut problem = match exo_model_spec::load::read_text(path, input_limit()) {
+        Ok(text) => return Ok(text),
+        Err(ReadError::Io(e)) => Problem::io(format!("cannot be read: {e}")),
+        Err(ReadError::TooLarge { limit }) => {
+            Problem::limit(format!("larger than the input size limit of {limit} bytes"))
+                .with_hint("is it the file you meant? raise the limit with --max-input-bytes N")
+        }
+    };
+    problem.place.file = Some(path.display().to_string());
+    Err(problem)
 }
 
 /// `Ok` when `count` (of `what`, counted in `unit`) is within `limit`; else the error says

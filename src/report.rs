@@ -65,15 +65,3 @@ pub fn spinner(what: &str) -> indicatif::ProgressBar {
     spinner.enable_steady_tick(std::time::Duration::from_millis(100));
     spinner
 }
-
-/// A number as a message quotes it: as Rust prints it between 10⁻⁴ and 10⁶ (and 0), in
-/// exponent form outside, so that an overflowing `1e200` reads as written rather than as
-/// two hundred digits.
-pub fn quoted_number(value: f64) -> String {
-    let size = value.abs();
-    if size == 0.0 || (1e-4..1e6).contains(&size) {
-        value.to_string()
-    } else {
-        format!("{value:e}")
-    }
-}

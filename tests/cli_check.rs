@@ -83,7 +83,12 @@ fn bad_flags_and_missing_files_are_errors_not_panics() {
     assert!(String::from_utf8_lossy(&output.stderr).contains("`phi9` is not a coordinate"));
     let output = exo(&["check", "no/such/model.yaml", "--json"]);
     assert_eq!(output.status.code(), Some(1));
-    assert!(json(&output)["errors"][0]["message"].as_str().unwrap().contains("cannot read"));
+    let error = &json(&output)["errors"][0];
+    assert_eq!(
+        (error["code"].as_str(), json(&output)["file"].as_str()),
+        (Some("io"), Some("no/such/model.yaml"))
+    );
+    assert!(error["message"].as_str().unwrap().contains("cannot be read"), "{error}");
 }
 
 #[test]

@@ -122,8 +122,10 @@ fn files_rows_and_cases_are_bounded_before_work_starts() {
     // The model file itself, past a lowered input size limit.
     let output = exo(&["check", BIPED, "--max-input-bytes", "1000", "--json"]);
     assert_eq!(output.status.code(), Some(1));
-    let message = json(&output)["errors"][0]["message"].as_str().expect("a message").to_string();
-    assert!(message.contains("larger than the limit of 1000 bytes"), "{message}");
+    let error = &json(&output)["errors"][0];
+    assert_eq!(error["code"], "limit");
+    let message = error["message"].as_str().expect("a message");
+    assert!(message.contains("larger than the input size limit of 1000 bytes"), "{message}");
     // Another input file: a limit error naming the flag that gave the file.
     // (The biped's model file is 12,483 bytes, within 20,000.)
     let output =
@@ -167,6 +169,71 @@ fn an_overflow_is_blamed_on_the_flag_that_gave_the_value() {
     let error = &json(&output)["errors"][0];
     assert_eq!(error["flag"], "--rates");
     assert!(!error["message"].as_str().expect("a message").contains("unexpected argument"));
+}
+
+#[test]
+fn a_step_that_fails_is_blamed_on_the_walk_flags_that_made_it_fail() {
+    let walk = |flags: &[&str]| {
+        let scratch = Scratch::new("inputs-walk");
+        let out = scratch.0.join("out");
+        let mut args = vec!["walk", BIPED, "--json", "--out", out.to_str().expect("a path")];
+        args.extend_from_slice(flags);
+        let output = exo(&args);
+        (output.status.code(), json(&output)["errors"][0].clone())
+    };
+    // The spring torque c·(β₁ − β₁⁰) overflows: the step stops as singular, and putting
+    // --c alone back to Table 1's -100 lets it finish.
+    let (code, error) = walk(&["--c", "1e308"]);
+    assert_eq!(
+        (code, &error["code"], &error["flag"]),
+        (Some(2), &Value::from("flag"), &Value::from("--c"))
+    );
+    assert!(error["hint"].as_str().expect("a hint").contains("--c at its default"), "{error}");
+    // A step of 1e-300 s.
+    let (_, error) = walk(&["--T", "1e-300"]);
+    assert_eq!(error["flag"], "--T", "{error}");
+    // Neither flag alone puts the foot within reach; both back together do.
+    let (_, error) = walk(&["--h", "5", "--L", "3"]);
+    assert_eq!(error["flag"], "--h", "{error}");
+    assert!(
+        error["hint"].as_str().expect("a hint").contains("--h, --L all at their defaults"),
+        "{error}"
+    );
+    // A distance of 5e299 m is printed as that, not as three hundred digits.
+    let (_, error) = walk(&["--L", "1e300"]);
+    assert_eq!(error["flag"], "--L", "{error}");
+    assert!(
+        error["message"].as_str().expect("a message").contains("5.0000e299 m from the hip"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_scenario_law_that_overflows_the_run_is_blamed_at_its_line() {
+    let scratch = Scratch::new("inputs-law");
+    // phi2's rate of 1e200 makes its acceleration rate²·deviation overflow.
+    let line =
+        SCENARIO.lines().position(|l| l.trim_start().starts_with("phi2:")).expect("phi2") + 1;
+    let text = with_line(SCENARIO, line, |l| l.replace("rate: 0.5", "rate: 1e200"));
+    let path = scratch.0.join("s.yaml");
+    std::fs::write(&path, &text).expect("write");
+    let out = scratch.0.join("out");
+    let output = exo(&[
+        "feasibility",
+        EXOSKELETON,
+        "--scenario",
+        path.to_str().expect("a path"),
+        "--out",
+        out.to_str().expect("a path"),
+        "--json",
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let errors = json(&output);
+    // The error is at the law, the value of `phi2:`.
+    let column = text.lines().nth(line - 1).and_then(|l| l.find('{')).expect("a law") + 1;
+    assert_eq!(places(&errors), [("non_finite".to_string(), line as u64, column as u64)]);
+    let hint = errors["errors"][0]["hint"].as_str().expect("a hint");
+    assert!(hint.contains("the law of `phi2` gives phi2'' beyond the range of numbers"), "{hint}");
 }
 
 #[test]

@@ -118,9 +118,11 @@ fn exo_tune_and_exo_walk_report_the_public_keys() {
     {
         assert!(scratch.0.join("walk").join(figure).exists(), "{figure}");
     }
-    // A hip above the straight legs: an error naming the leg and the instant.
+    // A hip above the straight legs: an error naming the leg and the instant, blamed on --h
+    // (a flag's value: exit 2).
     let output = exo(&["walk", model, "--h", "0.93", "--out", &out]);
-    assert_eq!(output.status.code(), Some(1));
+    assert_eq!(output.status.code(), Some(2));
     let message = String::from_utf8_lossy(&output.stderr);
     assert!(message.contains("front leg") && message.contains("t = 0.0000 s"), "{message}");
+    assert!(message.contains("--h: ") && message.contains("--h at its default"), "{message}");
 }

@@ -27,6 +27,6 @@ pub enum ModelError {
         "{what} of model `{model}` would not be a finite number; give values that keep it finite"
     )]
     NotFinite { model: String, what: String },
-    #[error("{what} of model `{model}` would be {value}, but must be {rule}")]
+    #[error("{what} of model `{model}` would be {}, but must be {rule}", crate::number::quoted(*.value))]
     OutOfRange { model: String, what: String, value: f64, rule: &'static str },
 }

@@ -28,6 +28,7 @@ pub mod kernel;
 mod model;
 pub mod motion;
 pub mod names;
+pub mod number;
 pub mod owned;
 pub mod parameters;
 pub mod registry;

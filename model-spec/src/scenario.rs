@@ -72,6 +72,9 @@ pub struct Scenario {
     /// The coordinates the file lists, in model order.
     pub listed: Vec<CoordinateId>,
     pub claims: BTreeMap<String, Claim>,
+    /// The file it was read from, for the places of its values (a coordinate's law that
+    /// makes the run overflow).
+    pub input: InputFile,
 }
 
 /// The scenario in `text` (named `file` in errors), checked against the model `info`
@@ -197,10 +200,16 @@ pub fn read(info: &ModelInfo, text: &str, file: &str) -> Result<Scenario, LoadEr
         motion: ProgrammeMotion { laws: laws.collect() },
         listed,
         claims: raw.claims.into_iter().map(|(YamlString(name), claim)| (name, claim)).collect(),
+        input,
     })
 }
 
 impl Scenario {
+    /// `(line, column)` of the law of the coordinate `name` in the file.
+    pub fn law_place(&self, name: &str) -> (u64, u64) {
+        self.input.line_column(&format!("coordinates.{name}"))
+    }
+
     /// The motion with every approach law's rate set to `rate` and its initial deviation from
     /// the target scaled by `deviation` (1 keeps the scenario's start).
     pub fn varied_motion(&self, rate: f64, deviation: f64) -> ProgrammeMotion {

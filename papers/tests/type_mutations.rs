@@ -18,6 +18,7 @@ mod mutations;
 use exo_interface::Model;
 use exo_model_spec::LoadError;
 use exo_model_spec::input::InputFile;
+use exo_model_spec::scenario::Scenario;
 use exo_papers::paper_a::SCENARIO;
 use exo_papers::paper_b::cases::{CASES, Cases};
 use exo_papers::paper_b::tables::{TABLES, Tables};
@@ -76,7 +77,8 @@ fn check<T: Debug>((file, text): (&str, &str), read: impl Fn(&str) -> Result<T, 
 
 #[test]
 fn every_wrong_type_in_paper_b_tables_is_refused_where_it_is_written() {
-    // The file the tables keep for later errors is their text, not a value read from it.
+    // The file the tables (and the cases and the scenario) keep for later errors is their
+    // text, not a value read from it.
     check(TABLES, |text| {
         Tables::parse(text, TABLES.0).map(|tables| Tables { input: InputFile::default(), ..tables })
     });
@@ -93,5 +95,8 @@ fn every_wrong_type_in_paper_b_cases_is_refused_where_it_is_written() {
 fn every_wrong_type_in_paper_a_scenario_is_refused_where_it_is_written() {
     let model = exo_generated::garcia2023_exoskeleton::Model::default();
     let info = model.info();
-    check(SCENARIO, |text| exo_model_spec::scenario::read(info, text, SCENARIO.0));
+    check(SCENARIO, |text| {
+        exo_model_spec::scenario::read(info, text, SCENARIO.0)
+            .map(|scenario| Scenario { input: InputFile::default(), ..scenario })
+    });
 }

@@ -138,7 +138,7 @@ fn not_finite(error: EvaluationError, args: &Args) -> Problem {
         Some((flag, name, value)) => problem
             .with_hint(format!(
                 "{flag} gives {name} = {}, the largest value given: too large for the model, or a singular state (a division by zero in the model here)",
-                crate::report::quoted_number(value)
+                exo_interface::number::quoted(value)
             ))
             .for_flag(flag),
         None => problem.with_hint(

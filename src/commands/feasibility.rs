@@ -11,8 +11,8 @@ use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::report::Findings;
 use exo_interface::ModelInfo;
 use exo_model_spec::scenario::{Claim, Scenario};
-use exo_runtime::feasibility::{ContactSample, Feasibility, assess};
-use exo_runtime::inverse_dynamics::{Trajectory, along_motion};
+use exo_runtime::feasibility::{ContactSample, Feasibility, FeasibilityError, assess};
+use exo_runtime::inverse_dynamics::{InverseDynamicsError, Trajectory, along_motion};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -50,6 +50,44 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
 
 /// Runs the scenario on the model, if it has at most `max_instants` instants, and writes the
 /// CSV and figures into `out`.
+/// A result that is not finite at `t`, blamed on the scenario's law that gives the largest
+/// value there (a position, rate or acceleration: the one most likely to overflow), at its
+/// line in the scenario file.
+fn blame_law(
+    scenario: &Scenario,
+    info: &ModelInfo,
+    t: f64,
+    error: impl std::fmt::Display,
+) -> Problem {
+    let n = scenario.motion.laws.len();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    scenario.motion.at_into(t, &mut q, &mut qd, &mut qdd);
+    let largest = scenario
+        .listed
+        .iter()
+        .flat_map(|coordinate| {
+            let k = coordinate.index();
+            [("", q[k]), ("'", qd[k]), ("''", qdd[k])].map(|(mark, value)| (k, mark, value))
+        })
+        .fold(None, |largest: Option<(usize, &str, f64)>, candidate| match largest {
+            // The first of equals: the law the file lists first.
+            Some(largest) if largest.2.abs() >= candidate.2.abs() => Some(largest),
+            _ => Some(candidate),
+        });
+    let Some((k, mark, value)) = largest else { return Problem::request(error) };
+    let name = &info.coordinates[k].name;
+    let gives = if value.is_finite() {
+        format!("{name}{mark} = {}", exo_interface::number::quoted(value))
+    } else {
+        format!("{name}{mark} beyond the range of numbers")
+    };
+    Problem::non_finite(error.to_string())
+        .in_file(scenario.input.file(), Some(scenario.law_place(name)))
+        .with_hint(format!(
+            "the law of `{name}` gives {gives} at t = {t} s, the largest value of the motion there: too large for the model, or a singular pose"
+        ))
+}
+
 pub fn analyse(
     model: &exo_model_spec::Model,
     scenario_file: Option<&Path>,
@@ -79,13 +117,19 @@ pub fn analyse(
         scenario.duration_s,
         scenario.steps(),
     )
-    .map_err(Problem::request)?;
+    .map_err(|error| match error {
+        InverseDynamicsError::NotFinite { t: Some(t) } => blame_law(scenario, info, t, error),
+        error => Problem::request(error),
+    })?;
     let samples: Vec<ContactSample> = (0..trajectory.len())
         .map(|k| {
             ContactSample::of(scenario.reactions, trajectory.times[k], trajectory.reactions(k))
         })
         .collect::<Result<_, _>>()
-        .map_err(Problem::request)?;
+        .map_err(|error| match error {
+            FeasibilityError::NotFinite { t } => blame_law(scenario, info, t, error),
+            error => Problem::request(error),
+        })?;
     let report = assess(&samples, friction, half_length).map_err(Problem::request)?;
     let folder = super::output_folder(out, "feasibility", &model.name);
     let actuators: Vec<&str> = info.actuators.iter().map(|name| &**name).collect();

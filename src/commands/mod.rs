@@ -33,7 +33,10 @@ pub fn read_input<T>(
 ) -> Result<T, Failure> {
     match file {
         Some(file) => {
-            let text = crate::limits::read_text(file).map_err(|problem| problem.for_flag(flag))?;
+            let text = crate::limits::read_text(file).map_err(|mut problem| {
+                problem.place.flag = Some(flag.to_string());
+                problem
+            })?;
             Ok(parse(&text, &file.display().to_string())?)
         }
         None => Ok(parse(builtin.1, builtin.0)?),

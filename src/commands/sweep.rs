@@ -122,7 +122,7 @@ fn blame(error: SweepError, cases: &[(f64, f64)]) -> Problem {
         return Problem::request(error);
     };
     let flag = if rate.abs() >= deviation.abs() { "--rates" } else { "--deviations" };
-    let number = crate::report::quoted_number;
+    let number = exo_interface::number::quoted;
     Problem::non_finite(format!(
         "at the grid point λ = {} 1/s, deviation scale {}: {source}",
         number(rate),

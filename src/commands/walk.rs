@@ -16,7 +16,7 @@ use exo_papers::paper_b::gait::Gait;
 use exo_papers::paper_b::one_step_study::{
     OneStepStudy, OneStepStudyError, Pose, StepRecord, study_one_step,
 };
-use exo_papers::paper_b::step::StepSettings;
+use exo_papers::paper_b::step::{StepSettings, WalkError};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -36,7 +36,7 @@ pub struct Args {
 }
 
 /// The step's settings (SI units); Table 1's first row where one is not given.
-#[derive(Debug, Clone, Copy, clap::Args)]
+#[derive(Debug, Clone, Copy, PartialEq, clap::Args)]
 pub struct Flags {
     /// The hip's height h, m.
     #[arg(long = "h", default_value = "0.865", value_parser = positive, allow_hyphen_values = true)]
@@ -66,12 +66,35 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The flags' defaults, Table 1's first row, as their declarations give them.
+fn defaults() -> Option<Flags> {
+    use clap::{Args as _, FromArgMatches};
+    let matches = Flags::augment_args(clap::Command::new("walk")).try_get_matches_from(["walk"]);
+    Flags::from_arg_matches(&matches.ok()?).ok()
+}
+
 pub fn analyse(
     file: &exo_model_spec::Model,
     flags: &Flags,
     folder: &Path,
     backend: Backend,
 ) -> Result<Findings, Failure> {
+    let (model, study) = match study(file, flags, backend)? {
+        Ok(done) => done,
+        Err(error) => return Err(blame(Problem::request(error), file, flags, backend).into()),
+    };
+    let files = write_outputs(folder, model.as_ref(), &study)?;
+    let summary = Summary { study: &study, files, model: model.as_ref() };
+    Ok(Findings { text: summary.text(), json: summary.json() })
+}
+
+/// The step these flags ask for, on a model opened for it: the outer error is one the flags
+/// cannot have caused, the inner one the step's own.
+fn study(
+    file: &exo_model_spec::Model,
+    flags: &Flags,
+    backend: Backend,
+) -> Result<Result<Walked, WalkError>, Failure> {
     let mut model = open(file, backend)?;
     let gait = Gait {
         height: flags.height,
@@ -80,17 +103,75 @@ pub fn analyse(
         swing_height: 0.02,
     };
     let settings = StepSettings::paper(gait, flags.stiffness, flags.neutral_angle);
-    let study =
-        study_one_step(model.as_mut(), &settings, flags.load).map_err(|error| match error {
-            OneStepStudyError::Walk(error) => Failure::from(Problem::request(error)),
-            OneStepStudyError::Tables(error) => Failure::from(error),
-            OneStepStudyError::Load(error) => Problem::flag("--load", error.to_string()).into(),
-        })?;
-    let files = write_outputs(folder, model.as_ref(), &study)?;
-    let summary = Summary { study: &study, files, model: model.as_ref() };
-    Ok(Findings { text: summary.text(), json: summary.json() })
+    match study_one_step(model.as_mut(), &settings, flags.load) {
+        Ok(study) => Ok(Ok((model, study))),
+        Err(OneStepStudyError::Walk(error)) => Ok(Err(error)),
+        Err(OneStepStudyError::Tables(error)) => Err(Failure::from(error)),
+        Err(OneStepStudyError::Load(error)) => {
+            Err(Problem::flag("--load", error.to_string()).into())
+        }
+    }
 }
 
+/// A finished step, with the model it ran on.
+type Walked = (Box<dyn Model>, OneStepStudy);
+
+/// A flag of the step, and how it is put back to its default.
+type Reset = (&'static str, fn(&mut Flags, &Flags));
+
+/// Every flag of the step.
+const RESETS: [Reset; 6] = [
+    ("--h", |flags, default| flags.height = default.height),
+    ("--L", |flags, default| flags.length = default.length),
+    ("--T", |flags, default| flags.period = default.period),
+    ("--c", |flags, default| flags.stiffness = default.stiffness),
+    ("--beta0", |flags, default| flags.neutral_angle = default.neutral_angle),
+    ("--load", |flags, default| flags.load = default.load),
+];
+
+/// A step that failed, blamed on the flags that made it fail: each flag given a value other
+/// than its default (Table 1's first row) is put back alone, and those whose return lets
+/// the step finish are named; when no one alone does, all of them together are tried. A
+/// step that fails at the defaults too is the model's, and stays unblamed.
+fn blame(
+    problem: Problem,
+    file: &exo_model_spec::Model,
+    flags: &Flags,
+    backend: Backend,
+) -> Problem {
+    let Some(defaults) = defaults() else { return problem };
+    let reset = |flags: &Flags, resets: &[&Reset]| {
+        let mut reset = *flags;
+        for (_, put_back) in resets {
+            put_back(&mut reset, &defaults);
+        }
+        reset
+    };
+    let given: Vec<_> = RESETS.iter().filter(|entry| reset(flags, &[entry]) != *flags).collect();
+    let finishes = |flags: &Flags| matches!(study(file, flags, backend), Ok(Ok(_)));
+    let alone: Vec<&str> = given
+        .iter()
+        .filter(|entry| finishes(&reset(flags, &[entry])))
+        .map(|(flag, _)| *flag)
+        .collect();
+    let (flag, hint) = if let Some(first) = alone.first() {
+        let hint = format!(
+            "the step finishes with {} at its default (Table 1's first row)",
+            alone.join(" or ")
+        );
+        (*first, hint)
+    } else if given.len() > 1 && finishes(&reset(flags, &given)) {
+        let all: Vec<&str> = given.iter().map(|(flag, _)| *flag).collect();
+        let hint = format!(
+            "the step finishes with {} all at their defaults (Table 1's first row)",
+            all.join(", ")
+        );
+        (all[0], hint)
+    } else {
+        return problem;
+    };
+    problem.with_hint(hint).for_flag(flag)
+}
 struct Summary<'a> {
     study: &'a OneStepStudy,
     files: Vec<String>,

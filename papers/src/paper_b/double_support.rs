@@ -32,6 +32,7 @@
 
 use crate::paper_b::gait::{Gait, Path};
 use exo_interface::ContactReactions;
+use exo_interface::number::{quoted, rounded};
 use thiserror::Error;
 
 /// The load sharing of (20) over double support.
@@ -124,9 +125,11 @@ pub enum RearAnkleError {
     /// The step is too long for the legs: the flat rear foot is past the heel-off reach
     /// already at t = 0.
     #[error(
-        "at t = 0 the rear foot is {distance:.4} m from the hip, beyond the {heel_off_reach:.4} m at which its heel must lift (h = {} m, L = {} m)",
-        gait.height,
-        gait.length
+        "at t = 0 the rear foot is {} m from the hip, beyond the {} m at which its heel must lift (h = {} m, L = {} m)",
+        rounded(*.distance, 4),
+        rounded(*.heel_off_reach, 4),
+        quoted(.gait.height),
+        quoted(.gait.length)
     )]
     TooFar { distance: f64, heel_off_reach: f64, gait: Gait },
 }

@@ -11,6 +11,7 @@
 //! Differentiating (7), J·(α̇, β̇) = Ḋ and J·(α̈, β̈) = D̈ + 2a·u(α)·α̇² + 2b·u(β)·β̇², where
 //! J = [u′(α)·2a, u′(β)·2b] and u′(θ) = (cos θ, sin θ); J is singular only for a straight leg.
 
+use exo_interface::number::rounded;
 use thiserror::Error;
 
 /// The leg's two lengths: hip to knee (2a) and knee to ankle (2b).
@@ -38,7 +39,11 @@ pub struct Reach {
 
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 pub enum LegError {
-    #[error("the foot is {distance:.4} m from the hip, beyond the leg's {length:.4} m")]
+    #[error(
+        "the foot is {} m from the hip, beyond the leg's {} m",
+        rounded(*.distance, 4),
+        rounded(*.length, 4)
+    )]
     OutOfReach { distance: f64, length: f64 },
     #[error(
         "the foot is {distance:.4} m from the hip, closer than the leg can fold ({shortest:.4} m)"
