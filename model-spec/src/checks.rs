@@ -2,7 +2,8 @@
 //! equations, every expression uses only the symbols its place allows, derived parameters
 //! are computable, and masses, lengths and inertias are physically possible.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::borrow::Cow;
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 use crate::diagnostic::{Diagnostic, ErrorKind, Span, suggestion};
 use crate::expr::{Expr, Function};
@@ -103,22 +104,27 @@ pub fn check_overrides(
 struct Checker<'m> {
     model: &'m Model,
     inputs: &'m [DeclaredInput],
-    declared: BTreeSet<&'m str>,
+    declared: HashSet<&'m str>,
     /// What each name of the equations is, looked up once per symbol of every expression
-    /// (a list search would make a file of many parameters quadratic).
-    meanings: BTreeMap<String, Meaning>,
+    /// (a list search would make a file of many parameters quadratic); hash maps, for
+    /// lookups only.
+    meanings: HashMap<Cow<'m, str>, Meaning>,
     diagnostics: Vec<Diagnostic>,
 }
 
 impl<'m> Checker<'m> {
     fn new(model: &'m Model, inputs: &'m [DeclaredInput], declared: &'m [String]) -> Self {
-        let mut meanings = BTreeMap::new();
+        let mut meanings = HashMap::new();
         // In the order of precedence: a name is what it is first declared as.
-        let parameters = model.parameters.iter().map(|p| (p.name.clone(), Meaning::Parameter));
-        let coordinates = model.coordinates.iter().map(|c| (c.name.clone(), Meaning::Coordinate));
-        let rates =
-            model.coordinates.iter().map(|c| (format!("{}{RATE_SUFFIX}", c.name), Meaning::Rate));
-        let inputs_ = inputs.iter().map(|i| (i.name.clone(), Meaning::Input(i.what)));
+        let borrowed = |name: &'m String| Cow::Borrowed(name.as_str());
+        let parameters = model.parameters.iter().map(|p| (borrowed(&p.name), Meaning::Parameter));
+        let coordinates =
+            model.coordinates.iter().map(|c| (borrowed(&c.name), Meaning::Coordinate));
+        let rates = model
+            .coordinates
+            .iter()
+            .map(|c| (Cow::Owned(format!("{}{RATE_SUFFIX}", c.name)), Meaning::Rate));
+        let inputs_ = inputs.iter().map(|i| (borrowed(&i.name), Meaning::Input(i.what)));
         for (name, meaning) in parameters.chain(coordinates).chain(rates).chain(inputs_) {
             meanings.entry(name).or_insert(meaning);
         }

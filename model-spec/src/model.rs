@@ -9,7 +9,7 @@
 //! - a torque named in `actuators` or `springs` acts positively (counter-clockwise) on the
 //!   second body of `between` and negatively on the first.
 
-use std::collections::BTreeMap;
+use std::collections::HashMap;
 
 use crate::diagnostic::Span;
 use crate::expr::Expr;
@@ -317,9 +317,10 @@ impl Model {
     }
 
     /// Every parameter's handle by name, for code that looks many of them up (a lookup in
-    /// [`Model::parameter`] reads the list); the first of two with one name, as there.
-    pub fn parameter_names(&self) -> BTreeMap<&str, ParameterId> {
-        let mut names = BTreeMap::new();
+    /// [`Model::parameter`] reads the list); the first of two with one name, as there. A hash
+    /// map, for lookups only: nothing iterates it, so no order of its own reaches an output.
+    pub fn parameter_names(&self) -> HashMap<&str, ParameterId> {
+        let mut names = HashMap::with_capacity(self.parameters.len());
         for (k, parameter) in self.parameters.iter().enumerate() {
             names.entry(parameter.name.as_str()).or_insert(ParameterId(k));
         }
@@ -338,7 +339,14 @@ impl Model {
     /// pass number is found once, in dependency order (Kahn's algorithm), so the whole takes
     /// time linear in the parameters and their inputs.
     pub fn parameter_order(&self) -> (Vec<ParameterId>, Vec<ParameterId>) {
-        let names = self.parameter_names();
+        self.parameter_order_by(&self.parameter_names())
+    }
+
+    /// [`Model::parameter_order`] with the name map already built.
+    pub fn parameter_order_by(
+        &self,
+        names: &HashMap<&str, ParameterId>,
+    ) -> (Vec<ParameterId>, Vec<ParameterId>) {
         let count = self.parameters.len();
         let inputs: Vec<Vec<usize>> = self
             .parameters

@@ -122,6 +122,8 @@ fn span_of<T>(spanned: &Spanned<T>) -> Span {
     Span::new(span.byte_offset().unwrap_or(0) as usize, span.byte_len().unwrap_or(0) as usize)
 }
 
+/// A parsed node with its span; its children were converted as they were parsed, so the
+/// tree is built once.
 fn convert(raw: Spanned<RawValue>) -> Node {
     let span = span_of(&raw);
     let value = match raw.value {
@@ -129,29 +131,20 @@ fn convert(raw: Spanned<RawValue>) -> Node {
         RawValue::Bool(b) => Value::Bool(b),
         RawValue::Number(x) => Value::Number(x),
         RawValue::String(s) => Value::String(s),
-        RawValue::List(items) => Value::List(items.into_iter().map(convert).collect()),
-        RawValue::Map(entries) => Value::Map(
-            entries
-                .into_iter()
-                .map(|(key, node)| {
-                    let key_span = span_of(&key);
-                    let KeyText { text, not_a_name } = key.value;
-                    (Key { name: text, span: key_span, not_a_name }, convert(node))
-                })
-                .collect(),
-        ),
+        RawValue::List(items) => Value::List(items),
+        RawValue::Map(entries) => Value::Map(entries),
     };
     Node { value, span }
 }
 
-/// What serde-saphyr hands over, before spans are turned into [`Span`]s.
+/// What serde-saphyr hands over, before its span is turned into a [`Span`].
 enum RawValue {
     Null,
     Bool(bool),
     Number(f64),
     String(String),
-    List(Vec<Spanned<RawValue>>),
-    Map(Vec<(Spanned<KeyText>, Spanned<RawValue>)>),
+    List(Vec<Node>),
+    Map(Vec<(Key, Node)>),
 }
 
 impl<'de> Deserialize<'de> for RawValue {
@@ -201,7 +194,7 @@ impl<'de> Visitor<'de> for RawVisitor {
     fn visit_seq<A: SeqAccess<'de>>(self, mut access: A) -> Result<RawValue, A::Error> {
         let mut items = Vec::new();
         while let Some(item) = access.next_element::<Spanned<RawValue>>()? {
-            items.push(item);
+            items.push(convert(item));
         }
         Ok(RawValue::List(items))
     }
@@ -209,7 +202,9 @@ impl<'de> Visitor<'de> for RawVisitor {
         let mut entries = Vec::new();
         while let Some(key) = access.next_key::<Spanned<KeyText>>()? {
             let value = access.next_value::<Spanned<RawValue>>()?;
-            entries.push((key, value));
+            let key_span = span_of(&key);
+            let KeyText { text, not_a_name } = key.value;
+            entries.push((Key { name: text, span: key_span, not_a_name }, convert(value)));
         }
         Ok(RawValue::Map(entries))
     }

@@ -43,8 +43,8 @@ impl ParameterValues {
                 values[id.0] = Some(value);
             }
         }
-        let (order, _) = model.parameter_order();
         let names = model.parameter_names();
+        let (order, _) = model.parameter_order_by(&names);
         for id in order {
             let ParameterDefinition::Derived(expr) = &model.parameters[id.0].definition else {
                 continue;

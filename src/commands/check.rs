@@ -73,9 +73,12 @@ impl Summary {
         let joined = |errors: Vec<exo_model_spec::Diagnostic>| {
             errors.into_iter().map(|d| d.message).collect::<Vec<_>>().join("; ")
         };
-        let problems = exo_model_spec::checks::check_overrides(model, overrides);
-        if !problems.is_empty() {
-            return Err(Problem::flag("--params", joined(problems)).into());
+        // The file's own values were checked as it loaded; only overrides need it again.
+        if !overrides.is_empty() {
+            let problems = exo_model_spec::checks::check_overrides(model, overrides);
+            if !problems.is_empty() {
+                return Err(Problem::flag("--params", joined(problems)).into());
+            }
         }
         let values = ParameterValues::new(model, overrides)
             .map_err(|errors| Problem::flag("--params", joined(errors)))?;
