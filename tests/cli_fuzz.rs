@@ -8,7 +8,7 @@ mod support;
 use proptest::prelude::*;
 use std::process::Output;
 use std::time::{Duration, Instant};
-use support::cli::{Scratch, exo, json};
+use support::cli::{Scratch, exo, json, non_finite_words};
 
 const PAPER_A: &str = "model-spec/models/garcia2023_exoskeleton.yaml";
 const PAPER_B: &str = "model-spec/models/lavrovsky2014_biped.yaml";
@@ -123,18 +123,8 @@ fn assert_well_behaved(args: &[&str], output: &Output, took: Duration) {
     assert!(matches!(code, Some(0..=2)), "exit {code:?} for {args:?}:\n{stderr}");
     assert!(!stderr.contains("panicked"), "a panic for {args:?}:\n{stderr}");
     for text in [&stdout, &stderr] {
-        // What the user typed is quoted in `backticks` and may well read `nan`, and so are
-        // the lines of an input file shown under an error (after the excerpt's `│`).
-        let own: String =
-            text.lines().filter(|line| !line.contains('│')).collect::<Vec<_>>().join("\n");
-        let unquoted: String = own.split('`').step_by(2).collect::<Vec<_>>().join(" ");
-        for word in unquoted.split(|c: char| !(c.is_alphanumeric() || c == '.' || c == '-')) {
-            let word = word.trim_start_matches('-');
-            assert!(
-                !matches!(word, "NaN" | "nan" | "inf" | "infinity" | "Infinity"),
-                "a non-finite number for {args:?}:\n{text}"
-            );
-        }
+        let words = non_finite_words(text);
+        assert!(words.is_empty(), "a non-finite number for {args:?}:\n{text}");
     }
     // JSON: success is one object; failure is `errors`, each with a known code.
     if args.contains(&"--json") {

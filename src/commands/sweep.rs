@@ -106,30 +106,34 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-/// A motion of the grid whose loads are not finite is blamed on the grid's flag with the
-/// larger value at that point (the one more likely to overflow); other failures are the
-/// model's.
+/// A motion of the grid that fails is named by its grid point; one whose loads are not
+/// finite is blamed on the grid's flag with the larger value there (the one more likely to
+/// overflow); other failures are the model's.
 fn blame(error: SweepError, cases: &[(f64, f64)]) -> Problem {
     let SweepError::Motion { index, source } = &error else {
         return Problem::request(error);
     };
+    let Some(&(rate, deviation)) = cases.get(*index) else {
+        return Problem::request(error);
+    };
+    let number = exo_interface::number::quoted;
+    let message = format!(
+        "at the grid point λ = {} 1/s, deviation scale {}: {source}",
+        number(rate),
+        number(deviation)
+    );
     let not_finite = matches!(
         **source,
         SweepError::InverseDynamics(InverseDynamicsError::NotFinite { .. })
             | SweepError::Feasibility(FeasibilityError::NotFinite { .. })
     );
-    let Some(&(rate, deviation)) = cases.get(*index).filter(|_| not_finite) else {
-        return Problem::request(error);
-    };
+    if !not_finite {
+        return Problem::request(message);
+    }
     let flag = if rate.abs() >= deviation.abs() { "--rates" } else { "--deviations" };
-    let number = exo_interface::number::quoted;
-    Problem::non_finite(format!(
-        "at the grid point λ = {} 1/s, deviation scale {}: {source}",
-        number(rate),
-        number(deviation)
-    ))
-    .with_hint(format!("{flag} reaches a value too large for the scenario's motion"))
-    .for_flag(flag)
+    Problem::non_finite(message)
+        .with_hint(format!("{flag} reaches a value too large for the scenario's motion"))
+        .for_flag(flag)
 }
 
 fn write(

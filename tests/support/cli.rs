@@ -47,3 +47,18 @@ impl Drop for Scratch {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// The words of `text` that spell a non-finite number (`NaN`, `inf`, …), leaving out what is
+/// quoted in `backticks` (the user's own input, which may well read `nan`) and the lines of
+/// an input file shown under an error (after the excerpt's `│`).
+pub fn non_finite_words(text: &str) -> Vec<String> {
+    let own: String =
+        text.lines().filter(|line| !line.contains('│')).collect::<Vec<_>>().join("\n");
+    let unquoted: String = own.split('`').step_by(2).collect::<Vec<_>>().join(" ");
+    unquoted
+        .split(|c: char| !(c.is_alphanumeric() || c == '.' || c == '-'))
+        .map(|word| word.trim_start_matches('-'))
+        .filter(|word| matches!(*word, "NaN" | "nan" | "inf" | "infinity" | "Infinity"))
+        .map(str::to_string)
+        .collect()
+}
