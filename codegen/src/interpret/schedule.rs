@@ -105,20 +105,10 @@ mod tests {
     /// registers, as lowering's always are).
     fn instruction() -> impl Strategy<Value = Instruction> {
         let register = 0..REGISTERS;
-        let binary = prop_oneof![
-            Just(Kind::Add),
-            Just(Kind::Sub),
-            Just(Kind::Mul),
-            Just(Kind::Div),
-            Just(Kind::Powf)
-        ];
-        let unary = prop_oneof![
-            Just(Kind::Neg),
-            Just(Kind::Copy),
-            Just(Kind::Sqrt),
-            Just(Kind::Sin),
-            Just(Kind::Cos)
-        ];
+        let binary =
+            prop::sample::select(&[Kind::Add, Kind::Sub, Kind::Mul, Kind::Div, Kind::Powf]);
+        let unary =
+            prop::sample::select(&[Kind::Neg, Kind::Copy, Kind::Sqrt, Kind::Sin, Kind::Cos]);
         prop_oneof![
             (binary, register.clone(), register.clone(), register.clone())
                 .prop_map(|(kind, out, a, b)| Instruction::binary(kind, out, a, b)),
