@@ -15,12 +15,12 @@
 //! generated code emits ([`MAX_EMITTED_POWER`]), which bounds a position to half of it,
 //! because the kinetic energy squares its derivatives.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 use crate::checks::RATE_SUFFIX;
 use crate::diagnostic::{Diagnostic, ErrorKind, Span};
 use crate::expr::{BinaryOp, Expr, ExprKind, Function};
-use crate::model::{CoordinateKind, Model};
+use crate::model::{CoordinateKind, Model, ParameterId};
 
 /// The largest power of a written exponent (`x^64`); beyond it the terms grow without use.
 pub const MAX_WRITTEN_POWER: i32 = 64;
@@ -227,6 +227,8 @@ impl Shape {
 /// The [`Algebra`] of [`Shape`]s over the symbols of one model.
 struct Shapes<'m> {
     model: &'m Model,
+    /// The parameters by name, so that a symbol is looked up without reading the list.
+    parameters: HashMap<&'m str, ParameterId>,
 }
 
 /// What a symbol of a model expression is, for the engine.
@@ -239,7 +241,7 @@ enum Atom {
 
 impl Shapes<'_> {
     fn atom(&self, name: &str) -> Option<Atom> {
-        if self.model.parameter(name).is_some() {
+        if self.parameters.contains_key(name) {
             return Some(Atom::Parameter);
         }
         if let Some(id) = self.model.coordinate(name) {
@@ -382,7 +384,7 @@ impl Algebra for Shapes<'_> {
 /// [`Shape`]s; positions and torque laws also for the powers the generated code can emit.
 /// Needs a model whose names all resolve.
 pub fn check(model: &Model) -> Vec<Diagnostic> {
-    let shapes = Shapes { model };
+    let shapes = Shapes { model, parameters: model.parameter_names() };
     let mut diagnostics = Vec::new();
     let mut quantity = |expr: &Expr, limit: Option<(i64, &str)>| {
         let shape = match lower(&shapes, expr) {

@@ -84,7 +84,8 @@ impl<'s> Reader<'s> {
         let mut kept: Vec<(&'n Key, &'n Node)> = Vec::new();
         // The first key of each name (looked up, never iterated), so that a mapping of many
         // entries is read in linear time.
-        let mut seen: std::collections::HashMap<&'n str, &'n Key> = Default::default();
+        let mut seen: std::collections::HashMap<&'n str, &'n Key> =
+            std::collections::HashMap::with_capacity(entries.len());
         for (key, value) in entries {
             if let Some(found) = key.not_a_name {
                 self.push(

@@ -58,7 +58,7 @@ impl ParameterValues {
         }
         // What is left unresolved depends on a cycle; report the parameters on one, not
         // those that merely use them.
-        let unresolved = |name: &str| model.parameter(name).filter(|id| values[id.0].is_none());
+        let unresolved = |name: &str| names.get(name).copied().filter(|id| values[id.0].is_none());
         let waits_on = |index: usize| -> Vec<usize> {
             match &model.parameters[index].definition {
                 ParameterDefinition::Derived(expr) => expr

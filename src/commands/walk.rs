@@ -172,6 +172,7 @@ fn blame(
     };
     problem.with_hint(hint).for_flag(flag)
 }
+
 struct Summary<'a> {
     study: &'a OneStepStudy,
     files: Vec<String>,
