@@ -3,7 +3,8 @@
 //! are computable, and masses, lengths and inertias are physically possible.
 
 use std::borrow::Cow;
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::cell::OnceCell;
+use std::collections::{HashMap, HashSet};
 
 use crate::diagnostic::{Diagnostic, ErrorKind, Span, suggestion};
 use crate::expr::{Expr, Function};
@@ -97,7 +98,7 @@ pub fn check_overrides(
         Err(errors) => return errors,
     };
     let mut checker = Checker::new(model, &[], &[]);
-    checker.physical_with(&values, Some("the values given"));
+    checker.physical_with(&model.parameter_names(), &values, Some("the values given"));
     checker.diagnostics
 }
 
@@ -106,30 +107,38 @@ struct Checker<'m> {
     inputs: &'m [DeclaredInput],
     declared: HashSet<&'m str>,
     /// What each name of the equations is, looked up once per symbol of every expression
-    /// (a list search would make a file of many parameters quadratic); hash maps, for
-    /// lookups only.
-    meanings: HashMap<Cow<'m, str>, Meaning>,
+    /// (a list search would make a file of many parameters quadratic); built on the first
+    /// lookup, as the physical checks make none. Hash maps, for lookups only.
+    meanings: OnceCell<HashMap<Cow<'m, str>, Meaning>>,
     diagnostics: Vec<Diagnostic>,
 }
 
 impl<'m> Checker<'m> {
     fn new(model: &'m Model, inputs: &'m [DeclaredInput], declared: &'m [String]) -> Self {
-        let mut meanings = HashMap::new();
-        // In the order of precedence: a name is what it is first declared as.
-        let borrowed = |name: &'m String| Cow::Borrowed(name.as_str());
-        let parameters = model.parameters.iter().map(|p| (borrowed(&p.name), Meaning::Parameter));
-        let coordinates =
-            model.coordinates.iter().map(|c| (borrowed(&c.name), Meaning::Coordinate));
-        let rates = model
-            .coordinates
-            .iter()
-            .map(|c| (Cow::Owned(format!("{}{RATE_SUFFIX}", c.name)), Meaning::Rate));
-        let inputs_ = inputs.iter().map(|i| (borrowed(&i.name), Meaning::Input(i.what)));
-        for (name, meaning) in parameters.chain(coordinates).chain(rates).chain(inputs_) {
-            meanings.entry(name).or_insert(meaning);
-        }
         let declared = declared.iter().map(String::as_str).collect();
-        Checker { model, inputs, declared, meanings, diagnostics: Vec::new() }
+        Checker { model, inputs, declared, meanings: OnceCell::new(), diagnostics: Vec::new() }
+    }
+
+    fn meanings(&self) -> &HashMap<Cow<'m, str>, Meaning> {
+        let (model, inputs) = (self.model, self.inputs);
+        self.meanings.get_or_init(|| {
+            let mut meanings = HashMap::new();
+            // In the order of precedence: a name is what it is first declared as.
+            let borrowed = |name: &'m String| Cow::Borrowed(name.as_str());
+            let parameters =
+                model.parameters.iter().map(|p| (borrowed(&p.name), Meaning::Parameter));
+            let coordinates =
+                model.coordinates.iter().map(|c| (borrowed(&c.name), Meaning::Coordinate));
+            let rates = model
+                .coordinates
+                .iter()
+                .map(|c| (Cow::Owned(format!("{}{RATE_SUFFIX}", c.name)), Meaning::Rate));
+            let inputs = inputs.iter().map(|i| (borrowed(&i.name), Meaning::Input(i.what)));
+            for (name, meaning) in parameters.chain(coordinates).chain(rates).chain(inputs) {
+                meanings.entry(name).or_insert(meaning);
+            }
+            meanings
+        })
     }
 }
 
@@ -137,22 +146,24 @@ impl Checker<'_> {
     /// Parameters, coordinates, rates, torques and reactions all become symbols of the same
     /// equations, so their names must differ.
     fn namespace(&mut self) {
-        let mut declared: Vec<(String, Span, &str)> = Vec::new();
-        for p in &self.model.parameters {
-            declared.push((p.name.clone(), p.span, "a parameter"));
+        let (model, inputs) = (self.model, self.inputs);
+        let mut declared: Vec<(&str, Span, &str)> = Vec::new();
+        for p in &model.parameters {
+            declared.push((&p.name, p.span, "a parameter"));
         }
-        for c in &self.model.coordinates {
-            declared.push((c.name.clone(), c.span, "a coordinate"));
+        for c in &model.coordinates {
+            declared.push((&c.name, c.span, "a coordinate"));
         }
-        for input in self.inputs {
-            declared.push((input.name.clone(), input.span, input.what));
+        for input in inputs {
+            declared.push((&input.name, input.span, input.what));
         }
-        // The first declaration of each name, for the message of a second one.
-        let mut first: BTreeMap<&str, (Span, &str)> = BTreeMap::new();
-        for (name, span, what) in &declared {
-            if RESERVED.contains(&name.as_str()) || Function::from_name(name).is_some() {
+        // The first declaration of each name, for the message of a second one (looked up,
+        // never iterated).
+        let mut first: HashMap<&str, (Span, &str)> = HashMap::with_capacity(declared.len());
+        for &(name, span, what) in &declared {
+            if RESERVED.contains(&name) || Function::from_name(name).is_some() {
                 self.diagnostics.push(
-                    Diagnostic::new(ErrorKind::DuplicateName, *span, format!("`{name}` is reserved and cannot name {what}"))
+                    Diagnostic::new(ErrorKind::DuplicateName, span, format!("`{name}` is reserved and cannot name {what}"))
                         .with_hint("`pi`, `t`, `ground` and the function names sin, cos, sqrt have fixed meanings; choose another name"),
                 );
             }
@@ -160,7 +171,7 @@ impl Checker<'_> {
                 && self.model.coordinate(base).is_some()
             {
                 self.diagnostics.push(
-                        Diagnostic::new(ErrorKind::DuplicateName, *span, format!("`{name}` is the rate of coordinate `{base}` and cannot name {what}"))
+                        Diagnostic::new(ErrorKind::DuplicateName, span, format!("`{name}` is the rate of coordinate `{base}` and cannot name {what}"))
                             .with_hint(format!("`{base}{RATE_SUFFIX}` is written in torque laws for the rate of `{base}`; choose another name")),
                     );
             }
@@ -168,18 +179,18 @@ impl Checker<'_> {
                 && self.model.coordinate(base).is_some()
             {
                 self.diagnostics.push(
-                        Diagnostic::new(ErrorKind::DuplicateName, *span, format!("`{name}` is the acceleration of coordinate `{base}` and cannot name {what}"))
+                        Diagnostic::new(ErrorKind::DuplicateName, span, format!("`{name}` is the acceleration of coordinate `{base}` and cannot name {what}"))
                             .with_hint(format!("the equations call the acceleration of `{base}` `{base}{ACCELERATION_SUFFIX}`; choose another name")),
                     );
             }
-            if let Some(&(first_span, first_what)) = first.get(name.as_str()) {
+            if let Some(&(first_span, first_what)) = first.get(name) {
                 let first = self.line_of(first_span);
                 self.diagnostics.push(
-                    Diagnostic::new(ErrorKind::DuplicateName, *span, format!("`{name}` names both {first_what} (line {first}) and {what}"))
+                    Diagnostic::new(ErrorKind::DuplicateName, span, format!("`{name}` names both {first_what} (line {first}) and {what}"))
                         .with_hint("every parameter, coordinate, torque and reaction is a symbol of the equations: give each its own name"),
                 );
             } else {
-                first.insert(name, (*span, what));
+                first.insert(name, (span, what));
             }
         }
         self.names();
@@ -340,7 +351,7 @@ impl Checker<'_> {
     }
 
     fn meaning(&self, name: &str) -> Option<Meaning> {
-        self.meanings.get(name).copied()
+        self.meanings().get(name).copied()
     }
 
     fn expression(&mut self, expr: &Expr, allowed: Allowed, place: &str) {
@@ -398,10 +409,11 @@ impl Checker<'_> {
     /// file's values and with every variant's.
     fn physical(&mut self) {
         let model = self.model;
+        let names = model.parameter_names();
         let mut cases: Vec<(Option<&str>, Overrides)> = vec![(None, Vec::new())];
         cases.extend(model.variants.iter().map(|v| (Some(v.name.as_str()), v.values.clone())));
         for (variant, overrides) in cases {
-            let values = match ParameterValues::new(model, &overrides) {
+            let values = match ParameterValues::with_names(model, &names, &overrides) {
                 Ok(values) => values,
                 Err(errors) => {
                     if variant.is_none() {
@@ -412,7 +424,7 @@ impl Checker<'_> {
             };
             let before = self.diagnostics.len();
             let other_values = variant.map(|v| format!("variant `{v}`"));
-            self.physical_with(&values, other_values.as_deref());
+            self.physical_with(&names, &values, other_values.as_deref());
             if variant.is_some() && self.diagnostics.len() > before {
                 // One variant's problems are enough to show; the same places would repeat.
                 break;
@@ -423,10 +435,14 @@ impl Checker<'_> {
     /// The physical rules with `values`; `other_values` names values that are not the file's
     /// own (a variant, overrides), whose messages say so and whose conventions were checked
     /// with the file's.
-    fn physical_with(&mut self, values: &ParameterValues, other_values: Option<&str>) {
+    fn physical_with(
+        &mut self,
+        names: &HashMap<&str, crate::model::ParameterId>,
+        values: &ParameterValues,
+        other_values: Option<&str>,
+    ) {
         let model = self.model;
         let suffix = other_values.map(|v| format!(" (with {v})")).unwrap_or_default();
-        let names = model.parameter_names();
         let lookup = |name: &str| names.get(name).map(|&id| values.get(id));
         let before_parameters = self.diagnostics.len();
         for (k, p) in model.parameters.iter().enumerate() {

@@ -6,6 +6,10 @@ use crate::diagnostic::{Diagnostic, ErrorKind, Span, suggestion};
 use crate::expr::{self, Expr};
 use crate::tree::{Key, Node, Value};
 
+/// The most keys of a mapping whose duplicates are found by a search rather than a hash map:
+/// every mapping of the format but a long list of entries has fewer.
+const SHORT_MAPPING: usize = 8;
+
 /// Reads nodes of one file and collects diagnostics.
 pub struct Reader<'s> {
     source: &'s str,
@@ -81,11 +85,13 @@ impl<'s> Reader<'s> {
                 return Vec::new();
             }
         };
-        let mut kept: Vec<(&'n Key, &'n Node)> = Vec::new();
-        // The first key of each name (looked up, never iterated), so that a mapping of many
-        // entries is read in linear time.
+        let mut kept: Vec<(&'n Key, &'n Node)> = Vec::with_capacity(entries.len());
+        // The first key of each name: searched among the kept ones in a mapping of a few keys
+        // (a parameter's, a body's), hashed in a long one (the parameters), so that a mapping
+        // of many entries is read in linear time. The map is looked up, never iterated.
+        let long = entries.len() > SHORT_MAPPING;
         let mut seen: std::collections::HashMap<&'n str, &'n Key> =
-            std::collections::HashMap::with_capacity(entries.len());
+            std::collections::HashMap::with_capacity(if long { entries.len() } else { 0 });
         for (key, value) in entries {
             if let Some(found) = key.not_a_name {
                 self.push(
@@ -98,7 +104,12 @@ impl<'s> Reader<'s> {
                 );
                 continue;
             }
-            if let Some(first) = seen.get(key.name.as_str()) {
+            let first = if long {
+                seen.get(key.name.as_str()).copied()
+            } else {
+                kept.iter().find(|(kept, _)| kept.name == key.name).map(|(kept, _)| *kept)
+            };
+            if let Some(first) = first {
                 let (line, _) = crate::diagnostic::LineIndex::new(self.source)
                     .line_column(self.source, first.span.offset);
                 self.push(
@@ -114,7 +125,9 @@ impl<'s> Reader<'s> {
                 );
                 continue;
             }
-            seen.insert(&key.name, key);
+            if long {
+                seen.insert(&key.name, key);
+            }
             kept.push((key, value));
         }
         kept

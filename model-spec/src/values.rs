@@ -2,6 +2,8 @@
 //! variant or the command line), and the derived parameters computed from them in
 //! dependency order.
 
+use std::collections::HashMap;
+
 use crate::diagnostic::{Diagnostic, ErrorKind};
 use crate::model::{Model, ParameterDefinition, ParameterId};
 
@@ -17,6 +19,15 @@ impl ParameterValues {
     /// derived parameter that depends on itself, or one that is not a finite number.
     pub fn new(
         model: &Model,
+        overrides: &[(ParameterId, f64)],
+    ) -> Result<ParameterValues, Vec<Diagnostic>> {
+        ParameterValues::with_names(model, &model.parameter_names(), overrides)
+    }
+
+    /// [`ParameterValues::new`] with the model's [`Model::parameter_names`] already built.
+    pub(crate) fn with_names(
+        model: &Model,
+        names: &HashMap<&str, ParameterId>,
         overrides: &[(ParameterId, f64)],
     ) -> Result<ParameterValues, Vec<Diagnostic>> {
         let mut values: Vec<Option<f64>> = model
@@ -43,8 +54,7 @@ impl ParameterValues {
                 values[id.0] = Some(value);
             }
         }
-        let names = model.parameter_names();
-        let (order, _) = model.parameter_order_by(&names);
+        let (order, _) = model.parameter_order_by(names);
         for id in order {
             let ParameterDefinition::Derived(expr) = &model.parameters[id.0].definition else {
                 continue;
