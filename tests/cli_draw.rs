@@ -14,13 +14,11 @@ const KNEE_ASSIST: &str = "examples/own_crate/models/knee_assist.yaml";
 
 /// Every model file of model-spec and the example crate's, relative to the workspace root.
 fn model_files() -> Vec<String> {
-    let mut files: Vec<String> = std::fs::read_dir("model-spec/models")
+    let mut files: Vec<String> = exo_model_spec::load::model_files(Path::new("model-spec/models"))
         .expect("model-spec/models")
-        .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|path| path.extension().is_some_and(|e| e == "yaml"))
+        .iter()
         .map(|path| path.display().to_string())
         .collect();
-    files.sort();
     assert!(files.len() >= 3, "the papers' models and the orthosis: {files:?}");
     files.push(KNEE_ASSIST.to_string());
     files

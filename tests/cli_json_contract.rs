@@ -165,11 +165,7 @@ fn every_refusal_keeps_the_json_contract() {
 #[test]
 fn every_model_file_error_keeps_the_json_contract() {
     let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/models/fail");
-    let mut fixtures: Vec<_> = std::fs::read_dir(&folder)
-        .expect("the fixtures' folder")
-        .map(|entry| entry.expect("an entry").path())
-        .collect();
-    fixtures.sort();
+    let fixtures = exo_model_spec::load::model_files(&folder).expect("the fixtures' folder");
     for fixture in fixtures {
         let stem = fixture.file_stem().and_then(|s| s.to_str()).expect("a name").to_string();
         let path = format!("tests/models/fail/{stem}.yaml");

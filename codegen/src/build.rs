@@ -200,18 +200,9 @@ impl Build {
                 }
                 Source::Folder(folder) => {
                     self.rerun_if_changed(folder);
-                    let entries = fs::read_dir(folder).map_err(|source| BuildError::File {
-                        action: FileAction::Read,
-                        path: folder.clone(),
-                        source,
+                    let files = exo_model_spec::load::model_files(folder).map_err(|source| {
+                        BuildError::File { action: FileAction::Read, path: folder.clone(), source }
                     })?;
-                    let mut files: Vec<PathBuf> = entries
-                        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
-                        .filter(|path| {
-                            path.extension().is_some_and(|extension| extension == "yaml")
-                        })
-                        .collect();
-                    files.sort();
                     for path in files {
                         self.rerun_if_changed(&path);
                         loaded.push(load_file(&path).map_err(ModelFailure::Invalid));

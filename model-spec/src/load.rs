@@ -49,6 +49,20 @@ pub fn load_file_within(path: &Path, limit: u64) -> Result<Model, LoadError> {
     load_str(&text, &display)
 }
 
+/// Every `*.yaml` file of `folder`, sorted by file name: the model files a build takes
+/// from a folder, and the ones the tests go through.
+pub fn model_files(folder: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(folder)? {
+        let path = entry?.path();
+        if path.extension().is_some_and(|extension| extension == "yaml") {
+            files.push(path);
+        }
+    }
+    files.sort();
+    Ok(files)
+}
+
 /// Why a file could not be read as text.
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {

@@ -97,7 +97,7 @@ pub(crate) fn parse_with_non_finite_numbers(source: &str) -> Result<Node, Diagno
 fn parse_with(source: &str, mut options: Options) -> Result<Node, Diagnostic> {
     // Duplicates reach the schema reader, which names both places.
     options.duplicate_keys = DuplicateKeyPolicy::PassThrough;
-    let raw: Spanned<RawValue> =
+    let raw: Spanned<Value> =
         serde_saphyr::from_str_with_options(source, options).map_err(|error| {
             let span = error.location().map_or(Span::default(), |l| {
                 Span::new(offset_of(source, l.line() as usize, l.column() as usize), 0)
@@ -122,91 +122,73 @@ fn span_of<T>(spanned: &Spanned<T>) -> Span {
     Span::new(span.byte_offset().unwrap_or(0) as usize, span.byte_len().unwrap_or(0) as usize)
 }
 
-/// A parsed node with its span; its children were converted as they were parsed, so the
+/// A parsed node with its span; its children were made nodes as they were parsed, so the
 /// tree is built once.
-fn convert(raw: Spanned<RawValue>) -> Node {
-    let span = span_of(&raw);
-    let value = match raw.value {
-        RawValue::Null => Value::Null,
-        RawValue::Bool(b) => Value::Bool(b),
-        RawValue::Number(x) => Value::Number(x),
-        RawValue::String(s) => Value::String(s),
-        RawValue::List(items) => Value::List(items),
-        RawValue::Map(entries) => Value::Map(entries),
-    };
-    Node { value, span }
+fn convert(raw: Spanned<Value>) -> Node {
+    Node { span: span_of(&raw), value: raw.value }
 }
 
-/// What serde-saphyr hands over, before its span is turned into a [`Span`].
-enum RawValue {
-    Null,
-    Bool(bool),
-    Number(f64),
-    String(String),
-    List(Vec<Node>),
-    Map(Vec<(Key, Node)>),
-}
-
-impl<'de> Deserialize<'de> for RawValue {
+/// What serde-saphyr hands over for a node, wrapped in its [`Spanned`].
+impl<'de> Deserialize<'de> for Value {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        deserializer.deserialize_any(RawVisitor)
+        deserializer.deserialize_any(ValueVisitor)
     }
 }
 
-struct RawVisitor;
+struct ValueVisitor;
 
-impl<'de> Visitor<'de> for RawVisitor {
-    type Value = RawValue;
+impl<'de> Visitor<'de> for ValueVisitor {
+    type Value = Value;
 
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str("a YAML value")
     }
-    fn visit_unit<E>(self) -> Result<RawValue, E> {
-        Ok(RawValue::Null)
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
     }
-    fn visit_none<E>(self) -> Result<RawValue, E> {
-        Ok(RawValue::Null)
+    fn visit_none<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
     }
-    fn visit_bool<E>(self, v: bool) -> Result<RawValue, E> {
-        Ok(RawValue::Bool(v))
+    fn visit_bool<E>(self, v: bool) -> Result<Value, E> {
+        Ok(Value::Bool(v))
     }
-    fn visit_i64<E>(self, v: i64) -> Result<RawValue, E> {
-        Ok(RawValue::Number(v as f64))
+    fn visit_i64<E>(self, v: i64) -> Result<Value, E> {
+        Ok(Value::Number(v as f64))
     }
-    fn visit_u64<E>(self, v: u64) -> Result<RawValue, E> {
-        Ok(RawValue::Number(v as f64))
+    fn visit_u64<E>(self, v: u64) -> Result<Value, E> {
+        Ok(Value::Number(v as f64))
     }
-    fn visit_i128<E>(self, v: i128) -> Result<RawValue, E> {
-        Ok(RawValue::Number(v as f64))
+    fn visit_i128<E>(self, v: i128) -> Result<Value, E> {
+        Ok(Value::Number(v as f64))
     }
-    fn visit_u128<E>(self, v: u128) -> Result<RawValue, E> {
-        Ok(RawValue::Number(v as f64))
+    fn visit_u128<E>(self, v: u128) -> Result<Value, E> {
+        Ok(Value::Number(v as f64))
     }
-    fn visit_f64<E>(self, v: f64) -> Result<RawValue, E> {
-        Ok(RawValue::Number(v))
+    fn visit_f64<E>(self, v: f64) -> Result<Value, E> {
+        Ok(Value::Number(v))
     }
-    fn visit_str<E>(self, v: &str) -> Result<RawValue, E> {
-        Ok(RawValue::String(v.to_string()))
+    fn visit_str<E>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::String(v.to_string()))
     }
-    fn visit_string<E>(self, v: String) -> Result<RawValue, E> {
-        Ok(RawValue::String(v))
+    fn visit_string<E>(self, v: String) -> Result<Value, E> {
+        Ok(Value::String(v))
     }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut access: A) -> Result<RawValue, A::Error> {
+    fn visit_seq<A: SeqAccess<'de>>(self, mut access: A) -> Result<Value, A::Error> {
         let mut items = Vec::new();
-        while let Some(item) = access.next_element::<Spanned<RawValue>>()? {
+        while let Some(item) = access.next_element::<Spanned<Value>>()? {
             items.push(convert(item));
         }
-        Ok(RawValue::List(items))
+        Ok(Value::List(items))
     }
-    fn visit_map<A: MapAccess<'de>>(self, mut access: A) -> Result<RawValue, A::Error> {
+    fn visit_map<A: MapAccess<'de>>(self, mut access: A) -> Result<Value, A::Error> {
         let mut entries = Vec::new();
         while let Some(key) = access.next_key::<Spanned<KeyText>>()? {
-            let value = access.next_value::<Spanned<RawValue>>()?;
+            let value = access.next_value::<Spanned<Value>>()?;
             let key_span = span_of(&key);
             let KeyText { text, not_a_name } = key.value;
             entries.push((Key { name: text, span: key_span, not_a_name }, convert(value)));
         }
-        Ok(RawValue::Map(entries))
+        Ok(Value::Map(entries))
     }
 }
 

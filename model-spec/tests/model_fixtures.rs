@@ -8,13 +8,7 @@ use std::path::{Path, PathBuf};
 
 fn fixtures() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/models/fail");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("tests/models/fail exists")
-        .map(|entry| entry.expect("readable directory entry").path())
-        .filter(|path| path.extension().is_some_and(|e| e == "yaml"))
-        .collect();
-    files.sort();
-    files
+    exo_model_spec::load::model_files(&dir).expect("tests/models/fail exists")
 }
 
 /// `# expect: code at line:column` or `# expect: code near line` (the line or the next).

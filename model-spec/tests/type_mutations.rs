@@ -123,12 +123,8 @@ fn outcome(mutation: &Mutation, original: &Original, path: &str) -> Outcome {
 
 fn model_files() -> Vec<PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join("models"))
-        .expect("model-spec/models exists")
-        .map(|entry| entry.expect("readable directory entry").path())
-        .filter(|path| path.extension().is_some_and(|e| e == "yaml"))
-        .collect();
-    files.sort();
+    let mut files =
+        exo_model_spec::load::model_files(&root.join("models")).expect("model-spec/models exists");
     files.push(root.join("../tests/models/fixture_base.yaml"));
     files
 }

@@ -6,12 +6,7 @@ use std::path::{Path, PathBuf};
 /// The `*.yaml` files of `folder` (relative to this crate), sorted; none is an error.
 pub fn model_files(folder: &str) -> Vec<PathBuf> {
     let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join(folder);
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&folder)
-        .expect("a models folder")
-        .map(|entry| entry.expect("a folder entry").path())
-        .filter(|path| path.extension().is_some_and(|e| e == "yaml"))
-        .collect();
-    files.sort();
+    let files = exo_model_spec::load::model_files(&folder).expect("a models folder");
     assert!(!files.is_empty(), "no model files in {}", folder.display());
     files
 }
