@@ -18,6 +18,18 @@ const ORTHOSIS: &str = include_str!("../../model-spec/models/knee_ankle_orthosis
 /// Functions whose lines an edit that adds a point may extend (never rewrite).
 const POINT_FUNCTIONS: [&str; 2] = ["point_positions", "point_velocities"];
 
+/// Functions that an edit of the parameters rewrites by their nature, besides the
+/// definitions: the quantities that must stay physical, and the derivatives with columns
+/// d/dp, one per given parameter, whose entries are derivatives of the definitions' terms
+/// (the module's, its absolute-angle twin's and each phase's, named by their last segment).
+const PARAMETER_FUNCTIONS: [&str; 5] = [
+    "physical_quantities",
+    "inverse_dynamics_parameter_derivatives",
+    "input_map_derivatives",
+    "constraint_and_spring_derivatives",
+    "closed_form_derivatives",
+];
+
 fn emitted(text: &str) -> String {
     let model = exo_model_spec::load_str(text, PATH).expect("loads");
     let derivation = exo_codegen::mechanics::derive(&model).expect("derives");
@@ -126,7 +138,9 @@ fn local_diff(description: &str, replacements: &[(&str, &str)]) -> String {
         }
         let extends_points = POINT_FUNCTIONS.contains(&owner.name.as_str())
             && (change.tag() == ChangeTag::Insert || change.value().contains("pub fn "));
-        if owner.is_function && !extends_points && owner.name != "physical_quantities" {
+        let last_segment = owner.name.rsplit("::").next().unwrap_or_default();
+        let of_parameters = PARAMETER_FUNCTIONS.contains(&last_segment);
+        if owner.is_function && !extends_points && !of_parameters {
             rewritten.push(format!(
                 "{} {}: {}",
                 change.tag(),

@@ -9,7 +9,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use exo_codegen::interpret::Interpreted;
-use exo_interface::{FREE_FUNCTIONS, Function, Model, PHASE_FUNCTIONS, PhaseFunction, PhaseId};
+use exo_interface::{FREE_FUNCTIONS, Function, Model, PHASE_FUNCTIONS, PhaseId};
 use exo_model_spec::{ErrorKind, LoadError};
 use rayon::prelude::*;
 use syn::visit::Visit;
@@ -272,9 +272,7 @@ fn evaluates(model: &Interpreted) -> Result<(), String> {
         functions.extend(
             PHASE_FUNCTIONS
                 .iter()
-                .filter(|f| {
-                    closed_form || !matches!(f, PhaseFunction::Reactions | PhaseFunction::Torques)
-                })
+                .filter(|f| closed_form || !f.needs_closed_form())
                 .map(|&f| Function::Phase(PhaseId::new(index), f)),
         );
     }

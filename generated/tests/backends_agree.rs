@@ -55,6 +55,19 @@ fn everything(model: &dyn Model, [q, qd, qdd]: [&[f64]; 3]) -> Vec<(String, Vec<
     let mut springs = vec![0.0; ns];
     model.spring_torques(q, qd, &mut springs).expect("springs");
     push("spring_torques", &springs);
+    model.inverse_dynamics(q, qd, qdd, &mut vector).expect("τ");
+    push("inverse_dynamics", &vector);
+    let (mut dq, mut dqd) = (vec![0.0; n * n], vec![0.0; n * n]);
+    model.inverse_dynamics_state_derivatives([q, qd, qdd], &mut dq, &mut dqd).expect("∂τ/∂x");
+    push("d_inverse_dynamics_dq", &dq);
+    push("d_inverse_dynamics_dqd", &dqd);
+    let mut dparams = vec![0.0; n * info.given_parameters()];
+    model.inverse_dynamics_parameter_derivatives([q, qd, qdd], &mut dparams).expect("∂τ/∂p");
+    push("d_inverse_dynamics_dparams", &dparams);
+    let wide = 2 * n + info.given_parameters();
+    let mut input_map_rows = vec![0.0; n * na * wide];
+    model.input_map_derivatives(q, &mut input_map_rows).expect("∂B");
+    push("input_map_derivatives", &input_map_rows);
     for phase in info.phase_ids() {
         let phase_info = info.phase_info(phase).expect("a phase of the model");
         let name = |what: &str| format!("{}::{what}", phase_info.name);
@@ -71,11 +84,17 @@ fn everything(model: &dyn Model, [q, qd, qdd]: [&[f64]; 3]) -> Vec<(String, Vec<
         model.mixed_system(phase, q, qd, &mut a, &mut b).expect("mixed system");
         push(&name("mixed_system.A"), a.as_slice());
         push(&name("mixed_system.b"), b.as_slice());
+        let mut rows = vec![0.0; (m * n + m + n) * wide];
+        model.constraint_and_spring_derivatives(phase, q, qd, &mut rows).expect("∂J, ∂Q");
+        push(&name("constraint_and_spring_derivatives"), &rows);
         if phase_info.closed_form.is_some() {
             let (mut reactions, mut torques) = (vec![0.0; m], vec![0.0; na]);
             model.closed_form(phase, [q, qd, qdd], &mut reactions, &mut torques).expect("closed");
             push(&name("reactions"), &reactions);
             push(&name("torques"), &torques);
+            let mut rows = vec![0.0; (m + na) * (wide + n)];
+            model.closed_form_derivatives(phase, [q, qd, qdd], &mut rows).expect("closed ∂");
+            push(&name("closed_form_derivatives"), &rows);
         }
     }
     outputs

@@ -43,12 +43,23 @@ pub enum Function {
     PointVelocities,
     /// The torque of every spring by its law.
     SpringTorques,
+    /// τ(q, q̇, q̈) = M(q)·q̈ + h(q, q̇), n: the generalized forces the motion needs (springs
+    /// act per phase, so they are in the phase's functions, not here).
+    InverseDynamics,
+    /// ∂τ/∂q and then ∂τ/∂q̇, each n × n (row i, column j: ∂τ_i/∂q_j); ∂τ/∂q̈ is M.
+    InverseDynamicsStateDerivatives,
+    /// ∂τ/∂p, n × given parameters (row i, column k: ∂τ_i/∂ of the k-th given parameter),
+    /// derived parameters acting through their definitions.
+    InverseDynamicsParameterDerivatives,
+    /// The derivatives of B(q): a row per entry of B (row by row), columns ∂/∂q, ∂/∂q̇
+    /// (zero) and d/dp of the given parameters, 2n + given columns.
+    InputMapDerivatives,
     /// A phase's function.
     Phase(PhaseId, PhaseFunction),
 }
 
 /// The functions of a model without its phases, in the order of a generated module.
-pub const FREE_FUNCTIONS: [Function; 11] = [
+pub const FREE_FUNCTIONS: [Function; 15] = [
     Function::MassMatrix,
     Function::VelocityBias,
     Function::GravityBias,
@@ -60,6 +71,10 @@ pub const FREE_FUNCTIONS: [Function; 11] = [
     Function::PointPositions,
     Function::PointVelocities,
     Function::SpringTorques,
+    Function::InverseDynamics,
+    Function::InverseDynamicsStateDerivatives,
+    Function::InverseDynamicsParameterDerivatives,
+    Function::InputMapDerivatives,
 ];
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -76,17 +91,26 @@ pub enum PhaseFunction {
     Reactions,
     /// The closed-form torques.
     Torques,
+    /// The derivatives of J(q) (a row per entry, row by row), of J̇·q̇ (a row per
+    /// constraint) and of the spring forces (a row per coordinate): columns ∂/∂q, ∂/∂q̇ and
+    /// d/dp of the given parameters, 2n + given columns.
+    ConstraintAndSpringDerivatives,
+    /// The derivatives of the closed-form reactions, then torques: a row each, columns
+    /// ∂/∂q, ∂/∂q̇, ∂/∂q̈ and d/dp of the given parameters, 3n + given columns.
+    ClosedFormDerivatives,
 }
 
-/// Every phase function, in the order of a generated phase module; the last two exist only
-/// where the phase has a closed form.
-pub const PHASE_FUNCTIONS: [PhaseFunction; 6] = [
+/// Every phase function, in the order of a generated phase module; `Reactions`, `Torques`
+/// and `ClosedFormDerivatives` exist only where the phase has a closed form.
+pub const PHASE_FUNCTIONS: [PhaseFunction; 8] = [
     PhaseFunction::ConstraintJacobian,
     PhaseFunction::ConstraintBias,
     PhaseFunction::SpringForces,
     PhaseFunction::MixedSystem,
     PhaseFunction::Reactions,
     PhaseFunction::Torques,
+    PhaseFunction::ConstraintAndSpringDerivatives,
+    PhaseFunction::ClosedFormDerivatives,
 ];
 
 /// Which of q, q̇ and q̈ a function reads.
@@ -112,6 +136,12 @@ impl Function {
             Function::PointPositions => "point_positions",
             Function::PointVelocities => "point_velocities",
             Function::SpringTorques => "spring_torques",
+            Function::InverseDynamics => "inverse_dynamics",
+            Function::InverseDynamicsStateDerivatives => "inverse_dynamics_state_derivatives",
+            Function::InverseDynamicsParameterDerivatives => {
+                "inverse_dynamics_parameter_derivatives"
+            }
+            Function::InputMapDerivatives => "input_map_derivatives",
             Function::Phase(_, function) => function.name(),
         }
     }
@@ -123,19 +153,26 @@ impl Function {
             | Function::GravityBias
             | Function::InputMap
             | Function::PotentialEnergy
-            | Function::PointPositions => (true, false, false),
+            | Function::PointPositions
+            | Function::InputMapDerivatives => (true, false, false),
             Function::VelocityBias
             | Function::Bias
             | Function::MassMatrixAndBias
             | Function::KineticEnergy
             | Function::PointVelocities
             | Function::SpringTorques => (true, true, false),
+            Function::InverseDynamics
+            | Function::InverseDynamicsStateDerivatives
+            | Function::InverseDynamicsParameterDerivatives => (true, true, true),
             Function::Phase(_, function) => match function {
                 PhaseFunction::ConstraintJacobian => (true, false, false),
                 PhaseFunction::ConstraintBias
                 | PhaseFunction::SpringForces
-                | PhaseFunction::MixedSystem => (true, true, false),
-                PhaseFunction::Reactions | PhaseFunction::Torques => (true, true, true),
+                | PhaseFunction::MixedSystem
+                | PhaseFunction::ConstraintAndSpringDerivatives => (true, true, false),
+                PhaseFunction::Reactions
+                | PhaseFunction::Torques
+                | PhaseFunction::ClosedFormDerivatives => (true, true, true),
             },
         };
         Reads { q, qd, qdd }
@@ -151,11 +188,18 @@ impl PhaseFunction {
             PhaseFunction::MixedSystem => "mixed_system",
             PhaseFunction::Reactions => "reactions",
             PhaseFunction::Torques => "torques",
+            PhaseFunction::ConstraintAndSpringDerivatives => "constraint_and_spring_derivatives",
+            PhaseFunction::ClosedFormDerivatives => "closed_form_derivatives",
         }
     }
 
     /// Whether the function exists only for a phase with a closed form.
     pub fn needs_closed_form(self) -> bool {
-        matches!(self, PhaseFunction::Reactions | PhaseFunction::Torques)
+        matches!(
+            self,
+            PhaseFunction::Reactions
+                | PhaseFunction::Torques
+                | PhaseFunction::ClosedFormDerivatives
+        )
     }
 }

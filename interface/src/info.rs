@@ -315,6 +315,11 @@ impl ModelInfo {
         self.parameters.iter().filter(|p| p.given_place().is_some()).map(|p| &*p.name).collect()
     }
 
+    /// How many parameters are given (the columns of ∂τ/∂p).
+    pub fn given_parameters(&self) -> usize {
+        self.parameters.iter().filter(|p| p.given_place().is_some()).count()
+    }
+
     /// The model file's values of the given parameters, in their order.
     pub fn file_values(&self) -> Vec<f64> {
         self.parameters
@@ -338,6 +343,12 @@ impl ModelInfo {
             Function::KineticEnergy | Function::PotentialEnergy => 1,
             Function::PointPositions | Function::PointVelocities => 2 * self.points.len(),
             Function::SpringTorques => self.springs.len(),
+            Function::InverseDynamics => n,
+            Function::InverseDynamicsStateDerivatives => 2 * n * n,
+            Function::InverseDynamicsParameterDerivatives => n * self.given_parameters(),
+            Function::InputMapDerivatives => {
+                n * self.actuators.len() * (2 * n + self.given_parameters())
+            }
             Function::Phase(phase, function) => {
                 let info = self.phase_info(phase)?;
                 let constraints = info.constraints.len();
@@ -346,7 +357,12 @@ impl ModelInfo {
                     PhaseFunction::ConstraintBias => constraints,
                     PhaseFunction::SpringForces => n,
                     PhaseFunction::MixedSystem => (n + constraints) * (info.columns.len() + 1),
-                    PhaseFunction::Reactions | PhaseFunction::Torques => {
+                    PhaseFunction::ConstraintAndSpringDerivatives => {
+                        (constraints * n + constraints + n) * (2 * n + self.given_parameters())
+                    }
+                    PhaseFunction::Reactions
+                    | PhaseFunction::Torques
+                    | PhaseFunction::ClosedFormDerivatives => {
                         if info.closed_form.is_none() {
                             return Err(ModelError::NoClosedForm {
                                 model: self.name.to_string(),
@@ -355,7 +371,11 @@ impl ModelInfo {
                         }
                         match function {
                             PhaseFunction::Reactions => info.reactions.len(),
-                            _ => self.actuators.len(),
+                            PhaseFunction::Torques => self.actuators.len(),
+                            _ => {
+                                (info.reactions.len() + self.actuators.len())
+                                    * (3 * n + self.given_parameters())
+                            }
                         }
                     }
                 }

@@ -161,6 +161,53 @@ pub trait Model: Send + Sync {
         self.evaluate_split(Function::SpringTorques, [q, qd, &[]], out, &mut [], what)
     }
 
+    /// τ = M(q)·q̈ + h(q, q̇), the generalized forces the motion (q, q̇, q̈) needs.
+    fn inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let function = Function::InverseDynamics;
+        self.evaluate_split(function, [q, qd, qdd], out, &mut [], "the inverse dynamics")
+    }
+
+    /// ∂τ/∂q into `dq` and ∂τ/∂q̇ into `dqd`, each n × n row by row (row i, column j:
+    /// ∂τ_i/∂q_j), exactly, from one call that shares their subexpressions; ∂τ/∂q̈ is M.
+    fn inverse_dynamics_state_derivatives(
+        &self,
+        state: [&[f64]; 3],
+        dq: &mut [f64],
+        dqd: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let n = self.info().coordinates.len();
+        if dq.len() != n * n {
+            return Err(wrong_length(self.info(), "∂τ/∂q", n * n, dq.len()));
+        }
+        let function = Function::InverseDynamicsStateDerivatives;
+        self.evaluate_split(function, state, dq, dqd, "∂τ/∂q̇")
+    }
+
+    /// ∂τ/∂p, n × given parameters row by row (row i, column k: ∂τ_i/∂ of the k-th given
+    /// parameter, in the order of [`ModelInfo::given_parameter_names`]), exactly; a derived
+    /// parameter acts through its definition.
+    fn inverse_dynamics_parameter_derivatives(
+        &self,
+        state: [&[f64]; 3],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let function = Function::InverseDynamicsParameterDerivatives;
+        self.evaluate_split(function, state, out, &mut [], "∂τ/∂p")
+    }
+
+    /// The derivatives of B(q): a row per entry of B (row by row), by q, q̇ (zero) and the
+    /// given parameters, 2n + given columns.
+    fn input_map_derivatives(&self, q: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
+        let what = "the input map's derivatives";
+        self.evaluate_split(Function::InputMapDerivatives, [q, &[], &[]], out, &mut [], what)
+    }
+
     /// J(q), constraints × n, row by row.
     fn constraint_jacobian(
         &self,
@@ -216,6 +263,33 @@ pub trait Model: Send + Sync {
         let function = Function::Phase(phase, PhaseFunction::MixedSystem);
         let what = "the mixed system's right-hand side";
         self.evaluate_split(function, [q, qd, &[]], matrix, rhs, what)
+    }
+
+    /// The derivatives, by q, q̇ and the given parameters (2n + given columns), of the phase's
+    /// J(q) (a row per entry, row by row), J̇·q̇ (a row per constraint) and spring forces (a row
+    /// per coordinate), one row after the other.
+    fn constraint_and_spring_derivatives(
+        &self,
+        phase: PhaseId,
+        q: &[f64],
+        qd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let function = Function::Phase(phase, PhaseFunction::ConstraintAndSpringDerivatives);
+        let what = "the constraints' and springs' derivatives";
+        self.evaluate_split(function, [q, qd, &[]], out, &mut [], what)
+    }
+
+    /// The derivatives of the closed-form reactions, then torques, a row each, by q, q̇, q̈
+    /// and the given parameters (3n + given columns), where the phase has a closed form.
+    fn closed_form_derivatives(
+        &self,
+        phase: PhaseId,
+        state: [&[f64]; 3],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let function = Function::Phase(phase, PhaseFunction::ClosedFormDerivatives);
+        self.evaluate_split(function, state, out, &mut [], "the closed form's derivatives")
     }
 
     /// The closed-form reactions (in the order of the phase's reactions) and torques, where

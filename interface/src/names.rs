@@ -46,8 +46,9 @@ pub fn suggestion<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>)
 /// message for a name given outside a model file (a flag, a scenario) that the model lacks.
 pub fn unknown_name(name: &str, kind: &str, known: &[&str]) -> String {
     let plural = format!("{kind}s");
+    let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
     format!(
-        "`{name}` is not a {kind} of this model; {}{}",
+        "`{name}` is not {article} {kind} of this model; {}{}",
         suggestion(name, known.iter().copied()),
         known_names(&plural, known, &format!("it has no {plural}"))
     )

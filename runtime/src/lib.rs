@@ -5,9 +5,11 @@
 //! [`inverse_dynamics`] the torques and reactions along a programme motion,
 //! [`feasibility`] the contact conditions along it (no lift-off, no slipping, no tipping),
 //! [`linear_response`] the reactions as affine functions of the torques (and the torques that
-//! keep the contacts feasible), [`sweep`] many motions in parallel.
+//! keep the contacts feasible), [`sweep`] many motions in parallel, [`derivatives`] the exact
+//! derivatives of a phase's torques and reactions and its linearised forward dynamics.
 
 pub mod control;
+pub mod derivatives;
 pub mod feasibility;
 pub mod forward;
 pub mod integrate;

@@ -1,7 +1,10 @@
 //! `exo eval MODEL.yaml [--phase P] --q … --qd … --qdd … [--params …] [--json]`: the generated
 //! mass matrix, bias, input map and energies at one state, and with `--phase` the phase's
-//! reactions (and the torques, where the phase has them in closed form). Coordinates not
-//! given are 0; parameters not given take the model's values.
+//! reactions (and the torques, where the phase has them in closed form); with `--derivatives`
+//! the inverse dynamics τ = M·q̈ + h and its exact derivatives with respect to q, q̇ and every
+//! given parameter, with `--phase` those of the phase's reactions and torques, and with
+//! `--torques` the phase's forward dynamics linearised, ẋ = A·x + B·u. Coordinates not given
+//! are 0; parameters not given take the model's values.
 
 use crate::backend::{Backend, open};
 use crate::failure::{Failure, Problem};
@@ -9,6 +12,9 @@ use crate::flags::Assignments;
 use crate::report::output;
 use exo_interface::owned::Matrix;
 use exo_interface::{Model, PhaseId, owned};
+use exo_runtime::derivatives::{
+    DerivativeError, Linearization, LoadDerivatives, linearization, load_derivatives,
+};
 use exo_runtime::inverse_dynamics::InverseDynamicsError;
 use exo_runtime::linear_response::{TorqueLimit, feasible_torques};
 use serde_json::{Map, Value, json};
@@ -38,6 +44,14 @@ pub struct Args {
     /// With --phase: the torques that keep the contacts feasible here, as G·u <= g.
     #[arg(long)]
     torque_limits: bool,
+    /// τ = M·q̈ + h and its exact derivatives ∂τ/∂q, ∂τ/∂q̇ and dτ/dp for every given
+    /// parameter; with --phase those of the phase's reactions and torques.
+    #[arg(long)]
+    derivatives: bool,
+    /// With --phase and --derivatives: the torques, e.g. `--torques hip=10,knee=-4` (others
+    /// 0), at which the phase's forward dynamics are linearised.
+    #[arg(long, value_name = "NAME=VALUE,...", value_parser = Assignments::parse)]
+    torques: Option<Assignments>,
     #[command(flatten)]
     backend: Backend,
 }
@@ -65,8 +79,27 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         None => None,
         Some(name) => Some(info.phase(name).map_err(|e| Problem::flag("--phase", e.to_string()))?),
     };
-    let mut evaluation = evaluate(dynamics.as_ref(), phase, &q, &qd, &qdd)
+    let torques = match &args.torques {
+        None => None,
+        Some(torques) => {
+            if !args.derivatives || phase.is_none() {
+                return Err(Problem::flag("--torques", "needs --phase and --derivatives")
+                    .with_hint(
+                        "the torques are those the phase's forward dynamics are linearised at",
+                    )
+                    .into());
+            }
+            let actuators: Vec<&str> = info.actuators.iter().map(|a| &**a).collect();
+            Some(torques.vector("--torques", &actuators, "actuator")?)
+        }
+    };
+    let mut evaluation = evaluate(dynamics.as_ref(), phase, [&q, &qd, &qdd], args.derivatives)
         .map_err(|quantity| not_finite(quantity, args))?;
+    if let (Some(phase), Some(torques)) = (phase, &torques) {
+        let linear = linearization(dynamics.as_ref(), phase, &q, &qd, torques)
+            .map_err(|error| Problem::request(error).for_flag("--torques"))?;
+        evaluation.linearization = Some(linear);
+    }
     if args.torque_limits {
         let phase = phase.ok_or_else(|| Problem::flag("--torque-limits", "needs --phase"))?;
         evaluation.limits =
@@ -94,6 +127,49 @@ struct Evaluation {
     potential_energy: f64,
     phase: Option<PhaseEvaluation>,
     limits: Vec<TorqueLimit>,
+    derivatives: Option<Derivatives>,
+    linearization: Option<Linearization>,
+}
+
+/// τ and its derivatives at the state.
+struct Derivatives {
+    inverse_dynamics: Vec<f64>,
+    d_dq: Matrix,
+    d_dqd: Matrix,
+    /// (given parameter, dτ/dp).
+    d_dparams: Vec<(String, Vec<f64>)>,
+}
+
+impl Derivatives {
+    fn at(d: &dyn Model, state: [&[f64]; 3]) -> Result<Derivatives, exo_interface::ModelError> {
+        let info = d.info();
+        let n = info.coordinates.len();
+        let [q, qd, qdd] = state;
+        let mut inverse_dynamics = vec![0.0; n];
+        d.inverse_dynamics(q, qd, qdd, &mut inverse_dynamics)?;
+        let (mut d_dq, mut d_dqd) = (Matrix::zeros(n, n), Matrix::zeros(n, n));
+        d.inverse_dynamics_state_derivatives(state, &mut d_dq.entries, &mut d_dqd.entries)?;
+        let given = info.given_parameter_names();
+        let mut by_parameter = vec![0.0; n * given.len()];
+        d.inverse_dynamics_parameter_derivatives(state, &mut by_parameter)?;
+        let d_dparams = given
+            .iter()
+            .enumerate()
+            .map(|(k, name)| {
+                let column = by_parameter.iter().skip(k).step_by(given.len()).copied().collect();
+                (name.to_string(), column)
+            })
+            .collect();
+        Ok(Derivatives { inverse_dynamics, d_dq, d_dqd, d_dparams })
+    }
+
+    fn is_finite(&self) -> bool {
+        let finite = |values: &[f64]| values.iter().all(|v| v.is_finite());
+        finite(&self.inverse_dynamics)
+            && finite(&self.d_dq.entries)
+            && finite(&self.d_dqd.entries)
+            && self.d_dparams.iter().all(|(_, column)| finite(column))
+    }
 }
 
 struct PhaseEvaluation {
@@ -104,6 +180,8 @@ struct PhaseEvaluation {
     /// means they violate the phase's constraints or need forces no actuator gives.
     residual: f64,
     closed_form: bool,
+    /// With --derivatives: the derivatives of the torques and the reactions.
+    derivatives: Option<LoadDerivatives>,
 }
 
 /// Why an evaluation failed: a problem, or the quantity that came out not finite (which
@@ -150,13 +228,12 @@ fn not_finite(error: EvaluationError, args: &Args) -> Problem {
 fn evaluate(
     d: &dyn Model,
     phase: Option<PhaseId>,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
+    [q, qd, qdd]: [&[f64]; 3],
+    derivatives: bool,
 ) -> Result<Evaluation, EvaluationError> {
     let phase = match phase {
         None => None,
-        Some(phase) => Some(evaluate_phase(d, phase, q, qd, qdd)?),
+        Some(phase) => Some(evaluate_phase(d, phase, [q, qd, qdd], derivatives)?),
     };
     let evaluation = Evaluation {
         mass_matrix: owned::mass_matrix(d, q).map_err(Problem::request)?,
@@ -168,6 +245,11 @@ fn evaluate(
         potential_energy: d.potential_energy(q).map_err(Problem::request)?,
         phase,
         limits: Vec::new(),
+        linearization: None,
+        derivatives: match derivatives {
+            true => Some(Derivatives::at(d, [q, qd, qdd]).map_err(Problem::request)?),
+            false => None,
+        },
     };
     match evaluation.first_non_finite() {
         Some(quantity) => Err(EvaluationError::NotFinite(quantity)),
@@ -192,6 +274,10 @@ impl Evaluation {
             ("the input map B", finite(&self.input_map.entries)),
             ("the energies", finite(&[self.kinetic_energy, self.potential_energy])),
             ("a reaction or torque of the phase", finite(&loads)),
+            (
+                "the inverse dynamics τ or a derivative of it",
+                self.derivatives.as_ref().is_none_or(Derivatives::is_finite),
+            ),
         ]
         .into_iter()
         .find(|(_, ok)| !ok)
@@ -199,13 +285,13 @@ impl Evaluation {
     }
 }
 
-/// The phase's reactions and torques (closed form, or least squares on its system).
+/// The phase's reactions and torques (closed form, or least squares on its system), and
+/// their derivatives if asked.
 fn evaluate_phase(
     d: &dyn Model,
     phase: PhaseId,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
+    [q, qd, qdd]: [&[f64]; 3],
+    with_derivatives: bool,
 ) -> Result<PhaseEvaluation, EvaluationError> {
     let info = d.info();
     let phase_info = info.phase_info(phase).map_err(Problem::request)?;
@@ -221,12 +307,22 @@ fn evaluate_phase(
     let named = |names: &[exo_interface::Text], values: Vec<f64>| {
         names.iter().map(|name| name.to_string()).zip(values).collect()
     };
+    let derivatives = match with_derivatives {
+        false => None,
+        true => Some(load_derivatives(d, phase, [q, qd, qdd]).map_err(|error| match error {
+            DerivativeError::NotFinite => {
+                EvaluationError::NotFinite("a derivative of the phase's reactions or torques")
+            }
+            error => EvaluationError::Problem(Problem::request(error)),
+        })?),
+    };
     Ok(PhaseEvaluation {
         name: phase_info.name.to_string(),
         reactions: named(&phase_info.reactions, loads.reactions),
         torques: named(&info.actuators, loads.torques),
         residual: loads.residual,
         closed_form: phase_info.closed_form.is_some(),
+        derivatives,
     })
 }
 
@@ -259,6 +355,37 @@ impl Evaluation {
             map.insert("torques".into(), Value::Object(named(&phase.torques)));
             map.insert("closed_form".into(), json!(phase.closed_form));
             map.insert("residual".into(), json!(phase.residual));
+            if let Some(derivatives) = &phase.derivatives {
+                let named = |loads: &[(String, f64)], rows: Vec<&[f64]>| -> Value {
+                    let entries = loads.iter().zip(rows);
+                    Value::Object(
+                        entries
+                            .map(|((name, _), row)| (name.clone(), derivative_json(info, row)))
+                            .collect(),
+                    )
+                };
+                let reactions =
+                    (0..phase.reactions.len()).map(|r| derivatives.reaction(r)).collect();
+                let torques = (0..phase.torques.len()).map(|k| derivatives.torque(k)).collect();
+                map.insert("d_reactions".into(), named(&phase.reactions, reactions));
+                map.insert("d_torques".into(), named(&phase.torques, torques));
+            }
+        }
+        if let (Some(linear), Value::Object(map)) = (&self.linearization, &mut object) {
+            let n2 = 2 * info.coordinates.len();
+            let rows = |entries: &[f64], columns: usize| -> Vec<Vec<f64>> {
+                entries.chunks(columns.max(1)).map(<[f64]>::to_vec).collect()
+            };
+            let eigenvalues: Vec<Value> =
+                linear.eigenvalues.iter().map(|(re, im)| json!({"re": re, "im": im})).collect();
+            map.insert(
+                "linearization".into(),
+                json!({
+                    "A": rows(&linear.a, n2),
+                    "B": rows(&linear.b, info.actuators.len()),
+                    "eigenvalues": eigenvalues,
+                }),
+            );
         }
         if let (false, Value::Object(map)) = (self.limits.is_empty(), &mut object) {
             let limits: Vec<Value> = self
@@ -279,6 +406,17 @@ impl Evaluation {
                 })
                 .collect();
             map.insert("torque_limits".into(), Value::Array(limits));
+        }
+        if let (Some(derivatives), Value::Object(map)) = (&self.derivatives, &mut object) {
+            map.insert("inverse_dynamics".into(), json!(derivatives.inverse_dynamics));
+            map.insert("d_inverse_dynamics_dq".into(), json!(rows(&derivatives.d_dq)));
+            map.insert("d_inverse_dynamics_dqd".into(), json!(rows(&derivatives.d_dqd)));
+            let by_parameter: Map<String, Value> = derivatives
+                .d_dparams
+                .iter()
+                .map(|(name, column)| (name.clone(), json!(column)))
+                .collect();
+            map.insert("d_inverse_dynamics_dparams".into(), Value::Object(by_parameter));
         }
         object
     }
@@ -325,6 +463,15 @@ impl Evaluation {
                     phase.residual
                 );
             }
+            if let Some(derivatives) = &phase.derivatives {
+                write_load_derivatives(&mut out, info, phase, derivatives);
+            }
+        }
+        if let Some(linear) = &self.linearization {
+            write_linearization(&mut out, info, linear);
+        }
+        if let Some(derivatives) = &self.derivatives {
+            derivatives.write_text(&mut out, &names);
         }
         if !self.limits.is_empty() {
             let _ = writeln!(out, "\ntorques keeping the contacts feasible (G·u <= g):");
@@ -346,4 +493,116 @@ impl Evaluation {
         }
         out
     }
+}
+
+impl Derivatives {
+    /// τ, then ∂τ/∂q and ∂τ/∂q̇ (a row per τ_i, a column per coordinate), then dτ/dp (a row
+    /// per given parameter, a column per τ_i, which keeps a long parameter list readable).
+    fn write_text(&self, out: &mut String, names: &[&str]) {
+        let _ = writeln!(out, "\ninverse dynamics τ = M·q̈ + h:");
+        for (name, value) in names.iter().zip(&self.inverse_dynamics) {
+            let _ = writeln!(out, "  {name:<8} {value:>12.5}");
+        }
+        let header: Vec<String> = names.iter().map(|name| format!("{name:>11}")).collect();
+        for (title, matrix) in [("∂τ/∂q", &self.d_dq), ("∂τ/∂q̇", &self.d_dqd)] {
+            let _ = writeln!(out, "\n{title} (row τ_i, column {}):", names.join(", "));
+            let _ = writeln!(out, "  {:<8} {}", "", header.join(" "));
+            for (name, row) in names.iter().zip(matrix.row_slices()) {
+                let row: Vec<String> = row.iter().map(|v| format!("{v:>11.5}")).collect();
+                let _ = writeln!(out, "  {name:<8} {}", row.join(" "));
+            }
+        }
+        let _ = writeln!(out, "\ndτ/dp (row: given parameter, column τ_i):");
+        let _ = writeln!(out, "  {:<10} {}", "", header.join(" "));
+        for (name, column) in &self.d_dparams {
+            let row: Vec<String> = column.iter().map(|v| format!("{v:>11.5}")).collect();
+            let _ = writeln!(out, "  {name:<10} {}", row.join(" "));
+        }
+    }
+}
+
+/// One load's derivatives as `eval --json` prints them: `dq`, `dqd` and `dqdd`, n numbers
+/// each, and `dparams`, a number per given parameter by name.
+fn derivative_json(info: &exo_interface::ModelInfo, row: &[f64]) -> Value {
+    let n = info.coordinates.len();
+    let parameters: Map<String, Value> = info
+        .given_parameter_names()
+        .iter()
+        .zip(&row[3 * n..])
+        .map(|(name, value)| (name.to_string(), json!(value)))
+        .collect();
+    json!({
+        "dq": &row[..n],
+        "dqd": &row[n..2 * n],
+        "dqdd": &row[2 * n..3 * n],
+        "dparams": parameters,
+    })
+}
+
+/// The derivatives of each reaction and torque by q, q̇ and q̈ (a row each per load), then
+/// by the given parameters.
+fn write_load_derivatives(
+    out: &mut String,
+    info: &exo_interface::ModelInfo,
+    phase: &PhaseEvaluation,
+    derivatives: &LoadDerivatives,
+) {
+    let names = info.coordinate_names();
+    let n = names.len();
+    let header: Vec<String> = names.iter().map(|name| format!("{name:>11}")).collect();
+    let loads: Vec<(&str, &[f64])> = phase
+        .reactions
+        .iter()
+        .enumerate()
+        .map(|(r, (name, _))| (name.as_str(), derivatives.reaction(r)))
+        .chain(
+            phase
+                .torques
+                .iter()
+                .enumerate()
+                .map(|(k, (name, _))| (name.as_str(), derivatives.torque(k))),
+        )
+        .collect();
+    for (title, offset) in [("q", 0), ("q̇", n), ("q̈", 2 * n)] {
+        let _ = writeln!(out, "\nd(reaction or torque)/d{title} (columns {}):", names.join(", "));
+        let _ = writeln!(out, "  {:<8} {}", "", header.join(" "));
+        for (name, row) in &loads {
+            let row: Vec<String> =
+                row[offset..offset + n].iter().map(|v| format!("{v:>11.5}")).collect();
+            let _ = writeln!(out, "  {name:<8} {}", row.join(" "));
+        }
+    }
+    let load_names: Vec<String> = loads.iter().map(|(name, _)| format!("{name:>11}")).collect();
+    let _ = writeln!(out, "\nd(reaction or torque)/dp (row: given parameter):");
+    let _ = writeln!(out, "  {:<10} {}", "", load_names.join(" "));
+    for (k, parameter) in info.given_parameter_names().iter().enumerate() {
+        let row: Vec<String> =
+            loads.iter().map(|(_, row)| format!("{:>11.5}", row[3 * n + k])).collect();
+        let _ = writeln!(out, "  {parameter:<10} {}", row.join(" "));
+    }
+}
+
+/// A and B of ẋ = A·x + B·u (the rows of q̈ only: those of q are `[0, I]` and `[0]`) and A's
+/// eigenvalues.
+fn write_linearization(out: &mut String, info: &exo_interface::ModelInfo, linear: &Linearization) {
+    let names = info.coordinate_names();
+    let n = names.len();
+    let columns: Vec<String> = names
+        .iter()
+        .map(|name| format!("{name:>11}"))
+        .chain(names.iter().map(|name| format!("{:>11}", format!("{name}_dot"))))
+        .chain(info.actuators.iter().map(|a| format!("{a:>11}")))
+        .collect();
+    let _ = writeln!(out, "\nlinearised forward dynamics, q̈ rows of [A | B] (ẋ = A·x + B·u):");
+    let _ = writeln!(out, "  {:<8} {}", "", columns.join(" "));
+    let na = info.actuators.len();
+    for (i, name) in names.iter().enumerate() {
+        let a = &linear.a[(n + i) * 2 * n..(n + i + 1) * 2 * n];
+        let b = &linear.b[(n + i) * na..(n + i + 1) * na];
+        let row: Vec<String> = a.iter().chain(b).map(|v| format!("{v:>11.5}")).collect();
+        let _ = writeln!(out, "  {name:<8} {}", row.join(" "));
+    }
+    let eigenvalues: Vec<String> =
+        linear.eigenvalues.iter().map(|(re, im)| format!("{re:.5}{im:+.5}i")).collect();
+    let _ = writeln!(out, "  eigenvalues of A: {}", eigenvalues.join(", "));
 }

@@ -141,6 +141,7 @@ fn write_bare(node: &Node, suffixed: bool, naming: &Naming<'_>) -> TokenStream {
                 Method::Sin => quote!(#receiver.sin()),
                 Method::Cos => quote!(#receiver.cos()),
                 Method::Sqrt => quote!(#receiver.sqrt()),
+                Method::Ln => quote!(#receiver.ln()),
                 Method::Powi(power) => {
                     let power = Literal::i32_unsuffixed(*power);
                     quote!(#receiver.powi(#power))

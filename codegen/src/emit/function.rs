@@ -64,7 +64,8 @@ fn shape_type(shape: Shape) -> TokenStream {
             let n = size(n);
             quote!([f64; #n])
         }
-        Shape::Matrix(rows, columns) => {
+        Shape::Matrix(..) | Shape::Jacobians { .. } | Shape::Forces { .. } => {
+            let (rows, columns) = shape.rows_and_columns();
             let (rows, columns) = (size(rows), size(columns));
             quote!([[f64; #columns]; #rows])
         }

@@ -106,11 +106,12 @@ fn evaluate(ir: &ModuleIr, n: &Literal) -> TokenStream {
             },
         )
     };
-    let reads_qdd = ir.phases.iter().any(|phase| {
-        phase.functions.iter().any(|(function, _)| {
-            exo_interface::Function::Phase(exo_interface::PhaseId::new(0), function).reads().qdd
-        })
-    });
+    let reads_qdd = ir.free_functions().any(|(function, _)| function.reads().qdd)
+        || ir.phases.iter().any(|phase| {
+            phase.functions.iter().any(|(function, _)| {
+                exo_interface::Function::Phase(exo_interface::PhaseId::new(0), function).reads().qdd
+            })
+        });
     let qdd = if reads_qdd { quote!(qdd) } else { quote!(_qdd) };
     // A free function the instruction list lacks has no code (the match would not be
     // exhaustive without this arm, and with every one present the arm would be unreachable).

@@ -156,7 +156,10 @@ fn arrange(shape: Shape, entries: &[TokenStream]) -> TokenStream {
     match shape {
         Shape::Scalar => entries.first().cloned().unwrap_or_else(|| quote!(0.0)),
         Shape::Vector(_) => quote!([#(#entries),*]),
-        Shape::Matrix(rows, columns) => matrix(rows, columns, entries),
+        Shape::Matrix(..) | Shape::Jacobians { .. } | Shape::Forces { .. } => {
+            let (rows, columns) = shape.rows_and_columns();
+            matrix(rows, columns, entries)
+        }
         Shape::System { rows, columns } => {
             let (matrix_entries, rhs) = entries.split_at((rows * columns).min(entries.len()));
             let matrix = matrix(rows, columns, matrix_entries);

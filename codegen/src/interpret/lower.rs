@@ -249,6 +249,7 @@ impl Lowering<'_, '_> {
                     Method::Sin => self.emit(|out| Instruction::unary(Kind::Sin, out, a)),
                     Method::Cos => self.emit(|out| Instruction::unary(Kind::Cos, out, a)),
                     Method::Sqrt => self.emit(|out| Instruction::unary(Kind::Sqrt, out, a)),
+                    Method::Ln => self.emit(|out| Instruction::unary(Kind::Ln, out, a)),
                     Method::Powi(power) => {
                         let power = *power;
                         self.emit(|out| Instruction::powi(out, a, power))

@@ -33,6 +33,7 @@ pub(crate) enum Kind {
     Neg,
     Copy,
     Sqrt,
+    Ln,
     Sin,
     Cos,
     Powi,
@@ -42,7 +43,7 @@ pub(crate) enum Kind {
 
 /// One step: its kind and three registers, whose meaning the kind gives: `[out, a, b]` for
 /// `out = a ∘ b` (Add, Sub, Mul, Div, Powf), `[out, a, _]` for `out = f(a)` (Neg, Copy,
-/// Sqrt, Sin, Cos), `[out, a, power]` for Powi (the power's bits), `[sin, cos, a]` for
+/// Sqrt, Ln, Sin, Cos), `[out, a, power]` for Powi (the power's bits), `[sin, cos, a]` for
 /// SinCos, and `[start, count, _]` for the kernel on the `count` angles in registers
 /// `start..`, whose sines go to the next `count` registers and cosines to the `count` after
 /// those.
@@ -78,7 +79,7 @@ impl Instruction {
         let [first, second, third] = self.registers;
         match self.kind {
             Kind::Add | Kind::Sub | Kind::Mul | Kind::Div | Kind::Powf => vec![second, third],
-            Kind::Neg | Kind::Copy | Kind::Sqrt | Kind::Sin | Kind::Cos | Kind::Powi => {
+            Kind::Neg | Kind::Copy | Kind::Sqrt | Kind::Ln | Kind::Sin | Kind::Cos | Kind::Powi => {
                 vec![second]
             }
             Kind::SinCos => vec![third],
@@ -187,6 +188,7 @@ impl Run {
             Kind::Neg => unary(ops, r, |a| -a),
             Kind::Copy => unary(ops, r, |a| a),
             Kind::Sqrt => unary(ops, r, f64::sqrt),
+            Kind::Ln => unary(ops, r, f64::ln),
             Kind::Sin => unary(ops, r, f64::sin),
             Kind::Cos => unary(ops, r, f64::cos),
             Kind::Powi => {

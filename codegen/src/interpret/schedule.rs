@@ -107,8 +107,14 @@ mod tests {
         let register = 0..REGISTERS;
         let binary =
             prop::sample::select(&[Kind::Add, Kind::Sub, Kind::Mul, Kind::Div, Kind::Powf]);
-        let unary =
-            prop::sample::select(&[Kind::Neg, Kind::Copy, Kind::Sqrt, Kind::Sin, Kind::Cos]);
+        let unary = prop::sample::select(&[
+            Kind::Neg,
+            Kind::Copy,
+            Kind::Sqrt,
+            Kind::Ln,
+            Kind::Sin,
+            Kind::Cos,
+        ]);
         prop_oneof![
             (binary, register.clone(), register.clone(), register.clone())
                 .prop_map(|(kind, out, a, b)| Instruction::binary(kind, out, a, b)),

@@ -43,6 +43,11 @@ impl<K: Copy + PartialEq> Functions<K> {
         self.entries.push((key, function));
     }
 
+    /// Adds every function of `later` after these.
+    pub(crate) fn append(&mut self, mut later: Functions<K>) {
+        self.entries.append(&mut later.entries);
+    }
+
     /// The function for `key`, if there is one.
     pub(crate) fn get(&self, key: K) -> Option<&FunctionIr> {
         self.entries.iter().find(|(k, _)| *k == key).map(|(_, function)| function)

@@ -87,6 +87,20 @@ impl DynamicsIr {
         }
     }
 
+    /// Adds the functions of `later` after these; `false` (and nothing added) if `later`
+    /// was lowered in the other form.
+    pub(crate) fn append(&mut self, later: DynamicsIr) -> bool {
+        match (self, later) {
+            (DynamicsIr::Direct(functions), DynamicsIr::Direct(more)) => functions.append(more),
+            (DynamicsIr::InAbsoluteAngles(absolute), DynamicsIr::InAbsoluteAngles(more)) => {
+                absolute.inner.append(more.inner);
+                absolute.wrappers.append(more.wrappers);
+            }
+            _ => return false,
+        }
+        true
+    }
+
     /// The change to absolute angles, if the dynamics are evaluated in them.
     pub(crate) fn steps(&self) -> &[AngleStep] {
         match self {

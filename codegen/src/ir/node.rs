@@ -31,6 +31,9 @@ pub(crate) enum Method {
     Sin,
     Cos,
     Sqrt,
+    /// The natural logarithm (only in derivatives of a power whose exponent depends on
+    /// parameters).
+    Ln,
     Powi(i32),
     Powf(Box<Node>),
 }
@@ -154,7 +157,7 @@ impl Node {
                     Method::Powi(power) => {
                         counts.multiplications += power.unsigned_abs().saturating_sub(1) as usize
                     }
-                    Method::Sqrt => {}
+                    Method::Sqrt | Method::Ln => {}
                     Method::Powf(exponent) => exponent.count_into(counts),
                 }
                 receiver.count_into(counts);

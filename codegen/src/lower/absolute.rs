@@ -12,17 +12,17 @@
 use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
 use super::function::{Context, Function};
-use super::module::Dynamics;
 use super::names::checked;
 use crate::ir::{ABSOLUTE_MODULE as MODULE, AbsoluteIr, Body, FunctionIr, Functions, Shape};
 use crate::mechanics::absolute_angles::AbsoluteAngles;
+use exo_interface::Function as Key;
 
-/// The functions of `dynamics` (the absolute-angle equations) and their wrappers; operation
-/// counts of both go into `context`.
-pub(crate) fn absolute_functions(
+/// The absolute-angle functions `functions` (of the equations in absolute angles) and their
+/// wrappers; operation counts of both go into `context`.
+pub(crate) fn absolute_functions<'e>(
     context: &mut Context<'_>,
     absolute: &AbsoluteAngles,
-    dynamics: &Dynamics<'_>,
+    functions: impl FnOnce(&mut Context<'_>) -> Result<Vec<(Key, Function<'e>)>, EmitError>,
 ) -> Result<AbsoluteIr, EmitError> {
     for &theta in &absolute.symbols.coordinates {
         let name = absolute.symbols.symbols.name(theta).unwrap_or("?");
@@ -31,7 +31,7 @@ pub(crate) fn absolute_functions(
     // The absolute-angle functions share the model's coefficient fields.
     let coefficients = std::mem::take(&mut context.coefficients);
     let mut inner = Context::new(&absolute.sweep.symbols, coefficients);
-    let functions = dynamics.functions(&mut inner)?;
+    let functions = functions(&mut inner)?;
     let map = CoordinateMap { steps: &absolute.steps };
     // Additions per mapped vector: one per step with a parent.
     let additions = absolute.steps.iter().filter(|step| step.parent.is_some()).count();
@@ -70,6 +70,8 @@ pub(crate) fn absolute_functions(
             let back = match function.shape {
                 Shape::Matrix(..) => "M_q = Aᵀ·M_p·A, on the lower triangle",
                 Shape::System { .. } => "M_q = Aᵀ·M_p·A, on the lower triangle, and h_q = Aᵀ·h_p",
+                Shape::Jacobians { .. } => "X_q = Aᵀ·X_p·A for each matrix",
+                Shape::Forces { .. } => "x_q = Aᵀ·x_p for each column",
                 _ => "h_q = Aᵀ·h_p",
             };
             doc.push(format!(

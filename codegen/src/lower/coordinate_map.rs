@@ -84,6 +84,74 @@ impl CoordinateMap<'_> {
             })
             .collect()
     }
+
+    /// X ← Aᵀ·X·A for an n × n matrix X given row by row whose rows are generalized forces
+    /// and whose columns are coordinates (a derivative ∂τ/∂q), not symmetric: the steps
+    /// combine its rows as Aᵀ combines a vector's entries, then its columns likewise.
+    pub(crate) fn jacobian(
+        &self,
+        n: usize,
+        entries: Vec<Node>,
+        bind: &mut impl FnMut(String, Node) -> Node,
+    ) -> Vec<Node> {
+        let mut entries: Vec<Option<Node>> = entries.into_iter().map(nonzero).collect();
+        self.combine_rows(n, n, &mut entries, bind);
+        for (parent, j) in self.carried() {
+            for row in 0..n {
+                let sum = add(entries[row * n + parent].clone(), entries[row * n + j].clone());
+                entries[row * n + parent] =
+                    sum.map(|node| bound(node, cell_name(row, parent), bind));
+            }
+        }
+        let negated = self.negated(n);
+        entries
+            .into_iter()
+            .enumerate()
+            .map(|(position, entry)| signed(entry, negated[position / n] != negated[position % n]))
+            .collect()
+    }
+
+    /// X ← Aᵀ·X for an n × `columns` matrix X given row by row whose columns are generalized
+    /// forces (a derivative ∂τ/∂p): each column maps as a vector does.
+    pub(crate) fn forces(
+        &self,
+        n: usize,
+        columns: usize,
+        entries: Vec<Node>,
+        bind: &mut impl FnMut(String, Node) -> Node,
+    ) -> Vec<Node> {
+        let mut entries: Vec<Option<Node>> = entries.into_iter().map(nonzero).collect();
+        self.combine_rows(n, columns, &mut entries, bind);
+        let negated = self.negated(n);
+        entries
+            .into_iter()
+            .enumerate()
+            .map(|(position, entry)| signed(entry, negated[position / columns.max(1)]))
+            .collect()
+    }
+
+    /// Sᵀ·X on the rows of an n × `columns` matrix: each step adds its row to its parent's.
+    fn combine_rows(
+        &self,
+        n: usize,
+        columns: usize,
+        entries: &mut [Option<Node>],
+        bind: &mut impl FnMut(String, Node) -> Node,
+    ) {
+        debug_assert_eq!(entries.len(), n * columns);
+        for (parent, j) in self.carried() {
+            for column in 0..columns {
+                let (at_parent, at_child) = (parent * columns + column, j * columns + column);
+                let sum = add(entries[at_parent].clone(), entries[at_child].clone());
+                entries[at_parent] = sum.map(|node| bound(node, cell_name(parent, column), bind));
+            }
+        }
+    }
+}
+
+/// `x_4_2`: a mapped entry at row 4, column 2 of a matrix that is not symmetric.
+fn cell_name(row: usize, column: usize) -> String {
+    format!("x_{row}_{column}")
 }
 
 /// The lower triangle of a symmetric matrix; `None` is a zero entry.

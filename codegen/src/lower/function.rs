@@ -335,6 +335,17 @@ impl<'c, 'a> Builder<'c, 'a> {
                 mapped.extend(map.vector(rhs, &mut bind));
                 mapped
             }
+            Shape::Jacobians { n, .. } => {
+                let mut mapped = Vec::with_capacity(entries.len());
+                let mut rest = entries;
+                while !rest.is_empty() {
+                    let tail = rest.split_off((n * n).min(rest.len()));
+                    mapped.extend(map.jacobian(n, rest, &mut bind));
+                    rest = tail;
+                }
+                mapped
+            }
+            Shape::Forces { n, columns } => map.forces(n, columns, entries, &mut bind),
         }
     }
 
@@ -349,7 +360,9 @@ impl<'c, 'a> Builder<'c, 'a> {
         let (label, description) = match shape {
             Shape::Scalar => (String::new(), format!("`{path}`")),
             Shape::Vector(_) => (format!("_{position}"), format!("`{path}[{position}]`")),
-            Shape::Matrix(_, columns) => cell(columns),
+            Shape::Matrix(..) | Shape::Jacobians { .. } | Shape::Forces { .. } => {
+                cell(shape.rows_and_columns().1)
+            }
             Shape::System { rows, columns } if position < rows * columns => cell(columns),
             Shape::System { rows, columns } => {
                 let entry = position - rows * columns;
@@ -511,8 +524,9 @@ fn entry_name(shape: Shape, position: usize) -> String {
     match shape {
         Shape::Scalar => "value".to_string(),
         Shape::Vector(_) => format!("e_{position}"),
-        Shape::Matrix(_, columns) => {
-            format!("e_{}_{}", position / columns.max(1), position % columns.max(1))
+        Shape::Matrix(..) | Shape::Jacobians { .. } | Shape::Forces { .. } => {
+            let columns = shape.rows_and_columns().1.max(1);
+            format!("e_{}_{}", position / columns, position % columns)
         }
         Shape::System { rows, columns } if position >= rows * columns => {
             format!("b_{}", position - rows * columns)

@@ -12,10 +12,13 @@ use super::function::{Context, Function};
 use super::info::describe;
 use super::names::checked;
 use super::params;
-use super::phase::phase_ir;
+use super::phase::{phase_derivatives, phase_ir};
 use super::points::points;
 use crate::ir::{Array, Coefficient, Counts, DynamicsIr, Functions, ModuleIr, Shape};
 use crate::mechanics::absolute_angles::AbsoluteAngles;
+use crate::mechanics::derivatives::{
+    InverseDynamicsDerivatives, StateColumns, derivative_rows, inverse_dynamics_derivatives,
+};
 use crate::mechanics::newton_euler::Sweep;
 use crate::mechanics::{Derivation, InCoordinates};
 use crate::symbolic::Expr;
@@ -89,34 +92,26 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
         })
         .collect::<Result<_, _>>()?;
     let np = points.names.len();
-    let dynamics = match form {
-        Form::Coordinates(form) => {
-            let free = &form.free;
-            let in_coordinates = Dynamics::new(
-                (&free.mass_matrix, &free.velocity_bias, &free.gravity_bias),
-                &form.sweep,
-                (&form.kinetic_energy, &form.potential_energy),
-            );
-            let mut functions = Functions::default();
-            for (key, function) in &in_coordinates.functions(&mut context)? {
-                functions.push(*key, context.function(function)?);
-            }
-            DynamicsIr::Direct(functions)
-        }
-        Form::AbsoluteAngles(absolute) => {
-            let equations = &absolute.equations;
-            let in_absolute_angles = Dynamics::new(
-                (&equations.mass_matrix, &equations.velocity_bias, &equations.gravity_bias),
-                &absolute.sweep,
-                (&absolute.kinetic_energy, &absolute.potential_energy),
-            );
-            DynamicsIr::InAbsoluteAngles(absolute_functions(
-                &mut context,
-                absolute,
-                &in_absolute_angles,
-            )?)
-        }
+    let given: Vec<SymbolId> = s.given_parameters(model).map(|(_, symbol)| symbol).collect();
+    let equations = match form {
+        Form::Coordinates(form) => Dynamics::new(
+            (&form.free.mass_matrix, &form.free.velocity_bias, &form.free.gravity_bias),
+            &form.sweep,
+            (&form.kinetic_energy, &form.potential_energy),
+            &given,
+        ),
+        Form::AbsoluteAngles(absolute) => Dynamics::new(
+            (
+                &absolute.equations.mass_matrix,
+                &absolute.equations.velocity_bias,
+                &absolute.equations.gravity_bias,
+            ),
+            &absolute.sweep,
+            (&absolute.kinetic_energy, &absolute.potential_energy),
+            &given,
+        ),
     };
+    let mut dynamics = dynamics_ir(&mut context, form, |context| equations.functions(context))?;
     let specifications = [
         (
             Key::InputMap,
@@ -177,7 +172,41 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
             phase.contacts.iter().map(|id| model.contacts[id.0].name.as_str()).collect();
         phases.push(phase_ir(&mut context, phase, &contacts, derived, na)?);
     }
-    let params = params::params_program(model, &s.parameters, &context.coefficients)?;
+    // The derivatives come last, so that the coefficients the other functions share with
+    // them keep the names of their first use there.
+    let derivatives = dynamics_ir(&mut context, form, |_| Ok(equations.derivative_functions(n)))?;
+    if !dynamics.append(derivatives) {
+        return Err(EmitError::Lowering {
+            what: "the derivatives of the inverse dynamics".into(),
+            message: "they were lowered in another form than the dynamics".into(),
+        });
+    }
+    let input_map_rows = derivative_rows(
+        s,
+        &given,
+        StateColumns::PositionsAndRates,
+        &derivation.input_map.iter().flatten().collect::<Vec<_>>(),
+    );
+    let key = Key::InputMapDerivatives;
+    let input_map_derivatives = context.function(&Function {
+        path: key.name().into(),
+        doc: vec![
+            "The derivatives of [`input_map`]: a row per entry (entry (i, k) at row i·NA + k), \
+             columns ∂/∂q, ∂/∂q̇ (zero) and d/dp of each given parameter (in the order of \
+             `INFO.given_parameter_names()`)."
+                .into(),
+        ],
+        arrays: &[Array::Q],
+        shape: Shape::Matrix(n * na, 2 * n + given.len()),
+        outputs: input_map_rows.iter().collect(),
+        steps: &[],
+    })?;
+    functions.push(key, input_map_derivatives);
+    for (phase, derived) in phases.iter_mut().zip(&derivation.phases) {
+        phase_derivatives(&mut context, phase, derived, &given)?;
+    }
+    let params =
+        params::params_program(model, &s.parameters, &s.sensitivities, &context.coefficients)?;
     let quantities = params::quantities_program(model)?;
     let coefficients = context
         .coefficients
@@ -201,6 +230,32 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
     })
 }
 
+/// The dynamics functions `functions` of the equations in `form`: as they are, or in
+/// absolute angles with wrappers in the model's coordinates.
+/// The functions are listed by `functions` with the context they are lowered in (the
+/// absolute-angle one has their symbols), which may try forms to choose the cheaper.
+fn dynamics_ir<'e>(
+    context: &mut Context<'_>,
+    form: Form<'_>,
+    functions: impl FnOnce(&mut Context<'_>) -> Result<Vec<(Key, Function<'e>)>, EmitError>,
+) -> Result<DynamicsIr, EmitError> {
+    Ok(match form {
+        Form::Coordinates(_) => {
+            let mut lowered = Functions::default();
+            for (key, function) in &functions(context)? {
+                lowered.push(*key, context.function(function)?);
+            }
+            DynamicsIr::Direct(lowered)
+        }
+        Form::AbsoluteAngles(absolute) => {
+            DynamicsIr::InAbsoluteAngles(absolute_functions(context, absolute, functions)?)
+        }
+    })
+}
+
+/// The arrays of a function of the whole state.
+const STATE: &[Array] = &[Array::Q, Array::Qd, Array::Qdd];
+
 /// The free-mechanism equations the dynamics functions are made of, in the model's
 /// coordinates or in absolute angles.
 pub(crate) struct Dynamics<'e> {
@@ -213,16 +268,25 @@ pub(crate) struct Dynamics<'e> {
     pub(crate) sweep: &'e Sweep,
     pub(crate) kinetic_energy: &'e Expr,
     pub(crate) potential_energy: &'e Expr,
+    /// τ = M·q̈ + h and its derivatives, from the Lagrange rows (a derivative of the sweep
+    /// would be one of its steps as well).
+    pub(crate) derivatives: InverseDynamicsDerivatives,
 }
 
 impl<'e> Dynamics<'e> {
-    /// From M, h_v and h_g, the sweep, and T and V.
+    /// From M, h_v and h_g, the sweep, T and V, and the symbols of the given parameters.
     pub(crate) fn new(
         (mass_matrix, velocity_bias, gravity_bias): (&'e [Vec<Expr>], &'e [Expr], &'e [Expr]),
         sweep: &'e Sweep,
         (kinetic_energy, potential_energy): (&'e Expr, &'e Expr),
+        given: &[SymbolId],
     ) -> Self {
         let bias = crate::mechanics::lagrange::total_bias(velocity_bias, gravity_bias);
+        let derivatives = inverse_dynamics_derivatives(
+            &sweep.symbols,
+            given,
+            (mass_matrix, velocity_bias, gravity_bias),
+        );
         Dynamics {
             mass_matrix,
             velocity_bias,
@@ -231,6 +295,7 @@ impl<'e> Dynamics<'e> {
             sweep,
             kinetic_energy,
             potential_energy,
+            derivatives,
         }
     }
 
@@ -324,6 +389,58 @@ impl<'e> Dynamics<'e> {
                 },
             ),
         ])
+    }
+
+    /// τ = M·q̈ + h, ∂τ/∂q with ∂τ/∂q̇, and dτ/dp, for n coordinates.
+    pub(crate) fn derivative_functions(&'e self, n: usize) -> Vec<(Key, Function<'e>)> {
+        vec![
+            (
+                Key::InverseDynamics,
+                Function {
+                    path: Key::InverseDynamics.name().into(),
+                    doc: vec![
+                        "τ(q, q̇, q̈) = M(q)·q̈ + h(q, q̇): the generalized forces the motion \
+                         needs (B·u + Q_springs + Jᵀλ in a phase)."
+                            .into(),
+                    ],
+                    arrays: STATE,
+                    shape: Shape::Vector(n),
+                    outputs: self.derivatives.torques.iter().collect(),
+                    steps: &[],
+                },
+            ),
+            (
+                Key::InverseDynamicsStateDerivatives,
+                Function {
+                    path: Key::InverseDynamicsStateDerivatives.name().into(),
+                    doc: vec![
+                        "∂τ/∂q (rows 0..n) and ∂τ/∂q̇ (rows n..2n): row i, column j is \
+                         ∂τ_i/∂q_j, exactly; ∂τ/∂q̈ is the mass matrix."
+                            .into(),
+                    ],
+                    arrays: STATE,
+                    shape: Shape::Jacobians { blocks: 2, n },
+                    outputs: self.derivatives.state.iter().collect(),
+                    steps: &[],
+                },
+            ),
+            (
+                Key::InverseDynamicsParameterDerivatives,
+                Function {
+                    path: Key::InverseDynamicsParameterDerivatives.name().into(),
+                    doc: vec![
+                        "dτ/dp: row i, column k is dτ_i/dp_k for the k-th given parameter \
+                         (in the order of `INFO.given_parameter_names()`), a derived \
+                         parameter acting through its definition."
+                            .into(),
+                    ],
+                    arrays: STATE,
+                    shape: Shape::Forces { n, columns: self.derivatives.given },
+                    outputs: self.derivatives.parameters.iter().collect(),
+                    steps: &[],
+                },
+            ),
+        ]
     }
 
     /// `bias`, as a sweep or as the Lagrange h.

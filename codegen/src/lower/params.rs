@@ -15,6 +15,7 @@ use super::error::EmitError;
 use super::function::fresh;
 use super::names::LocalNames;
 use crate::ir::{Local, Method, Node, Operand, ParamsIr, Program, Statement};
+use crate::mechanics::lower::Sensitivity;
 use crate::symbolic::{Expr, LinearForm, Rational, SymbolId, Trig};
 
 /// One parameter of the model as the programs see it.
@@ -72,6 +73,7 @@ pub(crate) fn one_line(text: &str) -> String {
 pub(crate) fn params_program(
     model: &Model,
     symbols: &[SymbolId],
+    sensitivities: &[Sensitivity],
     coefficients: &Coefficients,
 ) -> Result<ParamsIr, EmitError> {
     let parameters = parameters(model, symbols);
@@ -96,23 +98,70 @@ pub(crate) fn params_program(
         let names: Vec<&str> = cyclic.iter().map(|id| parameters[id.0].name).collect();
         return Err(EmitError::ParameterCycle { names: names.join(", ") });
     }
-    for p in order.iter().map(|id| &parameters[id.0]) {
+    // Per given parameter g, how the program reads ∂p/∂g for each parameter p that depends
+    // on it: 1 for g itself, a local for a derived p.
+    let mut derivatives: BTreeMap<usize, BTreeMap<&str, Node>> = BTreeMap::new();
+    for sensitivity in sensitivities {
+        let given = parameters[sensitivity.given].name;
+        derivatives.entry(sensitivity.given).or_default().insert(given, Node::Literal(1.0));
+    }
+    let mut by_symbol: BTreeMap<SymbolId, Node> = BTreeMap::new();
+    for (index, p) in order.iter().map(|id| (id.0, &parameters[id.0])) {
         if let (ParameterDefinition::Derived(expr), Some(&local)) =
             (p.definition, derived_locals.get(p.name))
         {
-            let value = syntax_node(expr, &reads, &format!("derived parameter `{}`", p.name))?;
+            let what = format!("derived parameter `{}`", p.name);
+            let value = syntax_node(expr, &reads, &what)?;
             program.statements.push(Statement::Let(local, value));
+            // Its derivatives with respect to the given parameters it depends on, which the
+            // chain rule of dτ/dp reads; they read the values and derivatives before them.
+            for sensitivity in sensitivities.iter().filter(|s| s.derived == index) {
+                let given = parameters[sensitivity.given].name;
+                let known = derivatives.entry(sensitivity.given).or_default();
+                let what = format!("the derivative of {what} with respect to `{given}`");
+                let derivative =
+                    syntax_derivative(expr, &reads, known, &what)?.unwrap_or(Node::Literal(0.0));
+                let name = format!("d_{}_d_{given}", p.name);
+                let local = fresh(&mut program, &mut names, &name);
+                program.statements.push(Statement::Let(local, derivative));
+                known.insert(p.name, Node::read(Operand::Local(local)));
+                by_symbol.insert(sensitivity.symbol, Node::read(Operand::Local(local)));
+            }
         }
     }
-    let by_symbol: BTreeMap<SymbolId, Node> = parameters
-        .iter()
-        .filter_map(|p| reads.get(p.name).map(|read| (p.symbol, read.clone())))
-        .collect();
+    by_symbol.extend(
+        parameters.iter().filter_map(|p| reads.get(p.name).map(|read| (p.symbol, read.clone()))),
+    );
     program.outputs = parameters.iter().filter_map(|p| reads.get(p.name).cloned()).collect();
     for entry in coefficients.entries() {
         program.outputs.push(coefficient_node(&entry.value, &by_symbol, &entry.field)?);
     }
+    without_unread_lets(&mut program);
     Ok(ParamsIr { given, program })
+}
+
+/// Drops the `let`s nothing reads: the derivatives of a derived parameter that no
+/// coefficient of a derivative uses (a total mass printed in the report only).
+fn without_unread_lets(program: &mut Program) {
+    let mut read: std::collections::BTreeSet<Local> = std::collections::BTreeSet::new();
+    let mut operands = Vec::new();
+    program.outputs.iter().for_each(|output| output.operands(&mut operands));
+    let mut kept = Vec::with_capacity(program.statements.len());
+    for statement in std::mem::take(&mut program.statements).into_iter().rev() {
+        read.extend(operands.drain(..).filter_map(|operand| match operand {
+            Operand::Local(local) => Some(local),
+            _ => None,
+        }));
+        if let Statement::Let(local, value) = &statement {
+            if !read.contains(local) {
+                continue;
+            }
+            value.operands(&mut operands);
+        }
+        kept.push(statement);
+    }
+    kept.reverse();
+    program.statements = kept;
 }
 
 /// The model's [`physical_quantities`](exo_model_spec::checks::physical_quantities), computed
@@ -162,6 +211,119 @@ fn syntax_node(
             Function::Sqrt => Method::Sqrt,
         }),
     })
+}
+
+/// The derivative of a model expression of parameters with respect to one given parameter,
+/// in f64 arithmetic, by the rules of calculus on its syntax; `None` where it is zero.
+/// `reads` reads each parameter's value and `derivatives` each nonzero ∂p/∂g.
+fn syntax_derivative(
+    syntax: &Syntax,
+    reads: &BTreeMap<&str, Node>,
+    derivatives: &BTreeMap<&str, Node>,
+    what: &str,
+) -> Result<Option<Node>, EmitError> {
+    let value = |inner: &Syntax| syntax_node(inner, reads, what);
+    let derivative = |inner: &Syntax| syntax_derivative(inner, reads, derivatives, what);
+    let product = |factors: Vec<Node>| Node::product(factors);
+    Ok(match &syntax.kind {
+        ExprKind::Number { .. } | ExprKind::Pi => None,
+        ExprKind::Symbol(name) => derivatives.get(name.as_str()).cloned(),
+        ExprKind::Neg(inner) => derivative(inner)?.map(Node::negated),
+        ExprKind::Binary { op, lhs, rhs } => {
+            let (dl, dr) = (derivative(lhs)?, derivative(rhs)?);
+            match op {
+                BinaryOp::Add | BinaryOp::Sub => {
+                    let negative = *op == BinaryOp::Sub;
+                    let terms: Vec<(bool, Node)> = [(false, dl), (negative, dr)]
+                        .into_iter()
+                        .filter_map(|(sign, d)| d.map(|d| (sign, d)))
+                        .collect();
+                    (!terms.is_empty()).then(|| Node::sum(terms))
+                }
+                // (a·b)' = a'·b + a·b'
+                BinaryOp::Mul => {
+                    let mut terms = Vec::new();
+                    if let Some(dl) = dl {
+                        terms.push((false, product(vec![dl, value(rhs)?])));
+                    }
+                    if let Some(dr) = dr {
+                        terms.push((false, product(vec![value(lhs)?, dr])));
+                    }
+                    (!terms.is_empty()).then(|| Node::sum(terms))
+                }
+                // (a/b)' = a'/b − a·b'/b²
+                BinaryOp::Div => {
+                    let mut terms = Vec::new();
+                    if let Some(dl) = dl {
+                        terms.push((false, Node::quotient(dl, value(rhs)?)));
+                    }
+                    if let Some(dr) = dr {
+                        let square = value(rhs)?.method(Method::Powi(2));
+                        terms.push((true, Node::quotient(product(vec![value(lhs)?, dr]), square)));
+                    }
+                    (!terms.is_empty()).then(|| Node::sum(terms))
+                }
+                BinaryOp::Pow => power_derivative(lhs, rhs, dl, dr, &value)?,
+            }
+        }
+        ExprKind::Call { function, argument } => match derivative(argument)? {
+            None => None,
+            Some(inner) => Some(match function {
+                // sin' = cos, cos' = −sin, sqrt(a)' = a'/(2·sqrt(a))
+                Function::Sin => product(vec![value(argument)?.method(Method::Cos), inner]),
+                Function::Cos => {
+                    product(vec![value(argument)?.method(Method::Sin), inner]).negated()
+                }
+                Function::Sqrt => Node::quotient(
+                    inner,
+                    product(vec![Node::Literal(2.0), value(argument)?.method(Method::Sqrt)]),
+                ),
+            }),
+        },
+    })
+}
+
+/// (a^b)': n·a^(n−1)·a' for a whole-number power, b·a^(b−1)·a' for a constant exponent, and
+/// a^b·(b'·ln a + b·a'/a) when the exponent depends on the parameters too.
+fn power_derivative(
+    base: &Syntax,
+    exponent: &Syntax,
+    d_base: Option<Node>,
+    d_exponent: Option<Node>,
+    value: &impl Fn(&Syntax) -> Result<Node, EmitError>,
+) -> Result<Option<Node>, EmitError> {
+    if let (Some(power), None) = (integer_exponent(exponent), &d_exponent) {
+        let Some(d_base) = d_base else { return Ok(None) };
+        return Ok(match power {
+            0 => None,
+            1 => Some(d_base),
+            _ => {
+                let lowered = match power - 1 {
+                    1 => value(base)?,
+                    lower => value(base)?.method(Method::Powi(lower)),
+                };
+                Some(Node::product(vec![
+                    super::literal(f64::from(power), "a power")?,
+                    lowered,
+                    d_base,
+                ]))
+            }
+        });
+    }
+    let mut terms = Vec::new();
+    if let Some(d_base) = d_base {
+        // b·a^(b−1)·a'
+        let lowered = Node::sum(vec![(false, value(exponent)?), (true, Node::Literal(1.0))]);
+        let power = value(base)?.method(Method::Powf(Box::new(lowered)));
+        terms.push((false, Node::product(vec![value(exponent)?, power, d_base])));
+    }
+    if let Some(d_exponent) = d_exponent {
+        // a^b·ln(a)·b'
+        let power = value(base)?.method(Method::Powf(Box::new(value(exponent)?)));
+        terms
+            .push((false, Node::product(vec![power, value(base)?.method(Method::Ln), d_exponent])));
+    }
+    Ok((!terms.is_empty()).then(|| Node::sum(terms)))
 }
 
 /// `n` for an exponent written as a whole number that fits `powi`.

@@ -1,6 +1,7 @@
 //! One phase's functions: the constraint Jacobian and J̇·q̇, the spring forces, the mixed
 //! inverse-dynamics system and, where the contacts hold coordinates, the closed-form
-//! reactions and torques, with the names behind their indices.
+//! reactions and torques, with the names behind their indices; and, lowered after every
+//! other function, their derivatives.
 
 use exo_interface::PhaseFunction as Key;
 use exo_model_spec::model::Phase;
@@ -12,6 +13,7 @@ use super::names::{checked, checked_by};
 use super::params::sentence;
 use crate::ir::{Array, ClosedFormIr, Functions, PhaseIr, Shape};
 use crate::mechanics::DerivedPhase;
+use crate::mechanics::derivatives::{StateColumns, derivative_rows};
 use crate::mechanics::reactions::ClosedForm;
 use crate::symbolic::{Expr, SymbolId};
 
@@ -183,4 +185,62 @@ fn closed_form_ir(
     functions.push(Key::Reactions, reactions);
     functions.push(Key::Torques, torques);
     Ok(ClosedFormIr { free: closed.free.clone() })
+}
+
+/// The phase's derivative functions, added to `ir`: those of J, J̇·q̇ and the spring forces,
+/// and of the closed form where it has one, by the state and the given parameters `given`.
+pub(crate) fn phase_derivatives(
+    context: &mut Context<'_>,
+    ir: &mut PhaseIr,
+    derived: &DerivedPhase,
+    given: &[SymbolId],
+) -> Result<(), EmitError> {
+    let (n, symbols) = (context.n, context.symbols);
+    let equations = &derived.equations;
+    let m = equations.constraints.len();
+    let differentiated: Vec<&Expr> = equations
+        .constraints
+        .iter()
+        .flat_map(|c| &c.jacobian)
+        .chain(equations.constraints.iter().map(|c| &c.bias))
+        .chain(&equations.spring_forces)
+        .collect();
+    let rows = derivative_rows(symbols, given, StateColumns::PositionsAndRates, &differentiated);
+    let key = Key::ConstraintAndSpringDerivatives;
+    let function = context.function(&Function {
+        path: format!("{}::{}", ir.name, key.name()),
+        doc: vec![
+            "The derivatives of J (rows 0..m·N, entry (r, i) at row r·N + i), of J̇·q̇ (the \
+             next m rows) and of the spring forces (the last N rows): columns ∂/∂q, ∂/∂q̇ \
+             and d/dp of each given parameter (in the order of \
+             `INFO.given_parameter_names()`)."
+                .into(),
+        ],
+        arrays: &[Array::Q, Array::Qd],
+        shape: Shape::Matrix(m * n + m + n, 2 * n + given.len()),
+        outputs: rows.iter().collect(),
+        steps: &[],
+    })?;
+    ir.functions.push(key, function);
+    if let Ok(closed) = &derived.closed_form {
+        let loads: Vec<&Expr> =
+            closed.reactions.iter().chain(&closed.torques).map(|(_, e)| e).collect();
+        let rows = derivative_rows(symbols, given, StateColumns::WholeState, &loads);
+        let key = Key::ClosedFormDerivatives;
+        let function = context.function(&Function {
+            path: format!("{}::{}", ir.name, key.name()),
+            doc: vec![
+                "The derivatives of [`reactions`] (a row each) and then [`torques`]: columns \
+                 ∂/∂q, ∂/∂q̇, ∂/∂q̈ and d/dp of each given parameter; the held coordinates' \
+                 columns are zero, as the closed form does not read them."
+                    .into(),
+            ],
+            arrays: &[Array::Q, Array::Qd, Array::Qdd],
+            shape: Shape::Matrix(loads.len(), 3 * n + given.len()),
+            outputs: rows.iter().collect(),
+            steps: &[],
+        })?;
+        ir.functions.push(key, function);
+    }
+    Ok(())
 }

@@ -8,7 +8,7 @@ use crate::symbolic::{Expr, LinearForm, Rational, SymbolId, SymbolicError, Symbo
 use exo_model_spec::checks::RATE_SUFFIX;
 use exo_model_spec::exact::{self, Algebra, Trig};
 use exo_model_spec::expr::Expr as Syntax;
-use exo_model_spec::model::{ContactKind, CoordinateKind, Model};
+use exo_model_spec::model::{ContactKind, CoordinateKind, Model, ParameterDefinition};
 use exo_model_spec::{Diagnostic, ErrorKind, Span};
 
 /// The symbols of a model's equations, in a fixed order: parameters, coordinates (each with
@@ -24,6 +24,20 @@ pub struct ModelSymbols {
     pub springs: Vec<SymbolId>,
     /// Per contact: tangential, normal, and (flat contacts) moment reaction.
     pub reactions: Vec<Vec<SymbolId>>,
+    /// ∂(derived parameter)/∂(given parameter) for every pair where the one depends on the
+    /// other, as parameter symbols: the chain rule of a derivative with respect to the given
+    /// parameters reads them, and the parameters' program computes them from the definitions.
+    pub sensitivities: Vec<Sensitivity>,
+}
+
+/// The symbol of ∂p_derived/∂p_given, a number computed once from the parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Sensitivity {
+    /// The derived parameter's place in the model file.
+    pub derived: usize,
+    /// The given parameter's place in the model file.
+    pub given: usize,
+    pub symbol: SymbolId,
 }
 
 impl ModelSymbols {
@@ -85,6 +99,8 @@ impl ModelSymbols {
                     .collect::<Result<Vec<_>, _>>()?,
             );
         }
+        // Last, so that every other symbol keeps the id it has without them.
+        let sensitivities = sensitivities(model, &mut symbols).map_err(at(Span::default()))?;
         let mut model_symbols = ModelSymbols {
             symbols,
             parameters,
@@ -94,9 +110,24 @@ impl ModelSymbols {
             actuators,
             springs,
             reactions,
+            sensitivities,
         };
         model_symbols.name_in_latex(model);
         Ok(model_symbols)
+    }
+
+    /// The given parameters, as (place in the model file, symbol), in model order.
+    pub fn given_parameters<'m>(
+        &'m self,
+        model: &'m Model,
+    ) -> impl Iterator<Item = (usize, SymbolId)> + 'm {
+        model
+            .parameters
+            .iter()
+            .zip(&self.parameters)
+            .enumerate()
+            .filter(|(_, (p, _))| matches!(p.definition, ParameterDefinition::Value(_)))
+            .map(|(place, (_, &symbol))| (place, symbol))
     }
 
     /// Paper-style LaTeX for the names the default rule would render poorly: `a_star` is
@@ -138,6 +169,45 @@ impl ModelSymbols {
 }
 
 /// The exact engine behind the loader's walk over model expressions.
+/// A [`Sensitivity`] symbol, named `d_<derived>_d_<given>`, for every derived parameter and
+/// every given one it depends on, directly or through other derived ones.
+fn sensitivities(model: &Model, symbols: &mut Symbols) -> Result<Vec<Sensitivity>, SymbolicError> {
+    let names = model.parameter_names();
+    let (order, _) = model.parameter_order_by(&names);
+    // The given parameters each derived one depends on, in model order.
+    let mut depends: Vec<Vec<usize>> = vec![Vec::new(); model.parameters.len()];
+    for id in order {
+        let ParameterDefinition::Derived(definition) = &model.parameters[id.0].definition else {
+            continue;
+        };
+        let mut given: Vec<usize> = Vec::new();
+        for (name, _) in definition.symbols() {
+            let Some(&used) = names.get(name) else { continue };
+            match model.parameters[used.0].definition {
+                ParameterDefinition::Value(_) => given.push(used.0),
+                ParameterDefinition::Derived(_) => given.extend(&depends[used.0]),
+            }
+        }
+        given.sort_unstable();
+        given.dedup();
+        depends[id.0] = given;
+    }
+    let mut sensitivities = Vec::new();
+    for (derived, given) in depends.iter().enumerate() {
+        for &given in given {
+            let base =
+                format!("d_{}_d_{}", model.parameters[derived].name, model.parameters[given].name);
+            let mut name = base.clone();
+            while symbols.by_name(&name).is_some() {
+                name.push('_');
+            }
+            let symbol = symbols.add_parameter(&name)?;
+            sensitivities.push(Sensitivity { derived, given, symbol });
+        }
+    }
+    Ok(sensitivities)
+}
+
 impl Algebra for ModelSymbols {
     type Value = Expr;
     type Angle = LinearForm;

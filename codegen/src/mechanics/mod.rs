@@ -8,10 +8,12 @@
 //! inverse-dynamics system ([`inverse_dynamics`]). [`print`](mod@print) writes all of it as text or LaTeX.
 //! For the generated code it also gives the bias as a Newton–Euler sweep ([`newton_euler`])
 //! and, where body angles are sums of coordinates, the equations in absolute angles
-//! ([`absolute_angles`]).
+//! ([`absolute_angles`]), and the exact derivatives of the inverse dynamics with respect to
+//! the state and the given parameters ([`derivatives`]).
 
 pub mod absolute_angles;
 pub mod constraints;
+pub mod derivatives;
 pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod lagrange;
