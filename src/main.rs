@@ -6,6 +6,7 @@
 //! A flag's value that cannot be used exits with 2, as a command line that does not parse.
 
 mod backend;
+mod bars;
 mod commands;
 mod failure;
 mod files;
@@ -17,7 +18,9 @@ mod report;
 mod svg;
 
 use clap::{Parser, Subcommand};
-use commands::{check, derive, draw, eval, feasibility, reproduce, step, sweep, tune, walk};
+use commands::{
+    check, derive, draw, eval, feasibility, reproduce, sensitivity, step, sweep, tune, walk,
+};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -65,6 +68,9 @@ enum Command {
     /// Check a programme motion against lift-off, slipping and tipping (paper A's conditions),
     /// with the friction and foot length it needs; writes CSV and SVG figures.
     Feasibility(feasibility::Args),
+    /// How a feasibility study's figures move with every parameter and scenario number: exact
+    /// derivatives and elasticities, and a bar chart of the largest.
+    Sensitivity(sensitivity::Args),
 }
 
 /// The command line, parsed. A flag's value that its parser refuses is reported as every
@@ -138,6 +144,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(args, json),
         Command::Reproduce(args) => reproduce::run(args, json),
         Command::Feasibility(args) => feasibility::run(args, json),
+        Command::Sensitivity(args) => sensitivity::run(args, json),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -79,6 +79,8 @@ fn no_command_prints_or_writes_a_non_finite_number() {
         vec!["walk", BIPED, "--c", "0", "--out", &out("walk_no_spring")],
         vec!["feasibility", EXOSKELETON, "--out", &out("feasibility")],
         vec!["feasibility", EXOSKELETON, "--scenario", &lifting, "--out", &out("lifting")],
+        vec!["sensitivity", EXOSKELETON, "--out", &out("sensitivity")],
+        vec!["eval", EXOSKELETON, "--phase", "stance", "--derivatives", "--torques", "M1=5"],
         vec![
             "sweep",
             EXOSKELETON,
@@ -116,8 +118,8 @@ fn no_command_prints_or_writes_a_non_finite_number() {
     }
     let mut read = 0;
     found.extend(non_finite_in_files(&scratch.0.join("out"), &mut read));
-    // The draw, three walks of seven files, two feasibility runs, a sweep, the tables and
-    // the step: every folder was written.
+    // The draw, three walks of seven files, two feasibility runs, the sensitivity chart, a
+    // sweep, the tables and the step: every folder was written.
     for folder in [
         "draw",
         "walk",
@@ -125,6 +127,7 @@ fn no_command_prints_or_writes_a_non_finite_number() {
         "walk_no_spring",
         "feasibility",
         "lifting",
+        "sensitivity",
         "sweep",
         "tune",
         "step",

@@ -111,6 +111,7 @@ fn every_refusal_keeps_the_json_contract() {
         ("model file: tune", vec!["tune", BROKEN], "unknown_key"),
         ("model file: sweep", vec!["sweep", BROKEN], "unknown_key"),
         ("model file: feasibility", vec!["feasibility", BROKEN], "unknown_key"),
+        ("model file: sensitivity", vec!["sensitivity", BROKEN], "unknown_key"),
         // Another input file's errors, and a row of one that cannot be run.
         ("tables file", vec!["tune", BIPED, "--tables", &nan_tables], "not_a_number"),
         ("cases file", vec!["step", BIPED, "--cases", &bad_cases], "non_positive"),
@@ -126,6 +127,9 @@ fn every_refusal_keeps_the_json_contract() {
         ("rows", vec!["tune", BIPED, "--max-rows", "3"], "limit"),
         ("cases", vec!["step", BIPED, "--max-cases", "2"], "limit"),
         ("instants", vec!["feasibility", EXOSKELETON, "--max-instants", "10"], "limit"),
+        ("sensitivity instants", vec!["sensitivity", EXOSKELETON, "--max-instants", "10"], "limit"),
+        ("unknown --params", vec!["sensitivity", EXOSKELETON, "--params", "mass=1"], "flag"),
+        ("torques without a phase", vec!["eval", EXOSKELETON, "--torques", "M1=1"], "flag"),
         ("terms", vec!["derive", BIPED, "--max-terms", "10"], "limit"),
         // A result that would not be finite.
         (

@@ -65,15 +65,7 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
     let qd = args.qd.vector("--qd", &names, "coordinate")?;
     let qdd = args.qdd.vector("--qdd", &names, "coordinate")?;
     if let Some(params) = &args.params {
-        let given = info.given_parameter_names();
-        let mut changes = Vec::new();
-        for (place, value) in params.resolve("--params", &given, "given parameter")? {
-            let id = info
-                .parameter(given[place])
-                .map_err(|e| Problem::flag("--params", e.to_string()))?;
-            changes.push((id, value));
-        }
-        dynamics.set_parameters(&changes).map_err(|e| Problem::flag("--params", e.to_string()))?;
+        super::set_params(dynamics.as_mut(), params)?;
     }
     let phase = match &args.phase {
         None => None,

@@ -1,4 +1,5 @@
-//! `exo feasibility MODEL.yaml [--scenario FILE] [--out DIR] [--json] [--max-instants N]`: can
+//! `exo feasibility MODEL.yaml [--scenario FILE] [--params …] [--out DIR] [--json]
+//! [--max-instants N]`: can
 //! a programme motion be done without the foot lifting off, slipping or tipping, and with which
 //! torques? Paper A's conditions (8) along the motion, the friction coefficient and half foot
 //! length it needs, a table of the paper's claims next to the project's numbers, and CSV and
@@ -7,6 +8,7 @@
 
 use crate::backend::{Backend, open};
 use crate::failure::{Failure, Problem};
+use crate::flags::Assignments;
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::report::Findings;
 use exo_interface::ModelInfo;
@@ -28,6 +30,9 @@ pub struct Args {
     /// Where to write motion.csv and the figures (default `out/feasibility/<model>`).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Given parameters' values instead of the file's, e.g. `--params m=45,l=0.42`.
+    #[arg(long, value_name = "NAME=VALUE,...", value_parser = Assignments::parse)]
+    params: Option<Assignments>,
     #[command(flatten)]
     backend: Backend,
     /// Refuse a scenario of more instants than this (default 1e6).
@@ -40,9 +45,9 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
     let analysis = analyse(
         &model,
         args.scenario.as_deref(),
+        args.params.as_ref(),
         args.out.as_deref(),
-        args.backend,
-        args.max_instants,
+        (args.backend, args.max_instants),
     )?;
     analysis.print(json);
     Ok(())
@@ -88,16 +93,23 @@ fn blame_law(
         ))
 }
 
-pub fn analyse(
-    model: &exo_model_spec::Model,
-    scenario_file: Option<&Path>,
-    out: Option<&Path>,
-    backend: Backend,
+/// A scenario run on a model: the motion with its loads, the contact's samples and their
+/// assessment against the friction coefficient and half-length checked.
+pub struct Run {
+    pub trajectory: Trajectory,
+    pub samples: Vec<ContactSample>,
+    pub report: Feasibility,
+    pub friction: Option<f64>,
+    pub half_length: Option<f64>,
+}
+
+/// Runs `scenario` on `dynamics` if it has at most `max_instants` instants.
+pub fn run_scenario(
+    dynamics: &dyn exo_interface::Model,
+    scenario: &Scenario,
     max_instants: u64,
-) -> Result<Findings, Failure> {
-    let dynamics = open(model, backend)?;
+) -> Result<Run, Failure> {
     let info = dynamics.info();
-    let scenario = &super::scenario(info, scenario_file)?;
     // The friction coefficient and half-length to check: the scenario's, else the contact's.
     let limits = dynamics.contact_limits(scenario.contact).map_err(Problem::request)?;
     let friction = scenario.friction.or(limits.friction);
@@ -109,9 +121,8 @@ pub fn analyse(
         "instants",
         "--max-instants",
     )?;
-    let coordinates = info.coordinate_names();
     let trajectory = along_motion(
-        dynamics.as_ref(),
+        dynamics,
         scenario.phase,
         &scenario.motion,
         scenario.duration_s,
@@ -131,6 +142,45 @@ pub fn analyse(
             error => Problem::request(error),
         })?;
     let report = assess(&samples, friction, half_length).map_err(Problem::request)?;
+    Ok(Run { trajectory, samples, report, friction, half_length })
+}
+
+/// What a study of a scenario starts from: the model opened by the backend with the given
+/// parameters' values of `--params` set, its scenario, and the scenario run on it.
+pub struct Prepared {
+    pub dynamics: Box<dyn exo_interface::Model>,
+    pub scenario: Scenario,
+    pub run: Run,
+}
+
+/// Opens `model`, sets `params`, reads `scenario_file` (paper A's by default) and runs it,
+/// if it has at most `max_instants` instants.
+pub fn prepare(
+    model: &exo_model_spec::Model,
+    scenario_file: Option<&Path>,
+    params: Option<&Assignments>,
+    (backend, max_instants): (Backend, u64),
+) -> Result<Prepared, Failure> {
+    let mut dynamics = open(model, backend)?;
+    if let Some(params) = params {
+        super::set_params(dynamics.as_mut(), params)?;
+    }
+    let scenario = super::scenario(dynamics.info(), scenario_file)?;
+    let run = run_scenario(dynamics.as_ref(), &scenario, max_instants)?;
+    Ok(Prepared { dynamics, scenario, run })
+}
+
+pub fn analyse(
+    model: &exo_model_spec::Model,
+    scenario_file: Option<&Path>,
+    params: Option<&Assignments>,
+    out: Option<&Path>,
+    limits: (Backend, u64),
+) -> Result<Findings, Failure> {
+    let Prepared { dynamics, scenario, run } = prepare(model, scenario_file, params, limits)?;
+    let (info, scenario) = (dynamics.info(), &scenario);
+    let Run { trajectory, samples, report, friction, half_length } = run;
+    let coordinates = info.coordinate_names();
     let folder = super::output_folder(out, "feasibility", &model.name);
     let actuators: Vec<&str> = info.actuators.iter().map(|name| &**name).collect();
     let files = write_outputs(&folder, &coordinates, &actuators, scenario, &trajectory, &samples)?;

@@ -13,10 +13,27 @@ pub mod draw;
 pub mod eval;
 pub mod feasibility;
 pub mod reproduce;
+pub mod sensitivity;
 pub mod step;
 pub mod sweep;
 pub mod tune;
 pub mod walk;
+
+/// Sets the given parameters `params` names (a command's `--params`) on `dynamics`.
+pub fn set_params(
+    dynamics: &mut dyn exo_interface::Model,
+    params: &crate::flags::Assignments,
+) -> Result<(), Problem> {
+    let info = dynamics.info().clone();
+    let given = info.given_parameter_names();
+    let mut changes = Vec::new();
+    for (place, value) in params.resolve("--params", &given, "given parameter")? {
+        let id =
+            info.parameter(given[place]).map_err(|e| Problem::flag("--params", e.to_string()))?;
+        changes.push((id, value));
+    }
+    dynamics.set_parameters(&changes).map_err(|e| Problem::flag("--params", e.to_string()))
+}
 
 /// `out` if given, else `out/<command>/<model>`.
 pub fn output_folder(out: Option<&Path>, command: &str, model: &str) -> PathBuf {
