@@ -9,8 +9,9 @@
 //! every piece of ∂R/∂θ exactly (∂τ/∂q, ∂τ/∂q̇ and M from the free equations, the derivatives
 //! of J, J̇·q̇, the springs and B from the phase's), and the solve is the one the runtime
 //! uses for the values: least squares by singular values for inverse dynamics (with the
-//! residual's term, zero where the motion is consistent), LU for forward dynamics. A phase
-//! with a closed form has its loads' derivatives generated outright.
+//! residual's term, zero where the motion is consistent), LU for a square problem with any
+//! columns known ([`response_derivatives`], forward dynamics among them). A phase with a
+//! closed form has its loads' derivatives generated outright.
 //!
 //! The columns of every derivative here are, in order: ∂/∂q (n), ∂/∂q̇ (n), ∂/∂q̈ (n), then
 //! d/dp of each given parameter (in the order of `ModelInfo::given_parameter_names`).
@@ -19,8 +20,9 @@ use exo_interface::{Model, ModelError, PhaseId, owned};
 use nalgebra::{Complex, DMatrix, DVector};
 use thiserror::Error;
 
-use crate::forward::{ForwardError, forward};
+use crate::forward::ForwardError;
 use crate::inverse_dynamics::{InverseDynamicsError, Loads, loads};
+use crate::linear_response::AffineResponse;
 
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum DerivativeError {
@@ -146,7 +148,82 @@ pub struct Linearization {
     pub eigenvalues: Vec<(f64, f64)>,
 }
 
-/// The linearisation of `phase`'s forward dynamics at (q, q̇) under the torques `u`.
+/// The derivatives of the unknowns of a phase's mixed system when the columns `inputs` are
+/// known (any mix of accelerations and torques, the rest solved as
+/// [`AffineResponse`](crate::linear_response::AffineResponse) solves them, by LU).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResponseDerivatives {
+    /// The unknown columns, in column order: the rows of `derivatives`.
+    pub unknowns: Vec<usize>,
+    /// Their values.
+    pub values: Vec<f64>,
+    /// Columns per row: n + n + inputs + given parameters.
+    pub columns: usize,
+    /// A row per unknown: ∂/∂q, ∂/∂q̇, ∂/∂(each input, in the order given), d/dp.
+    pub derivatives: Vec<f64>,
+}
+
+impl ResponseDerivatives {
+    /// The derivatives of the unknown in column `column` of the system, if it is one.
+    pub fn of(&self, column: usize) -> Option<&[f64]> {
+        let row = self.unknowns.iter().position(|&c| c == column)?;
+        Some(&self.derivatives[row * self.columns..(row + 1) * self.columns])
+    }
+}
+
+/// The unknowns of `phase`'s mixed system at (q, q̇) with the columns `inputs` known at
+/// `input_values`, and their exact derivatives.
+pub fn response_derivatives(
+    d: &dyn Model,
+    phase: PhaseId,
+    [q, qd]: [&[f64]; 2],
+    inputs: &[usize],
+    input_values: &[f64],
+) -> Result<ResponseDerivatives, DerivativeError> {
+    let info = d.info();
+    let (n, na, given) = (q.len(), info.actuators.len(), info.given_parameters());
+    let (matrix, rhs) = owned::mixed_system(d, phase, q, qd)?;
+    let response = AffineResponse::new(&matrix, &rhs, inputs).map_err(ForwardError::from)?;
+    let solved = response.evaluate(&DVector::from_row_slice(input_values));
+    let mut x = vec![0.0; matrix.columns];
+    for (&column, &value) in inputs.iter().zip(input_values) {
+        x[column] = value;
+    }
+    for (&column, &value) in response.unknowns.iter().zip(solved.iter()) {
+        x[column] = value;
+    }
+    let (accelerations, rest) = x.split_at(n);
+    let (torques, reactions) = rest.split_at(na);
+    let pieces = Pieces::at(d, phase, [q, qd, accelerations])?;
+    let sensitivity = pieces.residual_derivatives(torques, reactions);
+    let system = DMatrix::from_row_slice(matrix.rows, matrix.columns, &matrix.entries);
+    let lu = system.select_columns(&response.unknowns).lu();
+    let columns = 2 * n + inputs.len() + given;
+    let mut derivatives = DMatrix::zeros(response.unknowns.len(), columns);
+    // By q, q̇ and the parameters: A_unknowns·dx = −∂R/∂θ at fixed x.
+    let state_and_parameters =
+        (0..2 * n).map(|c| (c, c)).chain((0..given).map(|k| (2 * n + inputs.len() + k, 3 * n + k)));
+    for (target, source) in state_and_parameters {
+        let solved = lu.solve(&-sensitivity.column(source)).ok_or(DerivativeError::Singular)?;
+        derivatives.set_column(target, &solved);
+    }
+    // By an input: its column moves to the right-hand side, which is the response's gain.
+    for k in 0..inputs.len() {
+        derivatives.set_column(2 * n + k, &response.gain.column(k));
+    }
+    if !derivatives.iter().all(|v| v.is_finite()) {
+        return Err(DerivativeError::NotFinite);
+    }
+    Ok(ResponseDerivatives {
+        unknowns: response.unknowns,
+        values: solved.iter().copied().collect(),
+        columns,
+        derivatives: derivatives.transpose().iter().copied().collect(),
+    })
+}
+
+/// The linearisation of `phase`'s forward dynamics at (q, q̇) under the torques `u`: the
+/// response to the torque columns, whose q̈ rows are those of A and B.
 pub fn linearization(
     d: &dyn Model,
     phase: PhaseId,
@@ -154,39 +231,24 @@ pub fn linearization(
     qd: &[f64],
     u: &[f64],
 ) -> Result<Linearization, DerivativeError> {
-    let (qdd, reactions) = forward(d, phase, q, qd, u)?;
     let info = d.info();
     let (n, na) = (q.len(), info.actuators.len());
-    let m = reactions.len();
-    let pieces = Pieces::at(d, phase, [q, qd, &qdd])?;
-    let sensitivity = pieces.residual_derivatives(u, &reactions);
-    // The unknowns of forward dynamics, q̈ and λ: [[M, −Jᵀ], [J, 0]], factored as the
-    // runtime's forward dynamics factors them.
-    let (matrix, _) = owned::mixed_system(d, phase, q, qd)?;
-    let system = DMatrix::from_row_slice(matrix.rows, matrix.columns, &matrix.entries);
-    let unknowns: Vec<usize> = (0..n).chain(n + na..n + na + m).collect();
-    let lu = system.select_columns(&unknowns).lu();
+    if u.len() != na {
+        return Err(ForwardError::Torques { expected: na, found: u.len() }.into());
+    }
+    let torques: Vec<usize> = (n..n + na).collect();
+    let response = response_derivatives(d, phase, [q, qd], &torques, u)?;
     let mut a = DMatrix::zeros(2 * n, 2 * n);
-    for k in 0..n {
-        a[(k, n + k)] = 1.0;
-    }
-    for c in 0..2 * n {
-        let solved = lu.solve(&-sensitivity.column(c)).ok_or(DerivativeError::Singular)?;
-        for i in 0..n {
-            a[(n + i, c)] = solved[i];
-        }
-    }
     let mut b = DMatrix::zeros(2 * n, na);
-    for k in 0..na {
-        // ∂R/∂u_k is the torque's column of A, −B[:, k].
-        let rhs = -system.column(n + k);
-        let solved = lu.solve(&rhs).ok_or(DerivativeError::Singular)?;
-        for i in 0..n {
-            b[(n + i, k)] = solved[i];
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+        let row = response.of(i).ok_or(DerivativeError::Singular)?;
+        for c in 0..2 * n {
+            a[(n + i, c)] = row[c];
         }
-    }
-    if !a.iter().chain(b.iter()).all(|v| v.is_finite()) {
-        return Err(DerivativeError::NotFinite);
+        for k in 0..na {
+            b[(n + i, k)] = row[2 * n + k];
+        }
     }
     let eigenvalues = a.complex_eigenvalues().iter().map(|z: &Complex<f64>| (z.re, z.im)).collect();
     let rows = |matrix: &DMatrix<f64>| -> Vec<f64> { matrix.transpose().iter().copied().collect() };

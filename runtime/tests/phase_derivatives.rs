@@ -6,7 +6,7 @@
 
 use exo_codegen::interpret::Interpreted;
 use exo_interface::{Model, PhaseId};
-use exo_runtime::derivatives::{linearization, load_derivatives};
+use exo_runtime::derivatives::{linearization, load_derivatives, response_derivatives};
 use exo_runtime::forward::forward;
 use exo_runtime::inverse_dynamics::loads;
 use exo_test_support::differences::{one_sided, relative_error, richardson};
@@ -198,4 +198,77 @@ fn a_pendulums_linearisation_is_the_hand_derived_one() {
     for (re, im) in &upright.eigenvalues {
         assert!(im.abs() < 1e-12 && (re.abs() - omega).abs() < 1e-12, "{:?}", upright.eigenvalues);
     }
+}
+
+/// Paper B's controller solves its single-support system for the hip's accelerations, the
+/// front shin's, the four motor torques and the stance foot's reactions, with the torso's,
+/// both thighs' and the rear shin's accelerations given (its eq. 15): the derivatives of
+/// that solution by q, q̇, each given acceleration and each parameter match differences of
+/// the solution itself.
+#[test]
+fn a_mixed_problems_derivatives_match_differences_of_its_solution() {
+    let biped = exo_generated::all_models()
+        .into_iter()
+        .find(|m| m.info().name == "lavrovsky2014_biped")
+        .expect("paper B's model");
+    let info = biped.info().clone();
+    let phase = info.phase("single_support").unwrap();
+    let n = info.coordinates.len();
+    let inputs: Vec<usize> = ["psi", "alpha1", "alpha2", "beta2"]
+        .iter()
+        .map(|name| info.coordinate(name).unwrap().index())
+        .collect();
+    let given: Vec<_> =
+        info.given_parameter_names().iter().map(|name| info.parameter(name).unwrap()).collect();
+    let solution = |d: &dyn Model, q: &[f64], qd: &[f64], values: &[f64]| -> Option<Vec<f64>> {
+        response_derivatives(d, phase, [q, qd], &inputs, values).ok().map(|r| r.values)
+    };
+    let mut random = Random::new(0x15);
+    let mut worst = 0.0f64;
+    for _ in 0..50 {
+        let mut draw =
+            |count: usize| -> Vec<f64> { (0..count).map(|_| random.between(0.2, 0.8)).collect() };
+        let (q, qd, values) = (draw(n), draw(n), draw(inputs.len()));
+        let ours = response_derivatives(biped.as_ref(), phase, [&q, &qd], &inputs, &values)
+            .expect("the problem is solvable here");
+        let column = |c: usize| -> Vec<f64> {
+            ours.derivatives.iter().skip(c).step_by(ours.columns).copied().collect()
+        };
+        for j in 0..2 * n {
+            let by_difference = derivative(0.01, |h| {
+                let (mut q, mut qd) = (q.clone(), qd.clone());
+                if j < n {
+                    q[j] += h
+                } else {
+                    qd[j - n] += h
+                }
+                solution(biped.as_ref(), &q, &qd, &values)
+            })
+            .expect("solvable nearby");
+            worst = worst.max(relative_error(&column(j), &by_difference));
+        }
+        for k in 0..inputs.len() {
+            let by_difference = derivative(0.1, |h| {
+                let mut values = values.clone();
+                values[k] += h;
+                solution(biped.as_ref(), &q, &qd, &values)
+            })
+            .expect("solvable nearby");
+            worst = worst.max(relative_error(&column(2 * n + k), &by_difference));
+        }
+        for (k, &parameter) in given.iter().enumerate() {
+            let value = biped.parameter(parameter).unwrap();
+            let at = |h: f64| {
+                let mut moved = biped.clone_box();
+                moved.set_parameter(parameter, value + h).ok()?;
+                solution(moved.as_ref(), &q, &qd, &values)
+            };
+            let step = 0.01 * value.abs().max(0.1);
+            let by_difference =
+                derivative(step, at).or_else(|| one_sided(step, at)).expect("valid");
+            worst = worst.max(relative_error(&column(2 * n + inputs.len() + k), &by_difference));
+        }
+    }
+    println!("paper B's eq. (15): worst relative difference {worst:.1e}");
+    assert!(worst < 1e-7, "the mixed problem's derivatives differ by {worst:e}");
 }
