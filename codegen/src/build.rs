@@ -19,7 +19,7 @@ use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use exo_model_spec::{LoadError, Model, load_file, load_str};
+use exo_model_spec::{FileError, LoadError, Model, load_file, load_str};
 use thiserror::Error;
 
 use crate::compile::{CompileError, rust_source};
@@ -96,9 +96,21 @@ pub enum ModelFailure {
     /// prints them.
     #[error("{0}")]
     Invalid(LoadError),
+    /// The file could not be read (or is past the size limit).
+    #[error("{0}")]
+    Unreadable(FileError),
     /// The derivation has a construct the generated code cannot express.
     #[error("{file}: {error}")]
     Emit { file: String, error: Box<EmitError> },
+}
+
+impl From<FileError> for ModelFailure {
+    fn from(error: FileError) -> ModelFailure {
+        match error {
+            FileError::Invalid(error) => ModelFailure::Invalid(error),
+            unreadable => ModelFailure::Unreadable(unreadable),
+        }
+    }
 }
 
 impl ModelFailure {
@@ -196,7 +208,7 @@ impl Build {
             match source {
                 Source::File(path) => {
                     self.rerun_if_changed(path);
-                    loaded.push(load_file(path).map_err(ModelFailure::Invalid));
+                    loaded.push(load_file(path).map_err(ModelFailure::from));
                 }
                 Source::Folder(folder) => {
                     self.rerun_if_changed(folder);
@@ -205,7 +217,7 @@ impl Build {
                     })?;
                     for path in files {
                         self.rerun_if_changed(&path);
-                        loaded.push(load_file(&path).map_err(ModelFailure::Invalid));
+                        loaded.push(load_file(&path).map_err(ModelFailure::from));
                     }
                 }
                 Source::Text { name, text } => {

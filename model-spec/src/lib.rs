@@ -32,6 +32,6 @@ pub mod tree;
 pub mod values;
 
 pub use diagnostic::{Diagnostic, ErrorKind, LoadError, Span};
-pub use load::{load_file, load_file_within, load_str};
+pub use load::{FileError, load_file, load_file_within, load_str};
 pub use model::Model;
 pub use values::ParameterValues;

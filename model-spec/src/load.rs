@@ -19,34 +19,25 @@ use std::path::Path;
 pub const MAX_FILE_BYTES: u64 = 16 << 20;
 
 /// Loads and validates the model file at `path` (at most [`MAX_FILE_BYTES`] long).
-pub fn load_file(path: &Path) -> Result<Model, LoadError> {
+pub fn load_file(path: &Path) -> Result<Model, FileError> {
     load_file_within(path, MAX_FILE_BYTES)
 }
 
 /// [`load_file`] with another size limit: a file longer than `limit` bytes is refused.
-pub fn load_file_within(path: &Path, limit: u64) -> Result<Model, LoadError> {
-    let display = path.display().to_string();
-    let unreadable = |message: String, hint: &str| LoadError {
-        file: display.clone(),
-        source: String::new(),
-        diagnostics: vec![
-            Diagnostic::new(ErrorKind::YamlSyntax, Span::default(), message).with_hint(hint),
-        ],
-    };
-    let cannot_read = |error: std::io::Error| {
-        unreadable(
-            format!("cannot read the model file: {error}"),
-            "check the path; model files live in model-spec/models/",
-        )
-    };
-    let text = read_text(path, limit).map_err(|error| match error {
-        ReadError::Io(error) => cannot_read(error),
-        ReadError::TooLarge { limit } => unreadable(
-            format!("the model file is larger than the limit of {limit} bytes"),
-            "is it the model file you meant? (`exo` raises the limit with --max-input-bytes N)",
-        ),
-    })?;
-    load_str(&text, &display)
+pub fn load_file_within(path: &Path, limit: u64) -> Result<Model, FileError> {
+    let text = read_text(path, limit)
+        .map_err(|error| FileError::Unreadable { file: path.display().to_string(), error })?;
+    Ok(load_str(&text, &path.display().to_string())?)
+}
+
+/// Why a model file did not load: it could not be read (missing, unreadable, past the size
+/// limit), or its text is not a valid model (every mistake, located).
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    #[error("cannot read the model file {file}: {error}")]
+    Unreadable { file: String, error: ReadError },
+    #[error(transparent)]
+    Invalid(#[from] LoadError),
 }
 
 /// Every `*.yaml` file of `folder`, sorted by file name: the model files a build takes

@@ -3,7 +3,7 @@
 //! Each fixture states in `# expect:` lines which error it must produce and where, located by
 //! hand from the file's text; the full messages are pinned by snapshots.
 
-use exo_model_spec::{LoadError, load_file};
+use exo_model_spec::{FileError, LoadError, load_file};
 use std::path::{Path, PathBuf};
 
 fn fixtures() -> Vec<PathBuf> {
@@ -46,7 +46,8 @@ fn expectations(text: &str) -> Vec<Expectation> {
 fn load_error(path: &Path) -> LoadError {
     match load_file(path) {
         Ok(_) => panic!("{} loaded, but it has a mistake", path.display()),
-        Err(error) => error,
+        Err(FileError::Invalid(error)) => error,
+        Err(error) => panic!("{error}"),
     }
 }
 
