@@ -1,8 +1,8 @@
 //! Loading and checking a model file as `exo check` does, at sizes far past hand-written
 //! files: paper A's model with 100,000 given parameters added, and with a chain of 100,000
 //! derived ones, each defined by the one before. Before the timed runs it prints how much of
-//! a load is the YAML parser's own (serde-saphyr reading the text into nothing), so that the
-//! rest, this project's, can be told apart.
+//! a load is the YAML parser's own (granit-parser's events, from which the model's tree is
+//! built, read to the end), so that the rest, this project's, can be told apart.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::time::Instant;
@@ -36,9 +36,10 @@ fn files() -> [(&'static str, String); 2] {
 fn benchmarks(c: &mut Criterion) {
     for (name, text) in files() {
         let start = Instant::now();
-        let _: serde::de::IgnoredAny =
-            serde_saphyr::from_str_with_options(&text, exo_model_spec::tree::yaml_options())
-                .expect("parses");
+        let mut events = granit_parser::Parser::new_from_str(&text);
+        while let Some(event) = events.next_event() {
+            event.expect("parses");
+        }
         let parser = start.elapsed();
         let start = Instant::now();
         exo_model_spec::load_str(&text, "many.yaml").expect("loads");
