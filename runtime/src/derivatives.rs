@@ -150,7 +150,7 @@ pub struct Linearization {
 
 /// The derivatives of the unknowns of a phase's mixed system when the columns `inputs` are
 /// known (any mix of accelerations and torques, the rest solved as
-/// [`AffineResponse`](crate::linear_response::AffineResponse) solves them, by LU).
+/// [`AffineResponse`] solves them, by LU).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ResponseDerivatives {
     /// The unknown columns, in column order: the rows of `derivatives`.
