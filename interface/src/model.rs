@@ -91,6 +91,22 @@ pub trait Model: Send + Sync {
         self.evaluate(Call::new(function, state, [first, second]))
     }
 
+    /// [`Model::evaluate_split`] for an output of two parts, the first of a length of its
+    /// own: each is named in a message about its length.
+    #[doc(hidden)]
+    fn evaluate_pair(
+        &self,
+        function: Function,
+        state: [&[f64]; 3],
+        (first, expected, what): (&mut [f64], usize, &'static str),
+        (second, second_what): (&mut [f64], &'static str),
+    ) -> Result<(), ModelError> {
+        if first.len() != expected {
+            return Err(wrong_length(self.info(), what, expected, first.len()));
+        }
+        self.evaluate_split(function, state, first, second, second_what)
+    }
+
     /// M(q), n × n, row by row.
     fn mass_matrix(&self, q: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
         self.evaluate_split(Function::MassMatrix, [q, &[], &[]], out, &mut [], "the mass matrix")
@@ -119,11 +135,8 @@ pub trait Model: Send + Sync {
         bias: &mut [f64],
     ) -> Result<(), ModelError> {
         let n = self.info().coordinates.len();
-        if mass.len() != n * n {
-            return Err(wrong_length(self.info(), "the mass matrix", n * n, mass.len()));
-        }
-        let function = Function::MassMatrixAndBias;
-        self.evaluate_split(function, [q, qd, &[]], mass, bias, "the bias")
+        let first = (mass, n * n, "the mass matrix");
+        self.evaluate_pair(Function::MassMatrixAndBias, [q, qd, &[]], first, (bias, "the bias"))
     }
 
     /// B(q), n × actuators, row by row.
@@ -182,11 +195,8 @@ pub trait Model: Send + Sync {
         dqd: &mut [f64],
     ) -> Result<(), ModelError> {
         let n = self.info().coordinates.len();
-        if dq.len() != n * n {
-            return Err(wrong_length(self.info(), "∂τ/∂q", n * n, dq.len()));
-        }
         let function = Function::InverseDynamicsStateDerivatives;
-        self.evaluate_split(function, state, dq, dqd, "∂τ/∂q̇")
+        self.evaluate_pair(function, state, (dq, n * n, "∂τ/∂q"), (dqd, "∂τ/∂q̇"))
     }
 
     /// ∂τ/∂p, n × given parameters row by row (row i, column k: ∂τ_i/∂ of the k-th given
@@ -256,13 +266,10 @@ pub trait Model: Send + Sync {
         let info = self.info();
         let phase_info = info.phase_info(phase)?;
         let rows = info.coordinates.len() + phase_info.constraints.len();
-        let entries = rows * phase_info.columns.len();
-        if matrix.len() != entries {
-            return Err(wrong_length(info, "the mixed system", entries, matrix.len()));
-        }
+        let first = (matrix, rows * phase_info.columns.len(), "the mixed system");
         let function = Function::Phase(phase, PhaseFunction::MixedSystem);
-        let what = "the mixed system's right-hand side";
-        self.evaluate_split(function, [q, qd, &[]], matrix, rhs, what)
+        let second = (rhs, "the mixed system's right-hand side");
+        self.evaluate_pair(function, [q, qd, &[]], first, second)
     }
 
     /// The derivatives, by q, q̇ and the given parameters (2n + given columns), of the phase's
