@@ -287,26 +287,31 @@ fn evaluate_phase(
 ) -> Result<PhaseEvaluation, EvaluationError> {
     let info = d.info();
     let phase_info = info.phase_info(phase).map_err(Problem::request)?;
-    let loads =
-        exo_runtime::inverse_dynamics::loads(d, phase, q, qd, qdd).map_err(
-            |error| match error {
-                InverseDynamicsError::NotFinite { .. } => {
-                    EvaluationError::NotFinite("a reaction or torque of the phase")
+    let not_finite = || EvaluationError::NotFinite("a reaction or torque of the phase");
+    // With derivatives, the loads are those the derivatives were taken at: solved once.
+    let (loads, derivatives) = if with_derivatives {
+        let derivatives =
+            load_derivatives(d, phase, [q, qd, qdd]).map_err(|error| match error {
+                DerivativeError::InverseDynamics(InverseDynamicsError::NotFinite { .. }) => {
+                    not_finite()
                 }
+                DerivativeError::NotFinite => {
+                    EvaluationError::NotFinite("a derivative of the phase's reactions or torques")
+                }
+                error => EvaluationError::Problem(Problem::request(error)),
+            })?;
+        (derivatives.loads.clone(), Some(derivatives))
+    } else {
+        let loads = exo_runtime::inverse_dynamics::loads(d, phase, q, qd, qdd).map_err(
+            |error| match error {
+                InverseDynamicsError::NotFinite { .. } => not_finite(),
                 error => EvaluationError::Problem(Problem::request(error)),
             },
         )?;
+        (loads, None)
+    };
     let named = |names: &[exo_interface::Text], values: Vec<f64>| {
         names.iter().map(|name| name.to_string()).zip(values).collect()
-    };
-    let derivatives = match with_derivatives {
-        false => None,
-        true => Some(load_derivatives(d, phase, [q, qd, qdd]).map_err(|error| match error {
-            DerivativeError::NotFinite => {
-                EvaluationError::NotFinite("a derivative of the phase's reactions or torques")
-            }
-            error => EvaluationError::Problem(Problem::request(error)),
-        })?),
     };
     Ok(PhaseEvaluation {
         name: phase_info.name.to_string(),

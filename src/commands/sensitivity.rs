@@ -163,11 +163,10 @@ fn figures(d: &dyn Model, scenario: &Scenario, run: &Run) -> Result<Vec<Figure>,
     let normal = scenario.reactions.normal.index();
     let tangential = scenario.reactions.tangential.index();
     let moment = scenario.reactions.moment.map(|m| m.index());
-    let at = |t: f64| -> Result<(LoadDerivatives, [Vec<f64>; 3]), Failure> {
+    let at = |t: f64| -> Result<LoadDerivatives, Failure> {
         let state = scenario.motion.at(t);
-        let derivatives = load_derivatives(d, scenario.phase, [&state.q, &state.qd, &state.qdd])
-            .map_err(Problem::request)?;
-        Ok((derivatives, [state.q, state.qd, state.qdd]))
+        load_derivatives(d, scenario.phase, [&state.q, &state.qd, &state.qdd])
+            .map_err(|error| Problem::request(error).into())
     };
     let given: Vec<(String, f64)> = info
         .parameters
@@ -181,7 +180,7 @@ fn figures(d: &dyn Model, scenario: &Scenario, run: &Run) -> Result<Vec<Figure>,
     let report = &run.report;
     let normals: Vec<f64> = run.samples.iter().map(|s| s.normal).collect();
     // N itself, and |X|/N for the friction force and the moment.
-    let (loads, _) = at(report.min_normal_force.t)?;
+    let loads = at(report.min_normal_force.t)?;
     figures.push(figure(
         "min_normal_force_n",
         report.min_normal_force.t,
@@ -191,7 +190,7 @@ fn figures(d: &dyn Model, scenario: &Scenario, run: &Run) -> Result<Vec<Figure>,
         ties(&normals, report.min_normal_force.t, run, false),
     ));
     let ratio = |t: f64, over: usize| -> Result<(f64, Vec<f64>), Failure> {
-        let (loads, _) = at(t)?;
+        let loads = at(t)?;
         let (x, big_n) = (loads.loads.reactions[over], loads.loads.reactions[normal]);
         let row: Vec<f64> = loads
             .reaction(over)
@@ -225,7 +224,7 @@ fn figures(d: &dyn Model, scenario: &Scenario, run: &Run) -> Result<Vec<Figure>,
             ties(&lengths, required.t, run, true),
         ));
     }
-    let (start, _) = at(0.0)?;
+    let start = at(0.0)?;
     for (k, actuator) in info.actuators.iter().enumerate() {
         figures.push(figure(
             &format!("torques_at_start_nm.{actuator}"),

@@ -95,14 +95,9 @@ impl CoordinateMap<'_> {
         bind: &mut impl FnMut(String, Node) -> Node,
     ) -> Vec<Node> {
         let mut entries: Vec<Option<Node>> = entries.into_iter().map(nonzero).collect();
-        self.combine_rows(n, n, &mut entries, bind);
-        for (parent, j) in self.carried() {
-            for row in 0..n {
-                let sum = add(entries[row * n + parent].clone(), entries[row * n + j].clone());
-                entries[row * n + parent] =
-                    sum.map(|node| bound(node, cell_name(row, parent), bind));
-            }
-        }
+        // Sᵀ·X on the rows, then X·S on the columns.
+        self.combine(n, n, |column, k| (k, column), &mut entries, bind);
+        self.combine(n, n, |row, k| (row, k), &mut entries, bind);
         let negated = self.negated(n);
         entries
             .into_iter()
@@ -121,7 +116,7 @@ impl CoordinateMap<'_> {
         bind: &mut impl FnMut(String, Node) -> Node,
     ) -> Vec<Node> {
         let mut entries: Vec<Option<Node>> = entries.into_iter().map(nonzero).collect();
-        self.combine_rows(n, columns, &mut entries, bind);
+        self.combine(columns, columns, |column, k| (k, column), &mut entries, bind);
         let negated = self.negated(n);
         entries
             .into_iter()
@@ -130,20 +125,25 @@ impl CoordinateMap<'_> {
             .collect()
     }
 
-    /// Sᵀ·X on the rows of an n × `columns` matrix: each step adds its row to its parent's.
-    fn combine_rows(
+    /// The steps applied along `lines` lines of a matrix of `columns` columns given row by
+    /// row: each step adds the entry of its coordinate to its parent's, the entry of line
+    /// `line` and coordinate k being at (row, column) `at(line, k)`. Lines of columns
+    /// (`at(c, k) = (k, c)`) make it Sᵀ·X, lines of rows (`at(r, k) = (r, k)`) X·S.
+    fn combine(
         &self,
-        n: usize,
+        lines: usize,
         columns: usize,
+        at: impl Fn(usize, usize) -> (usize, usize),
         entries: &mut [Option<Node>],
         bind: &mut impl FnMut(String, Node) -> Node,
     ) {
-        debug_assert_eq!(entries.len(), n * columns);
         for (parent, j) in self.carried() {
-            for column in 0..columns {
-                let (at_parent, at_child) = (parent * columns + column, j * columns + column);
+            for line in 0..lines {
+                let ((row, column), (child_row, child_column)) = (at(line, parent), at(line, j));
+                let (at_parent, at_child) =
+                    (row * columns + column, child_row * columns + child_column);
                 let sum = add(entries[at_parent].clone(), entries[at_child].clone());
-                entries[at_parent] = sum.map(|node| bound(node, cell_name(parent, column), bind));
+                entries[at_parent] = sum.map(|node| bound(node, cell_name(row, column), bind));
             }
         }
     }

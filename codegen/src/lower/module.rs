@@ -92,7 +92,7 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
         })
         .collect::<Result<_, _>>()?;
     let np = points.names.len();
-    let given: Vec<SymbolId> = s.given_parameters(model).map(|(_, symbol)| symbol).collect();
+    let given: Vec<SymbolId> = s.given_parameters(model).collect();
     let equations = match form {
         Form::Coordinates(form) => Dynamics::new(
             (&form.free.mass_matrix, &form.free.velocity_bias, &form.free.gravity_bias),

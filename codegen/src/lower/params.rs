@@ -224,7 +224,7 @@ fn syntax_derivative(
 ) -> Result<Option<Node>, EmitError> {
     let value = |inner: &Syntax| syntax_node(inner, reads, what);
     let derivative = |inner: &Syntax| syntax_derivative(inner, reads, derivatives, what);
-    let product = |factors: Vec<Node>| Node::product(factors);
+    let product = Node::product;
     Ok(match &syntax.kind {
         ExprKind::Number { .. } | ExprKind::Pi => None,
         ExprKind::Symbol(name) => derivatives.get(name.as_str()).cloned(),

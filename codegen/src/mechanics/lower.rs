@@ -116,18 +116,14 @@ impl ModelSymbols {
         Ok(model_symbols)
     }
 
-    /// The given parameters, as (place in the model file, symbol), in model order.
-    pub fn given_parameters<'m>(
-        &'m self,
-        model: &'m Model,
-    ) -> impl Iterator<Item = (usize, SymbolId)> + 'm {
+    /// The symbols of the given parameters, in model order.
+    pub fn given_parameters<'m>(&'m self, model: &'m Model) -> impl Iterator<Item = SymbolId> + 'm {
         model
             .parameters
             .iter()
             .zip(&self.parameters)
-            .enumerate()
-            .filter(|(_, (p, _))| matches!(p.definition, ParameterDefinition::Value(_)))
-            .map(|(place, (_, &symbol))| (place, symbol))
+            .filter(|(p, _)| matches!(p.definition, ParameterDefinition::Value(_)))
+            .map(|(_, &symbol)| symbol)
     }
 
     /// Paper-style LaTeX for the names the default rule would render poorly: `a_star` is
