@@ -22,6 +22,7 @@
 use nalgebra::DVector;
 use thiserror::Error;
 
+use crate::derivatives::DerivativeError;
 use crate::integrate::{IntegrationError, Tolerances, dormand_prince, rk4};
 use exo_interface::{CoordinateId, Function, Model, ModelError, PhaseFunction, PhaseId};
 use std::convert::Infallible;
@@ -59,6 +60,14 @@ pub enum ControlError {
     Singular { t: f64 },
     #[error(transparent)]
     Integration(IntegrationError<Infallible>),
+    #[error("the derivatives of the phase's solution failed at t = {t} s: {cause}")]
+    Derivative { t: f64, cause: DerivativeError },
+    #[error(
+        "the variational equations are derived for a controller whose constraints hold their points still and that has no reaction relations"
+    )]
+    VariationsNeedFixedConstraints,
+    #[error("a direction changes given parameter {place}, but the model has {given}")]
+    DirectionParameter { place: usize, given: usize },
 }
 
 /// Why a simulation stopped: the controller, or the desired motion (whose error is `E`).
@@ -187,6 +196,15 @@ impl<'m> TrackingController<'m> {
 
     pub fn tracked(&self) -> &[Tracking] {
         &self.tracked
+    }
+
+    pub fn phase(&self) -> PhaseId {
+        self.phase
+    }
+
+    /// How many reaction relations the goals give.
+    pub fn relations(&self) -> usize {
+        self.relations
     }
 
     /// Goals of this controller's shape: every target, weight and constraint acceleration 0.
@@ -525,14 +543,7 @@ pub fn simulate<E>(
             dormand_prince(&mut rhs, t0, t_end, &y0, tolerances, keep)
         }
     };
-    let end = match end.map_err(IntegrationError::split) {
-        Ok(end) => end,
-        Err(Err((_, cause))) => return Err(cause),
-        Err(Ok(IntegrationError::NotFinite { t })) => {
-            return Err(ControlError::Singular { t }.into());
-        }
-        Err(Ok(other)) => return Err(ControlError::Integration(other).into()),
-    };
+    let end = end.map_err(integration_failure)?;
     if let Some(observe) = observe {
         let mut goals = controller.goals();
         for (t, y) in &accepted {
@@ -545,6 +556,18 @@ pub fn simulate<E>(
     }
     let (q, qd) = end.split_at(n);
     Ok((q.to_vec(), qd.to_vec()))
+}
+
+/// A simulation's integration failure as the simulation's: the right-hand side's own cause,
+/// a state that is not finite as a singular system there, else the integrator's.
+pub(crate) fn integration_failure<E>(
+    error: IntegrationError<SimulationError<E>>,
+) -> SimulationError<E> {
+    match error.split() {
+        Err((_, cause)) => cause,
+        Ok(IntegrationError::NotFinite { t }) => ControlError::Singular { t }.into(),
+        Ok(other) => ControlError::Integration(other).into(),
+    }
 }
 
 #[cfg(test)]

@@ -138,6 +138,22 @@ pub fn dormand_prince<F: RightHandSide>(
     t1: f64,
     y0: &[f64],
     tolerances: Tolerances,
+    observe: impl FnMut(f64, &[f64]),
+) -> Result<Vec<f64>, IntegrationError<F::Error>> {
+    dormand_prince_controlled_by(f, t0, t1, y0, y0.len(), tolerances, observe)
+}
+
+/// [`dormand_prince`] with the error estimated on the first `controlled` components only:
+/// the others ride along on the steps those choose. Variational equations appended to a
+/// state then leave its steps, and so its values, exactly those of the state integrated
+/// alone.
+pub fn dormand_prince_controlled_by<F: RightHandSide>(
+    f: &mut F,
+    t0: f64,
+    t1: f64,
+    y0: &[f64],
+    controlled: usize,
+    tolerances: Tolerances,
     mut observe: impl FnMut(f64, &[f64]),
 ) -> Result<Vec<f64>, IntegrationError<F::Error>> {
     const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
@@ -190,7 +206,7 @@ pub fn dormand_prince<F: RightHandSide>(
         // The last stage is evaluated at the fifth-order solution (first-same-as-last).
         next.copy_from_slice(&stage);
         let mut error: f64 = 0.0;
-        for i in 0..n {
+        for i in 0..controlled.min(n) {
             let estimate = h * (0..7).map(|s| E[s] * k[s][i]).sum::<f64>();
             let scale = t.absolute + t.relative * y[i].abs().max(next[i].abs());
             error = error.max((estimate / scale).abs());

@@ -6,7 +6,8 @@
 //! [`feasibility`] the contact conditions along it (no lift-off, no slipping, no tipping),
 //! [`linear_response`] the reactions as affine functions of the torques (and the torques that
 //! keep the contacts feasible), [`sweep`] many motions in parallel, [`derivatives`] the exact
-//! derivatives of a phase's torques and reactions and its linearised forward dynamics.
+//! derivatives of a phase's torques and reactions and its linearised forward dynamics,
+//! [`variational`] the sensitivities of a tracked simulation's end state.
 
 pub mod control;
 pub mod derivatives;
@@ -16,3 +17,4 @@ pub mod integrate;
 pub mod inverse_dynamics;
 pub mod linear_response;
 pub mod sweep;
+pub mod variational;

@@ -17,6 +17,7 @@ pub mod sensitivity;
 pub mod step;
 pub mod sweep;
 pub mod tune;
+mod tune_sensitivity;
 pub mod walk;
 
 /// Sets the given parameters `params` names (a command's `--params`) on `dynamics`.

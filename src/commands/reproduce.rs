@@ -140,7 +140,8 @@ fn paper_b(out: &Path) -> Result<(String, Value), Failure> {
     let (walk_folder, tune_folder, full_folder) =
         (out.join("paper_b/walk"), out.join("paper_b/tune"), out.join("paper_b/step"));
     let step = walk::analyse(&model, &flags, &walk_folder, Backend::default())?;
-    let tuning = tune::analyse(&model, &tables, true, &tune_folder, Backend::default())?;
+    let asked = tune::Asked { variants: true, sensitivity: false };
+    let tuning = tune::analyse(&model, &tables, asked, &tune_folder, Backend::default())?;
     let full = step::analyse(&model, &cases, &full_folder, Backend::default())?;
     let relative = |text: &str| {
         text.replace(&format!("{}/", walk_folder.display()), "paper_b/walk/")

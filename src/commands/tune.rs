@@ -6,7 +6,8 @@
 //! foot's smallest vertical reaction and the friction it needs. Then the band of β₁⁰ about the
 //! first row's optimum where ρ stays under the paper's barrier, the range of ρ with no spring
 //! (c = 0), and, with `--variants`, how far each of the model file's other readings of the paper
-//! (its variants that leave the load alone) moves the tuned β₁⁰ and ρ.
+//! (its variants that leave the load alone) moves the tuned β₁⁰ and ρ; with `--sensitivity`,
+//! how every row's tuning moves with each given parameter ([`super::tune_sensitivity`]).
 
 use crate::backend::Backend;
 use crate::failure::{Failure, Problem};
@@ -30,6 +31,11 @@ pub struct Args {
     /// alone (the other readings of what the paper leaves unstated).
     #[arg(long)]
     variants: bool,
+    /// Also differentiate every row's tuning by each given parameter: ∂ρ/∂p at the tuned β₁⁰
+    /// and dβ₁⁰/dp of the tuned angle (the implicit function theorem on the step's
+    /// variational equations).
+    #[arg(long)]
+    sensitivity: bool,
     /// Where to write the figures (default `out/tune/<model>`).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -46,22 +52,33 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
     let rows = tables.rows.len() as f64;
     crate::limits::within(rows, args.max_rows, "the tables", "rows", "--max-rows")?;
     let folder = super::output_folder(args.out.as_deref(), "tune", &model.name);
-    let tuning = analyse(&model, &tables, args.variants, &folder, args.backend)?;
+    let asked = Asked { variants: args.variants, sensitivity: args.sensitivity };
+    let tuning = analyse(&model, &tables, asked, &folder, args.backend)?;
     tuning.print(json);
     Ok(())
+}
+
+/// What a tuning is asked for beyond the tables.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Asked {
+    /// Every row tuned again under each of the model file's variants that leave the load alone.
+    pub variants: bool,
+    /// Every row's tuning differentiated by the given parameters.
+    pub sensitivity: bool,
 }
 
 pub fn analyse(
     file: &exo_model_spec::Model,
     tables: &Tables,
-    with_variants: bool,
+    asked: Asked,
     folder: &Path,
     backend: Backend,
 ) -> Result<Findings, Failure> {
     let model = crate::backend::open(file, backend)?;
     tables.check_model(model.info())?;
-    let variants = if with_variants { file.variants.as_slice() } else { &[] };
-    let study = study_tables(model.as_ref(), tables, variants, &super::ProgressBars::default())
+    let variants = if asked.variants { file.variants.as_slice() } else { &[] };
+    let progress = super::ProgressBars::default();
+    let study = study_tables(model.as_ref(), tables, variants, asked.sensitivity, &progress)
         .map_err(|error| match &error {
             // A row that cannot be run is the tables file's: point at the row.
             TablesStudyError::Row { row, .. } => {
@@ -69,17 +86,17 @@ pub fn analyse(
             }
             _ => Problem::request(error),
         })?;
-    let files = write_figures(folder, &study.rows, &study.rho_curve, tables.barrier_cm / 100.0)?;
+    let files = write_figures(folder, &study, tables.barrier_cm / 100.0)?;
     let report = Report { tables, study: &study };
     Ok(Findings::with_files(report.text(), report.json(), model.backend().name(), files))
 }
 
 fn write_figures(
     folder: &Path,
-    rows: &[RowResult],
-    curve: &[(f64, f64)],
+    study: &TablesStudy,
     barrier: f64,
 ) -> Result<Vec<String>, crate::failure::Problem> {
+    let (rows, curve) = (&study.rows, &study.rho_curve);
     let index = |r: &RowResult| f64::from(r.row.row) + if r.row.table == 2 { 25.0 } else { 0.0 };
     let angles = [
         Series {
@@ -97,7 +114,7 @@ fn write_figures(
         series: vec![Series { name: "rho", points: curve.to_vec() }],
         references: vec![Reference { label: &barrier_label, value: barrier * 100.0 }],
     };
-    let figures = [
+    let mut figures = vec![
         (
             "beta0_per_row.svg",
             line_chart(
@@ -112,6 +129,11 @@ fn write_figures(
             panels("rho against beta0 about Table 1 row 1's optimum", "beta0, rad", &[rho_panel]),
         ),
     ];
+    if let (Some(sensitivity), Some(first)) = (&study.sensitivity, rows.first()) {
+        let chart =
+            super::tune_sensitivity::chart(first, &sensitivity.parameters, &sensitivity.rows[0]);
+        figures.push(("sensitivity_first_row.svg", chart));
+    }
     crate::files::write_files(folder, figures)
 }
 
@@ -127,8 +149,9 @@ impl Report<'_> {
             .study
             .rows
             .iter()
-            .map(|r| {
-                json!({
+            .enumerate()
+            .map(|(k, r)| {
+                let mut row = json!({
                     "table": r.row.table,
                     "row": r.row.row,
                     "h_cm": r.row.h_cm,
@@ -145,7 +168,16 @@ impl Report<'_> {
                     "beta0_difference_rad": r.tuned.neutral_angle - r.row.beta0_rad,
                     "min_normal_force_n": r.stance.min_normal_force,
                     "required_friction": r.stance.required_friction,
-                })
+                });
+                if let (Some(sensitivity), Value::Object(row)) = (&self.study.sensitivity, &mut row)
+                {
+                    let keys = super::tune_sensitivity::row_json(
+                        &sensitivity.parameters,
+                        &sensitivity.rows[k],
+                    );
+                    row.extend(keys);
+                }
+                row
             })
             .collect();
         let variants: Vec<Value> = self
@@ -256,6 +288,10 @@ impl Report<'_> {
                     others.join(" | ")
                 );
             }
+        }
+        if let Some(sensitivity) = &self.study.sensitivity {
+            let width = self.study.band[1] - self.study.band[0];
+            out.push_str(&super::tune_sensitivity::text(&self.study.rows, sensitivity, width));
         }
         out.push_str(&self.findings());
         out

@@ -113,6 +113,7 @@ pub fn full_step(
         return Err(WalkError::DoubleSupportDuration { duration: tau, period: gait.period });
     }
     let n = model.info().coordinates.len();
+    let biped = &biped.measured(model)?;
     let torso = biped.torso(model)?;
     let leg_length = biped.legs[1].thigh + biped.legs[1].shin;
     let rear = RearAnkle::new(gait, leg_length, settings.heel_off)?;

@@ -129,6 +129,14 @@ pub enum WalkError {
     NoTorsoPrediction(f64),
     #[error("at t = {t} s: {reason}")]
     SingularAnkleTorque { t: f64, reason: &'static str },
+    #[error("the step ends exactly where the next should begin (ρ = 0): ρ has no derivative there")]
+    ExactStep,
+    #[error(
+        "ρ does not bend upwards at β₁⁰ = {neutral_angle} rad (∂²ρ/∂β₁⁰² = {curvature:e} m/rad²): it is not a minimum to differentiate"
+    )]
+    NotAMinimum { neutral_angle: f64, curvature: f64 },
+    #[error("the ankle spring's neutral angle is derived in the model file: tuning needs it given")]
+    DerivedNeutralAngle,
 }
 
 impl Biped {
@@ -140,8 +148,6 @@ impl Biped {
         let point = |name: &str| info.point(name).map_err(|_| WalkError::NoPoint(name.into()));
         let points = [0, 1, 2, 3, 4, 5].map(|k| point(&names.points[k]));
         let [hip, front_knee, front_ankle, rear_knee, rear_ankle, torso_com] = points;
-        let (hip, front_knee, front_ankle, rear_knee, rear_ankle, torso_com) =
-            (hip?, front_knee?, front_ankle?, rear_knee?, rear_ankle?, torso_com?);
         let single_support = info.phase(&names.single_support)?;
         let contact = info.contact(&names.stance_contact)?;
         let stance_reactions = info.phase_contact(single_support, contact)?.reactions;
@@ -156,33 +162,45 @@ impl Biped {
                 _ => None,
             }
         });
-        // The legs' lengths, from the model's own points at any pose (they are rigid).
-        let positions = owned::point_positions(model, &vec![0.3; info.coordinates.len()])?;
-        let distance = |a: PointId, b: PointId| {
-            let ([ax, ay], [bx, by]) = (positions[a.index()], positions[b.index()]);
-            (bx - ax).hypot(by - ay)
-        };
-        let legs = [
-            Leg { thigh: distance(hip, front_knee), shin: distance(front_knee, front_ankle) },
-            Leg { thigh: distance(hip, rear_knee), shin: distance(rear_knee, rear_ankle) },
-        ];
-        Ok(Biped {
+        let mut biped = Biped {
             x: x?,
             y: y?,
             psi: psi?,
             alpha: [alpha1?, alpha2?],
             beta: [beta1?, beta2?],
-            hip,
-            knees: [front_knee, rear_knee],
-            ankles: [front_ankle, rear_ankle],
-            torso_com,
+            hip: hip?,
+            knees: [front_knee?, rear_knee?],
+            ankles: [front_ankle?, rear_ankle?],
+            torso_com: torso_com?,
             single_support,
             stance_reactions,
             double_support,
             stiffness: info.parameter(&names.stiffness)?,
             neutral_angle: info.parameter(&names.neutral_angle)?,
-            legs,
-        })
+            legs: [Leg { thigh: 0.0, shin: 0.0 }; 2],
+        };
+        biped.legs = biped.measure_legs(model)?;
+        Ok(biped)
+    }
+
+    /// This biped with its legs measured on `model` as its parameters are now: a step starts
+    /// from it, so that a length changed since [`Biped::new`] moves the inverse kinematics too.
+    pub fn measured(&self, model: &dyn Model) -> Result<Biped, WalkError> {
+        Ok(Biped { legs: self.measure_legs(model)?, ..self.clone() })
+    }
+
+    /// The thigh and shin lengths of both legs (front, rear), measured on the model's own
+    /// points at any pose (they are rigid), with its parameters as they are now.
+    pub fn measure_legs(&self, model: &dyn Model) -> Result<[Leg; 2], WalkError> {
+        let positions = owned::point_positions(model, &vec![0.3; model.info().coordinates.len()])?;
+        let distance = |a: PointId, b: PointId| {
+            let ([ax, ay], [bx, by]) = (positions[a.index()], positions[b.index()]);
+            (bx - ax).hypot(by - ay)
+        };
+        Ok([0, 1].map(|k| Leg {
+            thigh: distance(self.hip, self.knees[k]),
+            shin: distance(self.knees[k], self.ankles[k]),
+        }))
     }
 
     /// M, K_r, J and g, read off the model's mass matrix and gravity bias at the torso
@@ -332,23 +350,37 @@ pub(super) fn track(
     tolerances: Tolerances,
     observe: Option<&mut dyn FnMut(Sample<'_>)>,
 ) -> Result<(Vec<f64>, Vec<f64>), WalkError> {
-    let coordinates: Vec<usize> =
-        controller.tracked().iter().map(|t| t.coordinate.index()).collect();
-    let mut values = vec![Angle::default(); start[0].len()];
-    let mut goals = |t: f64, q: &[f64], qd: &[f64], goals: &mut Goals| -> Result<(), WalkError> {
+    let mut goals = tracking_goals(controller.tracked(), start[0].len(), desired, rest);
+    simulate(controller, &mut goals, span, start, Stepping::Adaptive(tolerances), observe)
+        .map_err(walk_error)
+}
+
+/// The goals of a controller tracking `tracked` along `desired` (of a model of `n`
+/// coordinates), with `rest` writing the others.
+pub(super) fn tracking_goals<'a, 'b, 'c>(
+    tracked: &[Tracking],
+    n: usize,
+    desired: &'a Desired<'b>,
+    rest: &'a mut MoreGoals<'c>,
+) -> impl FnMut(f64, &[f64], &[f64], &mut Goals) -> Result<(), WalkError> + use<'a, 'b, 'c> {
+    let coordinates: Vec<usize> = tracked.iter().map(|t| t.coordinate.index()).collect();
+    let mut values = vec![Angle::default(); n];
+    move |t, q, qd, goals| {
         desired.at_into(t, &mut values)?;
         for (slot, &k) in goals.motion.iter_mut().zip(&coordinates) {
             *slot = [values[k].value, values[k].rate, values[k].acceleration];
         }
         rest(t, q, qd, goals);
         Ok(())
-    };
-    simulate(controller, &mut goals, span, start, Stepping::Adaptive(tolerances), observe).map_err(
-        |error| match error {
-            SimulationError::Control(error) => WalkError::Control(error),
-            SimulationError::Desired { cause, .. } => cause,
-        },
-    )
+    }
+}
+
+/// A simulation's failure as a walk's: the controller's, or the desired motion's own.
+pub(super) fn walk_error(error: SimulationError<WalkError>) -> WalkError {
+    match error {
+        SimulationError::Control(error) => WalkError::Control(error),
+        SimulationError::Desired { cause, .. } => cause,
+    }
 }
 
 impl StepEnd {
@@ -398,6 +430,7 @@ pub fn single_support_step(
     ])?;
     let model: &dyn Model = model;
     let n = model.info().coordinates.len();
+    let biped = &biped.measured(model)?;
     let torso = biped.torso(model)?;
     let desired = Desired::new(biped, settings.gait, torso);
     let start = desired.at(0.0, n)?;
@@ -436,6 +469,7 @@ pub fn required_ankle_torques(
         (biped.neutral_angle, model.parameter(biped.neutral_angle)?),
     ];
     let n = model.info().coordinates.len();
+    let biped = &biped.measured(model)?;
     let torso = biped.torso(model)?;
     let desired = Desired::new(biped, gait, torso);
     let mut values = vec![Angle::default(); n];

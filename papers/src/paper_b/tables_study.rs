@@ -3,11 +3,12 @@
 //! ρ stays under the paper's barrier and ρ over it, ρ with no spring (c = 0) for every row,
 //! and every row tuned again under each of the model file's variants that leave the load
 //! alone (the other readings of what the paper leaves unstated), with how far each moves the
-//! tuned β₁⁰.
+//! tuned β₁⁰; and, if asked, how every row's tuning moves with each given parameter
+//! ([`crate::paper_b::tuning::tuned_sensitivity`]).
 
 use crate::paper_b::step::{Biped, BipedNames, StepSettings, WalkError, single_support_step};
 use crate::paper_b::tables::{Row, RowResult, Tables, run_row};
-use crate::paper_b::tuning::band;
+use crate::paper_b::tuning::{TunedSensitivity, band, tuned_sensitivity};
 use crate::progress::Progress;
 use exo_interface::{Model, ModelError, ParameterId};
 use exo_model_spec::model::Variant;
@@ -62,14 +63,26 @@ pub struct TablesStudy {
     pub no_spring_rho_cm: [f64; 2],
     /// Empty unless variants were asked for.
     pub variants: Vec<VariantRows>,
+    /// Each row's tuning differentiated by the given parameters, if asked for.
+    pub sensitivity: Option<TablesSensitivity>,
 }
 
-/// Studies `tables` on `model` (a biped laid out as paper B's), and with each of `variants`
-/// that leave the load alone.
+/// Every row's tuning differentiated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TablesSensitivity {
+    /// The given parameters, in the order of the derivatives.
+    pub parameters: Vec<String>,
+    /// In the tables' order.
+    pub rows: Vec<TunedSensitivity>,
+}
+
+/// Studies `tables` on `model` (a biped laid out as paper B's), with each of `variants` that
+/// leave the load alone, and with every row's tuning differentiated if `sensitivity`.
 pub fn study_tables(
     model: &dyn Model,
     tables: &Tables,
     variants: &[Variant],
+    sensitivity: bool,
     progress: &dyn Progress,
 ) -> Result<TablesStudy, TablesStudyError> {
     let biped = Biped::new(model, &BipedNames::default())?;
@@ -95,7 +108,50 @@ pub fn study_tables(
         let shift = shift(&rows, &results);
         variant_rows.push(VariantRows { name: variant.name.clone(), rows: results, shift });
     }
-    Ok(TablesStudy { rows, band, rho_curve, no_spring_rho_cm, variants: variant_rows })
+    let sensitivity =
+        sensitivity.then(|| differentiate_rows(model, &biped, tables, load, &rows, progress));
+    Ok(TablesStudy {
+        rows,
+        band,
+        rho_curve,
+        no_spring_rho_cm,
+        variants: variant_rows,
+        sensitivity: sensitivity.transpose()?,
+    })
+}
+
+/// Every tuned row differentiated, in parallel; one pass of `progress`.
+fn differentiate_rows(
+    model: &dyn Model,
+    biped: &Biped,
+    tables: &Tables,
+    load: ParameterId,
+    rows: &[RowResult],
+    progress: &dyn Progress,
+) -> Result<TablesSensitivity, TablesStudyError> {
+    let parameters = model.info().given_parameter_names().iter().map(|s| s.to_string()).collect();
+    progress.begin(rows.len(), "rows differentiated");
+    let results: Result<Vec<TunedSensitivity>, TablesStudyError> = rows
+        .par_iter()
+        .map(|result| {
+            let mut copy = model.clone_box();
+            let row = &result.row;
+            let settings = StepSettings::paper(
+                row.gait(tables.swing_height_cm),
+                tables.stiffness_nm,
+                result.tuned.neutral_angle,
+            );
+            let differentiated = copy
+                .set_parameter(load, row.load_kg)
+                .map_err(WalkError::from)
+                .and_then(|()| tuned_sensitivity(copy.as_mut(), biped, &settings, &result.tuned))
+                .map_err(|source| TablesStudyError::Row { row: *row, source: Box::new(source) });
+            progress.advance();
+            differentiated
+        })
+        .collect();
+    progress.end();
+    Ok(TablesSensitivity { parameters, rows: results? })
 }
 
 /// Every row tuned, in parallel (one model copy per row), with `values` set first; one pass

@@ -1,12 +1,24 @@
 //! Tuning the ankle spring's neutral angle β₁⁰ for the most accurate step: ρ(β₁⁰) scanned over
 //! a range, then minimised by Brent's method (argmin) in the bracket around the scan's best;
-//! and the band of β₁⁰ around the optimum where ρ stays below a barrier.
+//! the band of β₁⁰ around the optimum where ρ stays below a barrier; and how the tuned step
+//! moves with the model's parameters.
+//!
+//! The tuned angle β* makes ρ = |r| stationary, F = r·∂r/∂β₁⁰ = 0, with r the step's four
+//! misses; by the implicit function theorem dβ*/dp = −(∂F/∂p)/(∂F/∂β₁⁰), where
+//! ∂F/∂p = ∂r/∂p·∂r/∂β₁⁰ + r·∂²r/∂β₁⁰∂p, while ρ at the optimum moves as ∂ρ/∂p alone (its
+//! β₁⁰-term vanishes there). The misses' first derivatives come from the step's variational
+//! equations ([`single_support_step_sensitivity`]); their second, across β₁⁰, from central
+//! differences of those exact first derivatives at β* ± 10⁻⁴ rad. The misses are smooth in
+//! β₁⁰ over some 0.03 rad, so that error is about 10⁻⁵ of them, where ρ itself, nearly a V
+//! with a bottom rounded over ρ/|∂r/∂β₁⁰| (10⁻⁵ rad where ρ is a few micrometres), could not
+//! be differenced across so wide a step.
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor};
 use argmin::solver::brent::BrentOpt;
 use std::cell::{Cell, RefCell};
 
 use crate::paper_b::step::{Biped, StepSettings, WalkError, single_support_step};
+use crate::paper_b::step_sensitivity::single_support_step_sensitivity;
 use exo_interface::Model;
 
 /// The neutral angle that minimises ρ, and ρ there (metres).
@@ -156,4 +168,75 @@ pub fn band(
         ends[side] = inside;
     }
     Ok(ends)
+}
+
+/// How a tuned step moves with the model's given parameters (in their order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TunedSensitivity {
+    /// The given parameters' values at the optimum (the stiffness and the tuned β₁⁰ too).
+    pub values: Vec<f64>,
+    /// ∂ρ/∂p at the tuned β₁⁰, metres per unit (for β₁⁰ itself nearly 0: the optimum).
+    pub rho: Vec<f64>,
+    /// dβ*/dp of the tuned angle, rad per unit; `None` for β₁⁰ itself, which tuning sets.
+    pub neutral_angle: Vec<Option<f64>>,
+    /// ∂²ρ/∂β₁⁰² at the optimum, m/rad²: (∂F/∂β₁⁰)/ρ.
+    pub curvature: f64,
+    /// −F/(∂F/∂β₁⁰), rad: how far the tuned angle is from where the derivatives put the
+    /// stationary point (Brent's method on ρ alone reaches it to about 10⁻⁶ rad).
+    pub to_stationary: f64,
+}
+
+/// The half-width of the central differences across β₁⁰, rad.
+const ACROSS_NEUTRAL_ANGLE: f64 = 1e-4;
+
+/// How the step tuned to `tuned` (with `settings` otherwise) moves with every given parameter
+/// of `model`.
+pub fn tuned_sensitivity(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &StepSettings,
+    tuned: &Tuned,
+) -> Result<TunedSensitivity, WalkError> {
+    let info = model.info();
+    let place = info
+        .given_parameter_names()
+        .iter()
+        .position(|&name| info.parameter(name).is_ok_and(|id| id == biped.neutral_angle))
+        .ok_or(WalkError::DerivedNeutralAngle)?;
+    let at = |model: &mut dyn Model, offset: f64| {
+        let neutral_angle = tuned.neutral_angle + offset;
+        single_support_step_sensitivity(model, biped, &StepSettings { neutral_angle, ..*settings })
+    };
+    let optimum = at(model, 0.0)?;
+    let info = model.info();
+    let values = info
+        .given_parameter_names()
+        .iter()
+        .map(|name| model.parameter(info.parameter(name)?))
+        .collect::<Result<_, _>>()?;
+    let (up, down) = (at(model, ACROSS_NEUTRAL_ANGLE)?, at(model, -ACROSS_NEUTRAL_ANGLE)?);
+    let dot = |a: &[f64; 4], b: &[f64; 4]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let r = &optimum.misses;
+    let r_beta = &optimum.d_misses[place];
+    // ∂F/∂p_j = ∂r/∂p_j·∂r/∂β + r·∂²r/∂β∂p_j.
+    let d_stationarity: Vec<f64> = (0..optimum.d_misses.len())
+        .map(|j| {
+            let across: [f64; 4] = std::array::from_fn(|i| {
+                (up.d_misses[j][i] - down.d_misses[j][i]) / (2.0 * ACROSS_NEUTRAL_ANGLE)
+            });
+            dot(&optimum.d_misses[j], r_beta) + dot(r, &across)
+        })
+        .collect();
+    let bending = d_stationarity[place];
+    let curvature = bending / optimum.end.rho;
+    if curvature.is_nan() || curvature <= 0.0 {
+        return Err(WalkError::NotAMinimum { neutral_angle: tuned.neutral_angle, curvature });
+    }
+    let neutral_angle = d_stationarity
+        .iter()
+        .enumerate()
+        .map(|(j, d)| (j != place).then_some(-d / bending))
+        .collect();
+    let to_stationary = -dot(r, r_beta) / bending;
+    Ok(TunedSensitivity { values, rho: optimum.rho, neutral_angle, curvature, to_stationary })
 }
