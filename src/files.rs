@@ -16,15 +16,16 @@ pub fn write_file(path: &Path, text: &str) -> Result<(), Problem> {
 
 /// Writes each named file (a figure, a CSV) into `folder`, all of them or none: every file
 /// is written to its temporary file first, then all are renamed together. Returns the paths
-/// written, in order. The names are the command's own, never a path a user typed.
-pub fn write_files(
+/// written, in order. The names are the command's own (or made of a model's names, which
+/// are identifiers), never a path a user typed.
+pub fn write_files<N: AsRef<str>>(
     folder: &Path,
-    files: impl IntoIterator<Item = (&'static str, String)>,
+    files: impl IntoIterator<Item = (N, String)>,
 ) -> Result<Vec<String>, Problem> {
     let mut staged = Vec::new();
     let mut written = Vec::new();
     for (name, text) in files {
-        let path = folder.join(name);
+        let path = folder.join(name.as_ref());
         staged.push(stage(&path, &text)?);
         written.push(path.display().to_string());
     }

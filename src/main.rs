@@ -15,6 +15,7 @@ mod interrupt;
 mod limits;
 mod plot;
 mod report;
+mod sizing;
 mod svg;
 
 use clap::{Parser, Subcommand};

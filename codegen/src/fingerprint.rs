@@ -14,8 +14,8 @@
 use exo_model_spec::Model;
 use exo_model_spec::expr::Expr;
 use exo_model_spec::model::{
-    AngleConvention, Attachment, Body, Contact, ContactKind, Coordinate, CoordinateKind, Parameter,
-    ParameterDefinition, Phase, Point, PointMass, Spring,
+    AngleConvention, Attachment, Body, Contact, ContactKind, Coordinate, CoordinateKind, Drive,
+    Parameter, ParameterDefinition, Phase, Point, PointMass, Spring,
 };
 use sha2::{Digest, Sha256};
 
@@ -113,8 +113,19 @@ pub fn canonical(model: &Model) -> String {
         line(&["point_mass", name, body, &vector(position), &text_of(mass)]);
     }
     for actuator in actuators {
-        let exo_model_spec::model::Actuator { name, span: _, between, doc: _ } = actuator;
+        let exo_model_spec::model::Actuator { name, span: _, between, drive, doc: _ } = actuator;
         line(&["actuator", name, &attachment(model, between[0]), &attachment(model, between[1])]);
+        // A model without drives keeps its fingerprint: the line is written only for one.
+        if let Some(Drive { gear_ratio, rotor_inertia, max_torque, max_speed }) = drive {
+            let optional = |e: &Option<Expr>| e.as_ref().map_or("-".to_string(), text_of);
+            line(&[
+                "drive",
+                &text_of(gear_ratio),
+                &optional(rotor_inertia),
+                &optional(max_torque),
+                &optional(max_speed),
+            ]);
+        }
     }
     for spring in springs {
         let Spring { name, span: _, between, torque, phases: active, doc: _ } = spring;

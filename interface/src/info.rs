@@ -45,6 +45,33 @@ pub struct ModelInfo {
     pub quantities: List<QuantityInfo>,
     pub contacts: List<ContactInfo>,
     pub phases: List<PhaseInfo>,
+    /// The geared motors behind actuators, for the actuators the model file gives one.
+    pub drives: List<DriveInfo>,
+}
+
+/// A geared motor behind an actuator. The actuator's torque τ is the joint-side torque of the
+/// equations; the motor gives τ/G at G times the joint's relative rate. Its numbers are
+/// places in [`Model::quantities`](crate::Model::quantities) (parameter expressions, so they
+/// follow the parameters); [`Model::drive`](crate::Model::drive) gives their values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveInfo {
+    pub actuator: ActuatorId,
+    /// G, motor turns per joint turn.
+    pub gear_ratio: usize,
+    /// The rotor's inertia, kg·m² (it is part of the mass matrix).
+    pub rotor_inertia: Option<usize>,
+    /// The motor's torque (N·m) and speed (rad/s) limits.
+    pub max_torque: Option<usize>,
+    pub max_speed: Option<usize>,
+}
+
+/// A drive's numbers with the current parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drive {
+    pub gear_ratio: f64,
+    pub rotor_inertia: Option<f64>,
+    pub max_torque: Option<f64>,
+    pub max_speed: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -274,6 +301,10 @@ impl ModelInfo {
 
     pub fn phase_info(&self, id: PhaseId) -> Result<&PhaseInfo, ModelError> {
         self.checked(&self.phases, id.index(), PhaseId::KIND)
+    }
+
+    pub fn actuator_name(&self, id: ActuatorId) -> Result<&str, ModelError> {
+        self.checked(&self.actuators, id.index(), ActuatorId::KIND).map(|name| &**name)
     }
 
     pub fn contact_info(&self, id: ContactId) -> Result<&ContactInfo, ModelError> {

@@ -41,7 +41,7 @@ pub use handle::{
 };
 pub use info::{
     ClosedFormInfo, ContactInfo, ContactKind, ContactLimits, ContactReactions, CoordinateInfo,
-    List, ModelInfo, ParameterInfo, ParameterSource, PhaseContact, PhaseInfo, QuantityInfo, Rule,
-    Text,
+    Drive, DriveInfo, List, ModelInfo, ParameterInfo, ParameterSource, PhaseContact, PhaseInfo,
+    QuantityInfo, Rule, Text,
 };
 pub use model::Model;

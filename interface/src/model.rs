@@ -9,8 +9,8 @@
 use crate::call::Call;
 use crate::error::ModelError;
 use crate::function::{Backend, Function, PhaseFunction};
-use crate::handle::{ContactId, ParameterId, PhaseId};
-use crate::info::{ContactLimits, ModelInfo};
+use crate::handle::{ActuatorId, ContactId, ParameterId, PhaseId};
+use crate::info::{ContactLimits, Drive, ModelInfo};
 
 /// A model's equations of motion, M(q)·q̈ + h(q, q̇) = B(q)·u + Q_springs + Jᵀλ per phase.
 pub trait Model: Send + Sync {
@@ -50,6 +50,24 @@ pub trait Model: Send + Sync {
         let quantities = self.quantities();
         let value = |place: Option<usize>| place.and_then(|k| quantities.get(k).copied());
         Ok(ContactLimits { friction: value(info.friction), half_length: value(info.half_length) })
+    }
+
+    /// The numbers of the geared motor behind `actuator` with the current parameters, or
+    /// `None` if the model file gives it none.
+    fn drive(&self, actuator: ActuatorId) -> Result<Option<Drive>, ModelError> {
+        let info = self.info();
+        info.actuator_name(actuator)?;
+        let Some(drive) = info.drives.iter().find(|d| d.actuator == actuator) else {
+            return Ok(None);
+        };
+        let quantities = self.quantities();
+        let value = |place: usize| quantities.get(place).copied();
+        Ok(Some(Drive {
+            gear_ratio: value(drive.gear_ratio).unwrap_or(1.0),
+            rotor_inertia: drive.rotor_inertia.and_then(value),
+            max_torque: drive.max_torque.and_then(value),
+            max_speed: drive.max_speed.and_then(value),
+        }))
     }
 
     /// Evaluates any `function` at `state` (q, q̇, q̈; an array the function does not read may

@@ -1,8 +1,9 @@
 # A knee-ankle-foot orthosis on one leg with its wearer's trunk: a geometry neither paper
 # has. Unlike paper A it uses relative joint angles (ankle, knee, hip measured from the
 # parent link), a flat foot whose sole lies below and ahead of the ankle, a passive ankle
-# with a spring-damper (a torque law using a rate), actuated knee and hip, and a battery
-# pack on the thigh cuff. The numbers are typical adult values, not from a paper.
+# with a spring-damper (a torque law using a rate), knee and hip driven by geared motors
+# whose rotors add to the mass matrix, and a battery pack on the thigh cuff. The numbers are
+# typical adult values, not from a paper.
 name: knee_ankle_orthosis
 description: >-
   Single-leg knee-ankle-foot orthosis with trunk: foot on the floor, passive spring-damper
@@ -31,6 +32,14 @@ parameters:
   d_ankle: {value: 2.5, unit: N*m*s/rad, doc: ankle damper}
   a: {value: 0.11, unit: m, doc: half-length of the sole}
   f: {value: 0.6, unit: "1", doc: friction coefficient sole-floor}
+  # Geared drives at the knee and the hip, with numbers typical of a 70 W flat brushless
+  # motor behind a 100:1 strain-wave gear (not a particular product): a rotor of 1.8e-5
+  # kg*m^2, which the gear reflects as 0.18 kg*m^2 at the joint, more than the thigh's own
+  # central inertia (0.14 kg*m^2); 0.6 N*m peak torque and 6000 rpm at the motor.
+  gear_ratio: {value: 100, unit: "1", doc: "motor turns per joint turn, knee and hip"}
+  I_rotor: {value: 1.8e-5, unit: kg*m^2, doc: rotor inertia of each motor}
+  motor_peak_torque: {value: 0.6, unit: N*m, doc: the motor's peak torque}
+  motor_max_speed: {value: 628, unit: rad/s, doc: "the motor's highest speed (6000 rpm)"}
 
 coordinates:
   x_a: {kind: length, doc: "ankle, horizontal"}
@@ -77,8 +86,8 @@ point_masses:
   battery: {body: thigh, at: battery, mass: m_battery}
 
 actuators:
-  knee: {between: [shank, thigh]}
-  hip: {between: [thigh, trunk]}
+  knee: {between: [shank, thigh], gear_ratio: gear_ratio, rotor_inertia: I_rotor, max_torque: motor_peak_torque, max_speed: motor_max_speed}
+  hip: {between: [thigh, trunk], gear_ratio: gear_ratio, rotor_inertia: I_rotor, max_torque: motor_peak_torque, max_speed: motor_max_speed}
 
 springs:
   ankle: {between: [foot, shank], torque: -k_ankle*theta_a - d_ankle*theta_a_dot, doc: passive ankle spring-damper}

@@ -10,7 +10,7 @@ use crate::diagnostic::{Diagnostic, ErrorKind, Span, suggestion};
 use crate::expr::{Expr, Function};
 use crate::load::DeclaredInput;
 use crate::model::{
-    AngleReference, ContactKind, CoordinateKind, Model, ParameterDefinition, RotationSense,
+    AngleReference, ContactKind, CoordinateKind, Drive, Model, ParameterDefinition, RotationSense,
 };
 use exo_interface::FREE_FUNCTIONS;
 
@@ -321,6 +321,12 @@ impl Checker<'_> {
                 self.expression(e, Allowed::Parameters, &format!("the position of {owner}"));
             }
         }
+        for actuator in &model.actuators {
+            for (what, e) in actuator.drive.iter().flat_map(Drive::expressions) {
+                let place = format!("the {what} of actuator `{}`", actuator.name);
+                self.expression(e, Allowed::Parameters, &place);
+            }
+        }
         for spring in &model.springs {
             self.expression(
                 &spring.torque,
@@ -576,6 +582,36 @@ pub fn physical_quantities(model: &Model) -> Vec<PhysicalQuantity<'_>> {
             Bound::NonNegative,
             ErrorKind::NonPositive,
         );
+    }
+    for actuator in &model.actuators {
+        let Some(drive) = &actuator.drive else { continue };
+        let owner = format!("actuator `{}`", actuator.name);
+        push(
+            format!("the gear ratio of {owner}"),
+            &drive.gear_ratio,
+            Bound::Positive,
+            ErrorKind::NonPositive,
+        );
+        if let Some(inertia) = &drive.rotor_inertia {
+            push(
+                format!("the rotor inertia of {owner}"),
+                inertia,
+                Bound::NonNegative,
+                ErrorKind::NegativeInertia,
+            );
+        }
+        for (limit, what) in
+            [(&drive.max_torque, "motor torque limit"), (&drive.max_speed, "motor speed limit")]
+        {
+            if let Some(limit) = limit {
+                push(
+                    format!("the {what} of {owner}"),
+                    limit,
+                    Bound::Positive,
+                    ErrorKind::NonPositive,
+                );
+            }
+        }
     }
     for contact in &model.contacts {
         let owner = format!("contact `{}`", contact.name);

@@ -138,7 +138,9 @@ impl<'m> Evaluator<'m> {
         Ok(total)
     }
 
-    /// Every body and point mass at `pose`: mass, central inertia, world position, angle.
+    /// Every body and point mass at `pose`: mass, central inertia, world position, angle; then
+    /// the rotor of every geared drive with one, as an element of no mass at its first body's
+    /// origin turning at θ_first + G·(θ_second − θ_first).
     pub fn mass_elements<T: Scalar>(&self, pose: &[T]) -> Result<Vec<MassElement<T>>, Diagnostic> {
         let frames = self.frames_as(pose)?;
         let mut elements = Vec::with_capacity(frames.len() + self.model.point_masses.len());
@@ -158,6 +160,22 @@ impl<'m> Evaluator<'m> {
                 inertia: 0.0,
                 position: frame.apply(self.vector(&point.position, pose)?),
                 angle: frame.angle,
+            });
+        }
+        let frame_of = |attachment: Attachment| match attachment {
+            Attachment::Ground => Frame { origin: [T::constant(0.0); 2], angle: T::constant(0.0) },
+            Attachment::Body(id) => frames[id.0],
+        };
+        for actuator in &self.model.actuators {
+            let Some(drive) = &actuator.drive else { continue };
+            let Some(inertia) = &drive.rotor_inertia else { continue };
+            let [first, second] = actuator.between.map(frame_of);
+            let gear_ratio = self.value(&drive.gear_ratio, pose)?;
+            elements.push(MassElement {
+                mass: 0.0,
+                inertia: self.value(inertia, no_pose)?,
+                position: first.origin,
+                angle: first.angle + gear_ratio * (second.angle - first.angle),
             });
         }
         Ok(elements)

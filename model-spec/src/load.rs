@@ -125,7 +125,8 @@ const PARAMETER_KEYS: &[&str] = &["value", "derived", "unit", "doc"];
 const COORDINATE_KEYS: &[&str] = &["kind", "measured_from", "positive", "reference", "doc"];
 const BODY_KEYS: &[&str] = &["parent", "at", "angle", "mass", "com", "inertia", "points", "doc"];
 const POINT_MASS_KEYS: &[&str] = &["body", "at", "mass", "doc"];
-const ACTUATOR_KEYS: &[&str] = &["between", "doc"];
+const ACTUATOR_KEYS: &[&str] =
+    &["between", "gear_ratio", "rotor_inertia", "max_torque", "max_speed", "doc"];
 const SPRING_KEYS: &[&str] = &["between", "torque", "phases", "doc"];
 const CONTACT_KEYS: &[&str] =
     &["body", "point", "kind", "reactions", "friction", "half_length", "doc"];
@@ -796,8 +797,30 @@ impl Loader<'_> {
             span: key.span,
             what: "an actuator torque",
         });
+        let drive_key = |loader: &mut Self, key: &str, what: &str| -> Option<Option<Expr>> {
+            match fields.get(key) {
+                None => Some(None),
+                Some(node) => loader.reader.expr(node, &format!("the {what} of {owner}")).map(Some),
+            }
+        };
+        let gear_ratio = drive_key(self, "gear_ratio", "gear ratio");
+        let rotor_inertia = drive_key(self, "rotor_inertia", "rotor inertia");
+        let max_torque = drive_key(self, "max_torque", "motor torque limit");
+        let max_speed = drive_key(self, "max_speed", "motor speed limit");
         let between = self.between(&fields, &owner, partial)?;
-        Some(Actuator { name: key.name.clone(), span: key.span, between, doc })
+        let (gear_ratio, rotor_inertia, max_torque, max_speed) =
+            (gear_ratio?, rotor_inertia?, max_torque?, max_speed?);
+        let described = gear_ratio.is_some()
+            || rotor_inertia.is_some()
+            || max_torque.is_some()
+            || max_speed.is_some();
+        let drive = described.then(|| Drive {
+            gear_ratio: gear_ratio.unwrap_or_else(|| Expr::number(1.0, key.span)),
+            rotor_inertia,
+            max_torque,
+            max_speed,
+        });
+        Some(Actuator { name: key.name.clone(), span: key.span, between, drive, doc })
     }
 
     fn spring(

@@ -242,7 +242,39 @@ pub struct Actuator {
     pub span: Span,
     /// Acts −τ on the first and +τ on the second.
     pub between: [Attachment; 2],
+    /// The geared motor that produces the torque, if the file describes one.
+    pub drive: Option<Drive>,
     pub doc: Option<String>,
+}
+
+/// A geared motor behind an actuator (parameter expressions). The actuator's torque τ stays
+/// the joint-side torque of the equations; the motor gives τ/G at G times the joint's
+/// relative rate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    /// G, motor turns per turn of the joint; 1 where the file gives only limits or a rotor.
+    pub gear_ratio: Expr,
+    /// The rotor's inertia about its axis, kg·m². The rotor is carried by the first body and
+    /// turns relative to it G times as fast as the joint: ω_rotor = ω_first + G·(ω_second −
+    /// ω_first), and ½·I_rotor·ω_rotor² belongs to the kinetic energy.
+    pub rotor_inertia: Option<Expr>,
+    /// The motor's torque and speed limits (motor side), N·m and rad/s.
+    pub max_torque: Option<Expr>,
+    pub max_speed: Option<Expr>,
+}
+
+impl Drive {
+    /// The file's drive expressions with what each is, for the checks.
+    pub fn expressions(&self) -> impl Iterator<Item = (&'static str, &Expr)> {
+        [
+            Some(("gear ratio", &self.gear_ratio)),
+            self.rotor_inertia.as_ref().map(|e| ("rotor inertia", e)),
+            self.max_torque.as_ref().map(|e| ("motor torque limit", e)),
+            self.max_speed.as_ref().map(|e| ("motor speed limit", e)),
+        ]
+        .into_iter()
+        .flatten()
+    }
 }
 
 /// A torque given by a law (an expression of coordinates, their rates and parameters).

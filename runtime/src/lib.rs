@@ -7,7 +7,8 @@
 //! [`linear_response`] the reactions as affine functions of the torques (and the torques that
 //! keep the contacts feasible), [`sweep`] many motions in parallel, [`derivatives`] the exact
 //! derivatives of a phase's torques and reactions and its linearised forward dynamics,
-//! [`variational`] the sensitivities of a tracked simulation's end state.
+//! [`variational`] the sensitivities of a tracked simulation's end state, [`sizing`] the
+//! actuators' peak and RMS torques, speeds, powers and work along a motion, with their motors.
 
 pub mod control;
 pub mod derivatives;
@@ -16,5 +17,6 @@ pub mod forward;
 pub mod integrate;
 pub mod inverse_dynamics;
 pub mod linear_response;
+pub mod sizing;
 pub mod sweep;
 pub mod variational;

@@ -55,11 +55,53 @@ struct Summary {
     total_mass: f64,
     center_of_mass: [f64; 2],
     body_masses: Vec<f64>,
+    /// Per actuator, its drive's numbers: G, the rotor's inertia, the motor's limits.
+    drives: Vec<Option<DriveNumbers>>,
     /// Per phase: (degrees of freedom, number of constraints).
     phases: Vec<(usize, usize)>,
     /// Per variant: (total mass, centre of mass at the same pose).
     variants: Vec<(f64, [f64; 2])>,
     warnings: Vec<Warning>,
+}
+
+/// A drive's numbers with the parameters checked.
+#[derive(Debug, Clone, Copy)]
+struct DriveNumbers {
+    gear_ratio: f64,
+    rotor_inertia: Option<f64>,
+    max_torque: Option<f64>,
+    max_speed: Option<f64>,
+}
+
+impl DriveNumbers {
+    fn json(&self) -> Value {
+        let g = self.gear_ratio;
+        json!({
+            "gear_ratio": g,
+            "rotor_inertia_kg_m2": self.rotor_inertia,
+            "reflected_inertia_kg_m2": self.rotor_inertia.map(|i| i * g * g),
+            "max_torque_nm": self.max_torque,
+            "max_speed_rad_s": self.max_speed,
+            "joint_max_torque_nm": self.max_torque.map(|t| t * g),
+            "joint_max_speed_rad_s": self.max_speed.map(|w| w / g),
+        })
+    }
+
+    /// `geared 100:1, rotor … (… at the joint), motor ≤ … N·m (… at the joint), ≤ … rad/s (…)`.
+    fn text(&self) -> String {
+        let g = self.gear_ratio;
+        let mut parts = vec![format!("geared {g}:1")];
+        if let Some(i) = self.rotor_inertia {
+            parts.push(format!("rotor {i:e} kg·m² ({:.3} kg·m² at the joint)", i * g * g));
+        }
+        if let Some(t) = self.max_torque {
+            parts.push(format!("motor ≤ {t} N·m ({:.3} N·m at the joint)", t * g));
+        }
+        if let Some(w) = self.max_speed {
+            parts.push(format!("≤ {w} rad/s ({:.3} rad/s at the joint)", w / g));
+        }
+        parts.join(", ")
+    }
 }
 
 impl Summary {
@@ -97,6 +139,25 @@ impl Summary {
             .map(|b| b.mass.eval(&lookup))
             .collect::<Result<Vec<_>, _>>()
             .map_err(describe)?;
+        let number = |e: &exo_model_spec::expr::Expr| e.eval(&lookup).map_err(describe);
+        let optional = |e: &Option<exo_model_spec::expr::Expr>| e.as_ref().map(number).transpose();
+        let drives = model
+            .actuators
+            .iter()
+            .map(|a| {
+                a.drive
+                    .as_ref()
+                    .map(|d| {
+                        Ok(DriveNumbers {
+                            gear_ratio: number(&d.gear_ratio)?,
+                            rotor_inertia: optional(&d.rotor_inertia)?,
+                            max_torque: optional(&d.max_torque)?,
+                            max_speed: optional(&d.max_speed)?,
+                        })
+                    })
+                    .transpose()
+            })
+            .collect::<Result<Vec<_>, Failure>>()?;
         let phases = (0..model.phases.len())
             .map(|p| evaluator.degrees_of_freedom(PhaseId(p), &pose))
             .collect::<Result<Vec<_>, _>>()
@@ -141,7 +202,16 @@ impl Summary {
             mass_matrix_warnings(model, &evaluator, &pose, pose_name).map_err(describe)?;
         let contacts = evaluator.contact_positions(&pose).map_err(describe)?;
         warnings.extend(phase_warnings(model, &phases, &contacts, pose.len(), pose_name));
-        Ok(Summary { warnings, total_mass, center_of_mass, pose, body_masses, phases, variants })
+        Ok(Summary {
+            warnings,
+            total_mass,
+            center_of_mass,
+            pose,
+            body_masses,
+            drives,
+            phases,
+            variants,
+        })
     }
 
     fn to_json(&self, model: &Model) -> Value {
@@ -182,6 +252,12 @@ impl Summary {
             .zip(&self.body_masses)
             .map(|(b, mass)| json!({"name": b.name, "parent": model.attachment_name(b.parent), "mass_kg": mass}))
             .collect();
+        let drives: serde_json::Map<String, Value> = model
+            .actuators
+            .iter()
+            .zip(&self.drives)
+            .filter_map(|(a, d)| d.map(|d| (a.name.clone(), d.json())))
+            .collect();
         let variants: serde_json::Map<String, Value> = model
             .variants
             .iter()
@@ -200,6 +276,7 @@ impl Summary {
             "body_details": body_details,
             "point_masses": model.point_masses.iter().map(|p| p.name.as_str()).collect::<Vec<_>>(),
             "actuators": model.actuators.iter().map(|a| a.name.as_str()).collect::<Vec<_>>(),
+            "drives": drives,
             "springs": model.springs.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(),
             "contacts": model.contacts.iter().map(|c| c.name.as_str()).collect::<Vec<_>>(),
             "phases": phases,
@@ -250,8 +327,9 @@ impl Summary {
         };
         if !model.actuators.is_empty() {
             let _ = writeln!(out, "\nactuators (+ on the second body):");
-            for a in &model.actuators {
-                let _ = writeln!(out, "  {:<6} {}", a.name, between(&a.between));
+            for (a, drive) in model.actuators.iter().zip(&self.drives) {
+                let drive = drive.map(|d| format!("  {}", d.text())).unwrap_or_default();
+                let _ = writeln!(out, "  {:<6} {}{drive}", a.name, between(&a.between));
             }
         }
         if !model.springs.is_empty() {

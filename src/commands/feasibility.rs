@@ -15,6 +15,7 @@ use exo_interface::ModelInfo;
 use exo_model_spec::scenario::{Claim, Scenario};
 use exo_runtime::feasibility::{ContactSample, Feasibility, FeasibilityError, assess};
 use exo_runtime::inverse_dynamics::{InverseDynamicsError, Trajectory, along_motion};
+use exo_runtime::sizing::{ActuatorSizing, Sizer, SizingError};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -101,6 +102,8 @@ pub struct Run {
     pub report: Feasibility,
     pub friction: Option<f64>,
     pub half_length: Option<f64>,
+    /// Every actuator's peaks, RMS torque, work and motor side along the motion.
+    pub actuators: Vec<ActuatorSizing>,
 }
 
 /// Runs `scenario` on `dynamics` if it has at most `max_instants` instants.
@@ -142,7 +145,24 @@ pub fn run_scenario(
             error => Problem::request(error),
         })?;
     let report = assess(&samples, friction, half_length).map_err(Problem::request)?;
-    Ok(Run { trajectory, samples, report, friction, half_length })
+    let actuators = size_actuators(dynamics, &trajectory).map_err(|error| match error {
+        SizingError::NotFinite { t } => blame_law(scenario, info, t, error),
+        error => Problem::request(error),
+    })?;
+    Ok(Run { trajectory, samples, report, friction, half_length, actuators })
+}
+
+/// The actuators sized along `trajectory`.
+fn size_actuators(
+    dynamics: &dyn exo_interface::Model,
+    trajectory: &Trajectory,
+) -> Result<Vec<ActuatorSizing>, SizingError> {
+    let mut sizer = Sizer::new(dynamics)?;
+    for k in 0..trajectory.len() {
+        let state = [trajectory.q(k), trajectory.qd(k)];
+        sizer.push(dynamics, trajectory.times[k], state, trajectory.torques(k))?;
+    }
+    sizer.finish()
 }
 
 /// What a study of a scenario starts from: the model opened by the backend with the given
@@ -179,11 +199,13 @@ pub fn analyse(
 ) -> Result<Findings, Failure> {
     let Prepared { dynamics, scenario, run } = prepare(model, scenario_file, params, limits)?;
     let (info, scenario) = (dynamics.info(), &scenario);
-    let Run { trajectory, samples, report, friction, half_length } = run;
+    let Run { trajectory, samples, report, friction, half_length, actuators: sizing } = run;
     let coordinates = info.coordinate_names();
     let folder = super::output_folder(out, "feasibility", &model.name);
     let actuators: Vec<&str> = info.actuators.iter().map(|name| &**name).collect();
-    let files = write_outputs(&folder, &coordinates, &actuators, scenario, &trajectory, &samples)?;
+    let plots = crate::sizing::plots(info, &sizing);
+    let outputs = Outputs { coordinates: &coordinates, actuators: &actuators, plots };
+    let files = write_outputs(&folder, outputs, scenario, &trajectory, &samples)?;
     let worst_residual = trajectory.worst_residual();
     let summary = Summary {
         report,
@@ -191,11 +213,12 @@ pub fn analyse(
         half_length,
         trajectory: &trajectory,
         actuators: &actuators,
+        sizing: &sizing,
         files,
         worst_residual,
         backend: dynamics.backend().name(),
     };
-    Ok(Findings { text: summary.to_text(info, scenario), json: summary.to_json(scenario) })
+    Ok(Findings { text: summary.to_text(info, scenario), json: summary.to_json(info, scenario) })
 }
 
 struct Summary<'a> {
@@ -204,6 +227,7 @@ struct Summary<'a> {
     half_length: Option<f64>,
     trajectory: &'a Trajectory,
     actuators: &'a [&'a str],
+    sizing: &'a [ActuatorSizing],
     files: Vec<String>,
     worst_residual: f64,
     backend: &'static str,
@@ -214,7 +238,21 @@ impl<'a> Summary<'a> {
         self.actuators.iter().copied().zip(self.trajectory.torques(0).iter().copied()).collect()
     }
 
-    fn to_json(&self, scenario: &Scenario) -> Value {
+    /// The first condition that fails, of the contact's and the motors' limits, with when.
+    fn first_violation(&self, info: &ModelInfo) -> Option<(f64, String)> {
+        let contact = self.report.first_violation.as_ref().map(|v| (v.t, v.condition.to_string()));
+        let motor = crate::sizing::first_exceeded(info, self.sizing).map(|(actuator, exceeded)| {
+            (exceeded.t, crate::sizing::condition(actuator, &exceeded))
+        });
+        contact.into_iter().chain(motor).min_by(|a, b| a.0.total_cmp(&b.0))
+    }
+
+    /// Every condition was checked and none failed, the motors' limits among them.
+    fn feasible(&self, info: &ModelInfo) -> bool {
+        self.report.feasible() && crate::sizing::first_exceeded(info, self.sizing).is_none()
+    }
+
+    fn to_json(&self, info: &ModelInfo, scenario: &Scenario) -> Value {
         let r = &self.report;
         let torques: Map<String, Value> =
             self.torques_at_start().into_iter().map(|(k, v)| (k.to_string(), json!(v))).collect();
@@ -235,8 +273,9 @@ impl<'a> Summary<'a> {
             "torques_at_start_nm": torques,
             "friction_coefficient_checked": self.friction,
             "half_foot_length_checked_m": self.half_length,
-            "first_violation": r.first_violation.as_ref().map(|v| json!({"t_s": v.t, "condition": v.condition})),
-            "feasible": r.feasible(),
+            "first_violation": self.first_violation(info).map(|(t, condition)| json!({"t_s": t, "condition": condition})),
+            "feasible": self.feasible(info),
+            "actuators": crate::sizing::json(info, self.sizing),
             "unchecked_conditions": r.unchecked,
             "paper_claims": claims,
             "worst_residual": self.worst_residual,
@@ -295,10 +334,14 @@ impl<'a> Summary<'a> {
             self.friction.map_or("-".into(), |f| format!("{f}")),
             self.half_length.map_or("-".into(), |a| format!("{a} m"))
         );
-        match &r.first_violation {
+        out.push_str(&crate::sizing::text(info, self.sizing));
+        let with_motors = if info.drives.is_empty() { "" } else { ", within the motors' limits" };
+        match self.first_violation(info) {
             None if r.unchecked.is_empty() => {
-                let _ =
-                    writeln!(out, "\nwith {checked}: feasible (no lift-off, slipping or tipping)");
+                let _ = writeln!(
+                    out,
+                    "\nwith {checked}: feasible (no lift-off, slipping or tipping{with_motors})"
+                );
             }
             None => {
                 let _ = writeln!(
@@ -307,11 +350,10 @@ impl<'a> Summary<'a> {
                     r.unchecked.join(", ")
                 );
             }
-            Some(v) => {
+            Some((t, condition)) => {
                 let _ = writeln!(
                     out,
-                    "\nwith {checked}: not feasible: {} fails first at t = {:.3} s",
-                    v.condition, v.t
+                    "\nwith {checked}: not feasible: {condition} fails first at t = {t:.3} s"
                 );
             }
         }
@@ -327,11 +369,18 @@ impl<'a> Summary<'a> {
     }
 }
 
+/// What the figures are drawn from besides the motion: the names of the coordinates and
+/// actuators, and the actuators' torque–speed plots, already drawn.
+struct Outputs<'a> {
+    coordinates: &'a [&'a str],
+    actuators: &'a [&'a str],
+    plots: Vec<(String, String)>,
+}
+
 /// `motion.csv` and the SVG figures; returns the files written.
 fn write_outputs(
     folder: &Path,
-    coordinates: &[&str],
-    actuators: &[&str],
+    Outputs { coordinates, actuators, plots }: Outputs<'_>,
     scenario: &Scenario,
     trajectory: &Trajectory,
     samples: &[ContactSample],
@@ -401,18 +450,21 @@ fn write_outputs(
         });
     }
     let files = [
-        ("motion.csv", csv),
-        ("fig2_angles.svg", line_chart("Fig. 2: link angles", "t, s", "angle, degrees", &angles)),
+        ("motion.csv".to_string(), csv),
         (
-            "fig2_normal_force.svg",
+            "fig2_angles.svg".into(),
+            line_chart("Fig. 2: link angles", "t, s", "angle, degrees", &angles),
+        ),
+        (
+            "fig2_normal_force.svg".into(),
             line_chart("Fig. 2: normal force on the foot", "t, s", "N, newtons", &normal),
         ),
         (
-            "fig3_ratios.svg",
+            "fig3_ratios.svg".into(),
             panels("Fig. 3: friction force and moment over the normal force", "t, s", &ratios),
         ),
     ];
-    crate::files::write_files(folder, files)
+    crate::files::write_files(folder, files.into_iter().chain(plots))
 }
 
 /// A number for the CSV, or an empty cell where it is not finite (a ratio at N = 0), so that

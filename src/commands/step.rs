@@ -9,6 +9,7 @@ use crate::backend::Backend;
 use crate::failure::{Failure, Problem};
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::report::Findings;
+use exo_interface::ModelInfo;
 use exo_papers::paper_b::cases::{CASES, CaseResult, Cases, LOADED_SHARE, Watched};
 use exo_papers::paper_b::cases_study::{CasesStudy, CasesStudyError, OWN_READING, study_cases};
 use serde_json::{Value, json};
@@ -65,7 +66,7 @@ pub fn analyse(
             }
         })?;
     let files = write_figures(folder, cases, &study.own, &study.rho_curves)?;
-    let report = Report { cases, study: &study };
+    let report = Report { cases, study: &study, info: model.info() };
     Ok(Findings::with_files(report.text(), report.json(), model.backend().name(), files))
 }
 
@@ -139,6 +140,7 @@ fn write_figures(
 struct Report<'a> {
     cases: &'a Cases,
     study: &'a CasesStudy,
+    info: &'a ModelInfo,
 }
 
 fn friction(value: Option<f64>) -> Value {
@@ -146,9 +148,10 @@ fn friction(value: Option<f64>) -> Value {
 }
 
 impl Report<'_> {
-    fn case_json(r: &CaseResult) -> Value {
+    fn case_json(&self, r: &CaseResult) -> Value {
         let at = &r.at_paper;
         json!({
+            "actuators": crate::sizing::json(self.info, &at.actuators),
             "law": r.case.law,
             "c_nm": r.case.c_nm,
             "beta0_rad": r.case.beta0_rad,
@@ -170,7 +173,7 @@ impl Report<'_> {
     }
 
     fn json(&self) -> Value {
-        let cases: Vec<Value> = self.study.own.iter().map(Report::case_json).collect();
+        let cases: Vec<Value> = self.study.own.iter().map(|r| self.case_json(r)).collect();
         let readings: Vec<Value> = self
             .study
             .others
@@ -287,6 +290,29 @@ impl Report<'_> {
                 "the rear heel lifts at t = {:.4} s with the hip on its desired path",
                 first.at_paper.heel_off
             );
+        }
+        let _ = writeln!(
+            out,
+            "\nthe actuators at the paper's β₀, peak / RMS torque in N·m (peak power in W; every figure in the JSON):\n"
+        );
+        let names: Vec<&str> = self.info.actuators.iter().map(|name| &**name).collect();
+        let _ = writeln!(out, "| case | {} |", names.join(" | "));
+        let _ = writeln!(out, "| ---: |{}", " ---: |".repeat(names.len()));
+        for (k, r) in self.study.own.iter().enumerate() {
+            let cells: Vec<String> = r
+                .at_paper
+                .actuators
+                .iter()
+                .map(|a| {
+                    format!(
+                        "{:.1} / {:.1} ({:.0})",
+                        a.peak_torque.value.abs(),
+                        a.rms_torque,
+                        a.peak_power.value.abs()
+                    )
+                })
+                .collect();
+            let _ = writeln!(out, "| {} | {} |", k + 1, cells.join(" | "));
         }
         let _ =
             writeln!(out, "\nthe other readings, case by case (ρ at the paper's β₀ / tuned β₀):\n");

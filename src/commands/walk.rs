@@ -187,7 +187,7 @@ impl Summary<'_> {
             .actuators
             .iter()
             .map(|name| &**name)
-            .zip(self.study.peak_torques.iter().copied())
+            .zip(self.study.actuators.iter().map(|s| s.peak_torque.value.abs()))
     }
 
     fn json(&self) -> Value {
@@ -208,6 +208,7 @@ impl Summary<'_> {
             "min_normal_force_n": stance.min_normal_force,
             "required_friction": stance.required_friction,
             "peak_torques_nm": peaks,
+            "actuators": crate::sizing::json(self.model.info(), &self.study.actuators),
             "samples": self.study.record.times.len(),
             "files": self.files,
         })
@@ -247,6 +248,7 @@ impl Summary<'_> {
         let peaks: Vec<String> =
             self.peak_torques().map(|(name, peak)| format!("{name} {peak:.1}")).collect();
         let _ = writeln!(out, "largest torques, N·m: {}", peaks.join(", "));
+        out.push_str(&crate::sizing::text(self.model.info(), &self.study.actuators));
         let _ = writeln!(out, "\nwrote {}", self.files.join(", "));
         out
     }
@@ -308,7 +310,9 @@ fn write_outputs(
         ),
         ("stick_figure.svg", stick_figure(&figures.poses)),
     ];
-    crate::files::write_files(folder, figures)
+    let figures = figures.map(|(name, text)| (name.to_string(), text));
+    let plots = crate::sizing::plots(info, &study.actuators);
+    crate::files::write_files(folder, figures.into_iter().chain(plots))
 }
 
 /// Every recorded sample: t, q, the torques, the reactions and the ankle spring's torque.

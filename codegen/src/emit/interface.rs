@@ -179,6 +179,7 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
         quantities,
         contacts,
         phases,
+        drives,
     } = info;
     let coordinates = list(
         coordinates
@@ -308,6 +309,26 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
             })
             .collect(),
     );
+    let drives = list(
+        drives
+            .iter()
+            .map(|d| {
+                let actuator = handle("ActuatorId", d.actuator.index());
+                let gear_ratio = Literal::usize_unsuffixed(d.gear_ratio);
+                let (rotor_inertia, max_torque, max_speed) =
+                    (place(d.rotor_inertia), place(d.max_torque), place(d.max_speed));
+                quote! {
+                    m::DriveInfo {
+                        actuator: #actuator,
+                        gear_ratio: #gear_ratio,
+                        rotor_inertia: #rotor_inertia,
+                        max_torque: #max_torque,
+                        max_speed: #max_speed,
+                    }
+                }
+            })
+            .collect(),
+    );
     let (name, structure, source_sha256) = (text(name), text(structure), text(source_sha256));
     let (actuators, springs, points) = (texts(actuators), texts(springs), texts(points));
     quote! {
@@ -326,6 +347,7 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
                 quantities: #quantities,
                 contacts: #contacts,
                 phases: #phases,
+                drives: #drives,
             }
         }
     }

@@ -2,9 +2,9 @@
 //! compiled backend (the `INFO` of a generated module) and the interpreter.
 
 use exo_interface::{
-    ClosedFormInfo, ContactId, ContactInfo, ContactReactions, CoordinateId, CoordinateInfo, List,
-    ModelInfo, ParameterInfo, ParameterSource, PhaseContact, PhaseInfo, QuantityInfo, ReactionId,
-    Rule, Text,
+    ActuatorId, ClosedFormInfo, ContactId, ContactInfo, ContactReactions, CoordinateId,
+    CoordinateInfo, DriveInfo, List, ModelInfo, ParameterInfo, ParameterSource, PhaseContact,
+    PhaseInfo, QuantityInfo, ReactionId, Rule, Text,
 };
 use exo_model_spec::Model;
 use exo_model_spec::checks::{Bound, physical_quantities};
@@ -124,6 +124,23 @@ pub(crate) fn describe(model: &Model, ir_phases: &[PhaseIr], points: &[String]) 
             },
         })
         .collect();
+    let drives: Vec<DriveInfo> = model
+        .actuators
+        .iter()
+        .enumerate()
+        .filter_map(|(k, actuator)| {
+            let drive = actuator.drive.as_ref()?;
+            let owner = format!("actuator `{}`", actuator.name);
+            let of = |what: &str| place(format!("the {what} of {owner}"));
+            Some(DriveInfo {
+                actuator: ActuatorId::new(k),
+                gear_ratio: of("gear ratio")?,
+                rotor_inertia: drive.rotor_inertia.as_ref().and_then(|_| of("rotor inertia")),
+                max_torque: drive.max_torque.as_ref().and_then(|_| of("motor torque limit")),
+                max_speed: drive.max_speed.as_ref().and_then(|_| of("motor speed limit")),
+            })
+        })
+        .collect();
     ModelInfo {
         name: model.name.clone().into(),
         structure: crate::fingerprint::fingerprint(model).into(),
@@ -146,5 +163,6 @@ pub(crate) fn describe(model: &Model, ir_phases: &[PhaseIr], points: &[String]) 
         quantities: quantities.into(),
         contacts: contacts.into(),
         phases: phases.into(),
+        drives: drives.into(),
     }
 }

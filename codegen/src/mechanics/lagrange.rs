@@ -15,10 +15,13 @@ pub struct Energies {
     pub potential: Expr,
 }
 
-/// T = Σ ½m|v_c|² + ½Iω² (+ ½m|v|² for point masses); V = −Σ m g·r_c.
+/// T = Σ ½m|v_c|² + ½Iω² (+ ½m|v|² for point masses, + ½I_r·ω_r² for the rotors of geared
+/// drives, ω_r = ω_first + G·(ω_second − ω_first)); V = −Σ m g·r_c.
 ///
 /// Each mass's share is computed on its own (in parallel) and the shares are added in model
-/// order; exact arithmetic makes the sum independent of the order anyway.
+/// order; exact arithmetic makes the sum independent of the order anyway. Body angles are
+/// affine in the coordinates, so a rotor's rate is a constant combination of the rates: its
+/// share is a constant block of M and adds nothing to h.
 pub fn energies(
     model: &Model,
     s: &ModelSymbols,
@@ -58,7 +61,22 @@ pub fn energies(
         total.kinetic += &part.kinetic;
         total.potential += &part.potential;
     }
+    for actuator in &model.actuators {
+        let Some(drive) = &actuator.drive else { continue };
+        let Some(inertia) = &drive.rotor_inertia else { continue };
+        let [first, second] = actuator.between.map(|a| angular_velocity_of(a, motions));
+        let rotor = &first + &(s.expr(&drive.gear_ratio)? * (&second - &first));
+        total.kinetic += &half * s.expr(inertia)? * (&rotor * &rotor);
+    }
     Ok(total)
+}
+
+/// The angular velocity of a body, or zero for the ground.
+fn angular_velocity_of(attachment: Attachment, motions: &[BodyMotion]) -> Expr {
+    match attachment {
+        Attachment::Ground => Expr::zero(),
+        Attachment::Body(id) => motions[id.0].angular_velocity.clone(),
+    }
 }
 
 /// The coefficients g with which a torque τ between `pair` enters the generalized forces,
@@ -68,11 +86,7 @@ pub fn torque_direction(
     s: &ModelSymbols,
     motions: &[BodyMotion],
 ) -> Vec<Expr> {
-    let omega = |a: Attachment| match a {
-        Attachment::Ground => Expr::zero(),
-        Attachment::Body(id) => motions[id.0].angular_velocity.clone(),
-    };
-    let relative = omega(pair[1]) - omega(pair[0]);
+    let relative = angular_velocity_of(pair[1], motions) - angular_velocity_of(pair[0], motions);
     s.velocities.iter().map(|&rate| relative.diff(rate)).collect()
 }
 

@@ -13,6 +13,7 @@ use crate::paper_b::tuning::{Search, Tuned};
 use exo_interface::{Model, ModelInfo, ParameterId};
 use exo_model_spec::input::InputFile;
 use exo_model_spec::{ErrorKind, LoadError};
+use exo_runtime::sizing::{ActuatorSizing, Sizer};
 use serde::Deserialize;
 
 /// The cases' file, as built into the program.
@@ -252,6 +253,17 @@ pub struct Watched {
     pub rear: Foot,
     /// (t, ψ, R₁ₓ, R₁ᵧ) at every accepted step.
     pub samples: Vec<[f64; 4]>,
+    /// Every actuator's peaks, RMS torque, work and motor side over the step.
+    pub actuators: Vec<ActuatorSizing>,
+}
+
+/// An accepted step's state and torques, kept to size the actuators once the step is done
+/// (the model is the step's while it runs).
+struct Loaded {
+    t: f64,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    torques: Vec<f64>,
 }
 
 /// Runs one full step and watches it.
@@ -267,7 +279,14 @@ pub fn watch(
     let (mut front, mut rear) = (Foot::new(), Foot::new());
     let mut psi_range = [f64::INFINITY, f64::NEG_INFINITY];
     let mut samples = Vec::new();
+    let mut states = Vec::new();
     let mut observe = |s: FullStepSample<'_>| {
+        states.push(Loaded {
+            t: s.t,
+            q: s.q.to_vec(),
+            qd: s.qd.to_vec(),
+            torques: s.torques.to_vec(),
+        });
         let psi = s.q[biped.psi.index()];
         psi_range = [psi_range[0].min(psi), psi_range[1].max(psi)];
         front.push(s.front, weight);
@@ -277,7 +296,20 @@ pub fn watch(
         samples.push([s.t, psi, s.front[0], s.front[1]]);
     };
     let end = full_step(model, biped, settings, Some(&mut observe))?;
-    Ok(Watched { rho: end.end.rho, heel_off: end.heel_off, psi_range, front, rear, samples })
+    let mut sizer = Sizer::new(model)?;
+    for state in &states {
+        sizer.push(model, state.t, [&state.q, &state.qd], &state.torques)?;
+    }
+    let actuators = sizer.finish()?;
+    Ok(Watched {
+        rho: end.end.rho,
+        heel_off: end.heel_off,
+        psi_range,
+        front,
+        rear,
+        samples,
+        actuators,
+    })
 }
 
 /// Where β₀ is searched for the full step: wider than for single support, since the second

@@ -76,6 +76,7 @@ impl FullStepSettings {
 pub struct FullStepSample<'a> {
     pub t: f64,
     pub q: &'a [f64],
+    pub qd: &'a [f64],
     pub torques: &'a [f64],
     /// (R_x, R_y) of the front foot and of the rear foot.
     pub front: [f64; 2],
@@ -175,6 +176,7 @@ pub fn full_step(
             observe(FullStepSample {
                 t: sample.t,
                 q: sample.q,
+                qd: sample.qd,
                 torques: &sample.loads.torques,
                 front: reaction_pair(reactions, double.reactions[0]),
                 rear: reaction_pair(reactions, double.reactions[1]),
@@ -234,6 +236,7 @@ pub fn full_step(
             observe(FullStepSample {
                 t: sample.t,
                 q: sample.q,
+                qd: sample.qd,
                 torques: &sample.loads.torques,
                 front: reaction_pair(&sample.loads.reactions, biped.stance_reactions),
                 rear: [0.0; 2],

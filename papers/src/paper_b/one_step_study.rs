@@ -13,6 +13,7 @@ use crate::paper_b::tables::{StanceFoot, Tables};
 use exo_interface::{Model, ModelError, Text, owned};
 use exo_model_spec::LoadError;
 use exo_runtime::control::Sample;
+use exo_runtime::sizing::{ActuatorSizing, Sizer};
 use thiserror::Error;
 
 /// Why the step could not be studied.
@@ -33,6 +34,7 @@ pub enum OneStepStudyError {
 pub struct StepRecord {
     pub times: Vec<f64>,
     pub positions: Vec<Vec<f64>>,
+    pub rates: Vec<Vec<f64>>,
     /// The actuators' torques, in the model's order.
     pub torques: Vec<Vec<f64>>,
     /// The single-support phase's reactions, in its order ([`OneStepStudy::reaction_names`]).
@@ -80,8 +82,9 @@ pub struct OneStepStudy {
     pub record: StepRecord,
     /// The names of the single-support phase's reactions.
     pub reaction_names: Vec<Text>,
-    /// Each actuator's largest absolute torque along the step, in the model's order.
-    pub peak_torques: Vec<f64>,
+    /// Each actuator's peaks, RMS torque, work and motor side along the step, in the model's
+    /// order.
+    pub actuators: Vec<ActuatorSizing>,
     pub figures: StepFigures,
 }
 
@@ -105,6 +108,7 @@ pub fn study_one_step(
     let mut record = StepRecord {
         times: Vec::new(),
         positions: Vec::new(),
+        rates: Vec::new(),
         torques: Vec::new(),
         reactions: Vec::new(),
         spring_torques: Vec::new(),
@@ -116,6 +120,7 @@ pub fn study_one_step(
         stance.push(biped.stance_reactions, &sample);
         record.times.push(sample.t);
         record.positions.push(sample.q.to_vec());
+        record.rates.push(sample.qd.to_vec());
         record.torques.push(sample.loads.torques.clone());
         record.reactions.push(sample.loads.reactions.clone());
         record.spring_torques.push(spring(sample.q));
@@ -157,16 +162,19 @@ pub fn study_one_step(
         swing_foot,
         poses: poses(model, &biped, &record.positions)?,
     };
-    let peak_torques = (0..model.info().actuators.len())
-        .map(|k| record.torques.iter().fold(0.0f64, |m, u| m.max(u[k].abs())))
-        .collect();
+    let mut sizer = Sizer::new(model).map_err(WalkError::from)?;
+    for (k, &t) in record.times.iter().enumerate() {
+        let state = [record.positions[k].as_slice(), record.rates[k].as_slice()];
+        sizer.push(model, t, state, &record.torques[k]).map_err(WalkError::from)?;
+    }
+    let actuators = sizer.finish().map_err(WalkError::from)?;
     Ok(OneStepStudy {
         settings: *settings,
         end,
         stance,
         record,
         reaction_names,
-        peak_torques,
+        actuators,
         figures,
     })
 }

@@ -23,6 +23,7 @@ use exo_runtime::control::{
     ControlError, Goals, Sample, SimulationError, Stepping, Tracking, TrackingController, simulate,
 };
 use exo_runtime::integrate::Tolerances;
+use exo_runtime::sizing::SizingError;
 
 /// The names a biped's model uses for what the step needs.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,6 +105,8 @@ pub enum WalkError {
     Model(#[from] ModelError),
     #[error(transparent)]
     Control(#[from] ControlError),
+    #[error(transparent)]
+    Sizing(#[from] SizingError),
     #[error("the {leg} leg's desired pose is out of reach at t = {t:.4} s: {error}")]
     Reach { leg: &'static str, t: f64, error: LegError },
     #[error(
