@@ -256,3 +256,52 @@ fn eval_torques_need_a_phase_and_derivatives() {
         "{stderr}"
     );
 }
+
+#[test]
+fn an_upright_exoskeleton_landing_flat_stops_with_its_momentum_as_the_impulse() {
+    // Paper A's exoskeleton, every link vertical, falling at 0.5 m/s onto a flat foot: the
+    // foot's constraints stop every point, so the whole 56 kg momentum, 28 N·s, is the normal
+    // impulse, nothing is left moving and the whole ½·56·0.5² = 7 J is lost.
+    let args = |qd: &'static str| {
+        [
+            "eval",
+            "model-spec/models/garcia2023_exoskeleton.yaml",
+            "--q",
+            "phi1=pi/2,phi2=pi/2,phi3=pi/2",
+            "--qd",
+            qd,
+            "--impact",
+            "flight:stance",
+            "--json",
+        ]
+    };
+    let output = exo(&args("y_o=-0.5"));
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let impact = json(&output)["impact"].clone();
+    assert!((impact["impulses"]["N"].as_f64().unwrap() - 28.0).abs() < 1e-10, "{impact}");
+    assert!((impact["energy_loss_j"].as_f64().unwrap() - 7.0).abs() < 1e-10);
+    assert!(numbers(&impact["qd_after"]).iter().all(|v| v.abs() < 1e-12));
+    assert_eq!(impact["feasible"], serde_json::Value::Bool(true));
+    // Rising off the floor, the foot would have to pull it: the switch fails.
+    let output = exo(&args("y_o=0.5"));
+    let impact = json(&output)["impact"].clone();
+    assert_eq!(impact["feasible"], serde_json::Value::Bool(false));
+    assert_eq!(impact["failures"][0]["contact"], "floor");
+    // A switch not written FROM:TO, and rates that break the phase before, are errors.
+    let mut bad = args("y_o=-0.5");
+    bad[7] = "flight-stance";
+    let said = |output: &std::process::Output| {
+        format!(
+            "{}{}",
+            String::from_utf8_lossy(&output.stdout),
+            String::from_utf8_lossy(&output.stderr)
+        )
+    };
+    let output = exo(&bad);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(said(&output).contains("FROM:TO"), "{}", said(&output));
+    bad[7] = "stance:stance";
+    let output = exo(&bad);
+    assert!(!output.status.success());
+    assert!(said(&output).contains("break phase `stance`"), "{}", said(&output));
+}

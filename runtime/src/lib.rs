@@ -7,6 +7,7 @@
 //! [`linear_response`] the reactions as affine functions of the torques (and the torques that
 //! keep the contacts feasible), [`sweep`] many motions in parallel, [`derivatives`] the exact
 //! derivatives of a phase's torques and reactions and its linearised forward dynamics,
+//! [`impact`] the rates and impulses of a rigid inelastic impact at a phase switch,
 //! [`variational`] the sensitivities of a tracked simulation's end state, [`sizing`] the
 //! actuators' peak and RMS torques, speeds, powers and work along a motion, with their motors.
 
@@ -14,6 +15,7 @@ pub mod control;
 pub mod derivatives;
 pub mod feasibility;
 pub mod forward;
+pub mod impact;
 pub mod integrate;
 pub mod inverse_dynamics;
 pub mod linear_response;

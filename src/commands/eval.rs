@@ -3,9 +3,11 @@
 //! reactions (and the torques, where the phase has them in closed form); with `--derivatives`
 //! the inverse dynamics τ = M·q̈ + h and its exact derivatives with respect to q, q̇ and every
 //! given parameter, with `--phase` those of the phase's reactions and torques, and with
-//! `--torques` the phase's forward dynamics linearised, ẋ = A·x + B·u. Coordinates not given
-//! are 0; parameters not given take the model's values.
+//! `--torques` the phase's forward dynamics linearised, ẋ = A·x + B·u; with `--impact
+//! FROM:TO` the rigid inelastic impact of switching phases there ([`super::eval_impact`]).
+//! Coordinates not given are 0; parameters not given take the model's values.
 
+use super::eval_impact::PhaseSwitch;
 use crate::backend::{Backend, open};
 use crate::failure::{Failure, Problem};
 use crate::flags::Assignments;
@@ -52,6 +54,10 @@ pub struct Args {
     /// 0), at which the phase's forward dynamics are linearised.
     #[arg(long, value_name = "NAME=VALUE,...", value_parser = Assignments::parse)]
     torques: Option<Assignments>,
+    /// The rigid inelastic impact of switching between two phases at the state, e.g.
+    /// `--impact single_support:double_support` (--qd are the rates before it).
+    #[arg(long, value_name = "FROM:TO")]
+    impact: Option<String>,
     #[command(flatten)]
     backend: Backend,
 }
@@ -92,6 +98,9 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
             .map_err(|error| Problem::request(error).for_flag("--torques"))?;
         evaluation.linearization = Some(linear);
     }
+    if let Some(switch) = &args.impact {
+        evaluation.impact = Some(super::eval_impact::evaluate(dynamics.as_ref(), switch, &q, &qd)?);
+    }
     if args.torque_limits {
         let phase = phase.ok_or_else(|| Problem::flag("--torque-limits", "needs --phase"))?;
         evaluation.limits =
@@ -121,6 +130,7 @@ struct Evaluation {
     limits: Vec<TorqueLimit>,
     derivatives: Option<Derivatives>,
     linearization: Option<Linearization>,
+    impact: Option<PhaseSwitch>,
 }
 
 /// τ and its derivatives at the state.
@@ -238,6 +248,7 @@ fn evaluate(
         phase,
         limits: Vec::new(),
         linearization: None,
+        impact: None,
         derivatives: match derivatives {
             true => Some(Derivatives::at(d, [q, qd, qdd]).map_err(Problem::request)?),
             false => None,
@@ -384,6 +395,9 @@ impl Evaluation {
                 }),
             );
         }
+        if let (Some(switch), Value::Object(map)) = (&self.impact, &mut object) {
+            map.insert("impact".into(), switch.json(d));
+        }
         if let (false, Value::Object(map)) = (self.limits.is_empty(), &mut object) {
             let limits: Vec<Value> = self
                 .limits
@@ -469,6 +483,9 @@ impl Evaluation {
         }
         if let Some(derivatives) = &self.derivatives {
             derivatives.write_text(&mut out, &names);
+        }
+        if let Some(switch) = &self.impact {
+            switch.write_text(&mut out, d);
         }
         if !self.limits.is_empty() {
             let _ = writeln!(out, "\ntorques keeping the contacts feasible (G·u <= g):");

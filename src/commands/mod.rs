@@ -11,6 +11,7 @@ pub mod check;
 pub mod derive;
 pub mod draw;
 pub mod eval;
+mod eval_impact;
 pub mod feasibility;
 pub mod reproduce;
 pub mod sensitivity;
