@@ -15,7 +15,7 @@ use exo_model_spec::Model;
 use exo_model_spec::expr::Expr;
 use exo_model_spec::model::{
     AngleConvention, Attachment, Body, Contact, ContactKind, Coordinate, CoordinateKind, Drive,
-    Parameter, ParameterDefinition, Phase, Point, PointMass, Spring,
+    ForceElement, ForceKind, Parameter, ParameterDefinition, Phase, Point, PointMass, Spring,
 };
 use sha2::{Digest, Sha256};
 
@@ -46,6 +46,7 @@ pub fn canonical(model: &Model) -> String {
         point_masses,
         actuators,
         springs,
+        forces,
         contacts,
         phases,
         // Variants are sets of parameter values, which the generated code takes at run time.
@@ -142,6 +143,22 @@ pub fn canonical(model: &Model) -> String {
             &attachment(model, between[1]),
             &text_of(torque),
             &active,
+        ]);
+    }
+    for force in forces {
+        let ForceElement { name, span: _, between, at, kind, doc: _ } = force;
+        let ForceKind::Bushing { stiffness, damping, frame } = kind;
+        line(&[
+            "force",
+            name,
+            &attachment(model, between[0]),
+            &attachment(model, between[1]),
+            &vector(&at[0]),
+            &vector(&at[1]),
+            "bushing",
+            &vector(stiffness),
+            &vector(damping),
+            &attachment(model, *frame),
         ]);
     }
     for contact in contacts {

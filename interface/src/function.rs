@@ -83,7 +83,7 @@ pub enum PhaseFunction {
     ConstraintJacobian,
     /// J̇·q̇, constraints.
     ConstraintBias,
-    /// The generalized forces of the active springs, n.
+    /// The generalized forces of the active springs and of the force elements, n.
     SpringForces,
     /// A·x = b over all accelerations, torques and reactions.
     MixedSystem,

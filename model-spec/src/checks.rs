@@ -10,7 +10,8 @@ use crate::diagnostic::{Diagnostic, ErrorKind, Span, suggestion};
 use crate::expr::{Expr, Function};
 use crate::load::DeclaredInput;
 use crate::model::{
-    AngleReference, ContactKind, CoordinateKind, Drive, Model, ParameterDefinition, RotationSense,
+    AngleReference, ContactKind, CoordinateKind, Drive, ForceKind, Model, ParameterDefinition,
+    RotationSense,
 };
 use exo_interface::FREE_FUNCTIONS;
 
@@ -236,6 +237,7 @@ impl Checker<'_> {
         named.extend(model.point_masses.iter().map(|p| (p.name.as_str(), p.span, "a point mass")));
         // Actuators, springs and reactions are the declared inputs.
         named.extend(self.inputs.iter().map(|i| (i.name.as_str(), i.span, i.what)));
+        named.extend(model.forces.iter().map(|f| (f.name.as_str(), f.span, "a force element")));
         named.extend(model.contacts.iter().map(|c| (c.name.as_str(), c.span, "a contact")));
         named.extend(model.phases.iter().map(|p| (p.name.as_str(), p.span, "a phase")));
         // Variants name no code, but one rule for every name keeps them writable wherever a
@@ -325,6 +327,18 @@ impl Checker<'_> {
             for (what, e) in actuator.drive.iter().flat_map(Drive::expressions) {
                 let place = format!("the {what} of actuator `{}`", actuator.name);
                 self.expression(e, Allowed::Parameters, &place);
+            }
+        }
+        for force in &model.forces {
+            let owner = format!("force `{}`", force.name);
+            for e in force.at.iter().flatten() {
+                self.expression(e, Allowed::Parameters, &format!("a point of {owner}"));
+            }
+            let ForceKind::Bushing { stiffness, damping, .. } = &force.kind;
+            for (what, pair) in [("stiffness", stiffness), ("damping", damping)] {
+                for e in pair {
+                    self.expression(e, Allowed::Parameters, &format!("the {what} of {owner}"));
+                }
             }
         }
         for spring in &model.springs {
@@ -608,6 +622,20 @@ pub fn physical_quantities(model: &Model) -> Vec<PhysicalQuantity<'_>> {
                     format!("the {what} of {owner}"),
                     limit,
                     Bound::Positive,
+                    ErrorKind::NonPositive,
+                );
+            }
+        }
+    }
+    for force in &model.forces {
+        let owner = format!("force `{}`", force.name);
+        let ForceKind::Bushing { stiffness, damping, .. } = &force.kind;
+        for (what, pair) in [("stiffness", stiffness), ("damping", damping)] {
+            for (axis, e) in ["x", "y"].into_iter().zip(pair) {
+                push(
+                    format!("the {what} of {owner} along {axis}"),
+                    e,
+                    Bound::NonNegative,
                     ErrorKind::NonPositive,
                 );
             }

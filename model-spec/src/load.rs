@@ -116,6 +116,7 @@ const TOP_KEYS: &[&str] = &[
     "bodies",
     "point_masses",
     "actuators",
+    "forces",
     "springs",
     "contacts",
     "phases",
@@ -128,6 +129,7 @@ const POINT_MASS_KEYS: &[&str] = &["body", "at", "mass", "doc"];
 const ACTUATOR_KEYS: &[&str] =
     &["between", "gear_ratio", "rotor_inertia", "max_torque", "max_speed", "doc"];
 const SPRING_KEYS: &[&str] = &["between", "torque", "phases", "doc"];
+const FORCE_KEYS: &[&str] = &["between", "at", "kind", "stiffness", "damping", "frame", "doc"];
 const CONTACT_KEYS: &[&str] =
     &["body", "point", "kind", "reactions", "friction", "half_length", "doc"];
 const REACTION_KEYS: &[&str] = &["tangential", "normal", "moment"];
@@ -151,6 +153,8 @@ pub const UNITS: &[&str] = &[
     "N*m",
     "N*m/rad",
     "N*m*s/rad",
+    "N/m",
+    "N*s/m",
 ];
 
 /// A name that becomes a symbol of the equations (an input, a reaction), with where it is
@@ -228,6 +232,7 @@ impl Loader<'_> {
         let phases = self.section(&top, "phases", |l, key, node| l.phase(key, node, &contacts));
         let springs = self
             .section(&top, "springs", |l, key, node| l.spring(key, node, &model_so_far, &phases));
+        let forces = self.section(&top, "forces", |l, key, node| l.force(key, node, &model_so_far));
         let variants =
             self.section(&top, "variants", |l, key, node| l.variant(key, node, &parameters));
         Some(Model {
@@ -241,6 +246,7 @@ impl Loader<'_> {
             point_masses,
             actuators,
             springs,
+            forces,
             contacts,
             phases,
             variants,
@@ -821,6 +827,110 @@ impl Loader<'_> {
             max_speed,
         });
         Some(Actuator { name: key.name.clone(), span: key.span, between, drive, doc })
+    }
+
+    fn force(&mut self, key: &Key, node: &Node, partial: &Partial<'_>) -> Option<ForceElement> {
+        let owner = format!("force `{}`", key.name);
+        let fields = self.reader.fields(node, owner.clone(), key.span, FORCE_KEYS);
+        let doc = self.optional_string(&fields, "doc");
+        let between = self.between(&fields, &owner, partial);
+        let at = fields.required(
+            &mut self.reader,
+            "at",
+            "the two points, `[first's, second's]`: each a named point of its body or `[x, y]`",
+        );
+        let kind_name = fields.required(&mut self.reader, "kind", "`bushing`").and_then(|n| {
+            self.reader.string(n, &format!("the kind of {owner}")).map(|k| (k, n.span))
+        });
+        let pair = |loader: &mut Self, key: &str, what: &str| -> Option<[Expr; 2]> {
+            let node = fields.get(key)?;
+            let exprs = match &node.value {
+                Value::List(items) if items.len() == 2 => [0, 1].map(|k| {
+                    loader
+                        .reader
+                        .expr(&items[k], &format!("the {what} of {owner} along {}", ["x", "y"][k]))
+                }),
+                _ => {
+                    loader.reader.push(
+                        Diagnostic::new(ErrorKind::WrongType, node.span, format!("the {what} of {owner} must list two values (along the frame's x and y), found {}", node.value.describe()))
+                            .with_hint(format!("write `{key}: [k_x, k_y]`")),
+                    );
+                    return None;
+                }
+            };
+            let [x, y] = exprs;
+            Some([x?, y?])
+        };
+        let stiffness = match fields.get("stiffness") {
+            Some(_) => pair(self, "stiffness", "stiffness"),
+            None => {
+                fields.required(&mut self.reader, "stiffness", "`[k_x, k_y]` in N/m");
+                None
+            }
+        };
+        let damping = match fields.get("damping") {
+            Some(_) => pair(self, "damping", "damping"),
+            None => Some([Expr::number(0.0, key.span), Expr::number(0.0, key.span)]),
+        };
+        let frame = match fields.get("frame") {
+            None => Some(Attachment::Ground),
+            Some(node) => match &node.value {
+                Value::String(name) if name == "world" => Some(Attachment::Ground),
+                _ => self.body_reference(node, &format!("the frame of {owner}"), partial, false),
+            },
+        };
+        let kind = match kind_name {
+            Some((kind, _)) if kind == "bushing" => Some(()),
+            Some((other, span)) => {
+                self.reader.push(
+                    Diagnostic::new(ErrorKind::InvalidValue, span, format!("unknown force kind `{other}` for {owner}"))
+                        .with_hint("a force element is `kind: bushing`: it pulls its two points together by a stiffness and a damping along a frame's axes"),
+                );
+                None
+            }
+            None => None,
+        };
+        let between = between?;
+        let at = at?;
+        let points = match &at.value {
+            Value::List(items) if items.len() == 2 => {
+                let first =
+                    self.location(&items[0], &owner, "the first point", between[0], partial.bodies);
+                let second = self.location(
+                    &items[1],
+                    &owner,
+                    "the second point",
+                    between[1],
+                    partial.bodies,
+                );
+                [first?.0, second?.0]
+            }
+            _ => {
+                self.reader.push(
+                    Diagnostic::new(
+                        ErrorKind::WrongType,
+                        at.span,
+                        format!(
+                            "`at` of {owner} must list two points, found {}",
+                            at.value.describe()
+                        ),
+                    )
+                    .with_hint(
+                        "write `at: [cuff, cuff]`: the first body's point, then the second's",
+                    ),
+                );
+                return None;
+            }
+        };
+        kind?;
+        Some(ForceElement {
+            name: key.name.clone(),
+            span: key.span,
+            between,
+            at: points,
+            kind: ForceKind::Bushing { stiffness: stiffness?, damping: damping?, frame: frame? },
+            doc,
+        })
     }
 
     fn spring(

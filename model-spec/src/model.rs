@@ -67,6 +67,8 @@ pub struct Model {
     pub point_masses: Vec<PointMass>,
     pub actuators: Vec<Actuator>,
     pub springs: Vec<Spring>,
+    /// Forces between points of two bodies, acting in every phase.
+    pub forces: Vec<ForceElement>,
     pub contacts: Vec<Contact>,
     pub phases: Vec<Phase>,
     pub variants: Vec<Variant>,
@@ -275,6 +277,27 @@ impl Drive {
         .into_iter()
         .flatten()
     }
+}
+
+/// A force between a point of one body and a point of another (a cuff strapping a device to
+/// a limb), acting in every phase: F on the first body at its point, −F on the second at its.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceElement {
+    pub name: String,
+    pub span: Span,
+    pub between: [Attachment; 2],
+    /// The two points, each in its body's frame (the world's, for the ground).
+    pub at: [Vector; 2],
+    pub kind: ForceKind,
+    pub doc: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ForceKind {
+    /// With Δ the second point minus the first and Δ̇ its rate (world frame), resolved along
+    /// the axes of `frame` by its rotation R: F = K·(Rᵀ·Δ) + D·(Rᵀ·Δ̇) in those axes, K and D
+    /// diagonal (parameter expressions, x then y).
+    Bushing { stiffness: [Expr; 2], damping: [Expr; 2], frame: Attachment },
 }
 
 /// A torque given by a law (an expression of coordinates, their rates and parameters).

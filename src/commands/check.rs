@@ -7,7 +7,9 @@ use crate::report::output;
 use exo_model_spec::ParameterValues;
 use exo_model_spec::degenerate::{Warning, mass_matrix_warnings, phase_warnings};
 use exo_model_spec::kinematics::Evaluator;
-use exo_model_spec::model::{Attachment, ContactKind, CoordinateKind, Model, ParameterId, PhaseId};
+use exo_model_spec::model::{
+    Attachment, ContactKind, CoordinateKind, ForceKind, Model, ParameterId, PhaseId,
+};
 use serde_json::{Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -278,6 +280,7 @@ impl Summary {
             "actuators": model.actuators.iter().map(|a| a.name.as_str()).collect::<Vec<_>>(),
             "drives": drives,
             "springs": model.springs.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(),
+            "forces": model.forces.iter().map(|f| f.name.as_str()).collect::<Vec<_>>(),
             "contacts": model.contacts.iter().map(|c| c.name.as_str()).collect::<Vec<_>>(),
             "phases": phases,
             "phase_details": phase_details,
@@ -341,6 +344,27 @@ impl Summary {
                     s.name,
                     between(&s.between),
                     s.torque
+                );
+            }
+        }
+        if !model.forces.is_empty() {
+            let _ =
+                writeln!(out, "\nforce elements (on the first body, the opposite on the second):");
+            for f in &model.forces {
+                let ForceKind::Bushing { stiffness, damping, frame } = &f.kind;
+                let frame = match frame {
+                    Attachment::Ground => "world".to_string(),
+                    Attachment::Body(_) => model.attachment_name(*frame).to_string(),
+                };
+                let _ = writeln!(
+                    out,
+                    "  {:<12} {:<22} bushing, stiffness [{}, {}], damping [{}, {}] along {frame}'s axes",
+                    f.name,
+                    between(&f.between),
+                    stiffness[0],
+                    stiffness[1],
+                    damping[0],
+                    damping[1]
                 );
             }
         }

@@ -71,7 +71,14 @@ pub(crate) fn phase_ir(
             Key::SpringForces,
             Function {
                 path: path(Key::SpringForces.name()),
-                doc: vec!["The generalized forces of the springs active in this phase.".into()],
+                doc: vec![if equations.force_elements.is_empty() {
+                    "The generalized forces of the springs active in this phase.".into()
+                } else {
+                    format!(
+                        "The generalized forces of the springs active in this phase and of the force elements ({}).",
+                        equations.force_elements.join(", ")
+                    )
+                }],
                 arrays: &[Array::Q, Array::Qd],
                 shape: Shape::Vector(n),
                 outputs: equations.spring_forces.iter().collect(),

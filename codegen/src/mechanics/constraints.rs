@@ -1,7 +1,9 @@
 //! Contacts and phases: for each phase, the constraint functions of its active contacts, their
-//! Jacobian J(q) and J̇·q̇, the reactions λ (Q = Jᵀλ), the springs that act, and the linear
-//! system of the mixed inverse-dynamics problem.
+//! Jacobian J(q) and J̇·q̇, the reactions λ (Q = Jᵀλ), the springs that act (and the force
+//! elements, which act in every phase), and the linear system of the mixed inverse-dynamics
+//! problem.
 
+use super::forces::element_forces;
 use super::kinematics::{BodyMotion, Point2, at, vector};
 use super::lagrange::torque_direction;
 use super::lower::ModelSymbols;
@@ -42,7 +44,10 @@ pub struct PhaseEquations {
     pub name: String,
     pub constraints: Vec<Constraint>,
     pub springs: Vec<SpringForce>,
-    /// Σ g_k·τ_k over the active springs: the known generalized forces.
+    /// The force elements, which act in every phase (their names).
+    pub force_elements: Vec<String>,
+    /// Σ g_k·τ_k over the active springs, plus the force elements' Q: the known generalized
+    /// forces.
     pub spring_forces: Vec<Expr>,
 }
 
@@ -70,6 +75,8 @@ pub fn phase_equations(
         })
         .collect::<Result<Vec<_>, Diagnostic>>()?;
     let n = s.coordinates.len();
+    // The force elements act in every phase, beside its springs.
+    let elements = element_forces(model, s, motions)?;
     let mut phases = Vec::with_capacity(model.phases.len());
     for (index, phase) in model.phases.iter().enumerate() {
         let mut constraints = Vec::new();
@@ -114,13 +121,18 @@ pub fn phase_equations(
             })
             .map(|(_, force)| force.clone())
             .collect();
-        let spring_forces =
-            (0..n).map(|i| active.iter().map(|f| &f.direction[i] * &f.torque).sum()).collect();
+        let spring_forces = (0..n)
+            .map(|i| {
+                let springs: Expr = active.iter().map(|f| &f.direction[i] * &f.torque).sum();
+                springs + elements.iter().map(|e| e.generalized[i].clone()).sum::<Expr>()
+            })
+            .collect();
         phases.push(PhaseEquations {
             phase: PhaseId(index),
             name: phase.name.clone(),
             constraints,
             springs: active,
+            force_elements: model.forces.iter().map(|f| f.name.clone()).collect(),
             spring_forces,
         });
     }

@@ -14,6 +14,7 @@
 pub mod absolute_angles;
 pub mod constraints;
 pub mod derivatives;
+pub mod forces;
 pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod lagrange;

@@ -1,0 +1,67 @@
+//! Force elements between points of two bodies (a cuff strapping a device to a limb): the
+//! force each exerts and how it enters the equations, in every phase beside the springs.
+//!
+//! A bushing with Δ = p₂ − p₁ (the second point minus the first, world frame) and Δ̇ its rate,
+//! resolved along the axes of its frame by the frame's rotation R, exerts
+//! F = R·(K·Rᵀ·Δ + D·Rᵀ·Δ̇) on the first body at p₁ and −F on the second at p₂ (K, D
+//! diagonal). Its generalized force is the virtual power of the pair,
+//! Q_i = F·∂p₁/∂q_i − F·∂p₂/∂q_i = −F·∂Δ/∂q_i, where ∂Δ/∂q_i = ∂Δ̇/∂q̇_i because a point's
+//! velocity is linear in the rates. Everything stays in the polynomial core: R holds the
+//! frame body's cosine and sine.
+
+use super::kinematics::{BodyMotion, Point2, at, vector, velocity};
+use super::lower::ModelSymbols;
+use crate::symbolic::Expr;
+use exo_model_spec::Diagnostic;
+use exo_model_spec::model::{Attachment, ForceKind, Model};
+
+/// One element's force on its first body (world axes) and its generalized force.
+#[derive(Debug, Clone)]
+pub struct ElementForce {
+    pub world: Point2,
+    pub generalized: Vec<Expr>,
+}
+
+/// Every force element of `model`, in model order.
+pub fn element_forces(
+    model: &Model,
+    s: &ModelSymbols,
+    motions: &[BodyMotion],
+) -> Result<Vec<ElementForce>, Diagnostic> {
+    let place = |attachment: Attachment, local: &Point2| match attachment {
+        Attachment::Ground => local.clone(),
+        Attachment::Body(id) => motions[id.0].world(local),
+    };
+    let mut forces = Vec::with_capacity(model.forces.len());
+    for element in &model.forces {
+        let ForceKind::Bushing { stiffness, damping, frame } = &element.kind;
+        let [first, second] = [0, 1].map(|k| vector(s, &element.at[k]));
+        let (first, second) =
+            (place(element.between[0], &first?), place(element.between[1], &second?));
+        let gap = [&second[0] - &first[0], &second[1] - &first[1]];
+        let rate = velocity(&gap, s).map_err(|e| at(e, element.span))?;
+        let (cos, sin) = match frame {
+            Attachment::Ground => (Expr::one(), Expr::zero()),
+            Attachment::Body(id) => (motions[id.0].cos.clone(), motions[id.0].sin.clone()),
+        };
+        // Rᵀ·v, then K·Rᵀ·Δ + D·Rᵀ·Δ̇ along the frame's axes, then back to the world by R.
+        let along =
+            |v: &Point2| [&(&cos * &v[0]) + &(&sin * &v[1]), &(&cos * &v[1]) - &(&sin * &v[0])];
+        let (gap_local, rate_local) = (along(&gap), along(&rate));
+        let mut local: Vec<Expr> = Vec::with_capacity(2);
+        for axis in 0..2 {
+            let k = s.expr(&stiffness[axis])?;
+            let d = s.expr(&damping[axis])?;
+            local.push(&(&k * &gap_local[axis]) + &(&d * &rate_local[axis]));
+        }
+        let world =
+            [&(&cos * &local[0]) - &(&sin * &local[1]), &(&sin * &local[0]) + &(&cos * &local[1])];
+        let generalized = s
+            .velocities
+            .iter()
+            .map(|&v| -(&(&world[0] * &rate[0].diff(v)) + &(&world[1] * &rate[1].diff(v))))
+            .collect();
+        forces.push(ElementForce { world, generalized });
+    }
+    Ok(forces)
+}

@@ -1,0 +1,138 @@
+//! Force elements (bushings) against hand-derived mechanics.
+//!
+//! A bar (mass m, length l, pinned at the origin, angle θ from the horizontal) is cuffed at
+//! its tip to the ground point (l, 0). The tip is at l·(cos θ, sin θ), so Δ = (l − l·cos θ,
+//! −l·sin θ), and the cuff's generalized force is Q = F·∂tip/∂θ:
+//! - in the world's axes, F = K·Δ: Q = −l²·sin θ·(k_x·(1 − cos θ) + k_y·cos θ);
+//! - in the bar's own axes, Rᵀ·Δ = (l·cos θ − l, −l·sin θ) and ∂tip/∂θ is (0, l) there, so
+//!   Q = −k_y·l²·sin θ, whatever k_x.
+//!
+//! With M = m·l²/3 and gravity's −m·g·(l/2)·cos θ, θ̈ = (Q − m·g·(l/2)·cos θ)/M; the bar
+//! rests where they balance (tan θ = −m·g/(2·k·l) for an isotropic cuff). Two bars pinned at
+//! misaligned axes and cuffed tip to tip conserve T + V_gravity + ½·Δᵀ·K·Δ when the cuff is
+//! undamped and in the world's axes (it then has that potential), and lose energy with damping.
+
+use exo_codegen::interpret::Interpreted;
+use exo_interface::{Model, owned};
+use exo_runtime::forward::forward;
+use exo_runtime::integrate::rk4;
+
+const M: f64 = 2.0;
+const L: f64 = 0.6;
+const G: f64 = 9.81;
+
+fn bar(frame: &str, stiffness: [f64; 2]) -> Interpreted {
+    let text = format!(
+        r#"
+name: cuffed_bar
+gravity: [0, -g]
+parameters:
+  g: {{value: {G}, unit: m/s^2}}
+  m: {{value: {M}, unit: kg}}
+  l: {{value: {L}, unit: m}}
+  kx: {{value: {}, unit: N/m}}
+  ky: {{value: {}, unit: N/m}}
+coordinates:
+  theta: {{kind: angle, measured_from: horizontal, positive: counterclockwise}}
+bodies:
+  bar: {{parent: ground, at: [0, 0], angle: theta, mass: m, inertia: m*l^2/12, com: [l/2, 0], points: {{tip: [l, 0]}}}}
+forces:
+  cuff: {{between: [bar, ground], at: [tip, [l, 0]], kind: bushing, stiffness: [kx, ky], frame: {frame}}}
+phases:
+  free: []
+"#,
+        stiffness[0], stiffness[1]
+    );
+    Interpreted::new(&exo_model_spec::load_str(&text, "cuffed_bar.yaml").unwrap()).unwrap()
+}
+
+fn acceleration(model: &dyn Model, theta: f64) -> f64 {
+    let phase = model.info().phase("free").unwrap();
+    forward(model, phase, &[theta], &[0.0], &[]).unwrap().0[0]
+}
+
+#[test]
+fn a_cuff_in_the_worlds_axes_and_in_the_bars_give_the_hand_derived_torques() {
+    let inertia = M * L * L / 3.0;
+    let gravity = |theta: f64| -M * G * L / 2.0 * f64::cos(theta);
+    for theta in [0.3f64, -0.7, 1.2] {
+        let (kx, ky) = (400.0, 150.0);
+        let world = -L * L * theta.sin() * (kx * (1.0 - theta.cos()) + ky * theta.cos());
+        let own = -ky * L * L * theta.sin();
+        for (frame, q) in [("world", world), ("bar", own)] {
+            let got = acceleration(&bar(frame, [kx, ky]), theta);
+            let want = (q + gravity(theta)) / inertia;
+            assert!(
+                (got - want).abs() < 1e-10 * want.abs(),
+                "{frame} at {theta}: {got} against {want}"
+            );
+        }
+    }
+    // An isotropic cuff holds the bar where tan θ = −m·g/(2·k·l).
+    let k = 300.0;
+    let rest = (-M * G / (2.0 * k * L)).atan();
+    assert!(acceleration(&bar("world", [k, k]), rest).abs() < 1e-12);
+    assert!(acceleration(&bar("world", [k, k]), rest + 0.01).abs() > 1.0);
+}
+
+fn coupled(damping: f64) -> Interpreted {
+    let text = format!(
+        r#"
+name: coupled_bars
+gravity: [0, -g]
+parameters:
+  g: {{value: 9.81, unit: m/s^2}}
+  offset: {{value: 0.05, unit: m, doc: the limb's axis ahead of the device's}}
+  d: {{value: {damping}, unit: N*s/m}}
+coordinates:
+  device: {{kind: angle, measured_from: horizontal, positive: counterclockwise}}
+  limb: {{kind: angle, measured_from: horizontal, positive: counterclockwise}}
+bodies:
+  frame: {{parent: ground, at: [0, 0], angle: device, mass: 1.5, inertia: 0.02, com: [0.2, 0], points: {{strap: [0.35, 0]}}}}
+  limb: {{parent: ground, at: [offset, 0], angle: limb, mass: 4, inertia: 0.06, com: [0.18, 0], points: {{strap: [0.3, 0]}}}}
+forces:
+  cuff: {{between: [limb, frame], at: [strap, strap], kind: bushing, stiffness: [2000, 800], damping: [d, d], frame: world}}
+phases:
+  free: []
+"#
+    );
+    Interpreted::new(&exo_model_spec::load_str(&text, "coupled_bars.yaml").unwrap()).unwrap()
+}
+
+/// T + V_gravity + ½·Δᵀ·K·Δ along two seconds from a pose with the cuff stretched.
+fn energies(model: &Interpreted) -> Vec<f64> {
+    let phase = model.info().phase("free").unwrap();
+    let info = model.info();
+    let straps =
+        [info.point("limb.strap").unwrap().index(), info.point("frame.strap").unwrap().index()];
+    let energy = |y: &[f64]| {
+        let (q, qd) = y.split_at(2);
+        let points = owned::point_positions(model, q).unwrap();
+        let gap = [0, 1].map(|a| points[straps[1]][a] - points[straps[0]][a]);
+        let elastic = 0.5 * (2000.0 * gap[0] * gap[0] + 800.0 * gap[1] * gap[1]);
+        model.kinetic_energy(q, qd).unwrap() + model.potential_energy(q).unwrap() + elastic
+    };
+    let mut values = Vec::new();
+    let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), std::convert::Infallible> {
+        let (q, qd) = y.split_at(2);
+        let (qdd, _) = forward(model, phase, q, qd, &[]).unwrap();
+        dy[..2].copy_from_slice(qd);
+        dy[2..].copy_from_slice(&qdd);
+        Ok(())
+    };
+    rk4(&mut rhs, 0.0, &[-0.2, 0.1, 0.0, 0.0], 1e-4, 20_000, |_, y| values.push(energy(y)))
+        .unwrap();
+    values
+}
+
+#[test]
+fn an_undamped_cuff_between_misaligned_bars_conserves_energy_and_a_damped_one_takes_it() {
+    let undamped = energies(&coupled(0.0));
+    let start = undamped[0];
+    let drift = undamped.iter().fold(0.0f64, |m, e| m.max((e - start).abs()));
+    assert!(drift < 1e-8 * start.abs().max(1.0), "drift {drift:e} of {start}");
+    let damped = energies(&coupled(15.0));
+    let lost = damped[0] - damped[damped.len() - 1];
+    assert!(lost > 0.01 * start.abs().max(1.0), "the damper took {lost} J of {start}");
+    assert!(damped.windows(2).all(|w| w[1] <= w[0] + 1e-9), "a damper only takes energy");
+}
