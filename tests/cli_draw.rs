@@ -235,3 +235,53 @@ fn the_default_output_is_out_draw_model_svg() {
     assert!(String::from_utf8_lossy(&output.stdout).contains(&written.display().to_string()));
     assert!(scratch.0.join(written).is_file());
 }
+
+#[test]
+fn a_cuff_is_drawn_between_its_two_points() {
+    // A bar pinned at the origin, turned 0.5 rad, cuffed at its tip (0.6 m out) to the ground
+    // point (0.6, 0): the zigzag runs from 0.6·(cos 0.5, sin 0.5) to (0.6, 0).
+    let scratch = Scratch::new("draw-cuff");
+    let model = scratch.0.join("cuffed_bar.yaml");
+    std::fs::write(
+        &model,
+        r#"
+name: cuffed_bar
+gravity: [0, -9.81]
+parameters:
+  l: {value: 0.6, unit: m}
+coordinates:
+  theta: {kind: angle, measured_from: horizontal, positive: counterclockwise}
+bodies:
+  bar: {parent: ground, at: [0, 0], angle: theta, mass: 2, inertia: 0.06, com: [l/2, 0], points: {tip: [l, 0]}}
+forces:
+  cuff: {between: [bar, ground], at: [tip, [l, 0]], kind: bushing, stiffness: [300, 300]}
+phases:
+  free: []
+"#,
+    )
+    .unwrap();
+    let svg = scratch.0.join("cuff.svg");
+    let output = exo(&[
+        "draw",
+        &model.display().to_string(),
+        "--q",
+        "theta=0.5",
+        "--out",
+        &svg.display().to_string(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let document = roxmltree::Document::parse(&text).expect("the SVG parses");
+    let force = document
+        .descendants()
+        .find(|node| node.attribute("class") == Some("force"))
+        .expect("the cuff is drawn");
+    assert_eq!(force.attribute("data-name"), Some("cuff"));
+    let expected = [0.6 * 0.5f64.cos(), 0.6 * 0.5f64.sin(), 0.6, 0.0];
+    for (attribute, want) in ["data-x1", "data-y1", "data-x2", "data-y2"].into_iter().zip(expected)
+    {
+        assert!((number(force, attribute) - want).abs() < 1e-12, "{attribute}");
+    }
+    assert!(texts(&document).iter().any(|t| t == "cuff"));
+    assert_finite_numbers(&document, "cuffed_bar");
+}

@@ -9,7 +9,7 @@ use thiserror::Error;
 use crate::diagnostic::{Diagnostic, Span};
 use crate::expr::Expr;
 use crate::kinematics::Evaluator;
-use crate::model::{ContactKind, CoordinateKind, Model, RotationSense, Vector};
+use crate::model::{Attachment, ContactKind, CoordinateKind, Model, RotationSense, Vector};
 
 /// Why a model has no drawing at a pose.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -29,6 +29,7 @@ pub struct Scene<'m> {
     pub bodies: Vec<BodyMarks<'m>>,
     pub point_masses: Vec<PointMassMark<'m>>,
     pub contacts: Vec<ContactMarks<'m>>,
+    pub forces: Vec<ForceMark<'m>>,
     pub angles: Vec<AngleMark<'m>>,
     /// Angle coordinates that no body's angle uses: they have no joint to be drawn at, so
     /// the title lists them.
@@ -49,6 +50,12 @@ pub struct PointMassMark<'m> {
     pub name: &'m str,
     pub position: [f64; 2],
     pub mass: f64,
+}
+
+/// A force element: its two points, the first body's then the second's.
+pub struct ForceMark<'m> {
+    pub name: &'m str,
+    pub ends: [[f64; 2]; 2],
 }
 
 pub struct ContactMarks<'m> {
@@ -169,6 +176,20 @@ impl<'m> Scene<'m> {
                 sole,
             });
         }
+        let mut forces = Vec::with_capacity(model.forces.len());
+        for force in &model.forces {
+            let owner = || format!("force `{}`", force.name);
+            let mut ends = [[0.0; 2]; 2];
+            for (end, (attachment, at)) in ends.iter_mut().zip(force.between.iter().zip(&force.at))
+            {
+                let position = match attachment {
+                    Attachment::Ground => local(at)?,
+                    Attachment::Body(id) => frames[id.0].apply(local(at)?),
+                };
+                *end = finite(owner(), "a point", position)?;
+            }
+            forces.push(ForceMark { name: &force.name, ends });
+        }
         let mut angles = Vec::new();
         let mut unplaced_angles = Vec::new();
         for coordinate in &model.coordinates {
@@ -186,7 +207,7 @@ impl<'m> Scene<'m> {
                 None => unplaced_angles.push(coordinate.name.as_str()),
             }
         }
-        Ok(Scene { pose, bodies, point_masses, contacts, angles, unplaced_angles })
+        Ok(Scene { pose, bodies, point_masses, contacts, forces, angles, unplaced_angles })
     }
     /// Every world position the drawing marks, for fitting the view.
     pub fn positions(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
@@ -198,7 +219,8 @@ impl<'m> Scene<'m> {
             .contacts
             .iter()
             .flat_map(|c| std::iter::once(c.point).chain(c.sole.iter().flat_map(|sole| sole.ends)));
-        bodies.chain(point_masses).chain(contacts)
+        let forces = self.forces.iter().flat_map(|f| f.ends);
+        bodies.chain(point_masses).chain(contacts).chain(forces)
     }
 }
 
@@ -223,6 +245,11 @@ pub fn owner_of(model: &Model, span: Span) -> Option<String> {
     for point_mass in &model.point_masses {
         if vector(&point_mass.position) || inside(&point_mass.mass) {
             return Some(format!("point mass `{}`", point_mass.name));
+        }
+    }
+    for force in &model.forces {
+        if force.at.iter().any(vector) {
+            return Some(format!("force `{}`", force.name));
         }
     }
     for contact in &model.contacts {

@@ -18,6 +18,7 @@
 //!   its tangential and normal reactions, labelled with their names; a flat contact also has
 //!   its sole (±half_length along the body's x axis) and a counter-clockwise arc arrow for
 //!   its moment, labelled with the moment's name;
+//! - each force element as a zigzag between its two points, labelled with its name;
 //! - each angle coordinate as an arc arrow at the joint of the first body (in tree order)
 //!   whose `angle` uses it, which is where the coordinate turns the mechanism: it starts at
 //!   that body's axis and turns in the coordinate's positive sense (its `positive`), and is
@@ -26,7 +27,9 @@
 //! The marks carry their place in model metres, so that the geometry can be checked from the
 //! file alone: joint circles (`class="joint"`), centres of mass (`com`), named points
 //! (`point`), point masses (`point-mass`) and contact points (`contact`) have `data-x` and
-//! `data-y`, the world position in metres, and `data-body` or `data-name`; centres of mass and
+//! `data-y`, the world position in metres, and `data-body` or `data-name`; force elements
+//! (`force`) have `data-name` and their two points as `data-x1`, `data-y1`, `data-x2`,
+//! `data-y2`; centres of mass and
 //! point masses also `data-mass` in kg; the scale bar's line (`scale-bar`) has `data-metres`,
 //! its length in metres, next to its length in pixels.
 //!
@@ -173,6 +176,7 @@ fn to_svg(scene: &Scene<'_>, model: &Model, title: &str) -> Result<String, Beyon
     bodies_and_masses(scene, &view, &mut shapes, &mut labels);
     let mut arcs = ArcRadii::default();
     contact_marks(scene, &view, &mut arcs, &mut shapes, &mut labels);
+    force_marks(scene, &view, &mut shapes, &mut labels);
     for angle in &scene.angles {
         let centre = view.at(angle.joint);
         let sweep = match angle.sense {
@@ -375,6 +379,43 @@ fn contact_marks(
     }
 }
 
+/// Each force element as a zigzag (a spring's sign) between its two points, labelled with
+/// its name; the line carries both points in metres.
+fn force_marks(scene: &Scene<'_>, view: &View, shapes: &mut String, labels: &mut String) {
+    for force in &scene.forces {
+        let (a, b) = (view.at(force.ends[0]), view.at(force.ends[1]));
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let length = dx.hypot(dy);
+        // Six teeth across the middle of the gap, square to it; a gap of zero (the points at
+        // rest on each other) is a dot.
+        let (ux, uy) = if length > 0.0 { (dx / length, dy / length) } else { (1.0, 0.0) };
+        let mut path = format!("M {} {}", n(a[0]), n(a[1]));
+        for k in 1..=12 {
+            let along = 0.2 + 0.6 * f64::from(k) / 13.0;
+            let side = FORCE_TOOTH * if k % 2 == 0 { -1.0 } else { 1.0 };
+            let point = [a[0] + along * dx - side * uy, a[1] + along * dy + side * ux];
+            let _ = write!(path, " L {} {}", n(point[0]), n(point[1]));
+        }
+        let _ = write!(path, " L {} {}", n(b[0]), n(b[1]));
+        let _ = writeln!(
+            shapes,
+            r#"<path class="force" data-name="{}" data-x1="{}" data-y1="{}" data-x2="{}" data-y2="{}" d="{path}" fill="none" stroke="{FORCE_COLOUR}" stroke-width="1.5"><title>force {0}</title></path>"#,
+            escape(force.name),
+            force.ends[0][0],
+            force.ends[0][1],
+            force.ends[1][0],
+            force.ends[1][1]
+        );
+        let _ = writeln!(
+            labels,
+            r#"<text x="{}" y="{}" font-size="11" fill="{FORCE_COLOUR}">{}</text>"#,
+            n(0.5 * (a[0] + b[0]) + FORCE_TOOTH + 4.0),
+            n(0.5 * (a[1] + b[1]) - FORCE_TOOTH - 4.0),
+            escape(force.name)
+        );
+    }
+}
+
 // Layout, in pixels.
 /// The longer side of the model's extent.
 const DRAWING: f64 = 560.0;
@@ -400,6 +441,9 @@ const REACTION_COLOUR: &str = "#d62728";
 const ANGLE_COLOUR: &str = "#2ca02c";
 const POINT_MASS_COLOUR: &str = "#9467bd";
 const POINT_COLOUR: &str = "#ff7f0e";
+const FORCE_COLOUR: &str = "#8c564b";
+/// Half the width of a force element's zigzag.
+const FORCE_TOOTH: f64 = 5.0;
 
 /// The map from world metres to pixels: uniform scale, y flipped so that up is up.
 struct View {
