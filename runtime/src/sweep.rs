@@ -62,7 +62,9 @@ pub fn assess_motion(
 }
 
 /// [`assess_motion`] for `count` motions built by `motion_of(index)`, in parallel; results in
-/// index order. `done` is called once per finished motion (a progress bar).
+/// index order. `done` is called once per finished motion (a progress bar). Where motions
+/// fail, the error is the first one's in index order, whichever thread finished first (a
+/// parallel collect into a `Result` keeps whichever error it meets first).
 pub fn sweep(
     d: &dyn Model,
     study: &Study,
@@ -70,7 +72,7 @@ pub fn sweep(
     motion_of: &(dyn Fn(usize) -> ProgrammeMotion + Sync),
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<Feasibility>, SweepError> {
-    (0..count)
+    let results: Vec<Result<Feasibility, SweepError>> = (0..count)
         .into_par_iter()
         .map(|index| {
             let result = assess_motion(d, study, &motion_of(index))
@@ -78,5 +80,6 @@ pub fn sweep(
             done();
             result
         })
-        .collect()
+        .collect();
+    results.into_iter().collect()
 }

@@ -7,6 +7,7 @@ use crate::paper_b::cases::{CaseResult, Cases, Reading, SEARCH, run_case, watch}
 use crate::paper_b::full_step::full_step;
 use crate::paper_b::step::{Biped, BipedNames, WalkError};
 use crate::paper_b::torso::{GainUnits, TwoPhaseTorso};
+use crate::parallel::in_order;
 use crate::progress::Progress;
 use exo_interface::{Model, ModelError, ParameterId};
 use rayon::prelude::*;
@@ -84,20 +85,16 @@ pub fn study_cases(
     let jobs: Vec<(usize, usize)> =
         (0..readings.len()).flat_map(|r| (0..cases.cases.len()).map(move |c| (r, c))).collect();
     progress.begin(jobs.len(), "cases and readings tuned");
-    let solved = jobs
-        .par_iter()
-        .map(|&(r, c)| {
-            let mut copy = model.clone_box();
-            let result =
-                run_case(copy.as_mut(), &biped, cases, load, &cases.cases[c], &readings[r].1);
-            progress.advance();
-            result.map(|result| (r, result)).map_err(|source| CasesStudyError::Case {
-                case: c + 1,
-                reading: readings[r].0.clone(),
-                source: Box::new(source),
-            })
+    let solved = in_order(jobs.par_iter().map(|&(r, c)| {
+        let mut copy = model.clone_box();
+        let result = run_case(copy.as_mut(), &biped, cases, load, &cases.cases[c], &readings[r].1);
+        progress.advance();
+        result.map(|result| (r, result)).map_err(|source| CasesStudyError::Case {
+            case: c + 1,
+            reading: readings[r].0.clone(),
+            source: Box::new(source),
         })
-        .collect::<Result<Vec<_>, _>>();
+    }));
     progress.end();
     let mut results: Vec<Vec<CaseResult>> = vec![Vec::new(); readings.len()];
     for (r, result) in solved? {
@@ -125,22 +122,19 @@ fn gain_readings(
     };
     let torso = biped.torso(model)?;
     let gait = cases.gait();
-    GainUnits::ALL
-        .par_iter()
-        .map(|&units| {
-            let reading = Reading { units, ..Reading::default() };
-            let settings = cases.settings(case, case.beta0_rad, &reading);
-            let law =
-                TwoPhaseTorso::new(gait, &torso, cases.double_support_s, &printed.in_units(units))
-                    .ok_or(WalkError::NoPeriodicTorsoLaw)?;
-            let psi = (0..=700).map(|k| law.at(gait.period * f64::from(k) / 700.0).value);
-            let psi_range =
-                psi.fold([f64::INFINITY, f64::NEG_INFINITY], |[l, h], v| [l.min(v), h.max(v)]);
-            let mut copy = model.clone_box();
-            let rho = watch(copy.as_mut(), biped, &settings).map(|w| w.rho);
-            Ok(UnitsResult { units, psi_range, rho })
-        })
-        .collect()
+    in_order(GainUnits::ALL.par_iter().map(|&units| {
+        let reading = Reading { units, ..Reading::default() };
+        let settings = cases.settings(case, case.beta0_rad, &reading);
+        let law =
+            TwoPhaseTorso::new(gait, &torso, cases.double_support_s, &printed.in_units(units))
+                .ok_or(WalkError::NoPeriodicTorsoLaw)?;
+        let psi = (0..=700).map(|k| law.at(gait.period * f64::from(k) / 700.0).value);
+        let psi_range =
+            psi.fold([f64::INFINITY, f64::NEG_INFINITY], |[l, h], v| [l.min(v), h.max(v)]);
+        let mut copy = model.clone_box();
+        let rho = watch(copy.as_mut(), biped, &settings).map(|w| w.rho);
+        Ok(UnitsResult { units, psi_range, rho })
+    }))
 }
 
 fn rho_curves(
@@ -150,23 +144,19 @@ fn rho_curves(
     load: ParameterId,
 ) -> Result<Vec<Vec<(f64, f64)>>, WalkError> {
     let [low, high] = SEARCH.range;
-    cases
-        .cases
-        .par_iter()
-        .map(|case| {
-            let mut copy = model.clone_box();
-            copy.set_parameter(load, cases.load_kg)?;
-            (0..=40)
-                .filter_map(|k| {
-                    let angle = low + (high - low) * f64::from(k) / 40.0;
-                    let settings = cases.settings(case, angle, &Reading::default());
-                    match full_step(copy.as_mut(), biped, &settings, None) {
-                        Ok(end) => Some(Ok((angle, 100.0 * end.end.rho))),
-                        Err(WalkError::Control(_)) => None,
-                        Err(error) => Some(Err(error)),
-                    }
-                })
-                .collect()
-        })
-        .collect()
+    in_order(cases.cases.par_iter().map(|case| {
+        let mut copy = model.clone_box();
+        copy.set_parameter(load, cases.load_kg)?;
+        (0..=40)
+            .filter_map(|k| {
+                let angle = low + (high - low) * f64::from(k) / 40.0;
+                let settings = cases.settings(case, angle, &Reading::default());
+                match full_step(copy.as_mut(), biped, &settings, None) {
+                    Ok(end) => Some(Ok((angle, 100.0 * end.end.rho))),
+                    Err(WalkError::Control(_)) => None,
+                    Err(error) => Some(Err(error)),
+                }
+            })
+            .collect()
+    }))
 }

@@ -9,6 +9,7 @@
 use crate::paper_b::step::{Biped, BipedNames, StepSettings, WalkError, single_support_step};
 use crate::paper_b::tables::{Row, RowResult, Tables, run_row};
 use crate::paper_b::tuning::{TunedSensitivity, band, tuned_sensitivity};
+use crate::parallel::in_order;
 use crate::progress::Progress;
 use exo_interface::{Model, ModelError, ParameterId};
 use exo_model_spec::model::Variant;
@@ -131,25 +132,22 @@ fn differentiate_rows(
 ) -> Result<TablesSensitivity, TablesStudyError> {
     let parameters = model.info().given_parameter_names().iter().map(|s| s.to_string()).collect();
     progress.begin(rows.len(), "rows differentiated");
-    let results: Result<Vec<TunedSensitivity>, TablesStudyError> = rows
-        .par_iter()
-        .map(|result| {
-            let mut copy = model.clone_box();
-            let row = &result.row;
-            let settings = StepSettings::paper(
-                row.gait(tables.swing_height_cm),
-                tables.stiffness_nm,
-                result.tuned.neutral_angle,
-            );
-            let differentiated = copy
-                .set_parameter(load, row.load_kg)
-                .map_err(WalkError::from)
-                .and_then(|()| tuned_sensitivity(copy.as_mut(), biped, &settings, &result.tuned))
-                .map_err(|source| TablesStudyError::Row { row: *row, source: Box::new(source) });
-            progress.advance();
-            differentiated
-        })
-        .collect();
+    let results = in_order(rows.par_iter().map(|result| {
+        let mut copy = model.clone_box();
+        let row = &result.row;
+        let settings = StepSettings::paper(
+            row.gait(tables.swing_height_cm),
+            tables.stiffness_nm,
+            result.tuned.neutral_angle,
+        );
+        let differentiated = copy
+            .set_parameter(load, row.load_kg)
+            .map_err(WalkError::from)
+            .and_then(|()| tuned_sensitivity(copy.as_mut(), biped, &settings, &result.tuned))
+            .map_err(|source| TablesStudyError::Row { row: *row, source: Box::new(source) });
+        progress.advance();
+        differentiated
+    }));
     progress.end();
     Ok(TablesSensitivity { parameters, rows: results? })
 }
@@ -166,20 +164,16 @@ fn tune_rows(
     progress: &dyn Progress,
 ) -> Result<Vec<RowResult>, TablesStudyError> {
     progress.begin(tables.rows.len(), &format!("{what} tuned"));
-    let results = tables
-        .rows
-        .par_iter()
-        .map(|row| {
-            let mut copy = model.clone_box();
-            let result = copy
-                .set_parameters(values)
-                .map_err(WalkError::from)
-                .and_then(|()| run_row(copy.as_mut(), biped, tables, load, row))
-                .map_err(|source| TablesStudyError::Row { row: *row, source: Box::new(source) });
-            progress.advance();
-            result
-        })
-        .collect();
+    let results = in_order(tables.rows.par_iter().map(|row| {
+        let mut copy = model.clone_box();
+        let result = copy
+            .set_parameters(values)
+            .map_err(WalkError::from)
+            .and_then(|()| run_row(copy.as_mut(), biped, tables, load, row))
+            .map_err(|source| TablesStudyError::Row { row: *row, source: Box::new(source) });
+        progress.advance();
+        result
+    }));
     progress.end();
     results
 }
@@ -209,20 +203,16 @@ fn no_spring_rho_cm(
     tables: &Tables,
     load: ParameterId,
 ) -> Result<[f64; 2], TablesStudyError> {
-    let rho: Vec<f64> = tables
-        .rows
-        .par_iter()
-        .map(|row| {
-            let mut model = model.clone_box();
-            let settings = StepSettings::paper(row.gait(tables.swing_height_cm), 0.0, 0.0);
-            model
-                .set_parameter(load, row.load_kg)
-                .map_err(WalkError::from)
-                .and_then(|()| single_support_step(model.as_mut(), biped, &settings, false, None))
-                .map(|end| end.rho)
-                .map_err(|source| TablesStudyError::Row { row: *row, source: Box::new(source) })
-        })
-        .collect::<Result<_, _>>()?;
+    let rho = in_order(tables.rows.par_iter().map(|row| {
+        let mut model = model.clone_box();
+        let settings = StepSettings::paper(row.gait(tables.swing_height_cm), 0.0, 0.0);
+        model
+            .set_parameter(load, row.load_kg)
+            .map_err(WalkError::from)
+            .and_then(|()| single_support_step(model.as_mut(), biped, &settings, false, None))
+            .map(|end| end.rho)
+            .map_err(|source| TablesStudyError::Row { row: *row, source: Box::new(source) })
+    }))?;
     let lowest = rho.iter().copied().fold(f64::INFINITY, f64::min);
     let highest = rho.iter().copied().fold(0.0, f64::max);
     Ok([lowest * 100.0, highest * 100.0])
