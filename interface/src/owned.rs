@@ -77,6 +77,18 @@ pub fn point_positions(model: &dyn Model, q: &[f64]) -> Result<Vec<[f64; 2]>, Mo
     Ok(flat.chunks_exact(2).map(|pair| [pair[0], pair[1]]).collect())
 }
 
+/// J(q) of `phase`: a row per constraint, a column per coordinate.
+pub fn constraint_jacobian(
+    model: &dyn Model,
+    phase: PhaseId,
+    q: &[f64],
+) -> Result<Matrix, ModelError> {
+    let info = model.info();
+    let rows = info.phase_info(phase)?.constraints.len();
+    let mut out = Matrix::zeros(rows, info.coordinates.len());
+    model.constraint_jacobian(phase, q, &mut out.entries).map(|()| out)
+}
+
 /// The mixed system A·x = b of `phase`.
 pub fn mixed_system(
     model: &dyn Model,

@@ -842,8 +842,7 @@ impl Loader<'_> {
         let kind_name = fields.required(&mut self.reader, "kind", "`bushing`").and_then(|n| {
             self.reader.string(n, &format!("the kind of {owner}")).map(|k| (k, n.span))
         });
-        let pair = |loader: &mut Self, key: &str, what: &str| -> Option<[Expr; 2]> {
-            let node = fields.get(key)?;
+        let pair = |loader: &mut Self, node: &Node, key: &str, what: &str| -> Option<[Expr; 2]> {
             let exprs = match &node.value {
                 Value::List(items) if items.len() == 2 => [0, 1].map(|k| {
                     loader
@@ -861,15 +860,11 @@ impl Loader<'_> {
             let [x, y] = exprs;
             Some([x?, y?])
         };
-        let stiffness = match fields.get("stiffness") {
-            Some(_) => pair(self, "stiffness", "stiffness"),
-            None => {
-                fields.required(&mut self.reader, "stiffness", "`[k_x, k_y]` in N/m");
-                None
-            }
-        };
+        let stiffness = fields
+            .required(&mut self.reader, "stiffness", "`[k_x, k_y]` in N/m")
+            .and_then(|node| pair(self, node, "stiffness", "stiffness"));
         let damping = match fields.get("damping") {
-            Some(_) => pair(self, "damping", "damping"),
+            Some(node) => pair(self, node, "damping", "damping"),
             None => Some([Expr::number(0.0, key.span), Expr::number(0.0, key.span)]),
         };
         let frame = match fields.get("frame") {

@@ -124,10 +124,8 @@ fn constraint_jacobian(
     phase: PhaseId,
     q: &[f64],
 ) -> Result<DMatrix<f64>, ModelError> {
-    let rows = model.info().phase_info(phase)?.constraints.len();
-    let mut entries = vec![0.0; rows * q.len()];
-    model.constraint_jacobian(phase, q, &mut entries)?;
-    Ok(DMatrix::from_row_slice(rows, q.len(), &entries))
+    let jacobian = owned::constraint_jacobian(model, phase, q)?;
+    Ok(DMatrix::from_row_slice(jacobian.rows, jacobian.columns, &jacobian.entries))
 }
 
 /// The contacts' conditions on the impulses of `phase`.

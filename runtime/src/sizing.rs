@@ -100,6 +100,18 @@ pub struct ActuatorSizing {
     pub operating_points: Vec<(f64, f64)>,
 }
 
+/// Sizes `model`'s actuators along `samples`, each (t, [q, q̇], the torques) in time order.
+pub fn size_actuators<'s>(
+    model: &dyn Model,
+    samples: impl IntoIterator<Item = (f64, [&'s [f64]; 2], &'s [f64])>,
+) -> Result<Vec<ActuatorSizing>, SizingError> {
+    let mut sizer = Sizer::new(model)?;
+    for (t, state, torques) in samples {
+        sizer.push(model, t, state, torques)?;
+    }
+    sizer.finish()
+}
+
 /// Sizes the actuators of a motion one sample at a time.
 #[derive(Debug, Clone)]
 pub struct Sizer {

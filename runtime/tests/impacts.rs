@@ -94,16 +94,15 @@ fn the_bipeds_touchdown_satisfies_both_feet_and_the_momentum_balance() {
     before[info.coordinate("x").unwrap().index()] = -front[0];
     before[info.coordinate("y").unwrap().index()] = -front[1];
     let result = impact(&model, phases, &q, &before).unwrap();
-    let mut jacobian = vec![0.0; 4 * n];
-    model.constraint_jacobian(phases[1], &q, &mut jacobian).unwrap();
-    for row in jacobian.chunks(n) {
+    let jacobian = owned::constraint_jacobian(&model, phases[1], &q).unwrap();
+    for row in jacobian.row_slices() {
         let moving: f64 = row.iter().zip(&result.rates_after).map(|(j, v)| j * v).sum();
         assert!(moving.abs() < 1e-12, "a foot still moves at {moving}");
     }
     let mass = owned::mass_matrix(&model, &q).unwrap();
     for i in 0..n {
         let change: f64 = (0..n).map(|j| mass[(i, j)] * (result.rates_after[j] - before[j])).sum();
-        let impulse: f64 = (0..4).map(|r| jacobian[r * n + i] * result.impulses[r]).sum();
+        let impulse: f64 = (0..jacobian.rows).map(|r| jacobian[(r, i)] * result.impulses[r]).sum();
         assert!((change - impulse).abs() < 1e-10 * (1.0 + impulse.abs()), "row {i}");
     }
     let energy = |v: &[f64]| {

@@ -15,7 +15,7 @@ use exo_interface::ModelInfo;
 use exo_model_spec::scenario::{Claim, Scenario};
 use exo_runtime::feasibility::{ContactSample, Feasibility, FeasibilityError, assess};
 use exo_runtime::inverse_dynamics::{InverseDynamicsError, Trajectory, along_motion};
-use exo_runtime::sizing::{ActuatorSizing, Sizer, SizingError};
+use exo_runtime::sizing::{ActuatorSizing, SizingError, size_actuators};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -145,24 +145,13 @@ pub fn run_scenario(
             error => Problem::request(error),
         })?;
     let report = assess(&samples, friction, half_length).map_err(Problem::request)?;
-    let actuators = size_actuators(dynamics, &trajectory).map_err(|error| match error {
+    let along = (0..trajectory.len())
+        .map(|k| (trajectory.times[k], [trajectory.q(k), trajectory.qd(k)], trajectory.torques(k)));
+    let actuators = size_actuators(dynamics, along).map_err(|error| match error {
         SizingError::NotFinite { t } => blame_law(scenario, info, t, error),
         error => Problem::request(error),
     })?;
     Ok(Run { trajectory, samples, report, friction, half_length, actuators })
-}
-
-/// The actuators sized along `trajectory`.
-fn size_actuators(
-    dynamics: &dyn exo_interface::Model,
-    trajectory: &Trajectory,
-) -> Result<Vec<ActuatorSizing>, SizingError> {
-    let mut sizer = Sizer::new(dynamics)?;
-    for k in 0..trajectory.len() {
-        let state = [trajectory.q(k), trajectory.qd(k)];
-        sizer.push(dynamics, trajectory.times[k], state, trajectory.torques(k))?;
-    }
-    sizer.finish()
 }
 
 /// What a study of a scenario starts from: the model opened by the backend with the given

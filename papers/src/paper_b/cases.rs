@@ -13,7 +13,7 @@ use crate::paper_b::tuning::{Search, Tuned};
 use exo_interface::{Model, ModelInfo, ParameterId};
 use exo_model_spec::input::InputFile;
 use exo_model_spec::{ErrorKind, LoadError};
-use exo_runtime::sizing::{ActuatorSizing, Sizer};
+use exo_runtime::sizing::{ActuatorSizing, size_actuators};
 use serde::Deserialize;
 
 /// The cases' file, as built into the program.
@@ -296,11 +296,9 @@ pub fn watch(
         samples.push([s.t, psi, s.front[0], s.front[1]]);
     };
     let end = full_step(model, biped, settings, Some(&mut observe))?;
-    let mut sizer = Sizer::new(model)?;
-    for state in &states {
-        sizer.push(model, state.t, [&state.q, &state.qd], &state.torques)?;
-    }
-    let actuators = sizer.finish()?;
+    let along =
+        states.iter().map(|s| (s.t, [s.q.as_slice(), s.qd.as_slice()], s.torques.as_slice()));
+    let actuators = size_actuators(model, along)?;
     Ok(Watched {
         rho: end.end.rho,
         heel_off: end.heel_off,

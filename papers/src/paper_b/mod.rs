@@ -1,7 +1,8 @@
 //! Walking: paper B's comfortable gait ([`gait`]), the two-link leg's inverse kinematics
 //! ([`leg`]), one single-support step of a biped under the tracking controller, with its
-//! accuracy ρ ([`step`]) and its derivatives by the model's parameters ([`step_sensitivity`]), the tuning of the ankle springs ([`tuning`]), and the full step with
-//! double support first: its torso laws ([`torso`]), the load sharing and heel-off of double
+//! accuracy ρ ([`step`]) and its derivatives by the model's parameters
+//! ([`step_sensitivity`]), the tuning of the ankle springs ([`tuning`]), and the full step
+//! with double support first: its torso laws ([`torso`]), the load sharing and heel-off of double
 //! support ([`double_support`]) and the step itself ([`full_step`]); and the studies of them
 //! the `exo` commands report: one step with the paper's figures ([`one_step_study`]), the
 //! tables tuned ([`tables_study`]) and the full-step cases ([`cases_study`]).

@@ -13,7 +13,7 @@ use crate::paper_b::tables::{StanceFoot, Tables};
 use exo_interface::{Model, ModelError, Text, owned};
 use exo_model_spec::LoadError;
 use exo_runtime::control::Sample;
-use exo_runtime::sizing::{ActuatorSizing, Sizer};
+use exo_runtime::sizing::{ActuatorSizing, size_actuators};
 use thiserror::Error;
 
 /// Why the step could not be studied.
@@ -162,12 +162,11 @@ pub fn study_one_step(
         swing_foot,
         poses: poses(model, &biped, &record.positions)?,
     };
-    let mut sizer = Sizer::new(model).map_err(WalkError::from)?;
-    for (k, &t) in record.times.iter().enumerate() {
+    let along = (0..record.times.len()).map(|k| {
         let state = [record.positions[k].as_slice(), record.rates[k].as_slice()];
-        sizer.push(model, t, state, &record.torques[k]).map_err(WalkError::from)?;
-    }
-    let actuators = sizer.finish().map_err(WalkError::from)?;
+        (record.times[k], state, record.torques[k].as_slice())
+    });
+    let actuators = size_actuators(model, along).map_err(WalkError::from)?;
     Ok(OneStepStudy {
         settings: *settings,
         end,

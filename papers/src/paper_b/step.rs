@@ -397,13 +397,20 @@ impl StepEnd {
     ) -> Result<StepEnd, WalkError> {
         let points = owned::point_positions(model, &q)?;
         let swing_foot = points[biped.ankles[1].index()];
-        let rho = ((q[biped.x.index()] - gait.length / 2.0).powi(2)
-            + (q[biped.y.index()] - gait.height).powi(2)
-            + (swing_foot[0] - gait.length).powi(2)
-            + swing_foot[1].powi(2))
-        .sqrt();
+        let rho = misses(biped, gait, &q, swing_foot).iter().map(|m| m.powi(2)).sum::<f64>().sqrt();
         Ok(StepEnd { q, qd, rho, swing_foot })
     }
+}
+
+/// The four misses ρ (16) is the length of, at the end state q with the swing foot at
+/// `swing_foot`: r = (x − L/2, y − h, x₂ₚ − L, y₂ₚ).
+pub fn misses(biped: &Biped, gait: Gait, q: &[f64], swing_foot: [f64; 2]) -> [f64; 4] {
+    [
+        q[biped.x.index()] - gait.length / 2.0,
+        q[biped.y.index()] - gait.height,
+        swing_foot[0] - gait.length,
+        swing_foot[1],
+    ]
 }
 
 /// The tracked coordinates of paper B's controller: α₁, α₂, β₂ with the legs' roots, ψ with

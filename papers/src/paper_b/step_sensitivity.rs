@@ -13,14 +13,14 @@
 //! parameter's size (1e-7 for a parameter of size under 0.01), or one-sided into the side a
 //! parameter at a bound may move to (a mass switched off at 0): their truncation error is
 //! then about 1e-10 of the derivative. A parameter that moves neither the legs nor the torso
-//! (the spring) leaves the desired motion alone, with no difference taken along it. The swing foot's motion with the end state is exact: the
-//! points' velocities are linear in the rates, so J_point·S_q is the point velocity at the
-//! rates S_q.
+//! (the spring) leaves the desired motion alone, with no difference taken along it. The swing
+//! foot's motion with the end state is exact: the points' velocities are linear in the rates,
+//! so J_point·S_q is the point velocity at the rates S_q.
 
-use crate::paper_b::gait::{Gait, Torso};
+use crate::paper_b::gait::Torso;
 use crate::paper_b::leg::Angle;
 use crate::paper_b::step::{
-    Biped, Desired, StepEnd, StepSettings, WalkError, tracked, tracking_goals, walk_error,
+    Biped, Desired, StepEnd, StepSettings, WalkError, misses, tracked, tracking_goals, walk_error,
 };
 use exo_interface::{Model, ParameterId, owned};
 use exo_runtime::control::{Goals, Stepping, TrackingController};
@@ -71,9 +71,8 @@ impl Stencil {
     }
 }
 
-/// The desired motion with one parameter moved to the stencil's offsets.
+/// The desired motion with one parameter moved to its stencil's offsets.
 struct Moved {
-    stencil: Stencil,
     bipeds: [Biped; 2],
     torsos: [Torso; 2],
 }
@@ -118,21 +117,21 @@ pub fn single_support_step_sensitivity(
             && first_torso == torso
             && second_torso == torso;
         stencils.push(stencil);
-        moved.push((!still).then_some(Moved {
-            stencil,
-            bipeds: [first, second],
-            torsos: [first_torso, second_torso],
-        }));
+        moved.push(
+            (!still)
+                .then_some(Moved { bipeds: [first, second], torsos: [first_torso, second_torso] }),
+        );
     }
     let model: &dyn Model = model;
     let gait = settings.gait;
     let desired = Desired::new(biped, gait, torso);
     let moved_desired: Vec<Option<(Stencil, [Desired<'_>; 2])>> = moved
         .iter()
-        .map(|m| {
+        .zip(&stencils)
+        .map(|(m, &stencil)| {
             m.as_ref().map(|m| {
                 let pair = [0, 1].map(|s| Desired::new(&m.bipeds[s], gait, m.torsos[s]));
-                (m.stencil, pair)
+                (stencil, pair)
             })
         })
         .collect();
@@ -194,7 +193,7 @@ pub fn single_support_step_sensitivity(
     )
     .map_err(walk_error)?;
     let end = StepEnd::at(model, biped, gait, variations.q.clone(), variations.qd.clone())?;
-    let misses = misses(biped, &end, gait);
+    let misses = misses(biped, gait, &end.q, end.swing_foot);
     let d_misses = miss_derivatives(model, biped, &end, (&given, &values, &stencils), |j| {
         variations.direction(j)
     })?;
@@ -206,16 +205,6 @@ pub fn single_support_step_sensitivity(
         .map(|d| misses.iter().zip(d).map(|(r, d)| r * d).sum::<f64>() / end.rho)
         .collect();
     Ok(StepSensitivity { end, misses, d_misses, rho })
-}
-
-/// r = (x − L/2, y − h, x₂ₚ − L, y₂ₚ) at the end.
-fn misses(biped: &Biped, end: &StepEnd, gait: Gait) -> [f64; 4] {
-    [
-        end.q[biped.x.index()] - gait.length / 2.0,
-        end.q[biped.y.index()] - gait.height,
-        end.swing_foot[0] - gait.length,
-        end.swing_foot[1],
-    ]
 }
 
 /// ∂r/∂p_j from the end state's sensitivities (`direction(j)`: q's then q̇'s) and the swing
