@@ -13,6 +13,7 @@ mod files;
 mod flags;
 mod interrupt;
 mod limits;
+mod pins;
 mod plot;
 mod report;
 mod sizing;

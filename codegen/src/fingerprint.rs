@@ -15,7 +15,7 @@ use exo_model_spec::Model;
 use exo_model_spec::expr::Expr;
 use exo_model_spec::model::{
     AngleConvention, Attachment, Body, Contact, ContactKind, Coordinate, CoordinateKind, Drive,
-    ForceElement, ForceKind, Parameter, ParameterDefinition, Phase, Point, PointMass, Spring,
+    ForceElement, ForceKind, Loop, Parameter, ParameterDefinition, Phase, Point, PointMass, Spring,
 };
 use sha2::{Digest, Sha256};
 
@@ -48,6 +48,7 @@ pub fn canonical(model: &Model) -> String {
         springs,
         forces,
         contacts,
+        loops,
         phases,
         // Variants are sets of parameter values, which the generated code takes at run time.
         variants: _,
@@ -69,15 +70,20 @@ pub fn canonical(model: &Model) -> String {
         line(&["parameter", name, unit.as_deref().unwrap_or("-"), &definition]);
     }
     for coordinate in coordinates {
-        // The reference pose serves summaries, not the equations.
-        let Coordinate { name, span: _, kind, doc: _, reference: _ } = coordinate;
+        let Coordinate { name, span: _, kind, doc: _, reference } = coordinate;
         let kind = match kind {
             CoordinateKind::Length => "length".to_string(),
             CoordinateKind::Angle(AngleConvention { from, positive }) => {
                 format!("angle {} {}", from.name(), positive.name())
             }
         };
-        line(&["coordinate", name, &kind]);
+        // The reference pose serves summaries, not the equations, except that a model's
+        // loops are solved from it (the description's `reference`): there it is structure.
+        if loops.is_empty() {
+            line(&["coordinate", name, &kind]);
+        } else {
+            line(&["coordinate", name, &kind, &text_of(reference)]);
+        }
     }
     for body in bodies {
         let Body {
@@ -191,6 +197,19 @@ pub fn canonical(model: &Model) -> String {
             tangential,
             normal,
             &friction,
+        ]);
+    }
+    for closing in loops {
+        let Loop { name, span: _, bodies, at, reactions, doc: _ } = closing;
+        line(&[
+            "loop",
+            name,
+            &attachment(model, bodies[0]),
+            &attachment(model, bodies[1]),
+            &vector(&at[0]),
+            &vector(&at[1]),
+            &reactions[0],
+            &reactions[1],
         ]);
     }
     for phase in phases {

@@ -43,6 +43,9 @@ pub enum Function {
     PointVelocities,
     /// The torque of every spring by its law.
     SpringTorques,
+    /// Every loop's gap: its second point minus its first, world [x, y] (zero where the loop
+    /// closes), loops × 2.
+    LoopGaps,
     /// τ(q, q̇, q̈) = M(q)·q̈ + h(q, q̇), n: the generalized forces the motion needs (springs
     /// act per phase, so they are in the phase's functions, not here).
     InverseDynamics,
@@ -59,7 +62,7 @@ pub enum Function {
 }
 
 /// The functions of a model without its phases, in the order of a generated module.
-pub const FREE_FUNCTIONS: [Function; 15] = [
+pub const FREE_FUNCTIONS: [Function; 16] = [
     Function::MassMatrix,
     Function::VelocityBias,
     Function::GravityBias,
@@ -71,6 +74,7 @@ pub const FREE_FUNCTIONS: [Function; 15] = [
     Function::PointPositions,
     Function::PointVelocities,
     Function::SpringTorques,
+    Function::LoopGaps,
     Function::InverseDynamics,
     Function::InverseDynamicsStateDerivatives,
     Function::InverseDynamicsParameterDerivatives,
@@ -136,6 +140,7 @@ impl Function {
             Function::PointPositions => "point_positions",
             Function::PointVelocities => "point_velocities",
             Function::SpringTorques => "spring_torques",
+            Function::LoopGaps => "loop_gaps",
             Function::InverseDynamics => "inverse_dynamics",
             Function::InverseDynamicsStateDerivatives => "inverse_dynamics_state_derivatives",
             Function::InverseDynamicsParameterDerivatives => {
@@ -154,6 +159,7 @@ impl Function {
             | Function::InputMap
             | Function::PotentialEnergy
             | Function::PointPositions
+            | Function::LoopGaps
             | Function::InputMapDerivatives => (true, false, false),
             Function::VelocityBias
             | Function::Bias

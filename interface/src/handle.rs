@@ -55,6 +55,11 @@ handle!(
     "contact"
 );
 handle!(
+    /// A loop-closing pin between two bodies, active in every phase.
+    LoopId,
+    "loop"
+);
+handle!(
     /// A reaction of one phase: its place among the phase's reactions (the closed-form
     /// reactions and the reactions' block of the mixed system's columns).
     ReactionId,

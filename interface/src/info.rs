@@ -11,7 +11,8 @@ use std::borrow::Cow;
 use crate::error::ModelError;
 use crate::function::{Function, PhaseFunction};
 use crate::handle::{
-    ActuatorId, ContactId, CoordinateId, ParameterId, PhaseId, PointId, ReactionId, SpringId,
+    ActuatorId, ContactId, CoordinateId, LoopId, ParameterId, PhaseId, PointId, ReactionId,
+    SpringId,
 };
 
 /// A text of a description: borrowed from a `static` or owned.
@@ -44,6 +45,9 @@ pub struct ModelInfo {
     /// friction coefficients, half-lengths), in the order of [`Model::quantities`](crate::Model::quantities).
     pub quantities: List<QuantityInfo>,
     pub contacts: List<ContactInfo>,
+    /// The loop-closing pins, in the order of the loop gaps ([`LoopId`]); active in every
+    /// phase, after its contacts.
+    pub loops: List<LoopInfo>,
     pub phases: List<PhaseInfo>,
     /// The geared motors behind actuators, for the actuators the model file gives one.
     pub drives: List<DriveInfo>,
@@ -79,6 +83,9 @@ pub struct CoordinateInfo {
     pub name: Text,
     /// An angle in radians (else a length in metres).
     pub angle: bool,
+    /// Its value in the model file's reference pose, with the file's parameter values (where
+    /// a loop's solve starts).
+    pub reference: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -171,11 +178,26 @@ pub struct ContactInfo {
     pub half_length: Option<usize>,
 }
 
+/// A pin that closes a loop of the tree: the two points coincide in every phase, held by
+/// two reactions (the force the first body exerts on the second, world axes).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopInfo {
+    pub name: Text,
+    /// The two bodies (`ground` for the world).
+    pub bodies: [Text; 2],
+    /// The two points, each in its body's frame, as written in the model file.
+    pub at: [[Text; 2]; 2],
+    /// The names of the reactions along world x and y.
+    pub reactions: [Text; 2],
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct PhaseInfo {
     pub name: Text,
     /// The active contacts, with where their reactions are.
     pub contacts: List<PhaseContact>,
+    /// Where each loop's reactions are among the phase's (every loop, in model order).
+    pub loops: List<LoopReactions>,
     /// The scalar constraints, in the order of the constraint Jacobian's rows.
     pub constraints: List<Text>,
     /// The reaction that holds each constraint, in the same order ([`ReactionId`]).
@@ -193,6 +215,12 @@ impl PhaseInfo {
     /// accelerations and the torques).
     pub fn first_reaction_column(&self) -> usize {
         self.columns.len() - self.reactions.len()
+    }
+
+    /// The rows of the loops' constraints (x then y of each loop), which are also the places
+    /// of their reactions.
+    pub fn loop_rows(&self) -> Vec<usize> {
+        self.loops.iter().flat_map(|r| [r.x.index(), r.y.index()]).collect()
     }
 
     /// The mixed system's column of `reaction`.
@@ -214,6 +242,14 @@ pub struct ContactReactions {
     pub tangential: ReactionId,
     pub normal: ReactionId,
     pub moment: Option<ReactionId>,
+}
+
+/// A loop's reactions among its phase's reactions: the pin's force on the second body along
+/// world x and y.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LoopReactions {
+    pub x: ReactionId,
+    pub y: ReactionId,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -249,6 +285,10 @@ impl ModelInfo {
 
     pub fn contact(&self, name: &str) -> Result<ContactId, ModelError> {
         self.find(ContactId::KIND, self.contacts.iter().map(|c| &*c.name), name).map(ContactId::new)
+    }
+
+    pub fn loop_joint(&self, name: &str) -> Result<LoopId, ModelError> {
+        self.find(LoopId::KIND, self.loops.iter().map(|l| &*l.name), name).map(LoopId::new)
     }
 
     pub fn phase(&self, name: &str) -> Result<PhaseId, ModelError> {
@@ -374,6 +414,7 @@ impl ModelInfo {
             Function::KineticEnergy | Function::PotentialEnergy => 1,
             Function::PointPositions | Function::PointVelocities => 2 * self.points.len(),
             Function::SpringTorques => self.springs.len(),
+            Function::LoopGaps => 2 * self.loops.len(),
             Function::InverseDynamics => n,
             Function::InverseDynamicsStateDerivatives => 2 * n * n,
             Function::InverseDynamicsParameterDerivatives => n * self.given_parameters(),

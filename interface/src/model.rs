@@ -192,6 +192,12 @@ pub trait Model: Send + Sync {
         self.evaluate_split(Function::SpringTorques, [q, qd, &[]], out, &mut [], what)
     }
 
+    /// Every loop's gap, second point minus first, world [x, y] (2 per loop of
+    /// [`ModelInfo::loops`]): zero where the loops close.
+    fn loop_gaps(&self, q: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
+        self.evaluate_split(Function::LoopGaps, [q, &[], &[]], out, &mut [], "the loop gaps")
+    }
+
     /// τ = M(q)·q̈ + h(q, q̇), the generalized forces the motion (q, q̇, q̈) needs.
     fn inverse_dynamics(
         &self,

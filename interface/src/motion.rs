@@ -21,6 +21,11 @@ pub enum Law {
     ExponentialApproach { start: f64, target: f64, rate: f64 },
     /// Any law, as a closure t ↦ (q, q̇, q̈).
     Custom(Arc<dyn Fn(f64) -> (f64, f64, f64) + Send + Sync>),
+    /// Not prescribed: solved from the model's loops at every instant, given the prescribed
+    /// coordinates (the runtime's `closure`); the solve starts from `guess` at the first
+    /// instant and from the previous instant's value after it. On its own the law only
+    /// gives the guess, at rest.
+    ClosedByLoops { guess: f64 },
 }
 
 impl std::fmt::Debug for Law {
@@ -34,6 +39,9 @@ impl std::fmt::Debug for Law {
                 .field("rate", rate)
                 .finish(),
             Law::Custom(_) => f.write_str("Custom"),
+            Law::ClosedByLoops { guess } => {
+                f.debug_struct("ClosedByLoops").field("guess", guess).finish()
+            }
         }
     }
 }
@@ -49,6 +57,7 @@ impl Law {
                 (start + span * (1.0 - decay), span * rate * decay, -span * rate * rate * decay)
             }
             Law::Custom(law) => law(t),
+            Law::ClosedByLoops { guess } => (*guess, 0.0, 0.0),
         }
     }
 }
@@ -60,6 +69,14 @@ pub struct ProgrammeMotion {
 }
 
 impl ProgrammeMotion {
+    /// The coordinates the loops close ([`Law::ClosedByLoops`]), in coordinate order.
+    pub fn closed_by_loops(&self) -> Vec<crate::CoordinateId> {
+        let closed = |(k, law): (usize, &Law)| {
+            matches!(law, Law::ClosedByLoops { .. }).then_some(crate::CoordinateId::new(k))
+        };
+        self.laws.iter().enumerate().filter_map(closed).collect()
+    }
+
     pub fn at(&self, t: f64) -> MotionState {
         let n = self.laws.len();
         let mut state = MotionState { q: vec![0.0; n], qd: vec![0.0; n], qdd: vec![0.0; n] };

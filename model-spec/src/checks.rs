@@ -239,6 +239,7 @@ impl Checker<'_> {
         named.extend(self.inputs.iter().map(|i| (i.name.as_str(), i.span, i.what)));
         named.extend(model.forces.iter().map(|f| (f.name.as_str(), f.span, "a force element")));
         named.extend(model.contacts.iter().map(|c| (c.name.as_str(), c.span, "a contact")));
+        named.extend(model.loops.iter().map(|l| (l.name.as_str(), l.span, "a loop")));
         named.extend(model.phases.iter().map(|p| (p.name.as_str(), p.span, "a phase")));
         // Variants name no code, but one rule for every name keeps them writable wherever a
         // name is asked for.
@@ -339,6 +340,12 @@ impl Checker<'_> {
                 for e in pair {
                     self.expression(e, Allowed::Parameters, &format!("the {what} of {owner}"));
                 }
+            }
+        }
+        for closing in &model.loops {
+            let owner = format!("loop `{}`", closing.name);
+            for e in closing.at.iter().flatten() {
+                self.expression(e, Allowed::Parameters, &format!("a point of {owner}"));
             }
         }
         for spring in &model.springs {

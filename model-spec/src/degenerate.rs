@@ -108,10 +108,11 @@ pub fn phase_warnings(
             warnings.push(Warning {
                 code: "no_degrees_of_freedom",
                 message: format!(
-                    "phase `{}` leaves no degree of freedom at the {pose_name}: its contacts hold every coordinate",
-                    phase.name
+                    "phase `{}` leaves no degree of freedom at the {pose_name}: its contacts{} hold every coordinate",
+                    phase.name,
+                    if model.loops.is_empty() { "" } else { " and the loops" }
                 ),
-                hint: "nothing can move in this phase; check its contacts and the bodies they hold",
+                hint: "nothing can move in this phase; check its contacts, the loops and the bodies they hold",
             });
         }
         for (k, &first) in phase.contacts.iter().enumerate() {

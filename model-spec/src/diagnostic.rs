@@ -41,6 +41,8 @@ pub enum ErrorKind {
     /// generated code (`self`, `2a`, `φ`), or that the generated code gives another meaning
     /// (a phase `Model`, a point `com`).
     InvalidName,
+    /// A loop's two points apart at the reference pose (`exo check`).
+    LoopNotClosed,
 }
 
 impl ErrorKind {
@@ -70,6 +72,7 @@ impl ErrorKind {
             ErrorKind::ConventionMismatch => "convention_mismatch",
             ErrorKind::UnsupportedExpression => "unsupported_expression",
             ErrorKind::InvalidName => "invalid_name",
+            ErrorKind::LoopNotClosed => "loop_not_closed",
         }
     }
 }

@@ -435,6 +435,12 @@ pub fn check(model: &Model) -> Vec<Diagnostic> {
             quantity(e, position);
         }
     }
+    for e in model.forces.iter().flat_map(|f| f.at.iter().flatten()) {
+        quantity(e, position);
+    }
+    for e in model.loops.iter().flat_map(|l| l.at.iter().flatten()) {
+        quantity(e, position);
+    }
     for body in &model.bodies {
         if let Err(diagnostic) = lower_angle(&shapes, &body.angle) {
             diagnostics.push(diagnostic);

@@ -1,6 +1,6 @@
 //! Numeric kinematics of a model at one pose: where every body frame, point and centre of
-//! mass is, the total mass and centre of mass, and the number of degrees of freedom each
-//! phase leaves. Used for summaries (`exo check`) and as an independent reference in tests;
+//! mass is, the total mass and centre of mass, each loop's gap, and the number of degrees of
+//! freedom each phase (its contacts and the loops) leaves. Used for summaries (`exo check`) and as an independent reference in tests;
 //! the derived equations come from `codegen`, not from here.
 
 use crate::diagnostic::{Diagnostic, ErrorKind};
@@ -240,7 +240,7 @@ impl<'m> Evaluator<'m> {
     }
 
     /// The constraint functions of a phase at `pose`: for each active contact its point's
-    /// world position, and for a flat contact also the body's angle.
+    /// world position, and for a flat contact also the body's angle; then each loop's gap.
     fn constraints(&self, phase: PhaseId, pose: &[f64]) -> Result<Vec<f64>, Diagnostic> {
         let frames = self.frames(pose)?;
         let mut values = Vec::new();
@@ -251,7 +251,35 @@ impl<'m> Evaluator<'m> {
                 values.push(frames[contact.body.0].angle);
             }
         }
+        for gap in self.loop_gaps_in(&frames, pose)? {
+            values.extend(gap);
+        }
         Ok(values)
+    }
+
+    /// Each loop's gap at `pose`, in model order: its second point minus its first, world
+    /// axes (zero where the loop closes).
+    pub fn loop_gaps(&self, pose: &[f64]) -> Result<Vec<[f64; 2]>, Diagnostic> {
+        self.loop_gaps_in(&self.frames(pose)?, pose)
+    }
+
+    fn loop_gaps_in(&self, frames: &[Frame], pose: &[f64]) -> Result<Vec<[f64; 2]>, Diagnostic> {
+        let world = |on: Attachment, local: &Vector| -> Result<[f64; 2], Diagnostic> {
+            let local = self.vector(local, pose)?;
+            Ok(match on {
+                Attachment::Ground => local,
+                Attachment::Body(body) => frames[body.0].apply(local),
+            })
+        };
+        self.model
+            .loops
+            .iter()
+            .map(|closing| {
+                let first = world(closing.bodies[0], &closing.at[0])?;
+                let second = world(closing.bodies[1], &closing.at[1])?;
+                Ok([second[0] - first[0], second[1] - first[1]])
+            })
+            .collect()
     }
 
     /// Where every contact's point is at `pose`, in the world, in model order.

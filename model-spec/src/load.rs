@@ -119,6 +119,7 @@ const TOP_KEYS: &[&str] = &[
     "forces",
     "springs",
     "contacts",
+    "loops",
     "phases",
     "variants",
 ];
@@ -133,6 +134,8 @@ const FORCE_KEYS: &[&str] = &["between", "at", "kind", "stiffness", "damping", "
 const CONTACT_KEYS: &[&str] =
     &["body", "point", "kind", "reactions", "friction", "half_length", "doc"];
 const REACTION_KEYS: &[&str] = &["tangential", "normal", "moment"];
+const LOOP_KEYS: &[&str] = &["bodies", "at", "reactions", "doc"];
+const LOOP_REACTION_KEYS: &[&str] = &["x", "y"];
 const PHASE_KEYS: &[&str] = &["contacts", "doc"];
 const VARIANT_KEYS: &[&str] = &["values", "doc"];
 
@@ -229,12 +232,21 @@ impl Loader<'_> {
             self.section(&top, "actuators", |l, key, node| l.actuator(key, node, &model_so_far));
         let contacts =
             self.section(&top, "contacts", |l, key, node| l.contact(key, node, &model_so_far));
+        let loops =
+            self.section(&top, "loops", |l, key, node| l.loop_joint(key, node, &model_so_far));
         let phases = self.section(&top, "phases", |l, key, node| l.phase(key, node, &contacts));
         let springs = self
             .section(&top, "springs", |l, key, node| l.spring(key, node, &model_so_far, &phases));
         let forces = self.section(&top, "forces", |l, key, node| l.force(key, node, &model_so_far));
         let variants =
             self.section(&top, "variants", |l, key, node| l.variant(key, node, &parameters));
+        // A loop acts in the phases; a model without any would drop it from its equations.
+        if let (Some(first), None) = (loops.first(), top.get("phases")) {
+            self.reader.push(
+                Diagnostic::new(ErrorKind::MissingField, first.span, format!("loop `{}` needs a phase to act in, and the model has no `phases`", first.name))
+                    .with_hint("loops act in every phase beside its contacts; add one, e.g. `phases: {free: []}` for a mechanism without contacts"),
+            );
+        }
         Some(Model {
             name: name?,
             description,
@@ -248,6 +260,7 @@ impl Loader<'_> {
             springs,
             forces,
             contacts,
+            loops,
             phases,
             variants,
         })
@@ -755,15 +768,18 @@ impl Loader<'_> {
         Some(PointMass { name: key.name.clone(), span: key.span, body, position, mass: mass?, doc })
     }
 
+    /// The two bodies of `key` (`between`, a loop's `bodies`): different, either may be
+    /// `ground`.
     fn between(
         &mut self,
         fields: &Fields<'_>,
+        key: &str,
         owner: &str,
         partial: &Partial<'_>,
     ) -> Option<[Attachment; 2]> {
         let node = fields.required(
             &mut self.reader,
-            "between",
+            key,
             "the two bodies it acts between, `[first, second]`",
         )?;
         match &node.value {
@@ -786,8 +802,8 @@ impl Loader<'_> {
             }
             _ => {
                 self.reader.push(
-                    Diagnostic::new(ErrorKind::WrongType, node.span, format!("`between` of {owner} must list two bodies, found {}", node.value.describe()))
-                        .with_hint("write `between: [shin, thigh]`: the torque acts + on the second, − on the first"),
+                    Diagnostic::new(ErrorKind::WrongType, node.span, format!("`{key}` of {owner} must list two bodies, found {}", node.value.describe()))
+                        .with_hint(format!("write `{key}: [shin, thigh]`: the second body, then the first, as the section's reference explains")),
                 );
                 None
             }
@@ -813,7 +829,7 @@ impl Loader<'_> {
         let rotor_inertia = drive_key(self, "rotor_inertia", "rotor inertia");
         let max_torque = drive_key(self, "max_torque", "motor torque limit");
         let max_speed = drive_key(self, "max_speed", "motor speed limit");
-        let between = self.between(&fields, &owner, partial)?;
+        let between = self.between(&fields, "between", &owner, partial)?;
         let (gear_ratio, rotor_inertia, max_torque, max_speed) =
             (gear_ratio?, rotor_inertia?, max_torque?, max_speed?);
         let described = gear_ratio.is_some()
@@ -833,7 +849,7 @@ impl Loader<'_> {
         let owner = format!("force `{}`", key.name);
         let fields = self.reader.fields(node, owner.clone(), key.span, FORCE_KEYS);
         let doc = self.optional_string(&fields, "doc");
-        let between = self.between(&fields, &owner, partial);
+        let between = self.between(&fields, "between", &owner, partial);
         let at = fields.required(
             &mut self.reader,
             "at",
@@ -886,19 +902,35 @@ impl Loader<'_> {
             None => None,
         };
         let between = between?;
-        let at = at?;
-        let points = match &at.value {
+        let points = self.two_points(at?, &owner, between, partial, "`at: [cuff, cuff]`")?;
+        kind?;
+        Some(ForceElement {
+            name: key.name.clone(),
+            span: key.span,
+            between,
+            at: points,
+            kind: ForceKind::Bushing { stiffness: stiffness?, damping: damping?, frame: frame? },
+            doc,
+        })
+    }
+
+    /// The two points of `at` (a force element's, a loop's), each a named point of its body
+    /// or `[x, y]` in its frame; `example` is how to write them.
+    fn two_points(
+        &mut self,
+        at: &Node,
+        owner: &str,
+        bodies: [Attachment; 2],
+        partial: &Partial<'_>,
+        example: &str,
+    ) -> Option<[Vector; 2]> {
+        match &at.value {
             Value::List(items) if items.len() == 2 => {
                 let first =
-                    self.location(&items[0], &owner, "the first point", between[0], partial.bodies);
-                let second = self.location(
-                    &items[1],
-                    &owner,
-                    "the second point",
-                    between[1],
-                    partial.bodies,
-                );
-                [first?.0, second?.0]
+                    self.location(&items[0], owner, "the first point", bodies[0], partial.bodies);
+                let second =
+                    self.location(&items[1], owner, "the second point", bodies[1], partial.bodies);
+                Some([first?.0, second?.0])
             }
             _ => {
                 self.reader.push(
@@ -910,22 +942,58 @@ impl Loader<'_> {
                             at.value.describe()
                         ),
                     )
-                    .with_hint(
-                        "write `at: [cuff, cuff]`: the first body's point, then the second's",
-                    ),
+                    .with_hint(format!(
+                        "write {example}: the first body's point, then the second's"
+                    )),
                 );
-                return None;
+                None
             }
-        };
-        kind?;
-        Some(ForceElement {
-            name: key.name.clone(),
-            span: key.span,
-            between,
-            at: points,
-            kind: ForceKind::Bushing { stiffness: stiffness?, damping: damping?, frame: frame? },
-            doc,
-        })
+        }
+    }
+
+    /// A loop-closing pin: `{bodies: [a, b], at: [p, q], reactions: {x: R_x, y: R_y}}`.
+    fn loop_joint(&mut self, key: &Key, node: &Node, partial: &Partial<'_>) -> Option<Loop> {
+        let owner = format!("loop `{}`", key.name);
+        let fields = self.reader.fields(node, owner.clone(), key.span, LOOP_KEYS);
+        let doc = self.optional_string(&fields, "doc");
+        let bodies = self.between(&fields, "bodies", &owner, partial);
+        let at = fields.required(
+            &mut self.reader,
+            "at",
+            "the two points that coincide, `[first's, second's]`: each a named point of its body or `[x, y]`",
+        );
+        let reactions = fields
+            .required(
+                &mut self.reader,
+                "reactions",
+                "the names of the pin's forces on the second body, `{x: R_x, y: R_y}`",
+            )
+            .map(|n| {
+                self.reader.fields(
+                    n,
+                    format!("the reactions of {owner}"),
+                    key.span,
+                    LOOP_REACTION_KEYS,
+                )
+            });
+        let [x, y] = ["x", "y"].map(|axis| {
+            let node = reactions.as_ref()?.required(
+                &mut self.reader,
+                axis,
+                &format!("the name of the pin's force on the second body along world {axis}, e.g. `R_{axis}`"),
+            )?;
+            let name = self.reader.string(node, &format!("the {axis} reaction of {owner}"))?;
+            self.inputs.push(DeclaredInput {
+                name: name.clone(),
+                span: node.span,
+                what: "a loop reaction",
+            });
+            Some(name)
+        });
+        let bodies = bodies?;
+        let at =
+            self.two_points(at?, &owner, bodies, partial, "`at: [rocker_tip, upper_pivot]`")?;
+        Some(Loop { name: key.name.clone(), span: key.span, bodies, at, reactions: [x?, y?], doc })
     }
 
     fn spring(
@@ -948,7 +1016,7 @@ impl Loader<'_> {
             "torque",
             "the torque law, e.g. `c*(beta1 - beta1_0)`",
         );
-        let between = self.between(&fields, &owner, partial);
+        let between = self.between(&fields, "between", &owner, partial);
         let torque = torque.and_then(|n| self.reader.expr(n, &format!("the torque of {owner}")));
         let active = match fields.get("phases") {
             None => Some(None),

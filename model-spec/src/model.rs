@@ -70,6 +70,8 @@ pub struct Model {
     /// Forces between points of two bodies, acting in every phase.
     pub forces: Vec<ForceElement>,
     pub contacts: Vec<Contact>,
+    /// Joints that close loops of the tree, active in every phase.
+    pub loops: Vec<Loop>,
     pub phases: Vec<Phase>,
     pub variants: Vec<Variant>,
 }
@@ -346,6 +348,23 @@ impl ContactKind {
             ContactKind::Flat { .. } => 3,
         }
     }
+}
+
+/// A pin joint between two bodies already connected through the tree (a four-bar knee's
+/// rocker and shank): the two points coincide in every phase. Two holonomic constraints,
+/// φ = p_second − p_first = 0 in world axes, held by two reactions: the force the first
+/// body exerts on the second at the pin (world x and y); the second exerts its opposite on
+/// the first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Loop {
+    pub name: String,
+    pub span: Span,
+    pub bodies: [Attachment; 2],
+    /// The two points, each in its body's frame (the world's, for the ground).
+    pub at: [Vector; 2],
+    /// The names of the reactions along world x and y.
+    pub reactions: [String; 2],
+    pub doc: Option<String>,
 }
 
 /// A named set of active contacts (stance, single support, double support, flight).

@@ -1,6 +1,7 @@
 //! Scenario files (`exo feasibility`, `exo sweep`): which phase and contact, how long, and the
 //! programme motion of each coordinate (held, or paper A's exponential approach law), with
-//! values written as constant expressions (`82*pi/180`). A file is read and checked against
+//! values written as constant expressions (`82*pi/180`); in a model with loops, of its
+//! independent coordinates only, the others left to the loops. A file is read and checked against
 //! the model's description in one step, so that every error, a YAML one, a value out of
 //! range or a name the model lacks, points at its line and column.
 
@@ -67,7 +68,9 @@ pub struct Scenario {
     pub step_s: f64,
     pub friction: Option<f64>,
     pub half_length: Option<f64>,
-    /// A law for every coordinate, in model order; those the file does not list are held at 0.
+    /// A law for every coordinate, in model order; those the file does not list are held at 0,
+    /// or, in a model with loops, left to the loops ([`Law::ClosedByLoops`], from the
+    /// reference pose).
     pub motion: ProgrammeMotion,
     /// The coordinates the file lists, in model order.
     pub listed: Vec<CoordinateId>,
@@ -183,12 +186,51 @@ pub fn read(info: &ModelInfo, text: &str, file: &str) -> Result<Scenario, LoadEr
             coordinates.insert(name.as_str(), motion);
         }
     }
+    // With loops, the file prescribes the independent coordinates only, and those it leaves
+    // out are the loops' to solve: exactly as many as the loops close.
+    let closed = 2 * info.loops.len();
+    let left: Vec<&str> = names
+        .iter()
+        .copied()
+        .filter(|name| !raw.coordinates.contains_key(&YamlString(name.to_string())))
+        .collect();
+    if closed > 0 && left.len() != closed {
+        let message = format!(
+            "model `{}` has {} loop{} closing {closed} constraints, so a scenario prescribes {} of its {} coordinates and leaves {closed} to the loops; this one leaves {} ({})",
+            info.name,
+            info.loops.len(),
+            if info.loops.len() == 1 { "" } else { "s" },
+            names.len() - closed,
+            names.len(),
+            left.len(),
+            if left.is_empty() { "none".to_string() } else { left.join(", ") },
+        );
+        let hint = if left.len() < closed {
+            format!(
+                "leave {} more of the coordinates the loops determine out of `coordinates`; `exo check` on the model names a choice the loops can solve",
+                closed - left.len()
+            )
+        } else {
+            format!(
+                "prescribe {} more of the coordinates left out; `exo check` on the model names a choice the loops can solve",
+                left.len() - closed
+            )
+        };
+        input.error_with_hint("coordinates", ErrorKind::InvalidValue, message, hint);
+    }
     let ((phase, contact), active) = input.require(phase.zip(contact).zip(active))?;
     let listed = (0..names.len())
         .filter(|&k| coordinates.contains_key(names[k]))
         .map(CoordinateId::new)
         .collect();
-    let laws = names.iter().map(|name| coordinates.remove(name).unwrap_or(Law::Held(0.0)));
+    let unlisted = |k: usize| match closed {
+        0 => Law::Held(0.0),
+        _ => Law::ClosedByLoops { guess: info.coordinates[k].reference },
+    };
+    let laws = names
+        .iter()
+        .enumerate()
+        .map(|(k, name)| coordinates.remove(name).unwrap_or_else(|| unlisted(k)));
     Ok(Scenario {
         phase,
         contact,

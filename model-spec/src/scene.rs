@@ -29,7 +29,9 @@ pub struct Scene<'m> {
     pub bodies: Vec<BodyMarks<'m>>,
     pub point_masses: Vec<PointMassMark<'m>>,
     pub contacts: Vec<ContactMarks<'m>>,
-    pub forces: Vec<ForceMark<'m>>,
+    pub forces: Vec<PointPair<'m>>,
+    /// The loops' pins: the two points a loop holds together (apart where it does not close).
+    pub loops: Vec<PointPair<'m>>,
     pub angles: Vec<AngleMark<'m>>,
     /// Angle coordinates that no body's angle uses: they have no joint to be drawn at, so
     /// the title lists them.
@@ -52,8 +54,8 @@ pub struct PointMassMark<'m> {
     pub mass: f64,
 }
 
-/// A force element: its two points, the first body's then the second's.
-pub struct ForceMark<'m> {
+/// A force element's or a loop's two points, the first body's then the second's.
+pub struct PointPair<'m> {
     pub name: &'m str,
     pub ends: [[f64; 2]; 2],
 }
@@ -176,20 +178,27 @@ impl<'m> Scene<'m> {
                 sole,
             });
         }
-        let mut forces = Vec::with_capacity(model.forces.len());
-        for force in &model.forces {
-            let owner = || format!("force `{}`", force.name);
+        let pair = |name: &'m str, what: &str, bodies: &[Attachment; 2], at: &[Vector; 2]| {
             let mut ends = [[0.0; 2]; 2];
-            for (end, (attachment, at)) in ends.iter_mut().zip(force.between.iter().zip(&force.at))
-            {
+            for (end, (attachment, at)) in ends.iter_mut().zip(bodies.iter().zip(at)) {
                 let position = match attachment {
                     Attachment::Ground => local(at)?,
                     Attachment::Body(id) => frames[id.0].apply(local(at)?),
                 };
-                *end = finite(owner(), "a point", position)?;
+                *end = finite(format!("{what} `{name}`"), "a point", position)?;
             }
-            forces.push(ForceMark { name: &force.name, ends });
-        }
+            Ok::<_, SceneError>(PointPair { name, ends })
+        };
+        let forces = model
+            .forces
+            .iter()
+            .map(|f| pair(&f.name, "force", &f.between, &f.at))
+            .collect::<Result<Vec<_>, _>>()?;
+        let loops = model
+            .loops
+            .iter()
+            .map(|l| pair(&l.name, "loop", &l.bodies, &l.at))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut angles = Vec::new();
         let mut unplaced_angles = Vec::new();
         for coordinate in &model.coordinates {
@@ -207,7 +216,7 @@ impl<'m> Scene<'m> {
                 None => unplaced_angles.push(coordinate.name.as_str()),
             }
         }
-        Ok(Scene { pose, bodies, point_masses, contacts, forces, angles, unplaced_angles })
+        Ok(Scene { pose, bodies, point_masses, contacts, forces, loops, angles, unplaced_angles })
     }
     /// Every world position the drawing marks, for fitting the view.
     pub fn positions(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
@@ -219,8 +228,8 @@ impl<'m> Scene<'m> {
             .contacts
             .iter()
             .flat_map(|c| std::iter::once(c.point).chain(c.sole.iter().flat_map(|sole| sole.ends)));
-        let forces = self.forces.iter().flat_map(|f| f.ends);
-        bodies.chain(point_masses).chain(contacts).chain(forces)
+        let pairs = self.forces.iter().chain(&self.loops).flat_map(|f| f.ends);
+        bodies.chain(point_masses).chain(contacts).chain(pairs)
     }
 }
 
@@ -250,6 +259,11 @@ pub fn owner_of(model: &Model, span: Span) -> Option<String> {
     for force in &model.forces {
         if force.at.iter().any(vector) {
             return Some(format!("force `{}`", force.name));
+        }
+    }
+    for closing in &model.loops {
+        if closing.at.iter().any(vector) {
+            return Some(format!("loop `{}`", closing.name));
         }
     }
     for contact in &model.contacts {

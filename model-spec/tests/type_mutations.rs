@@ -78,6 +78,23 @@ fn with_mutated_location(original: &Model, mutated: &Model, mutation: &Mutation)
             taken += 1;
         }
     }
+    // A force element's or a loop's two points, each read as a name or as a position.
+    let at_of = |e: &Model| -> Vec<[Vector; 2]> {
+        e.forces.iter().map(|f| f.at.clone()).chain(e.loops.iter().map(|l| l.at.clone())).collect()
+    };
+    let mutated_pairs = at_of(mutated);
+    let forces = expected.forces.len();
+    for (k, from) in mutated_pairs.iter().enumerate() {
+        for (side, point) in from.iter().enumerate() {
+            if inside(point) {
+                match k.checked_sub(forces) {
+                    None => expected.forces[k].at[side] = point.clone(),
+                    Some(l) => expected.loops[l].at[side] = point.clone(),
+                }
+                taken += 1;
+            }
+        }
+    }
     (taken == 1).then_some(expected)
 }
 

@@ -1,8 +1,10 @@
 //! Inverse dynamics in a phase: the torques and reactions that produce given accelerations,
 //! from the closed form where the phase has one, otherwise from the phase's mixed system with
 //! every acceleration known (least squares, with the residual saying how well the motion can
-//! be produced); and the same along a programme motion.
+//! be produced); and the same along a programme motion, whose coordinates left to the loops
+//! are solved at every instant ([`crate::closure`]).
 
+use crate::closure::{ClosureError, LoopClosure};
 use exo_interface::motion::ProgrammeMotion;
 use exo_interface::{Model, ModelError, PhaseId};
 use nalgebra::{DMatrix, DVector};
@@ -26,6 +28,8 @@ pub enum InverseDynamicsError {
     Unsolvable { t: Option<f64>, reason: String },
     #[error("the torques or reactions are not finite {} (a singular pose?)", at(*t))]
     NotFinite { t: Option<f64> },
+    #[error(transparent)]
+    Closure(#[from] ClosureError),
 }
 
 /// "at t = 0.5 s" along a motion; "at this state" for one state.
@@ -219,9 +223,13 @@ pub fn for_each_instant(
     let reactions_only = solver.closed_form() && outputs == Outputs::ReactionsOnly;
     let torque_count = if reactions_only { 0 } else { actuators };
     let (mut torques, mut reactions) = (vec![0.0; torque_count], vec![0.0; reaction_count]);
+    let mut closure = LoopClosure::of_motion(d, phase, motion)?;
     for k in 0..=steps {
         let t = duration * k as f64 / steps.max(1) as f64;
         motion.at_into(t, &mut q, &mut qd, &mut qdd);
+        if let Some(closure) = &mut closure {
+            closure.close(Some(t), &mut q, &mut qd, &mut qdd)?;
+        }
         solver.loads_into(Some(t), [&q, &qd, &qdd], &mut reactions, &mut torques)?;
         visit(t, &q, &torques, &reactions);
     }
@@ -254,16 +262,20 @@ pub fn along_motion(
         reaction_values: vec![0.0; reaction_count * count],
         residuals: vec![0.0; count],
     };
+    let mut closure = LoopClosure::of_motion(d, phase, motion)?;
     for k in 0..count {
         let t = duration * k as f64 / steps.max(1) as f64;
         trajectory.times.push(t);
         let span = k * n..(k + 1) * n;
-        motion.at_into(
-            t,
+        let (q, qd, qdd) = (
             &mut trajectory.positions[span.clone()],
             &mut trajectory.rates[span.clone()],
             &mut trajectory.accelerations[span.clone()],
         );
+        motion.at_into(t, q, qd, qdd);
+        if let Some(closure) = &mut closure {
+            closure.close(Some(t), q, qd, qdd)?;
+        }
         let (q, qd, qdd) = (
             &trajectory.positions[span.clone()],
             &trajectory.rates[span.clone()],

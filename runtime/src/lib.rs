@@ -1,6 +1,7 @@
 //! The runtime: what controllers and feasibility checks need on top of a model's equations,
 //! for any model behind `exo_interface::Model` (compiled or interpreted), naming nothing of a
-//! particular paper. [`integrate`] has fixed-step and adaptive integrators, [`forward`] the
+//! particular paper. [`closure`] solves the coordinates a model's loops determine,
+//! [`integrate`] has fixed-step and adaptive integrators, [`forward`] the
 //! forward dynamics of a phase, [`control`] the tracking controller and its simulation,
 //! [`inverse_dynamics`] the torques and reactions along a programme motion,
 //! [`feasibility`] the contact conditions along it (no lift-off, no slipping, no tipping),
@@ -11,6 +12,7 @@
 //! [`variational`] the sensitivities of a tracked simulation's end state, [`sizing`] the
 //! actuators' peak and RMS torques, speeds, powers and work along a motion, with their motors.
 
+pub mod closure;
 pub mod control;
 pub mod derivatives;
 pub mod feasibility;

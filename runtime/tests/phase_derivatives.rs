@@ -5,12 +5,30 @@
 //! differences of `forward` and, for a pendulum, against A and B derived by hand.
 
 use exo_codegen::interpret::Interpreted;
-use exo_interface::{Model, PhaseId};
+use exo_interface::{CoordinateId, Model, PhaseId};
+use exo_runtime::closure::{LoopClosure, dependent_choice};
 use exo_runtime::derivatives::{linearization, load_derivatives, response_derivatives};
 use exo_runtime::forward::forward;
 use exo_runtime::inverse_dynamics::loads;
 use exo_test_support::differences::{one_sided, relative_error, richardson};
 use exo_test_support::random::Random;
+
+/// A random state of a model with loops made one the loops allow: the coordinates the
+/// loops solve best (taken from the last, so that a tree's root stays as drawn) completed by
+/// the runtime, or `None` where the draw puts the linkage out of its reach. A state of a
+/// model without loops as it is.
+fn closed(d: &dyn Model, phase: PhaseId, mut state: [Vec<f64>; 3]) -> Option<[Vec<f64>; 3]> {
+    if d.info().loops.is_empty() {
+        return Some(state);
+    }
+    let n = d.info().coordinates.len();
+    let preference: Vec<CoordinateId> = (0..n).rev().map(CoordinateId::new).collect();
+    let dependent = dependent_choice(d, phase, &state[0], &preference).ok()?;
+    let mut closure = LoopClosure::new(d, phase, &dependent).ok()?;
+    let [q, qd, qdd] = &mut state;
+    closure.close(None, q, qd, qdd).ok()?;
+    Some(state)
+}
 
 /// [`richardson`] with three levels (error O(step⁶)).
 fn derivative(step: f64, f: impl Fn(f64) -> Option<Vec<f64>>) -> Option<Vec<f64>> {
@@ -40,7 +58,10 @@ fn every_phases_load_derivatives_match_differences_of_its_solution() {
             for _ in 0..200 {
                 let mut draw =
                     || -> Vec<f64> { (0..n).map(|_| random.between(0.3, 2.5)).collect() };
-                let (q, qd, qdd) = (draw(), draw(), draw());
+                let Some([q, qd, qdd]) = closed(compiled.as_ref(), phase, [draw(), draw(), draw()])
+                else {
+                    continue;
+                };
                 let state = [q.as_slice(), qd.as_slice(), qdd.as_slice()];
                 let Ok(ours) = load_derivatives(compiled.as_ref(), phase, state) else {
                     // The phase's dynamics do not determine its loads here (double support):
@@ -72,11 +93,21 @@ fn every_phases_load_derivatives_match_differences_of_its_solution() {
                         moved.set_parameter(parameter, value + h).ok()?;
                         solved(moved.as_ref(), phase, state)
                     };
-                    let step = 0.01 * value.abs().max(0.1);
-                    let by_difference = derivative(step, at)
-                        .or_else(|| one_sided(step, at))
-                        .expect("parameters on one side at least are valid");
-                    worst = worst.max(relative_error(&column(3 * n + k), &by_difference));
+                    // The best of two steps: where the phase's system is ill-conditioned (a
+                    // linkage drawn at random) the rounding of its solve over a small step
+                    // swamps a derivative that a larger step resolves (a wrong derivative
+                    // disagrees with both).
+                    let error = [0.01, 0.05]
+                        .map(|fraction| {
+                            let step = fraction * value.abs().max(0.1);
+                            let by_difference = derivative(step, at)
+                                .or_else(|| one_sided(step, at))
+                                .expect("parameters on one side at least are valid");
+                            relative_error(&column(3 * n + k), &by_difference)
+                        })
+                        .into_iter()
+                        .fold(f64::INFINITY, f64::min);
+                    worst = worst.max(error);
                 }
             }
             println!("{name}: worst relative difference {worst:.1e} over {states} states");
@@ -103,7 +134,12 @@ fn linearisations_match_differences_of_forward_dynamics() {
                 let mut draw = |count: usize| -> Vec<f64> {
                     (0..count).map(|_| random.between(0.3, 2.5)).collect()
                 };
-                let (q, qd, u) = (draw(n), draw(n), draw(na));
+                let Some([q, qd, _]) =
+                    closed(compiled.as_ref(), phase, [draw(n), draw(n), draw(n)])
+                else {
+                    continue;
+                };
+                let u = draw(na);
                 let Ok(linear) = linearization(compiled.as_ref(), phase, &q, &qd, &u) else {
                     assert!(forward(compiled.as_ref(), phase, &q, &qd, &u).is_err(), "{name}");
                     continue;

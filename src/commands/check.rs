@@ -39,7 +39,10 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
             .collect(),
         None => Vec::new(),
     };
-    let summary = Summary::new(&model, &overrides, args.q.as_ref())?;
+    let mut summary = Summary::new(&model, &overrides, args.q.as_ref())?;
+    let pose_name = if args.q.is_some() { "pose given by --q" } else { "reference pose" };
+    summary.loops =
+        super::check_loops::check(&model, args.params.as_ref(), &summary.pose, pose_name)?;
     if json {
         output(&format!(
             "{}\n",
@@ -64,6 +67,8 @@ struct Summary {
     /// Per variant: (total mass, centre of mass at the same pose).
     variants: Vec<(f64, [f64; 2])>,
     warnings: Vec<Warning>,
+    /// The loops at the pose, if the model has any.
+    loops: Option<super::check_loops::Loops>,
 }
 
 /// A drive's numbers with the parameters checked.
@@ -205,6 +210,7 @@ impl Summary {
         let contacts = evaluator.contact_positions(&pose).map_err(describe)?;
         warnings.extend(phase_warnings(model, &phases, &contacts, pose.len(), pose_name));
         Ok(Summary {
+            loops: None,
             warnings,
             total_mass,
             center_of_mass,
@@ -268,7 +274,7 @@ impl Summary {
                 (v.name.clone(), json!({"total_mass_kg": mass, "center_of_mass_m": com}))
             })
             .collect();
-        json!({
+        let mut summary = json!({
             "name": model.name,
             "file": model.source.path,
             "description": model.description,
@@ -288,7 +294,14 @@ impl Summary {
             "center_of_mass_m": self.center_of_mass,
             "variants": variants,
             "warnings": self.warnings.iter().map(|w| json!({"code": w.code, "message": w.message, "hint": w.hint})).collect::<Vec<_>>(),
-        })
+            "loops": model.loops.iter().map(|l| l.name.as_str()).collect::<Vec<_>>(),
+        });
+        if let (Some(loops), Value::Object(fields)) = (&self.loops, &mut summary)
+            && let Value::Object(details) = loops.json(model)
+        {
+            fields.extend(details);
+        }
+        summary
     }
 
     fn to_text(&self, model: &Model) -> String {
@@ -383,6 +396,9 @@ impl Summary {
                     c.name, model.bodies[c.body.0].name
                 );
             }
+        }
+        if let Some(loops) = &self.loops {
+            out.push_str(&loops.text(model));
         }
         let _ = writeln!(out, "\nphases:");
         for (p, (dof, constraints)) in model.phases.iter().zip(&self.phases) {

@@ -19,6 +19,8 @@
 //!   its sole (±half_length along the body's x axis) and a counter-clockwise arc arrow for
 //!   its moment, labelled with the moment's name;
 //! - each force element as a zigzag between its two points, labelled with its name;
+//! - each loop as a pin (a double ring) at its first point, with a dashed line to its second
+//!   where it does not close at the pose, labelled with its name;
 //! - each angle coordinate as an arc arrow at the joint of the first body (in tree order)
 //!   whose `angle` uses it, which is where the coordinate turns the mechanism: it starts at
 //!   that body's axis and turns in the coordinate's positive sense (its `positive`), and is
@@ -28,8 +30,8 @@
 //! file alone: joint circles (`class="joint"`), centres of mass (`com`), named points
 //! (`point`), point masses (`point-mass`) and contact points (`contact`) have `data-x` and
 //! `data-y`, the world position in metres, and `data-body` or `data-name`; force elements
-//! (`force`) have `data-name` and their two points as `data-x1`, `data-y1`, `data-x2`,
-//! `data-y2`; centres of mass and
+//! (`force`) and loops (`loop`) have `data-name` and their two points as `data-x1`,
+//! `data-y1`, `data-x2`, `data-y2`; centres of mass and
 //! point masses also `data-mass` in kg; the scale bar's line (`scale-bar`) has `data-metres`,
 //! its length in metres, next to its length in pixels.
 //!
@@ -177,6 +179,7 @@ fn to_svg(scene: &Scene<'_>, model: &Model, title: &str) -> Result<String, Beyon
     let mut arcs = ArcRadii::default();
     contact_marks(scene, &view, &mut arcs, &mut shapes, &mut labels);
     force_marks(scene, &view, &mut shapes, &mut labels);
+    loop_marks(scene, &view, &mut shapes, &mut labels);
     for angle in &scene.angles {
         let centre = view.at(angle.joint);
         let sweep = match angle.sense {
@@ -416,6 +419,36 @@ fn force_marks(scene: &Scene<'_>, view: &View, shapes: &mut String, labels: &mut
     }
 }
 
+/// Each loop as a pin: a double ring at its first point, and a dashed line to its second
+/// where the loop does not close at the pose; labelled with its name, both points in metres on
+/// the mark.
+fn loop_marks(scene: &Scene<'_>, view: &View, shapes: &mut String, labels: &mut String) {
+    for closing in &scene.loops {
+        let (a, b) = (view.at(closing.ends[0]), view.at(closing.ends[1]));
+        let _ = writeln!(
+            shapes,
+            r#"<g class="loop" data-name="{}" data-x1="{}" data-y1="{}" data-x2="{}" data-y2="{}"><title>loop {0}</title><circle cx="{}" cy="{}" r="{LOOP_PIN}" fill="none" stroke="{LOOP_COLOUR}" stroke-width="1.5"/><circle cx="{5}" cy="{6}" r="{}" fill="none" stroke="{LOOP_COLOUR}" stroke-width="1"/><line x1="{5}" y1="{6}" x2="{}" y2="{}" stroke="{LOOP_COLOUR}" stroke-width="1" stroke-dasharray="3 2"/></g>"#,
+            escape(closing.name),
+            closing.ends[0][0],
+            closing.ends[0][1],
+            closing.ends[1][0],
+            closing.ends[1][1],
+            n(a[0]),
+            n(a[1]),
+            LOOP_PIN / 2.0,
+            n(b[0]),
+            n(b[1])
+        );
+        let _ = writeln!(
+            labels,
+            r#"<text x="{}" y="{}" font-size="11" fill="{LOOP_COLOUR}">{}</text>"#,
+            n(a[0] + LOOP_PIN + 4.0),
+            n(a[1] + LOOP_PIN + 10.0),
+            escape(closing.name)
+        );
+    }
+}
+
 // Layout, in pixels.
 /// The longer side of the model's extent.
 const DRAWING: f64 = 560.0;
@@ -444,6 +477,9 @@ const POINT_COLOUR: &str = "#ff7f0e";
 const FORCE_COLOUR: &str = "#8c564b";
 /// Half the width of a force element's zigzag.
 const FORCE_TOOTH: f64 = 5.0;
+const LOOP_COLOUR: &str = "#17becf";
+/// The outer radius of a loop's pin.
+const LOOP_PIN: f64 = 6.0;
 
 /// The map from world metres to pixels: uniform scale, y flipped so that up is up.
 struct View {

@@ -192,8 +192,11 @@ pub fn analyse(
     let coordinates = info.coordinate_names();
     let folder = super::output_folder(out, "feasibility", &model.name);
     let actuators: Vec<&str> = info.actuators.iter().map(|name| &**name).collect();
-    let plots = crate::sizing::plots(info, &sizing);
-    let outputs = Outputs { coordinates: &coordinates, actuators: &actuators, plots };
+    let pins = crate::pins::pin_forces(info, scenario.phase, &trajectory);
+    let mut plots = crate::sizing::plots(info, &sizing);
+    plots.extend(crate::pins::plot(&pins, &trajectory));
+    let outputs =
+        Outputs { info, coordinates: &coordinates, actuators: &actuators, pins: &pins, plots };
     let files = write_outputs(&folder, outputs, scenario, &trajectory, &samples)?;
     let worst_residual = trajectory.worst_residual();
     let summary = Summary {
@@ -203,6 +206,7 @@ pub fn analyse(
         trajectory: &trajectory,
         actuators: &actuators,
         sizing: &sizing,
+        pins: &pins,
         files,
         worst_residual,
         backend: dynamics.backend().name(),
@@ -217,6 +221,7 @@ struct Summary<'a> {
     trajectory: &'a Trajectory,
     actuators: &'a [&'a str],
     sizing: &'a [ActuatorSizing],
+    pins: &'a [crate::pins::PinForce<'a>],
     files: Vec<String>,
     worst_residual: f64,
     backend: &'static str,
@@ -265,6 +270,7 @@ impl<'a> Summary<'a> {
             "first_violation": self.first_violation(info).map(|(t, condition)| json!({"t_s": t, "condition": condition})),
             "feasible": self.feasible(info),
             "actuators": crate::sizing::json(info, self.sizing),
+            "loops": crate::pins::json(self.pins),
             "unchecked_conditions": r.unchecked,
             "paper_claims": claims,
             "worst_residual": self.worst_residual,
@@ -324,6 +330,7 @@ impl<'a> Summary<'a> {
             self.half_length.map_or("-".into(), |a| format!("{a} m"))
         );
         out.push_str(&crate::sizing::text(info, self.sizing));
+        out.push_str(&crate::pins::text(self.pins));
         let with_motors = if info.drives.is_empty() { "" } else { ", within the motors' limits" };
         match self.first_violation(info) {
             None if r.unchecked.is_empty() => {
@@ -361,35 +368,47 @@ impl<'a> Summary<'a> {
 /// What the figures are drawn from besides the motion: the names of the coordinates and
 /// actuators, and the actuators' torque–speed plots, already drawn.
 struct Outputs<'a> {
+    info: &'a ModelInfo,
     coordinates: &'a [&'a str],
     actuators: &'a [&'a str],
+    pins: &'a [crate::pins::PinForce<'a>],
     plots: Vec<(String, String)>,
 }
 
 /// `motion.csv` and the SVG figures; returns the files written.
 fn write_outputs(
     folder: &Path,
-    Outputs { coordinates, actuators, plots }: Outputs<'_>,
+    Outputs { info, coordinates, actuators, pins, plots }: Outputs<'_>,
     scenario: &Scenario,
     trajectory: &Trajectory,
     samples: &[ContactSample],
 ) -> Result<Vec<String>, crate::failure::Problem> {
-    let moving: Vec<usize> = scenario.listed.iter().map(|id| id.index()).collect();
+    // The coordinates the scenario prescribes and those the loops solve, in model order;
+    // angles in degrees, lengths in metres.
+    let closed = scenario.motion.closed_by_loops();
+    let moving: Vec<usize> = (0..coordinates.len())
+        .filter(|&i| scenario.listed.iter().chain(&closed).any(|id| id.index() == i))
+        .collect();
+    let angle = |i: usize| info.coordinates[i].angle;
+    let shown = |i: usize, q: f64| if angle(i) { q.to_degrees() } else { q };
     // A point contact has no moment: its CSV has no M columns and its Fig. 3 no M/N panel.
     let has_moment = samples.iter().any(|s| s.moment.is_some());
     let moment = |sample: &ContactSample| sample.moment.unwrap_or(f64::NAN);
     let mut csv = String::from("t_s");
     for &i in &moving {
-        let _ = write!(csv, ",{}_deg", coordinates[i]);
+        let _ = write!(csv, ",{}_{}", coordinates[i], if angle(i) { "deg" } else { "m" });
     }
     csv.push_str(if has_moment { ",N,F,M,F_over_N,M_over_N" } else { ",N,F,F_over_N" });
     for a in actuators {
         let _ = write!(csv, ",{a}_nm");
     }
+    for [x, y] in pins.iter().map(|p| p.reactions) {
+        let _ = write!(csv, ",{x}_n,{y}_n");
+    }
     csv.push('\n');
     for (k, sample) in samples.iter().enumerate() {
         let mut row = vec![trajectory.times[k]];
-        row.extend(moving.iter().map(|&i| trajectory.q(k)[i].to_degrees()));
+        row.extend(moving.iter().map(|&i| shown(i, trajectory.q(k)[i])));
         row.extend([sample.normal, sample.tangential]);
         if has_moment {
             row.push(moment(sample));
@@ -399,6 +418,7 @@ fn write_outputs(
             row.push(moment(sample) / sample.normal);
         }
         row.extend(trajectory.torques(k));
+        row.extend(pins.iter().flat_map(|p| p.at(trajectory, k)));
         let cells: Vec<String> = row.into_iter().map(csv_cell).collect();
         csv.push_str(&cells.join(","));
         csv.push('\n');
@@ -410,6 +430,7 @@ fn write_outputs(
     };
     let angles: Vec<Series<'_>> = moving
         .iter()
+        .filter(|&&i| angle(i))
         .map(|&i| Series {
             name: coordinates[i],
             points: points(&|k| trajectory.q(k)[i].to_degrees()),

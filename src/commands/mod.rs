@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
 pub mod check;
+mod check_loops;
 pub mod derive;
 pub mod draw;
 pub mod eval;

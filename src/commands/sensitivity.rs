@@ -15,7 +15,7 @@
 
 use crate::backend::Backend;
 use crate::bars::{Bar, BarGroup, bar_chart};
-use crate::failure::{Failure, Problem};
+use crate::failure::{Code, Failure, Problem};
 use crate::flags::Assignments;
 use crate::report::Findings;
 use exo_interface::motion::Law;
@@ -128,6 +128,14 @@ pub fn analyse(
 ) -> Result<Study, Failure> {
     let Prepared { dynamics, scenario, run } = prepare(model, scenario_file, params, limits)?;
     let (info, scenario) = (dynamics.info(), &scenario);
+    if !info.loops.is_empty() {
+        return Err(Problem::new(
+            Code::Request,
+            format!("model `{}` has loops, and exo sensitivity does not yet carry derivatives through the coordinates the loops solve", info.name),
+        )
+        .with_hint("exo feasibility runs the scenario; differences of runs with --params give its sensitivities meanwhile")
+        .into());
+    }
     let figures = figures(dynamics.as_ref(), scenario, &run)?;
     let folder = super::output_folder(out, "sensitivity", &model.name);
     let groups: Vec<BarGroup<'_>> = figures
@@ -304,8 +312,8 @@ fn figure(
                     ),
                 ]
             }
-            // A scenario file writes only the two laws above.
-            Law::Custom(_) => Vec::new(),
+            // A scenario file writes only the two laws above for the coordinates it lists.
+            Law::Custom(_) | Law::ClosedByLoops { .. } => Vec::new(),
         };
         for (number, value, [dq, dqd, dqdd]) in numbers {
             let derivative = row[k] * dq + row[n + k] * dqd + row[2 * n + k] * dqdd;

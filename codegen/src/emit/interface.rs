@@ -8,6 +8,7 @@ use quote::quote;
 
 use exo_model_spec::Model;
 
+use super::arith::is_near_constant;
 use super::names::{identifier, local};
 use super::params;
 use crate::ir::ModuleIr;
@@ -22,10 +23,20 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
     let precompute = params::precompute(model, &ir.params, &ir.coefficients);
     let is_finite = params::is_finite(model, &ir.coefficients);
     let evaluate = evaluate(ir, &n);
+    // The file's numbers (a reference pose of π/2, a parameter of 3.14) are written as they
+    // are, not as the constants clippy would have them be.
+    let file_values = info.parameters.iter().filter_map(|p| match p.source {
+        ParameterSource::Given { file_value, .. } => Some(file_value),
+        ParameterSource::Derived => None,
+    });
+    let near_constant =
+        info.coordinates.iter().map(|c| c.reference).chain(file_values).any(is_near_constant);
+    let approx = near_constant.then(|| quote!(#[allow(clippy::approx_constant)]));
     quote! {
         /// What this model is made of, in the order of every array its functions read and
         /// write: coordinates, actuators, springs, parameters (with the model file's values),
         /// points, contacts and phases.
+        #approx
         pub static INFO: ::exo_interface::ModelInfo = #description;
 
         /// The parameters the functions take: `Params::default()` has the model file's
@@ -178,6 +189,7 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
         points,
         quantities,
         contacts,
+        loops,
         phases,
         drives,
     } = info;
@@ -186,7 +198,8 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
             .iter()
             .map(|c| {
                 let (name, angle) = (text(&c.name), c.angle);
-                quote!(m::CoordinateInfo { name: #name, angle: #angle })
+                let reference = Literal::f64_unsuffixed(c.reference);
+                quote!(m::CoordinateInfo { name: #name, angle: #angle, reference: #reference })
             })
             .collect(),
     );
@@ -250,11 +263,43 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
             })
             .collect(),
     );
+    let loops = list(
+        loops
+            .iter()
+            .map(|l| {
+                let name = text(&l.name);
+                let [first, second] = l.bodies.each_ref().map(|t| text(t));
+                let [[x1, y1], [x2, y2]] = l.at.each_ref().map(|p| p.each_ref().map(|t| text(t)));
+                let [rx, ry] = l.reactions.each_ref().map(|t| text(t));
+                quote! {
+                    m::LoopInfo {
+                        name: #name,
+                        bodies: [#first, #second],
+                        at: [[#x1, #y1], [#x2, #y2]],
+                        reactions: [#rx, #ry],
+                    }
+                }
+            })
+            .collect(),
+    );
     let phases = list(
         phases
             .iter()
             .map(|phase| {
                 let name = text(&phase.name);
+                let phase_loops = list(
+                    phase
+                        .loops
+                        .iter()
+                        .map(|r| {
+                            let (x, y) = (
+                                handle("ReactionId", r.x.index()),
+                                handle("ReactionId", r.y.index()),
+                            );
+                            quote!(m::LoopReactions { x: #x, y: #y })
+                        })
+                        .collect(),
+                );
                 let contacts = list(
                     phase
                         .contacts
@@ -299,6 +344,7 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
                     m::PhaseInfo {
                         name: #name,
                         contacts: #contacts,
+                        loops: #phase_loops,
                         constraints: #constraints,
                         reactions: #reactions,
                         columns: #columns,
@@ -346,6 +392,7 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
                 points: #points,
                 quantities: #quantities,
                 contacts: #contacts,
+                loops: #loops,
                 phases: #phases,
                 drives: #drives,
             }

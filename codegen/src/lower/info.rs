@@ -3,11 +3,12 @@
 
 use exo_interface::{
     ActuatorId, ClosedFormInfo, ContactId, ContactInfo, ContactReactions, CoordinateId,
-    CoordinateInfo, DriveInfo, List, ModelInfo, ParameterInfo, ParameterSource, PhaseContact,
-    PhaseInfo, QuantityInfo, ReactionId, Rule, Text,
+    CoordinateInfo, DriveInfo, List, LoopInfo, LoopReactions, ModelInfo, ParameterInfo,
+    ParameterSource, PhaseContact, PhaseInfo, QuantityInfo, ReactionId, Rule, Text,
 };
 use exo_model_spec::Model;
 use exo_model_spec::checks::{Bound, physical_quantities};
+use exo_model_spec::kinematics::Evaluator;
 use exo_model_spec::model::{ContactKind, CoordinateKind, ParameterDefinition};
 
 use crate::ir::PhaseIr;
@@ -58,6 +59,16 @@ pub(crate) fn describe(model: &Model, ir_phases: &[PhaseIr], points: &[String]) 
             }
         })
         .collect();
+    let loops: Vec<LoopInfo> = model
+        .loops
+        .iter()
+        .map(|l| LoopInfo {
+            name: l.name.clone().into(),
+            bodies: l.bodies.map(|b| Text::from(model.attachment_name(b).to_string())),
+            at: [0, 1].map(|k| [0, 1].map(|axis| Text::from(l.at[k][axis].to_string()))),
+            reactions: l.reactions.clone().map(Text::from),
+        })
+        .collect();
     let texts = |values: &[String]| -> List<Text> {
         values.iter().cloned().map(Text::from).collect::<Vec<_>>().into()
     };
@@ -87,9 +98,17 @@ pub(crate) fn describe(model: &Model, ir_phases: &[PhaseIr], points: &[String]) 
                     })
                 })
                 .collect();
+            let loops: Vec<LoopReactions> = model
+                .loops
+                .iter()
+                .filter_map(|l| {
+                    Some(LoopReactions { x: row(&l.reactions[0])?, y: row(&l.reactions[1])? })
+                })
+                .collect();
             PhaseInfo {
                 name: phase.name.clone().into(),
                 contacts: contacts.into(),
+                loops: loops.into(),
                 constraints: texts(&derived.constraints),
                 reactions: texts(&derived.reactions),
                 columns: texts(&derived.columns),
@@ -106,12 +125,20 @@ pub(crate) fn describe(model: &Model, ir_phases: &[PhaseIr], points: &[String]) 
             }
         })
         .collect();
+    // A file that loaded has a reference pose; zeros stand in only where it overflows.
+    let reference = exo_model_spec::ParameterValues::new(model, &[])
+        .ok()
+        .and_then(|values| Evaluator::new(model, values).reference_pose().ok())
+        .filter(|pose| pose.iter().all(|v| v.is_finite()))
+        .unwrap_or_else(|| vec![0.0; model.coordinates.len()]);
     let coordinates: Vec<CoordinateInfo> = model
         .coordinates
         .iter()
-        .map(|c| CoordinateInfo {
+        .zip(reference)
+        .map(|(c, reference)| CoordinateInfo {
             name: c.name.clone().into(),
             angle: matches!(c.kind, CoordinateKind::Angle(_)),
+            reference,
         })
         .collect();
     let quantities: Vec<QuantityInfo> = quantities
@@ -162,6 +189,7 @@ pub(crate) fn describe(model: &Model, ir_phases: &[PhaseIr], points: &[String]) 
         points: texts(points),
         quantities: quantities.into(),
         contacts: contacts.into(),
+        loops: loops.into(),
         phases: phases.into(),
         drives: drives.into(),
     }

@@ -19,6 +19,7 @@ use crate::mechanics::absolute_angles::AbsoluteAngles;
 use crate::mechanics::derivatives::{
     InverseDynamicsDerivatives, StateColumns, derivative_rows, inverse_dynamics_derivatives,
 };
+use crate::mechanics::kinematics::gap;
 use crate::mechanics::newton_euler::Sweep;
 use crate::mechanics::{Derivation, InCoordinates};
 use crate::symbolic::Expr;
@@ -91,6 +92,21 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
             })
         })
         .collect::<Result<_, _>>()?;
+    let loop_gaps: Vec<Expr> = model
+        .loops
+        .iter()
+        .map(|closing| {
+            gap(s, &derivation.bodies, closing.bodies, &closing.at).map_err(|d| {
+                EmitError::Lowering {
+                    what: format!("the gap of loop `{}`", closing.name),
+                    message: d.message,
+                }
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .flatten()
+        .collect();
     let np = points.names.len();
     let given: Vec<SymbolId> = s.given_parameters(model).collect();
     let equations = match form {
@@ -158,6 +174,21 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
                 arrays: &[Array::Q, Array::Qd],
                 shape: Shape::Vector(ns),
                 outputs: springs.iter().collect(),
+                steps: &[],
+            },
+        ),
+        (
+            Key::LoopGaps,
+            Function {
+                path: Key::LoopGaps.name().into(),
+                doc: vec![
+                    "The gap [x, y] of each of [`INFO`]`.loops`: its second point minus its \
+                     first, world axes (zero where the loop closes)."
+                        .into(),
+                ],
+                arrays: &[Array::Q],
+                shape: Shape::Matrix(model.loops.len(), 2),
+                outputs: loop_gaps.iter().collect(),
                 steps: &[],
             },
         ),

@@ -1,10 +1,14 @@
-//! Contacts and phases: for each phase, the constraint functions of its active contacts, their
-//! Jacobian J(q) and J̇·q̇, the reactions λ (Q = Jᵀλ), the springs that act (and the force
-//! elements, which act in every phase), and the linear system of the mixed inverse-dynamics
-//! problem.
+//! Contacts, loops and phases: for each phase, the constraint functions of its active
+//! contacts and of every loop, their Jacobian J(q) and J̇·q̇, the reactions λ (Q = Jᵀλ), the
+//! springs that act (and the force elements, which act in every phase), and the linear system
+//! of the mixed inverse-dynamics problem.
+//!
+//! A loop's constraint is its gap φ = p₂ − p₁ (second point minus first, world axes), so its
+//! reactions λ, entering as Q = Jᵀλ = (∂p₂/∂q)ᵀλ − (∂p₁/∂q)ᵀλ, are the force the first body
+//! exerts on the second at the pin, and the second's on the first is −λ.
 
 use super::forces::element_forces;
-use super::kinematics::{BodyMotion, Point2, at, vector};
+use super::kinematics::{BodyMotion, Point2, at, gap, vector};
 use super::lagrange::torque_direction;
 use super::lower::ModelSymbols;
 use crate::symbolic::{Expr, SymbolId};
@@ -79,15 +83,16 @@ pub fn phase_equations(
     let elements = element_forces(model, s, motions)?;
     let mut phases = Vec::with_capacity(model.phases.len());
     for (index, phase) in model.phases.iter().enumerate() {
-        let mut constraints = Vec::new();
+        // (name, φ, reaction, where in the file) of every scalar constraint, in row order.
+        let mut closing = Vec::new();
         for contact_id in &phase.contacts {
             let contact = &model.contacts[contact_id.0];
             let motion = &motions[contact.body.0];
             let point: Point2 = motion.world(&vector(s, &contact.point)?);
             let reactions = &s.reactions[contact_id.0];
             let mut functions = vec![
-                (format!("{}.x", contact.name), point[0].clone(), reactions[0]),
-                (format!("{}.y", contact.name), point[1].clone(), reactions[1]),
+                (format!("{}.x", contact.name), point[0].clone(), reactions[0], contact.span),
+                (format!("{}.y", contact.name), point[1].clone(), reactions[1], contact.span),
             ];
             if let ContactKind::Flat { .. } = contact.kind {
                 let angle: Expr = s
@@ -95,22 +100,37 @@ pub fn phase_equations(
                     .iter()
                     .map(|&q| Expr::constant(motion.angle.coefficient_of(q)) * Expr::symbol(q))
                     .sum();
-                functions.push((format!("{}.angle", contact.name), angle, reactions[2]));
+                functions.push((
+                    format!("{}.angle", contact.name),
+                    angle,
+                    reactions[2],
+                    contact.span,
+                ));
             }
-            for (name, function, reaction) in functions {
-                let jacobian: Vec<Expr> = s.coordinates.iter().map(|&q| function.diff(q)).collect();
-                let second = function
-                    .time_derivative(&s.symbols)
-                    .and_then(|v| v.time_derivative(&s.symbols))
-                    .map_err(|e| at(e, contact.span))?;
-                constraints.push(Constraint {
-                    name,
-                    function,
-                    reaction,
-                    jacobian,
-                    bias: second.constant_in(&s.accelerations),
-                });
-            }
+            closing.extend(functions);
+        }
+        // The loops close in every phase, after its contacts.
+        for (index, loop_joint) in model.loops.iter().enumerate() {
+            let gap = gap(s, motions, loop_joint.bodies, &loop_joint.at)?;
+            let [x, y] = s.loop_reactions[index];
+            let [gap_x, gap_y] = gap;
+            closing.push((format!("{}.x", loop_joint.name), gap_x, x, loop_joint.span));
+            closing.push((format!("{}.y", loop_joint.name), gap_y, y, loop_joint.span));
+        }
+        let mut constraints = Vec::with_capacity(closing.len());
+        for (name, function, reaction, span) in closing {
+            let jacobian: Vec<Expr> = s.coordinates.iter().map(|&q| function.diff(q)).collect();
+            let second = function
+                .time_derivative(&s.symbols)
+                .and_then(|v| v.time_derivative(&s.symbols))
+                .map_err(|e| at(e, span))?;
+            constraints.push(Constraint {
+                name,
+                function,
+                reaction,
+                jacobian,
+                bias: second.constant_in(&s.accelerations),
+            });
         }
         let active: Vec<SpringForce> = model
             .springs

@@ -9,7 +9,7 @@
 //! velocity is linear in the rates. Everything stays in the polynomial core: R holds the
 //! frame body's cosine and sine.
 
-use super::kinematics::{BodyMotion, Point2, at, vector, velocity};
+use super::kinematics::{BodyMotion, Point2, at, gap, velocity};
 use super::lower::ModelSymbols;
 use crate::symbolic::Expr;
 use exo_model_spec::Diagnostic;
@@ -28,17 +28,10 @@ pub fn element_forces(
     s: &ModelSymbols,
     motions: &[BodyMotion],
 ) -> Result<Vec<ElementForce>, Diagnostic> {
-    let place = |attachment: Attachment, local: &Point2| match attachment {
-        Attachment::Ground => local.clone(),
-        Attachment::Body(id) => motions[id.0].world(local),
-    };
     let mut forces = Vec::with_capacity(model.forces.len());
     for element in &model.forces {
         let ForceKind::Bushing { stiffness, damping, frame } = &element.kind;
-        let [first, second] = [0, 1].map(|k| vector(s, &element.at[k]));
-        let (first, second) =
-            (place(element.between[0], &first?), place(element.between[1], &second?));
-        let gap = [&second[0] - &first[0], &second[1] - &first[1]];
+        let gap = gap(s, motions, element.between, &element.at)?;
         let rate = velocity(&gap, s).map_err(|e| at(e, element.span))?;
         let (cos, sin) = match frame {
             Attachment::Ground => (Expr::one(), Expr::zero()),

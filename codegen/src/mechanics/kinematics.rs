@@ -74,6 +74,26 @@ pub fn point_positions(
         .collect()
 }
 
+/// The gap between a point of one body and a point of another (a force element's, a
+/// loop's): the second point minus the first, world axes; each point in its body's frame,
+/// the world's for the ground.
+pub fn gap(
+    s: &ModelSymbols,
+    motions: &[BodyMotion],
+    bodies: [Attachment; 2],
+    points: &[Vector; 2],
+) -> Result<Point2, Diagnostic> {
+    let place = |attachment: Attachment, local: &Vector| -> Result<Point2, Diagnostic> {
+        let local = vector(s, local)?;
+        Ok(match attachment {
+            Attachment::Ground => local,
+            Attachment::Body(id) => motions[id.0].world(&local),
+        })
+    };
+    let (first, second) = (place(bodies[0], &points[0])?, place(bodies[1], &points[1])?);
+    Ok([&second[0] - &first[0], &second[1] - &first[1]])
+}
+
 /// A model 2-vector lowered to expressions.
 pub fn vector(s: &ModelSymbols, v: &Vector) -> Result<Point2, Diagnostic> {
     Ok([s.expr(&v[0])?, s.expr(&v[1])?])

@@ -12,7 +12,8 @@ use exo_model_spec::model::{ContactKind, CoordinateKind, Model, ParameterDefinit
 use exo_model_spec::{Diagnostic, ErrorKind, Span};
 
 /// The symbols of a model's equations, in a fixed order: parameters, coordinates (each with
-/// its rate and acceleration), actuator torques, spring torques, contact reactions.
+/// its rate and acceleration), actuator torques, spring torques, contact reactions, loop
+/// reactions.
 #[derive(Debug, Clone)]
 pub struct ModelSymbols {
     pub symbols: Symbols,
@@ -24,6 +25,8 @@ pub struct ModelSymbols {
     pub springs: Vec<SymbolId>,
     /// Per contact: tangential, normal, and (flat contacts) moment reaction.
     pub reactions: Vec<Vec<SymbolId>>,
+    /// Per loop: its pin's force on the second body along world x and y.
+    pub loop_reactions: Vec<[SymbolId; 2]>,
     /// ∂(derived parameter)/∂(given parameter) for every pair where the one depends on the
     /// other, as parameter symbols: the chain rule of a derivative with respect to the given
     /// parameters reads them, and the parameters' program computes them from the definitions.
@@ -99,6 +102,17 @@ impl ModelSymbols {
                     .collect::<Result<Vec<_>, _>>()?,
             );
         }
+        let loop_reactions = model
+            .loops
+            .iter()
+            .map(|l| {
+                let [x, y] = &l.reactions;
+                Ok([
+                    symbols.add_input(x).map_err(at(l.span))?,
+                    symbols.add_input(y).map_err(at(l.span))?,
+                ])
+            })
+            .collect::<Result<Vec<_>, Diagnostic>>()?;
         // Last, so that every other symbol keeps the id it has without them.
         let sensitivities = sensitivities(model, &mut symbols).map_err(at(Span::default()))?;
         let mut model_symbols = ModelSymbols {
@@ -110,6 +124,7 @@ impl ModelSymbols {
             actuators,
             springs,
             reactions,
+            loop_reactions,
             sensitivities,
         };
         model_symbols.name_in_latex(model);
