@@ -137,3 +137,83 @@ fn exo_draw_marks_the_pin_at_both_of_its_points() {
     assert!((x + 0.005).abs() < 1e-12 && (y - (0.08 + 0.246 * 1.75 + 0.040)).abs() < 1e-12);
     assert!((number("data-x2") - x).abs() < 1e-12 && (number("data-y2") - y).abs() < 1e-12);
 }
+
+#[test]
+fn exo_check_warns_when_a_loop_leaves_a_phase_without_freedom() {
+    // Two bars pinned at the origin and to each other, the second's tip pinned to the
+    // ground: a triangle, rigid, at the reference pose (60° and −60°: an equilateral one).
+    let scratch = Scratch::new("loops_rigid");
+    let path = scratch.0.join("triangle.yaml");
+    std::fs::write(
+        &path,
+        r#"name: triangle
+gravity: [0, -g]
+parameters:
+  g: {value: 9.81, unit: m/s^2}
+  l: {value: 0.5, unit: m}
+coordinates:
+  a: {kind: angle, measured_from: horizontal, positive: counterclockwise, reference: pi/3}
+  b: {kind: angle, measured_from: horizontal, positive: counterclockwise, reference: -pi/3}
+bodies:
+  first: {parent: ground, at: [0, 0], angle: a, mass: 1, inertia: 0.02, com: [l/2, 0], points: {tip: [l, 0]}}
+  second: {parent: first, at: tip, angle: b, mass: 1, inertia: 0.02, com: [l/2, 0], points: {tip: [l, 0]}}
+loops:
+  base: {bodies: [ground, second], at: [[l, 0], tip], reactions: {x: P_x, y: P_y}}
+phases:
+  free: []
+"#,
+    )
+    .unwrap();
+    let output = exo(&["check", &path.display().to_string(), "--json"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stdout));
+    let summary = json(&output);
+    assert_eq!(summary["phase_details"][0]["degrees_of_freedom"], 0);
+    let warning = summary["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|w| w["code"] == "no_degrees_of_freedom")
+        .expect("a warning");
+    assert!(warning["message"].as_str().unwrap().contains("and the loops"), "{warning}");
+    assert_eq!(summary["coordinates_left_to_loops"], serde_json::json!(["a", "b"]));
+}
+
+#[test]
+fn a_loop_on_a_joint_the_tree_already_has_is_a_warning_not_an_error() {
+    // A bar pinned at the origin, and a loop pinning it there again: both of the loop's rows
+    // are zero, so no coordinate can be left to it.
+    let scratch = Scratch::new("loops_redundant");
+    let path = scratch.0.join("redundant.yaml");
+    std::fs::write(
+        &path,
+        r#"name: redundant
+gravity: [0, -g]
+parameters:
+  g: {value: 9.81, unit: m/s^2}
+  l: {value: 0.5, unit: m}
+coordinates:
+  a: {kind: angle, measured_from: horizontal, positive: counterclockwise}
+bodies:
+  bar: {parent: ground, at: [0, 0], angle: a, mass: 1, inertia: 0.02, com: [l/2, 0], points: {tip: [l, 0]}}
+loops:
+  again: {bodies: [ground, bar], at: [[0, 0], [0, 0]], reactions: {x: P_x, y: P_y}}
+phases:
+  free: []
+"#,
+    )
+    .unwrap();
+    let output = exo(&["check", &path.display().to_string(), "--json"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stdout));
+    let summary = json(&output);
+    let codes: Vec<&str> = summary["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["code"].as_str().unwrap())
+        .collect();
+    assert!(
+        codes.contains(&"dependent_loops") && codes.contains(&"dependent_contacts"),
+        "{codes:?}"
+    );
+    assert_eq!(summary["coordinates_left_to_loops"], serde_json::json!([]));
+}

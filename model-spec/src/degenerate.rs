@@ -98,8 +98,9 @@ pub fn phase_warnings(
             warnings.push(Warning {
                 code: "dependent_contacts",
                 message: format!(
-                    "phase `{}`: its contacts impose {constraints} constraints at the {pose_name}, of which only {independent} are independent, so the dynamics do not determine all their reactions",
-                    phase.name
+                    "phase `{}`: its contacts{} impose {constraints} constraints at the {pose_name}, of which only {independent} are independent, so the dynamics do not determine all their reactions",
+                    phase.name,
+                    if model.loops.is_empty() { "" } else { " and the loops" }
                 ),
                 hint: "drop a contact, make a flat one a point contact, or give the phase a load-sharing relation (as paper B's double support has)",
             });

@@ -43,6 +43,7 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
     let pose_name = if args.q.is_some() { "pose given by --q" } else { "reference pose" };
     summary.loops =
         super::check_loops::check(&model, args.params.as_ref(), &summary.pose, pose_name)?;
+    summary.warnings.extend(summary.loops.as_ref().and_then(|loops| loops.warning(pose_name)));
     if json {
         output(&format!(
             "{}\n",

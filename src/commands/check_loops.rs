@@ -6,6 +6,7 @@ use crate::backend::{Backend, choose};
 use crate::failure::{Failure, Problem};
 use crate::flags::Assignments;
 use exo_interface::{CoordinateId, PhaseId};
+use exo_model_spec::degenerate::Warning;
 use exo_model_spec::model::{Attachment, BodyId, CoordinateKind, Model};
 use exo_model_spec::{Diagnostic, ErrorKind};
 use exo_runtime::closure::{LoopClosure, dependent_choice};
@@ -19,8 +20,9 @@ pub const CLOSED_WITHIN_M: f64 = 1e-9;
 pub struct Loops {
     /// Per loop, its second point minus its first, world [x, y].
     gaps: Vec<[f64; 2]>,
-    /// The coordinates the loops solve best at the pose (model order).
-    dependent: Vec<usize>,
+    /// The coordinates the loops solve best at the pose (model order); none where the loops'
+    /// constraints are dependent.
+    dependent: Option<Vec<usize>>,
 }
 
 /// The loops of `model` at `pose`, with `params` set; `None` without loops. An error at the
@@ -44,11 +46,8 @@ pub fn check(
     let gaps: Vec<[f64; 2]> = gaps.chunks(2).map(|g| [g[0], g[1]]).collect();
     // Loops act in every phase alike; the loader makes sure there is one.
     let phase = PhaseId::new(0);
-    let dependent = dependent_choice(d, phase, pose, &preference(model)).map_err(|error| {
-        Problem::request(error).with_hint(format!(
-            "at the {pose_name} the loops do not fix as many coordinates as they have constraints: check their points, or give another pose with --q"
-        ))
-    })?;
+    // Where the loops' constraints are dependent no coordinates can be left to them.
+    let dependent = dependent_choice(d, phase, pose, &preference(model)).ok();
     let names: Vec<&str> = model.coordinates.iter().map(|c| c.name.as_str()).collect();
     let open = gaps.iter().position(|g| g[0].hypot(g[1]) > CLOSED_WITHIN_M);
     if let Some(index) = open {
@@ -60,10 +59,12 @@ pub fn check(
             x.hypot(y)
         );
         let mut closed = pose.to_vec();
-        let hint = match LoopClosure::new(d, phase, &dependent)
-            .and_then(|mut closure| closure.close_positions(None, &mut closed))
-        {
-            Ok(()) => {
+        let solved = dependent.as_ref().map(|dependent| {
+            LoopClosure::new(d, phase, dependent)
+                .and_then(|mut closure| closure.close_positions(None, &mut closed))
+        });
+        let hint = match (solved, &dependent) {
+            (Some(Ok(())), Some(dependent)) => {
                 let values: Vec<String> = dependent
                     .iter()
                     .map(|c| {
@@ -81,15 +82,16 @@ pub fn check(
                     values.join(", ")
                 )
             }
-            Err(error) => format!(
+            (Some(Err(error)), _) => format!(
                 "solving the loops from this pose fails ({error}): check the loop's bodies and points"
             ),
+            _ => "the loops' constraints are dependent at this pose, so no coordinates can be solved from them: check the loop's bodies and points".to_string(),
         };
         let diagnostic =
             Diagnostic::new(ErrorKind::LoopNotClosed, closing.span, message).with_hint(hint);
         return Err(Failure::in_model(model, vec![diagnostic]));
     }
-    let dependent = dependent.iter().map(|c| c.index()).collect();
+    let dependent = dependent.map(|dependent| dependent.iter().map(|c| c.index()).collect());
     Ok(Some(Loops { gaps, dependent }))
 }
 
@@ -171,24 +173,40 @@ impl Loops {
                 gap[0].hypot(gap[1]),
             );
         }
-        let left = self.left_names(model);
-        let prescribed: Vec<&str> = model
-            .coordinates
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| !self.dependent.contains(k))
-            .map(|(_, c)| c.name.as_str())
-            .collect();
-        let _ = writeln!(
-            out,
-            "  a scenario prescribes {} and leaves {} to the loops",
-            prescribed.join(", "),
-            left.join(", ")
-        );
+        match &self.dependent {
+            Some(dependent) => {
+                let prescribed: Vec<&str> = model
+                    .coordinates
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| !dependent.contains(k))
+                    .map(|(_, c)| c.name.as_str())
+                    .collect();
+                let _ = writeln!(
+                    out,
+                    "  a scenario prescribes {} and leaves {} to the loops",
+                    prescribed.join(", "),
+                    self.left_names(model).join(", ")
+                );
+            }
+            None => out.push_str("  no coordinates can be left to the loops at this pose\n"),
+        }
         out
     }
 
+    /// A warning where the loops' constraints are dependent at the pose.
+    pub fn warning(&self, pose_name: &str) -> Option<Warning> {
+        self.dependent.is_none().then(|| Warning {
+            code: "dependent_loops",
+            message: format!(
+                "the loops' constraints are dependent at the {pose_name}: no choice of coordinates can be solved from them, so a scenario cannot run there"
+            ),
+            hint: "check the loops' bodies and points (a pin on a joint the tree already has holds nothing new), or give another pose with --q",
+        })
+    }
+
     fn left_names<'m>(&self, model: &'m Model) -> Vec<&'m str> {
-        self.dependent.iter().map(|&k| model.coordinates[k].name.as_str()).collect()
+        let dependent = self.dependent.as_deref().unwrap_or_default();
+        dependent.iter().map(|&k| model.coordinates[k].name.as_str()).collect()
     }
 }
