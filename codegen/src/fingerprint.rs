@@ -152,7 +152,7 @@ pub fn canonical(model: &Model) -> String {
         ]);
     }
     for force in forces {
-        let ForceElement { name, span: _, between, at, kind, doc: _ } = force;
+        let ForceElement { name, span: _, between, at, kind, max_force, doc: _ } = force;
         let ForceKind::Bushing { stiffness, damping, frame } = kind;
         line(&[
             "force",
@@ -165,6 +165,7 @@ pub fn canonical(model: &Model) -> String {
             &vector(stiffness),
             &vector(damping),
             &attachment(model, *frame),
+            &max_force.as_ref().map_or("-".to_string(), text_of),
         ]);
     }
     for contact in contacts {

@@ -46,6 +46,8 @@ pub enum Function {
     /// Every loop's gap: its second point minus its first, world [x, y] (zero where the loop
     /// closes), loops × 2.
     LoopGaps,
+    /// Every force element's force on its first body, world [x, y], forces × 2.
+    ElementForces,
     /// τ(q, q̇, q̈) = M(q)·q̈ + h(q, q̇), n: the generalized forces the motion needs (springs
     /// act per phase, so they are in the phase's functions, not here).
     InverseDynamics,
@@ -62,7 +64,7 @@ pub enum Function {
 }
 
 /// The functions of a model without its phases, in the order of a generated module.
-pub const FREE_FUNCTIONS: [Function; 16] = [
+pub const FREE_FUNCTIONS: [Function; 17] = [
     Function::MassMatrix,
     Function::VelocityBias,
     Function::GravityBias,
@@ -75,6 +77,7 @@ pub const FREE_FUNCTIONS: [Function; 16] = [
     Function::PointVelocities,
     Function::SpringTorques,
     Function::LoopGaps,
+    Function::ElementForces,
     Function::InverseDynamics,
     Function::InverseDynamicsStateDerivatives,
     Function::InverseDynamicsParameterDerivatives,
@@ -141,6 +144,7 @@ impl Function {
             Function::PointVelocities => "point_velocities",
             Function::SpringTorques => "spring_torques",
             Function::LoopGaps => "loop_gaps",
+            Function::ElementForces => "element_forces",
             Function::InverseDynamics => "inverse_dynamics",
             Function::InverseDynamicsStateDerivatives => "inverse_dynamics_state_derivatives",
             Function::InverseDynamicsParameterDerivatives => {
@@ -166,7 +170,8 @@ impl Function {
             | Function::MassMatrixAndBias
             | Function::KineticEnergy
             | Function::PointVelocities
-            | Function::SpringTorques => (true, true, false),
+            | Function::SpringTorques
+            | Function::ElementForces => (true, true, false),
             Function::InverseDynamics
             | Function::InverseDynamicsStateDerivatives
             | Function::InverseDynamicsParameterDerivatives => (true, true, true),

@@ -55,6 +55,11 @@ handle!(
     "contact"
 );
 handle!(
+    /// A force element between points of two bodies: its place among the element forces.
+    ForceId,
+    "force element"
+);
+handle!(
     /// A loop-closing pin between two bodies, active in every phase.
     LoopId,
     "loop"

@@ -11,8 +11,8 @@ use std::borrow::Cow;
 use crate::error::ModelError;
 use crate::function::{Function, PhaseFunction};
 use crate::handle::{
-    ActuatorId, ContactId, CoordinateId, LoopId, ParameterId, PhaseId, PointId, ReactionId,
-    SpringId,
+    ActuatorId, ContactId, CoordinateId, ForceId, LoopId, ParameterId, PhaseId, PointId,
+    ReactionId, SpringId,
 };
 
 /// A text of a description: borrowed from a `static` or owned.
@@ -45,6 +45,9 @@ pub struct ModelInfo {
     /// friction coefficients, half-lengths), in the order of [`Model::quantities`](crate::Model::quantities).
     pub quantities: List<QuantityInfo>,
     pub contacts: List<ContactInfo>,
+    /// The force elements, in the order of the element forces ([`ForceId`]); they act in
+    /// every phase.
+    pub forces: List<ForceInfo>,
     /// The loop-closing pins, in the order of the loop gaps ([`LoopId`]); active in every
     /// phase, after its contacts.
     pub loops: List<LoopInfo>,
@@ -178,6 +181,16 @@ pub struct ContactInfo {
     pub half_length: Option<usize>,
 }
 
+/// A force element between a point of one body and a point of another (a cuff).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceInfo {
+    pub name: Text,
+    /// The two bodies (`ground` for the world); the element's force is the one on the first.
+    pub bodies: [Text; 2],
+    /// The largest force it may carry, as a place in [`Model::quantities`](crate::Model::quantities).
+    pub max_force: Option<usize>,
+}
+
 /// A pin that closes a loop of the tree: the two points coincide in every phase, held by
 /// two reactions (the force the first body exerts on the second, world axes).
 #[derive(Debug, Clone, PartialEq)]
@@ -287,6 +300,10 @@ impl ModelInfo {
         self.find(ContactId::KIND, self.contacts.iter().map(|c| &*c.name), name).map(ContactId::new)
     }
 
+    pub fn force(&self, name: &str) -> Result<ForceId, ModelError> {
+        self.find(ForceId::KIND, self.forces.iter().map(|f| &*f.name), name).map(ForceId::new)
+    }
+
     pub fn loop_joint(&self, name: &str) -> Result<LoopId, ModelError> {
         self.find(LoopId::KIND, self.loops.iter().map(|l| &*l.name), name).map(LoopId::new)
     }
@@ -345,6 +362,10 @@ impl ModelInfo {
 
     pub fn actuator_name(&self, id: ActuatorId) -> Result<&str, ModelError> {
         self.checked(&self.actuators, id.index(), ActuatorId::KIND).map(|name| &**name)
+    }
+
+    pub fn force_info(&self, id: ForceId) -> Result<&ForceInfo, ModelError> {
+        self.checked(&self.forces, id.index(), ForceId::KIND)
     }
 
     pub fn contact_info(&self, id: ContactId) -> Result<&ContactInfo, ModelError> {
@@ -415,6 +436,7 @@ impl ModelInfo {
             Function::PointPositions | Function::PointVelocities => 2 * self.points.len(),
             Function::SpringTorques => self.springs.len(),
             Function::LoopGaps => 2 * self.loops.len(),
+            Function::ElementForces => 2 * self.forces.len(),
             Function::InverseDynamics => n,
             Function::InverseDynamicsStateDerivatives => 2 * n * n,
             Function::InverseDynamicsParameterDerivatives => n * self.given_parameters(),

@@ -37,12 +37,12 @@ pub use call::Call;
 pub use error::ModelError;
 pub use function::{Backend, FREE_FUNCTIONS, Function, PHASE_FUNCTIONS, PhaseFunction, Reads};
 pub use handle::{
-    ActuatorId, ContactId, CoordinateId, LoopId, ParameterId, PhaseId, PointId, ReactionId,
-    SpringId,
+    ActuatorId, ContactId, CoordinateId, ForceId, LoopId, ParameterId, PhaseId, PointId,
+    ReactionId, SpringId,
 };
 pub use info::{
     ClosedFormInfo, ContactInfo, ContactKind, ContactLimits, ContactReactions, CoordinateInfo,
-    Drive, DriveInfo, List, LoopInfo, LoopReactions, ModelInfo, ParameterInfo, ParameterSource,
-    PhaseContact, PhaseInfo, QuantityInfo, Rule, Text,
+    Drive, DriveInfo, ForceInfo, List, LoopInfo, LoopReactions, ModelInfo, ParameterInfo,
+    ParameterSource, PhaseContact, PhaseInfo, QuantityInfo, Rule, Text,
 };
 pub use model::Model;

@@ -9,7 +9,7 @@
 use crate::call::Call;
 use crate::error::ModelError;
 use crate::function::{Backend, Function, PhaseFunction};
-use crate::handle::{ActuatorId, ContactId, ParameterId, PhaseId};
+use crate::handle::{ActuatorId, ContactId, ForceId, ParameterId, PhaseId};
 use crate::info::{ContactLimits, Drive, ModelInfo};
 
 /// A model's equations of motion, M(q)·q̈ + h(q, q̇) = B(q)·u + Q_springs + Jᵀλ per phase.
@@ -196,6 +196,19 @@ pub trait Model: Send + Sync {
     /// [`ModelInfo::loops`]): zero where the loops close.
     fn loop_gaps(&self, q: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
         self.evaluate_split(Function::LoopGaps, [q, &[], &[]], out, &mut [], "the loop gaps")
+    }
+
+    /// Every force element's force on its first body, world [x, y] (2 per element of
+    /// [`ModelInfo::forces`]); the second body takes the opposite.
+    fn element_forces(&self, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
+        let what = "the element forces";
+        self.evaluate_split(Function::ElementForces, [q, qd, &[]], out, &mut [], what)
+    }
+
+    /// The largest force `force` may carry (its size, N), if the model gives one.
+    fn force_limit(&self, force: ForceId) -> Result<Option<f64>, ModelError> {
+        let place = self.info().force_info(force)?.max_force;
+        Ok(place.and_then(|k| self.quantities().get(k).copied()))
     }
 
     /// τ = M(q)·q̈ + h(q, q̇), the generalized forces the motion (q, q̇, q̈) needs.

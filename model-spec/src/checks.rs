@@ -341,6 +341,9 @@ impl Checker<'_> {
                     self.expression(e, Allowed::Parameters, &format!("the {what} of {owner}"));
                 }
             }
+            if let Some(limit) = &force.max_force {
+                self.expression(limit, Allowed::Parameters, &format!("the force limit of {owner}"));
+            }
         }
         for closing in &model.loops {
             let owner = format!("loop `{}`", closing.name);
@@ -646,6 +649,14 @@ pub fn physical_quantities(model: &Model) -> Vec<PhysicalQuantity<'_>> {
                     ErrorKind::NonPositive,
                 );
             }
+        }
+        if let Some(limit) = &force.max_force {
+            push(
+                format!("the force limit of {owner}"),
+                limit,
+                Bound::Positive,
+                ErrorKind::NonPositive,
+            );
         }
     }
     for contact in &model.contacts {

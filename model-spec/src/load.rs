@@ -130,7 +130,8 @@ const POINT_MASS_KEYS: &[&str] = &["body", "at", "mass", "doc"];
 const ACTUATOR_KEYS: &[&str] =
     &["between", "gear_ratio", "rotor_inertia", "max_torque", "max_speed", "doc"];
 const SPRING_KEYS: &[&str] = &["between", "torque", "phases", "doc"];
-const FORCE_KEYS: &[&str] = &["between", "at", "kind", "stiffness", "damping", "frame", "doc"];
+const FORCE_KEYS: &[&str] =
+    &["between", "at", "kind", "stiffness", "damping", "frame", "max_force", "doc"];
 const CONTACT_KEYS: &[&str] =
     &["body", "point", "kind", "reactions", "friction", "half_length", "doc"];
 const REACTION_KEYS: &[&str] = &["tangential", "normal", "moment"];
@@ -901,6 +902,10 @@ impl Loader<'_> {
             }
             None => None,
         };
+        let max_force = match fields.get("max_force") {
+            Some(node) => Some(self.reader.expr(node, &format!("the force limit of {owner}"))?),
+            None => None,
+        };
         let between = between?;
         let points = self.two_points(at?, &owner, between, partial, "`at: [cuff, cuff]`")?;
         kind?;
@@ -910,6 +915,7 @@ impl Loader<'_> {
             between,
             at: points,
             kind: ForceKind::Bushing { stiffness: stiffness?, damping: damping?, frame: frame? },
+            max_force,
             doc,
         })
     }

@@ -291,6 +291,8 @@ pub struct ForceElement {
     /// The two points, each in its body's frame (the world's, for the ground).
     pub at: [Vector; 2],
     pub kind: ForceKind,
+    /// The largest force the element may carry (its size, N), a feasibility condition.
+    pub max_force: Option<Expr>,
     pub doc: Option<String>,
 }
 

@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 
 use exo_interface::motion::{Law, ProgrammeMotion};
-use exo_interface::{ContactId, ContactReactions, CoordinateId, ModelInfo, PhaseId};
+use exo_interface::{ContactId, ContactReactions, CoordinateId, ForceId, ModelInfo, PhaseId};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
@@ -33,6 +33,9 @@ struct ScenarioFile {
     friction: Option<Spanned<ConstantText>>,
     #[serde(default, deserialize_with = "present")]
     half_length: Option<Spanned<ConstantText>>,
+    /// Force elements' limits to check, in place of the model's (`thigh_cuff: 200`).
+    #[serde(default)]
+    max_force: BTreeMap<YamlString, Spanned<ConstantText>>,
     coordinates: BTreeMap<YamlString, Spanned<CoordinateLaw>>,
     #[serde(default)]
     claims: BTreeMap<YamlString, Claim>,
@@ -68,6 +71,8 @@ pub struct Scenario {
     pub step_s: f64,
     pub friction: Option<f64>,
     pub half_length: Option<f64>,
+    /// The force elements' limits the file gives in place of the model's.
+    pub max_force: Vec<(ForceId, f64)>,
     /// A law for every coordinate, in model order; those the file does not list are held at 0,
     /// or, in a model with loops, left to the loops ([`Law::ClosedByLoops`], from the
     /// reference pose).
@@ -123,7 +128,10 @@ pub fn read(info: &ModelInfo, text: &str, file: &str) -> Result<Scenario, LoadEr
     }
     // The contact's own rules (exo_model_spec::checks::physical_quantities) for the values a
     // scenario puts in place of the contact's.
-    let mut coefficient = |value: &Option<Spanned<ConstantText>>, what: &str, bound: ValueBound| {
+    let coefficient = |input: &mut InputFile,
+                       value: &Option<Spanned<ConstantText>>,
+                       what: &str,
+                       bound: ValueBound| {
         let value = value.as_ref()?;
         match constant(&value.value.0) {
             Ok(number) if bound.admits(number) => Some(number),
@@ -142,8 +150,27 @@ pub fn read(info: &ModelInfo, text: &str, file: &str) -> Result<Scenario, LoadEr
             }
         }
     };
-    let friction = coefficient(&raw.friction, "friction", ValueBound::NonNegative);
-    let half_length = coefficient(&raw.half_length, "half_length", ValueBound::Positive);
+    let friction = coefficient(&mut input, &raw.friction, "friction", ValueBound::NonNegative);
+    let half_length =
+        coefficient(&mut input, &raw.half_length, "half_length", ValueBound::Positive);
+    let mut max_force = Vec::new();
+    for (YamlString(name), limit) in &raw.max_force {
+        let force = match info.force(name) {
+            Ok(force) => force,
+            Err(_) => {
+                let known: Vec<&str> = info.forces.iter().map(|f| &*f.name).collect();
+                let message = crate::diagnostic::unknown_name(name, "force element", &known);
+                input.error_at(&limit.referenced, ErrorKind::UnknownSymbol, message);
+                continue;
+            }
+        };
+        let what = format!("the force limit of `{name}`");
+        if let Some(value) =
+            coefficient(&mut input, &Some(limit.clone()), &what, ValueBound::Positive)
+        {
+            max_force.push((force, value));
+        }
+    }
     let names = info.coordinate_names();
     let mut coordinates = BTreeMap::new();
     for (YamlString(name), law) in &raw.coordinates {
@@ -239,6 +266,7 @@ pub fn read(info: &ModelInfo, text: &str, file: &str) -> Result<Scenario, LoadEr
         step_s: step.value,
         friction,
         half_length,
+        max_force,
         motion: ProgrammeMotion { laws: laws.collect() },
         listed,
         claims: raw.claims.into_iter().map(|(YamlString(name), claim)| (name, claim)).collect(),

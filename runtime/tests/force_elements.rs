@@ -136,3 +136,54 @@ fn an_undamped_cuff_between_misaligned_bars_conserves_energy_and_a_damped_one_ta
     assert!(lost > 0.01 * start.abs().max(1.0), "the damper took {lost} J of {start}");
     assert!(damped.windows(2).all(|w| w[1] <= w[0] + 1e-9), "a damper only takes energy");
 }
+
+/// A device bar (mass m, length 2·c) hanging by two cuffs, one at each end, from a limb bar
+/// held level above it: the device is free in the plane (x, y and its angle), so the cuffs
+/// alone carry it. By symmetry each carries m·g/2, so at rest each is stretched by
+/// m·g/(2·k_y) and the device is level: the cuffs' forces on the limb, as the model reports
+/// them, are −m·g/2 each (the device pulls the limb down), and the limb's holding torque about
+/// its pin is that of the whole device's weight at the middle.
+#[test]
+fn a_device_hanging_on_two_cuffs_rests_where_each_carries_half_its_weight() {
+    let (m, c, k, g) = (3.0, 0.2, 5000.0, 9.81);
+    let text = format!(
+        r#"
+name: hanging_device
+gravity: [0, -g]
+parameters:
+  g: {{value: {g}, unit: m/s^2}}
+coordinates:
+  limb: {{kind: angle, measured_from: horizontal, positive: counterclockwise}}
+  x: {{kind: length}}
+  y: {{kind: length}}
+  tilt: {{kind: angle, measured_from: horizontal, positive: counterclockwise}}
+bodies:
+  limb: {{parent: ground, at: [0, 0], angle: limb, mass: 5, inertia: 0.1, com: [0.3, 0], points: {{near: [0.3, 0], far: [0.7, 0]}}}}
+  device: {{parent: ground, at: [x, y], angle: tilt, mass: {m}, inertia: 0.04, com: [0, 0], points: {{near: [-{c}, 0], far: [{c}, 0]}}}}
+forces:
+  near_cuff: {{between: [limb, device], at: [near, near], kind: bushing, stiffness: [{k}, {k}], damping: [30, 30], frame: device}}
+  far_cuff: {{between: [limb, device], at: [far, far], kind: bushing, stiffness: [{k}, {k}], damping: [30, 30], frame: device}}
+actuators:
+  shoulder: {{between: [ground, limb]}}
+phases:
+  free: []
+"#
+    );
+    let model =
+        Interpreted::new(&exo_model_spec::load_str(&text, "hanging.yaml").unwrap()).unwrap();
+    let phase = model.info().phase("free").unwrap();
+    let stretch = m * g / (2.0 * k);
+    // The limb level, the device level and centred under the cuffs, lower by the stretch.
+    let q = [0.0, 0.5, -stretch, 0.0];
+    let torque = 5.0 * g * 0.3 + m * g * 0.5;
+    let (qdd, _) = forward(&model, phase, &q, &[0.0; 4], &[torque]).unwrap();
+    assert!(qdd.iter().all(|a| a.abs() < 1e-12), "at rest: {qdd:?}");
+    let mut forces = [0.0; 4];
+    model.element_forces(&q, &[0.0; 4], &mut forces).unwrap();
+    for (got, want) in forces.iter().zip([0.0, -m * g / 2.0, 0.0, -m * g / 2.0]) {
+        assert!((got - want).abs() < 1e-12, "{forces:?}");
+    }
+    // Stretched less, the device falls; more, it rises.
+    let higher = [0.0, 0.5, -0.5 * stretch, 0.0];
+    assert!(forward(&model, phase, &higher, &[0.0; 4], &[torque]).unwrap().0[2] < -1.0);
+}

@@ -126,6 +126,8 @@ struct Evaluation {
     input_map: Matrix,
     kinetic_energy: f64,
     potential_energy: f64,
+    /// Every force element's force on its first body, world [x, y].
+    forces: Vec<[f64; 2]>,
     phase: Option<PhaseEvaluation>,
     limits: Vec<TorqueLimit>,
     derivatives: Option<Derivatives>,
@@ -245,6 +247,11 @@ fn evaluate(
         input_map: owned::input_map(d, q).map_err(Problem::request)?,
         kinetic_energy: d.kinetic_energy(q, qd).map_err(Problem::request)?,
         potential_energy: d.potential_energy(q).map_err(Problem::request)?,
+        forces: {
+            let mut forces = vec![0.0; 2 * d.info().forces.len()];
+            d.element_forces(q, qd, &mut forces).map_err(Problem::request)?;
+            forces.chunks(2).map(|f| [f[0], f[1]]).collect()
+        },
         phase,
         limits: Vec::new(),
         linearization: None,
@@ -276,6 +283,7 @@ impl Evaluation {
             ("the gravity bias", finite(&self.gravity_bias)),
             ("the input map B", finite(&self.input_map.entries)),
             ("the energies", finite(&[self.kinetic_energy, self.potential_energy])),
+            ("a force element's force", finite(self.forces.as_flattened())),
             ("a reaction or torque of the phase", finite(&loads)),
             (
                 "the inverse dynamics τ or a derivative of it",
@@ -353,6 +361,7 @@ impl Evaluation {
             "input_map": rows(&self.input_map),
             "kinetic_energy_j": self.kinetic_energy,
             "potential_energy_j": self.potential_energy,
+            "forces": info.forces.iter().zip(&self.forces).map(|(f, value)| (f.name.to_string(), json!(value))).collect::<Map<_, _>>(),
         });
         if let (Some(phase), Value::Object(map)) = (&self.phase, &mut object) {
             let named = |pairs: &[(String, f64)]| {
@@ -457,6 +466,12 @@ impl Evaluation {
         }
         let _ =
             writeln!(out, "\nT = {:.6} J, V = {:.6} J", self.kinetic_energy, self.potential_energy);
+        if !self.forces.is_empty() {
+            let _ = writeln!(out, "\nforce elements (on the first body, world axes, N):");
+            for (element, [x, y]) in info.forces.iter().zip(&self.forces) {
+                let _ = writeln!(out, "  {:<12} fx = {x:>12.5}, fy = {y:>12.5}", element.name);
+            }
+        }
         if let Some(phase) = &self.phase {
             let how = if phase.closed_form {
                 "closed form"

@@ -10,6 +10,7 @@ use crate::backend::{Backend, open};
 use crate::failure::{Failure, Problem};
 use crate::flags::Assignments;
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
+use crate::point_forces;
 use crate::report::Findings;
 use exo_interface::ModelInfo;
 use exo_model_spec::scenario::{Claim, Scenario};
@@ -192,11 +193,22 @@ pub fn analyse(
     let coordinates = info.coordinate_names();
     let folder = super::output_folder(out, "feasibility", &model.name);
     let actuators: Vec<&str> = info.actuators.iter().map(|name| &**name).collect();
-    let pins = crate::pins::pin_forces(info, scenario.phase, &trajectory);
+    let pins = point_forces::pin_forces(info, scenario.phase, &trajectory);
+    let elements =
+        point_forces::element_forces(dynamics.as_ref(), &trajectory, &scenario.max_force)
+            .map_err(Problem::request)?;
     let mut plots = crate::sizing::plots(info, &sizing);
-    plots.extend(crate::pins::plot(&pins, &trajectory));
+    let times = &trajectory.times;
+    plots.extend(point_forces::plot("loop_forces.svg", "The loops' pin forces", &pins, times));
+    plots.extend(point_forces::plot(
+        "element_forces.svg",
+        "The force elements' forces on their first bodies",
+        &elements,
+        times,
+    ));
+    let forces: Vec<&point_forces::ForceSeries<'_>> = pins.iter().chain(&elements).collect();
     let outputs =
-        Outputs { info, coordinates: &coordinates, actuators: &actuators, pins: &pins, plots };
+        Outputs { info, coordinates: &coordinates, actuators: &actuators, forces: &forces, plots };
     let files = write_outputs(&folder, outputs, scenario, &trajectory, &samples)?;
     let worst_residual = trajectory.worst_residual();
     let summary = Summary {
@@ -207,6 +219,7 @@ pub fn analyse(
         actuators: &actuators,
         sizing: &sizing,
         pins: &pins,
+        elements: &elements,
         files,
         worst_residual,
         backend: dynamics.backend().name(),
@@ -221,7 +234,8 @@ struct Summary<'a> {
     trajectory: &'a Trajectory,
     actuators: &'a [&'a str],
     sizing: &'a [ActuatorSizing],
-    pins: &'a [crate::pins::PinForce<'a>],
+    pins: &'a [point_forces::ForceSeries<'a>],
+    elements: &'a [point_forces::ForceSeries<'a>],
     files: Vec<String>,
     worst_residual: f64,
     backend: &'static str,
@@ -232,18 +246,23 @@ impl<'a> Summary<'a> {
         self.actuators.iter().copied().zip(self.trajectory.torques(0).iter().copied()).collect()
     }
 
-    /// The first condition that fails, of the contact's and the motors' limits, with when.
+    /// The first condition that fails, of the contact's, the motors' and the force elements'
+    /// limits, with when.
     fn first_violation(&self, info: &ModelInfo) -> Option<(f64, String)> {
         let contact = self.report.first_violation.as_ref().map(|v| (v.t, v.condition.to_string()));
         let motor = crate::sizing::first_exceeded(info, self.sizing).map(|(actuator, exceeded)| {
             (exceeded.t, crate::sizing::condition(actuator, &exceeded))
         });
-        contact.into_iter().chain(motor).min_by(|a, b| a.0.total_cmp(&b.0))
+        let force = point_forces::first_exceeded(self.elements);
+        contact.into_iter().chain(motor).chain(force).min_by(|a, b| a.0.total_cmp(&b.0))
     }
 
-    /// Every condition was checked and none failed, the motors' limits among them.
+    /// Every condition was checked and none failed, the motors' and the force elements'
+    /// limits among them.
     fn feasible(&self, info: &ModelInfo) -> bool {
-        self.report.feasible() && crate::sizing::first_exceeded(info, self.sizing).is_none()
+        self.report.feasible()
+            && crate::sizing::first_exceeded(info, self.sizing).is_none()
+            && point_forces::first_exceeded(self.elements).is_none()
     }
 
     fn to_json(&self, info: &ModelInfo, scenario: &Scenario) -> Value {
@@ -270,7 +289,8 @@ impl<'a> Summary<'a> {
             "first_violation": self.first_violation(info).map(|(t, condition)| json!({"t_s": t, "condition": condition})),
             "feasible": self.feasible(info),
             "actuators": crate::sizing::json(info, self.sizing),
-            "loops": crate::pins::json(self.pins),
+            "loops": point_forces::json(self.pins, false),
+            "forces": point_forces::json(self.elements, true),
             "unchecked_conditions": r.unchecked,
             "paper_claims": claims,
             "worst_residual": self.worst_residual,
@@ -330,7 +350,14 @@ impl<'a> Summary<'a> {
             self.half_length.map_or("-".into(), |a| format!("{a} m"))
         );
         out.push_str(&crate::sizing::text(info, self.sizing));
-        out.push_str(&crate::pins::text(self.pins));
+        out.push_str(&point_forces::text(
+            "loops (the pin's force on the second body, world axes; its size)",
+            self.pins,
+        ));
+        out.push_str(&point_forces::text(
+            "force elements (the force on the first body, world axes; its size)",
+            self.elements,
+        ));
         let with_motors = if info.drives.is_empty() { "" } else { ", within the motors' limits" };
         match self.first_violation(info) {
             None if r.unchecked.is_empty() => {
@@ -371,14 +398,15 @@ struct Outputs<'a> {
     info: &'a ModelInfo,
     coordinates: &'a [&'a str],
     actuators: &'a [&'a str],
-    pins: &'a [crate::pins::PinForce<'a>],
+    /// The loops' pin forces and the force elements', for the CSV.
+    forces: &'a [&'a point_forces::ForceSeries<'a>],
     plots: Vec<(String, String)>,
 }
 
 /// `motion.csv` and the SVG figures; returns the files written.
 fn write_outputs(
     folder: &Path,
-    Outputs { info, coordinates, actuators, pins, plots }: Outputs<'_>,
+    Outputs { info, coordinates, actuators, forces, plots }: Outputs<'_>,
     scenario: &Scenario,
     trajectory: &Trajectory,
     samples: &[ContactSample],
@@ -402,8 +430,8 @@ fn write_outputs(
     for a in actuators {
         let _ = write!(csv, ",{a}_nm");
     }
-    for [x, y] in pins.iter().map(|p| p.reactions) {
-        let _ = write!(csv, ",{x}_n,{y}_n");
+    for [x, y] in forces.iter().map(|f| &f.columns) {
+        let _ = write!(csv, ",{x},{y}");
     }
     csv.push('\n');
     for (k, sample) in samples.iter().enumerate() {
@@ -418,7 +446,7 @@ fn write_outputs(
             row.push(moment(sample) / sample.normal);
         }
         row.extend(trajectory.torques(k));
-        row.extend(pins.iter().flat_map(|p| p.at(trajectory, k)));
+        row.extend(forces.iter().flat_map(|f| f.at(k)));
         let cells: Vec<String> = row.into_iter().map(csv_cell).collect();
         csv.push_str(&cells.join(","));
         csv.push('\n');

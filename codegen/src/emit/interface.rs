@@ -189,6 +189,7 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
         points,
         quantities,
         contacts,
+        forces,
         loops,
         phases,
         drives,
@@ -260,6 +261,17 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
                         half_length: #half_length,
                     }
                 }
+            })
+            .collect(),
+    );
+    let forces = list(
+        forces
+            .iter()
+            .map(|f| {
+                let name = text(&f.name);
+                let [first, second] = f.bodies.each_ref().map(|t| text(t));
+                let max_force = place(f.max_force);
+                quote!(m::ForceInfo { name: #name, bodies: [#first, #second], max_force: #max_force })
             })
             .collect(),
     );
@@ -392,6 +404,7 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
                 points: #points,
                 quantities: #quantities,
                 contacts: #contacts,
+                forces: #forces,
                 loops: #loops,
                 phases: #phases,
                 drives: #drives,

@@ -3,7 +3,7 @@
 
 use exo_interface::{
     ActuatorId, ClosedFormInfo, ContactId, ContactInfo, ContactReactions, CoordinateId,
-    CoordinateInfo, DriveInfo, List, LoopInfo, LoopReactions, ModelInfo, ParameterInfo,
+    CoordinateInfo, DriveInfo, ForceInfo, List, LoopInfo, LoopReactions, ModelInfo, ParameterInfo,
     ParameterSource, PhaseContact, PhaseInfo, QuantityInfo, ReactionId, Rule, Text,
 };
 use exo_model_spec::Model;
@@ -57,6 +57,15 @@ pub(crate) fn describe(model: &Model, ir_phases: &[PhaseIr], points: &[String]) 
                 friction: place(format!("the friction coefficient of contact `{}`", c.name)),
                 half_length: place(format!("the half-length of contact `{}`", c.name)),
             }
+        })
+        .collect();
+    let forces: Vec<ForceInfo> = model
+        .forces
+        .iter()
+        .map(|f| ForceInfo {
+            name: f.name.clone().into(),
+            bodies: f.between.map(|b| Text::from(model.attachment_name(b).to_string())),
+            max_force: place(format!("the force limit of force `{}`", f.name)),
         })
         .collect();
     let loops: Vec<LoopInfo> = model
@@ -189,6 +198,7 @@ pub(crate) fn describe(model: &Model, ir_phases: &[PhaseIr], points: &[String]) 
         points: texts(points),
         quantities: quantities.into(),
         contacts: contacts.into(),
+        forces: forces.into(),
         loops: loops.into(),
         phases: phases.into(),
         drives: drives.into(),

@@ -19,6 +19,7 @@ use crate::mechanics::absolute_angles::AbsoluteAngles;
 use crate::mechanics::derivatives::{
     InverseDynamicsDerivatives, StateColumns, derivative_rows, inverse_dynamics_derivatives,
 };
+use crate::mechanics::forces::element_forces;
 use crate::mechanics::kinematics::gap;
 use crate::mechanics::newton_euler::Sweep;
 use crate::mechanics::{Derivation, InCoordinates};
@@ -107,6 +108,14 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
         .into_iter()
         .flatten()
         .collect();
+    let element_forces: Vec<Expr> = element_forces(model, s, &derivation.bodies)
+        .map_err(|d| EmitError::Lowering {
+            what: "the force elements' forces".into(),
+            message: d.message,
+        })?
+        .into_iter()
+        .flat_map(|force| force.world)
+        .collect();
     let np = points.names.len();
     let given: Vec<SymbolId> = s.given_parameters(model).collect();
     let equations = match form {
@@ -189,6 +198,21 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
                 arrays: &[Array::Q],
                 shape: Shape::Matrix(model.loops.len(), 2),
                 outputs: loop_gaps.iter().collect(),
+                steps: &[],
+            },
+        ),
+        (
+            Key::ElementForces,
+            Function {
+                path: Key::ElementForces.name().into(),
+                doc: vec![
+                    "The force [x, y] of each of [`INFO`]`.forces` on its first body, world axes \
+                     (the second body takes the opposite)."
+                        .into(),
+                ],
+                arrays: &[Array::Q, Array::Qd],
+                shape: Shape::Matrix(model.forces.len(), 2),
+                outputs: element_forces.iter().collect(),
                 steps: &[],
             },
         ),
