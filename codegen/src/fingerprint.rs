@@ -153,7 +153,20 @@ pub fn canonical(model: &Model) -> String {
     }
     for force in forces {
         let ForceElement { name, span: _, between, at, kind, max_force, doc: _ } = force;
-        let ForceKind::Bushing { stiffness, damping, frame } = kind;
+        let kind = match kind {
+            ForceKind::Bushing { stiffness, damping, frame } => format!(
+                "bushing {} {} {}",
+                vector(stiffness),
+                vector(damping),
+                attachment(model, *frame)
+            ),
+            ForceKind::Spring { stiffness, damping, rest_length } => format!(
+                "spring {} {} {}",
+                text_of(stiffness),
+                text_of(damping),
+                text_of(rest_length)
+            ),
+        };
         line(&[
             "force",
             name,
@@ -161,10 +174,7 @@ pub fn canonical(model: &Model) -> String {
             &attachment(model, between[1]),
             &vector(&at[0]),
             &vector(&at[1]),
-            "bushing",
-            &vector(stiffness),
-            &vector(damping),
-            &attachment(model, *frame),
+            &kind,
             &max_force.as_ref().map_or("-".to_string(), text_of),
         ]);
     }

@@ -55,6 +55,12 @@ fn everything(model: &dyn Model, [q, qd, qdd]: [&[f64]; 3]) -> Vec<(String, Vec<
     let mut springs = vec![0.0; ns];
     model.spring_torques(q, qd, &mut springs).expect("springs");
     push("spring_torques", &springs);
+    let mut gaps = vec![0.0; 2 * info.loops.len()];
+    model.loop_gaps(q, &mut gaps).expect("loop gaps");
+    push("loop_gaps", &gaps);
+    let mut forces = vec![0.0; 2 * info.forces.len()];
+    model.element_forces(q, qd, &mut forces).expect("element forces");
+    push("element_forces", &forces);
     model.inverse_dynamics(q, qd, qdd, &mut vector).expect("τ");
     push("inverse_dynamics", &vector);
     let (mut dq, mut dqd) = (vec![0.0; n * n], vec![0.0; n * n]);

@@ -10,8 +10,7 @@ use crate::diagnostic::{Diagnostic, ErrorKind, Span, suggestion};
 use crate::expr::{Expr, Function};
 use crate::load::DeclaredInput;
 use crate::model::{
-    AngleReference, ContactKind, CoordinateKind, Drive, ForceKind, Model, ParameterDefinition,
-    RotationSense,
+    AngleReference, ContactKind, CoordinateKind, Drive, Model, ParameterDefinition, RotationSense,
 };
 use exo_interface::FREE_FUNCTIONS;
 
@@ -335,11 +334,8 @@ impl Checker<'_> {
             for e in force.at.iter().flatten() {
                 self.expression(e, Allowed::Parameters, &format!("a point of {owner}"));
             }
-            let ForceKind::Bushing { stiffness, damping, .. } = &force.kind;
-            for (what, pair) in [("stiffness", stiffness), ("damping", damping)] {
-                for e in pair {
-                    self.expression(e, Allowed::Parameters, &format!("the {what} of {owner}"));
-                }
+            for (what, _, e) in force.kind.expressions() {
+                self.expression(e, Allowed::Parameters, &format!("the {what} of {owner}"));
             }
             if let Some(limit) = &force.max_force {
                 self.expression(limit, Allowed::Parameters, &format!("the force limit of {owner}"));
@@ -639,16 +635,14 @@ pub fn physical_quantities(model: &Model) -> Vec<PhysicalQuantity<'_>> {
     }
     for force in &model.forces {
         let owner = format!("force `{}`", force.name);
-        let ForceKind::Bushing { stiffness, damping, .. } = &force.kind;
-        for (what, pair) in [("stiffness", stiffness), ("damping", damping)] {
-            for (axis, e) in ["x", "y"].into_iter().zip(pair) {
-                push(
-                    format!("the {what} of {owner} along {axis}"),
-                    e,
-                    Bound::NonNegative,
-                    ErrorKind::NonPositive,
-                );
-            }
+        for (what, axis, e) in force.kind.expressions() {
+            let along = axis.map_or(String::new(), |axis| format!(" along {axis}"));
+            push(
+                format!("the {what} of {owner}{along}"),
+                e,
+                Bound::NonNegative,
+                ErrorKind::NonPositive,
+            );
         }
         if let Some(limit) = &force.max_force {
             push(

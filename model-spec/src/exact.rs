@@ -435,8 +435,13 @@ pub fn check(model: &Model) -> Vec<Diagnostic> {
             quantity(e, position);
         }
     }
-    for e in model.forces.iter().flat_map(|f| f.at.iter().flatten()) {
-        quantity(e, position);
+    for force in &model.forces {
+        for e in force.at.iter().flatten() {
+            quantity(e, position);
+        }
+        for (_, _, e) in force.kind.expressions() {
+            quantity(e, None);
+        }
     }
     for e in model.loops.iter().flat_map(|l| l.at.iter().flatten()) {
         quantity(e, position);

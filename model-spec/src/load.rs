@@ -131,7 +131,7 @@ const ACTUATOR_KEYS: &[&str] =
     &["between", "gear_ratio", "rotor_inertia", "max_torque", "max_speed", "doc"];
 const SPRING_KEYS: &[&str] = &["between", "torque", "phases", "doc"];
 const FORCE_KEYS: &[&str] =
-    &["between", "at", "kind", "stiffness", "damping", "frame", "max_force", "doc"];
+    &["between", "at", "kind", "stiffness", "damping", "frame", "rest_length", "max_force", "doc"];
 const CONTACT_KEYS: &[&str] =
     &["body", "point", "kind", "reactions", "friction", "half_length", "doc"];
 const REACTION_KEYS: &[&str] = &["tangential", "normal", "moment"];
@@ -856,9 +856,54 @@ impl Loader<'_> {
             "at",
             "the two points, `[first's, second's]`: each a named point of its body or `[x, y]`",
         );
-        let kind_name = fields.required(&mut self.reader, "kind", "`bushing`").and_then(|n| {
-            self.reader.string(n, &format!("the kind of {owner}")).map(|k| (k, n.span))
-        });
+        let kind_name =
+            fields.required(&mut self.reader, "kind", "`bushing` or `spring`").and_then(|n| {
+                self.reader.string(n, &format!("the kind of {owner}")).map(|k| (k, n.span))
+            });
+        let kind = match kind_name {
+            Some((kind, _)) if kind == "bushing" => self.bushing(&fields, &owner, key, partial),
+            Some((kind, _)) if kind == "spring" => self.spring_element(&fields, &owner, key),
+            Some((other, span)) => {
+                self.reader.push(
+                    Diagnostic::new(ErrorKind::InvalidValue, span, format!("unknown force kind `{other}` for {owner}"))
+                        .with_hint("a force element is `kind: bushing` (it pulls its two points together by a stiffness and a damping along a frame's axes) or `kind: spring` (along the line between them, with a rest length)"),
+                );
+                None
+            }
+            None => None,
+        };
+        let max_force = match fields.get("max_force") {
+            Some(node) => Some(self.reader.expr(node, &format!("the force limit of {owner}"))?),
+            None => None,
+        };
+        let between = between?;
+        let points = self.two_points(at?, &owner, between, partial, "`at: [cuff, cuff]`")?;
+        Some(ForceElement {
+            name: key.name.clone(),
+            span: key.span,
+            between,
+            at: points,
+            kind: kind?,
+            max_force,
+            doc,
+        })
+    }
+
+    /// A bushing's keys: `stiffness` and `damping` as `[x, y]` along `frame`'s axes.
+    fn bushing(
+        &mut self,
+        fields: &Fields<'_>,
+        owner: &str,
+        key: &Key,
+        partial: &Partial<'_>,
+    ) -> Option<ForceKind> {
+        self.not_for_kind(
+            fields,
+            "rest_length",
+            owner,
+            "bushing",
+            "a bushing pulls its points together: it has no rest length (a `kind: spring` has)",
+        );
         let pair = |loader: &mut Self, node: &Node, key: &str, what: &str| -> Option<[Expr; 2]> {
             let exprs = match &node.value {
                 Value::List(items) if items.len() == 2 => [0, 1].map(|k| {
@@ -891,33 +936,52 @@ impl Loader<'_> {
                 _ => self.body_reference(node, &format!("the frame of {owner}"), partial, false),
             },
         };
-        let kind = match kind_name {
-            Some((kind, _)) if kind == "bushing" => Some(()),
-            Some((other, span)) => {
-                self.reader.push(
-                    Diagnostic::new(ErrorKind::InvalidValue, span, format!("unknown force kind `{other}` for {owner}"))
-                        .with_hint("a force element is `kind: bushing`: it pulls its two points together by a stiffness and a damping along a frame's axes"),
-                );
-                None
-            }
-            None => None,
+        Some(ForceKind::Bushing { stiffness: stiffness?, damping: damping?, frame: frame? })
+    }
+
+    /// A spring's keys: a `stiffness`, a `damping` and a `rest_length`, each one number.
+    fn spring_element(&mut self, fields: &Fields<'_>, owner: &str, key: &Key) -> Option<ForceKind> {
+        self.not_for_kind(fields, "frame", owner, "spring", "a spring acts along the line between its points, in no frame's axes (a `kind: bushing` has a frame)");
+        let stiffness = fields
+            .required(&mut self.reader, "stiffness", "the stiffness along the line, in N/m")
+            .and_then(|node| self.reader.expr(node, &format!("the stiffness of {owner}")));
+        let damping = match fields.get("damping") {
+            Some(node) => self.reader.expr(node, &format!("the damping of {owner}")),
+            None => Some(Expr::number(0.0, key.span)),
         };
-        let max_force = match fields.get("max_force") {
-            Some(node) => Some(self.reader.expr(node, &format!("the force limit of {owner}"))?),
-            None => None,
-        };
-        let between = between?;
-        let points = self.two_points(at?, &owner, between, partial, "`at: [cuff, cuff]`")?;
-        kind?;
-        Some(ForceElement {
-            name: key.name.clone(),
-            span: key.span,
-            between,
-            at: points,
-            kind: ForceKind::Bushing { stiffness: stiffness?, damping: damping?, frame: frame? },
-            max_force,
-            doc,
+        let rest_length = fields
+            .required(
+                &mut self.reader,
+                "rest_length",
+                "the length at which it pulls with no force, in m",
+            )
+            .and_then(|node| self.reader.expr(node, &format!("the rest length of {owner}")));
+        Some(ForceKind::Spring {
+            stiffness: stiffness?,
+            damping: damping?,
+            rest_length: rest_length?,
         })
+    }
+
+    /// An error at `key` of a force element of a kind that has no such key.
+    fn not_for_kind(
+        &mut self,
+        fields: &Fields<'_>,
+        key: &str,
+        owner: &str,
+        kind: &str,
+        hint: &str,
+    ) {
+        if let Some(node) = fields.get(key) {
+            self.reader.push(
+                Diagnostic::new(
+                    ErrorKind::InvalidValue,
+                    node.span,
+                    format!("{owner} is a {kind}, which has no `{key}`"),
+                )
+                .with_hint(hint),
+            );
+        }
     }
 
     /// The two points of `at` (a force element's, a loop's), each a named point of its body

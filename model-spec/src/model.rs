@@ -302,6 +302,32 @@ pub enum ForceKind {
     /// the axes of `frame` by its rotation R: F = K·(Rᵀ·Δ) + D·(Rᵀ·Δ̇) in those axes, K and D
     /// diagonal (parameter expressions, x then y).
     Bushing { stiffness: [Expr; 2], damping: [Expr; 2], frame: Attachment },
+    /// Along the line between the points, with ℓ = |Δ| and ℓ̇ its rate: a pull of
+    /// k·(ℓ − ℓ₀) + d·ℓ̇ on the first body towards the second (a push where negative), and the
+    /// opposite on the second.
+    Spring { stiffness: Expr, damping: Expr, rest_length: Expr },
+}
+
+impl ForceKind {
+    /// The kind's expressions, each as (what, along which axis, the expression), for the
+    /// checks: `the stiffness of force `cuff` along x`.
+    pub fn expressions(&self) -> Vec<(&'static str, Option<&'static str>, &Expr)> {
+        match self {
+            ForceKind::Bushing { stiffness, damping, .. } => {
+                [("stiffness", stiffness), ("damping", damping)]
+                    .into_iter()
+                    .flat_map(|(what, pair)| {
+                        ["x", "y"].into_iter().zip(pair).map(move |(axis, e)| (what, Some(axis), e))
+                    })
+                    .collect()
+            }
+            ForceKind::Spring { stiffness, damping, rest_length } => vec![
+                ("stiffness", None, stiffness),
+                ("damping", None, damping),
+                ("rest length", None, rest_length),
+            ],
+        }
+    }
 }
 
 /// A torque given by a law (an expression of coordinates, their rates and parameters).

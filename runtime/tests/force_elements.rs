@@ -187,3 +187,137 @@ phases:
     let higher = [0.0, 0.5, -0.5 * stretch, 0.0];
     assert!(forward(&model, phase, &higher, &[0.0; 4], &[torque]).unwrap().0[2] < -1.0);
 }
+
+/// A bar (mass m, length l, pinned at the origin, angle θ) with a spring from its tip to the
+/// ground point (0, h): ℓ = √(l² + h² − 2·l·h·sin θ), ℓ̇ = −l·h·cos θ·θ̇/ℓ, and the spring's
+/// pull f = k·(ℓ − ℓ₀) + d·ℓ̇ along the tip-to-anchor line gives the torque f·l·h·cos θ/ℓ
+/// about the pin (r × F with r = l·(cos θ, sin θ) and F = f·(−l·cos θ, h − l·sin θ)/ℓ).
+fn sprung_bar(damping: f64) -> Interpreted {
+    let text = format!(
+        r#"
+name: sprung_bar
+gravity: [0, -g]
+parameters:
+  g: {{value: {G}, unit: m/s^2}}
+  m: {{value: {M}, unit: kg}}
+  l: {{value: {L}, unit: m}}
+  h: {{value: 0.9, unit: m}}
+  k: {{value: 250, unit: N/m}}
+  rest: {{value: 0.4, unit: m}}
+  d: {{value: {damping}, unit: N*s/m}}
+coordinates:
+  theta: {{kind: angle, measured_from: horizontal, positive: counterclockwise}}
+bodies:
+  bar: {{parent: ground, at: [0, 0], angle: theta, mass: m, inertia: m*l^2/12, com: [l/2, 0], points: {{tip: [l, 0]}}}}
+forces:
+  tether: {{between: [bar, ground], at: [tip, [0, h]], kind: spring, stiffness: k, damping: d, rest_length: rest}}
+actuators:
+  shoulder: {{between: [ground, bar]}}
+phases:
+  free: []
+"#
+    );
+    Interpreted::new(&exo_model_spec::load_str(&text, "sprung_bar.yaml").unwrap()).unwrap()
+}
+
+/// The spring's torque about the pin and its length, by hand.
+fn tether(theta: f64, rate: f64, damping: f64) -> (f64, f64) {
+    let (h, k, rest) = (0.9, 250.0, 0.4);
+    let length = (L * L + h * h - 2.0 * L * h * theta.sin()).sqrt();
+    let stretch_rate = -L * h * theta.cos() * rate / length;
+    let pull = k * (length - rest) + damping * stretch_rate;
+    (pull * L * h * theta.cos() / length, length)
+}
+
+#[test]
+fn a_spring_along_the_line_gives_the_hand_derived_torque() {
+    let inertia = M * L * L / 3.0;
+    for damping in [0.0, 12.0] {
+        let model = sprung_bar(damping);
+        let phase = model.info().phase("free").unwrap();
+        for (theta, rate) in [(0.3f64, 0.0), (-0.7, 1.5), (1.2, -2.0), (2.4, 0.7)] {
+            let (spring, _) = tether(theta, rate, damping);
+            let want = (spring - M * G * L / 2.0 * theta.cos()) / inertia;
+            let got = forward(&model, phase, &[theta], &[rate], &[0.0]).unwrap().0[0];
+            assert!(
+                (got - want).abs() < 1e-11 * want.abs().max(1.0),
+                "{theta}: {got} against {want}"
+            );
+            // The spring's force on the bar, by hand along the tip-to-anchor line.
+            let (_, length) = tether(theta, rate, damping);
+            let pull = 250.0 * (length - 0.4) + damping * (-L * 0.9 * theta.cos() * rate / length);
+            let direction = [-L * theta.cos() / length, (0.9 - L * theta.sin()) / length];
+            let mut force = [0.0; 2];
+            model.element_forces(&[theta], &[rate], &mut force).unwrap();
+            for axis in 0..2 {
+                assert!((force[axis] - pull * direction[axis]).abs() < 1e-11 * pull.abs().max(1.0));
+            }
+        }
+    }
+}
+
+#[test]
+fn an_undamped_spring_conserves_energy_with_its_elastic_energy() {
+    let model = sprung_bar(0.0);
+    let phase = model.info().phase("free").unwrap();
+    let energy = |y: &[f64]| {
+        let (_, length) = tether(y[0], y[1], 0.0);
+        let elastic = 0.5 * 250.0 * (length - 0.4).powi(2);
+        model.kinetic_energy(&y[..1], &y[1..]).unwrap()
+            + model.potential_energy(&y[..1]).unwrap()
+            + elastic
+    };
+    let mut values = Vec::new();
+    let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), std::convert::Infallible> {
+        let (qdd, _) = forward(&model, phase, &y[..1], &y[1..], &[0.0]).unwrap();
+        dy[0] = y[1];
+        dy[1] = qdd[0];
+        Ok(())
+    };
+    rk4(&mut rhs, 0.0, &[0.2, 0.0], 1e-4, 20_000, |_, y| values.push(energy(y))).unwrap();
+    let drift = values.iter().fold(0.0f64, |m, e| m.max((e - values[0]).abs()));
+    assert!(drift < 1e-8 * values[0].abs().max(1.0), "drift {drift:e} of {}", values[0]);
+}
+
+#[test]
+fn the_springs_exact_derivatives_match_differences_through_its_length() {
+    // The torque the shoulder needs for a motion, and its derivatives by θ, θ̇, θ̈ and every
+    // parameter (h and the rest length move the length's square root), against Richardson
+    // differences of the same solve.
+    use exo_runtime::derivatives::load_derivatives;
+    use exo_runtime::inverse_dynamics::loads;
+    use exo_test_support::differences::{relative_error, richardson};
+    let model = sprung_bar(12.0);
+    let phase = model.info().phase("free").unwrap();
+    let info = model.info().clone();
+    let given: Vec<_> =
+        info.given_parameter_names().iter().map(|name| info.parameter(name).unwrap()).collect();
+    for state in [[0.3, 0.8, -1.2], [1.9, -1.1, 2.5]] {
+        let ours =
+            load_derivatives(&model, phase, [&state[..1], &state[1..2], &state[2..]]).unwrap();
+        let row = ours.torque(0);
+        let torque = |d: &dyn Model, s: [f64; 3]| {
+            loads(d, phase, &s[..1], &s[1..2], &s[2..]).ok().map(|l| l.torques)
+        };
+        for j in 0..3 {
+            let by_difference = richardson(1e-3, 3, |h| {
+                let mut moved = state;
+                moved[j] += h;
+                torque(&model, moved)
+            })
+            .unwrap();
+            assert!(relative_error(&row[j..j + 1], &by_difference) < 1e-9, "column {j}");
+        }
+        for (k, &parameter) in given.iter().enumerate() {
+            let value = model.parameter(parameter).unwrap();
+            let by_difference = richardson(1e-3 * value.abs().max(0.1), 3, |h| {
+                let mut moved = model.clone_box();
+                moved.set_parameter(parameter, value + h).ok()?;
+                torque(moved.as_ref(), state)
+            })
+            .unwrap();
+            let name = info.given_parameter_names()[k];
+            assert!(relative_error(&row[3 + k..4 + k], &by_difference) < 1e-9, "{name}");
+        }
+    }
+}

@@ -365,21 +365,22 @@ impl Summary {
             let _ =
                 writeln!(out, "\nforce elements (on the first body, the opposite on the second):");
             for f in &model.forces {
-                let ForceKind::Bushing { stiffness, damping, frame } = &f.kind;
-                let frame = match frame {
-                    Attachment::Ground => "world".to_string(),
-                    Attachment::Body(_) => model.attachment_name(*frame).to_string(),
+                let kind = match &f.kind {
+                    ForceKind::Bushing { stiffness, damping, frame } => {
+                        let frame = match frame {
+                            Attachment::Ground => "world".to_string(),
+                            Attachment::Body(_) => model.attachment_name(*frame).to_string(),
+                        };
+                        format!(
+                            "bushing, stiffness [{}, {}], damping [{}, {}] along {frame}'s axes",
+                            stiffness[0], stiffness[1], damping[0], damping[1]
+                        )
+                    }
+                    ForceKind::Spring { stiffness, damping, rest_length } => format!(
+                        "spring, stiffness {stiffness}, damping {damping}, rest length {rest_length} along the line between the points"
+                    ),
                 };
-                let _ = writeln!(
-                    out,
-                    "  {:<12} {:<22} bushing, stiffness [{}, {}], damping [{}, {}] along {frame}'s axes",
-                    f.name,
-                    between(&f.between),
-                    stiffness[0],
-                    stiffness[1],
-                    damping[0],
-                    damping[1]
-                );
+                let _ = writeln!(out, "  {:<12} {:<22} {kind}", f.name, between(&f.between));
             }
         }
         if !model.contacts.is_empty() {

@@ -20,7 +20,9 @@ use super::error::EmitError;
 use super::names::LocalNames;
 use super::split::{Group, split};
 use super::trig::{Coordinates, TrigTable};
-use crate::ir::{Array, Body, Counts, FunctionIr, Local, Node, Operand, Program, Shape, Statement};
+use crate::ir::{
+    Array, Body, Counts, FunctionIr, Local, Method, Node, Operand, Program, Shape, Statement,
+};
 use crate::mechanics::lower::ModelSymbols;
 use crate::symbolic::{Expr, Monomial, SymbolId, Trig};
 
@@ -200,6 +202,22 @@ impl<'c, 'a> Builder<'c, 'a> {
         }
         let mut locals = BTreeMap::new();
         let mut steps = Vec::with_capacity(function.steps.len());
+        // A spring's ℓ² comes first where the function reads its ℓ or 1/ℓ, bound as a step
+        // and followed by ℓ = √ℓ² and 1/ℓ (`roots`: ℓ², ℓ, 1/ℓ).
+        let symbols: &'a ModelSymbols = context.symbols;
+        let reads = |atom: SymbolId| {
+            function.outputs.iter().any(|e| e.contains(atom))
+                || function.steps.iter().any(|(_, value)| value.contains(atom))
+        };
+        let mut roots = Vec::new();
+        for length in symbols.lengths.iter().filter(|l| reads(l.length) || reads(l.inverse)) {
+            for symbol in [length.squared, length.length, length.inverse] {
+                let name = symbols.symbols.name(symbol).unwrap_or("length");
+                locals.insert(symbol, fresh(&mut program, &mut names, name));
+            }
+            steps.push((length.squared, split(&length.value, symbols, &function.path)?));
+            roots.push([length.squared, length.length, length.inverse]);
+        }
         for (symbol, value) in function.steps {
             let name = context.symbols.symbols.name(*symbol).unwrap_or("step");
             locals.insert(*symbol, fresh(&mut program, &mut names, name));
@@ -257,6 +275,16 @@ impl<'c, 'a> Builder<'c, 'a> {
             body.counts += node.counts();
             let name = body.locals[symbol];
             body.program.statements.push(Statement::Let(name, node));
+            if let Some([_, length, inverse]) = roots.iter().find(|root| root[0] == *symbol) {
+                let read = |local| Box::new(Node::read(Operand::Local(local)));
+                let (length, inverse) = (body.locals[length], body.locals[inverse]);
+                let root = Node::Method { receiver: read(name), method: Method::Sqrt };
+                let reciprocal = Node::Quotient(Box::new(Node::Literal(1.0)), read(length));
+                for (local, value) in [(length, root), (inverse, reciprocal)] {
+                    body.counts += value.counts();
+                    body.program.statements.push(Statement::Let(local, value));
+                }
+            }
         }
         Ok(body)
     }

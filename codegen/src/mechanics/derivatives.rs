@@ -8,6 +8,8 @@
 //! enters through its definition by the chain rule, dτ/dg = ∂τ/∂g + Σ_d ∂τ/∂p_d · ∂p_d/∂g,
 //! where ∂p_d/∂g is a [`Sensitivity`] symbol: a number the parameters' program computes from
 //! the definitions (which may hold square roots and quotients the engine does not represent).
+//! A spring element's length, a square root of the state, enters the same way
+//! ([`ModelSymbols::partial`]).
 
 use super::lower::{ModelSymbols, Sensitivity};
 use crate::symbolic::{Expr, SymbolId};
@@ -78,7 +80,7 @@ pub fn derivative_rows(
     }
     let mut rows = Vec::with_capacity(exprs.len() * (atoms.len() + given.len()));
     for expr in exprs {
-        rows.extend(atoms.iter().map(|&atom| expr.diff(atom)));
+        rows.extend(atoms.iter().map(|&atom| s.partial(expr, atom)));
         rows.extend(given.iter().map(|&g| total_derivative(s, expr, g)));
     }
     rows
@@ -87,11 +89,11 @@ pub fn derivative_rows(
 /// dτ/dg: the partial derivative with respect to the given parameter `g`, plus that through
 /// every derived parameter depending on it.
 fn total_derivative(s: &ModelSymbols, expr: &Expr, g: SymbolId) -> Expr {
-    let mut total = expr.diff(g);
+    let mut total = s.partial(expr, g);
     for Sensitivity { derived, symbol, .. } in
         s.sensitivities.iter().filter(|sensitivity| s.parameters.get(sensitivity.given) == Some(&g))
     {
-        let through = expr.diff(s.parameters[*derived]);
+        let through = s.partial(expr, s.parameters[*derived]);
         if !through.is_zero() {
             total += &through * &Expr::symbol(*symbol);
         }

@@ -8,6 +8,10 @@
 //! Q_i = F·∂p₁/∂q_i − F·∂p₂/∂q_i = −F·∂Δ/∂q_i, where ∂Δ/∂q_i = ∂Δ̇/∂q̇_i because a point's
 //! velocity is linear in the rates. Everything stays in the polynomial core: R holds the
 //! frame body's cosine and sine.
+//!
+//! A spring with ℓ = |Δ| pulls the first body towards the second with k·(ℓ − ℓ₀) + d·ℓ̇
+//! (ℓ̇ = Δ·Δ̇/ℓ), F = (k·(ℓ − ℓ₀) + d·ℓ̇)·Δ/ℓ, and the same Q. The square root stays outside the
+//! polynomial core: ℓ and 1/ℓ are symbols of their own (`lower::Length`).
 
 use super::kinematics::{BodyMotion, Point2, at, gap, velocity};
 use super::lower::ModelSymbols;
@@ -29,26 +33,30 @@ pub fn element_forces(
     motions: &[BodyMotion],
 ) -> Result<Vec<ElementForce>, Diagnostic> {
     let mut forces = Vec::with_capacity(model.forces.len());
-    for element in &model.forces {
-        let ForceKind::Bushing { stiffness, damping, frame } = &element.kind;
+    for (index, element) in model.forces.iter().enumerate() {
         let gap = gap(s, motions, element.between, &element.at)?;
         let rate = velocity(&gap, s).map_err(|e| at(e, element.span))?;
-        let (cos, sin) = match frame {
-            Attachment::Ground => (Expr::one(), Expr::zero()),
-            Attachment::Body(id) => (motions[id.0].cos.clone(), motions[id.0].sin.clone()),
+        let world = match &element.kind {
+            ForceKind::Bushing { stiffness, damping, frame } => {
+                bushing(s, motions, [stiffness, damping], *frame, &gap, &rate)?
+            }
+            ForceKind::Spring { stiffness, damping, rest_length } => {
+                let length = s.length_of(index).ok_or_else(|| {
+                    Diagnostic::new(
+                        exo_model_spec::ErrorKind::InvalidValue,
+                        element.span,
+                        format!("spring `{}` has no length symbol", element.name),
+                    )
+                })?;
+                // With w = 1/ℓ and ℓ̇ = Δ·Δ̇·w, the pull k·(ℓ − ℓ₀) + d·ℓ̇ along Δ·w is
+                // (k − k·ℓ₀·w + d·(Δ·Δ̇)·w²)·Δ: only 1/ℓ is read (ℓ·(1/ℓ) never appears).
+                let w = Expr::symbol(length.inverse);
+                let (k, d, rest) = (s.expr(stiffness)?, s.expr(damping)?, s.expr(rest_length)?);
+                let dot = &(&gap[0] * &rate[0]) + &(&gap[1] * &rate[1]);
+                let per_length = &(&k - &(&(&k * &rest) * &w)) + &(&(&d * &dot) * &(&w * &w));
+                [&per_length * &gap[0], &per_length * &gap[1]]
+            }
         };
-        // Rᵀ·v, then K·Rᵀ·Δ + D·Rᵀ·Δ̇ along the frame's axes, then back to the world by R.
-        let along =
-            |v: &Point2| [&(&cos * &v[0]) + &(&sin * &v[1]), &(&cos * &v[1]) - &(&sin * &v[0])];
-        let (gap_local, rate_local) = (along(&gap), along(&rate));
-        let mut local: Vec<Expr> = Vec::with_capacity(2);
-        for axis in 0..2 {
-            let k = s.expr(&stiffness[axis])?;
-            let d = s.expr(&damping[axis])?;
-            local.push(&(&k * &gap_local[axis]) + &(&d * &rate_local[axis]));
-        }
-        let world =
-            [&(&cos * &local[0]) - &(&sin * &local[1]), &(&sin * &local[0]) + &(&cos * &local[1])];
         let generalized = s
             .velocities
             .iter()
@@ -57,4 +65,29 @@ pub fn element_forces(
         forces.push(ElementForce { world, generalized });
     }
     Ok(forces)
+}
+
+/// A bushing's force on its first body, world axes: Rᵀ·v along the frame's axes, then
+/// K·Rᵀ·Δ + D·Rᵀ·Δ̇ there, then back to the world by R.
+fn bushing(
+    s: &ModelSymbols,
+    motions: &[BodyMotion],
+    [stiffness, damping]: [&[exo_model_spec::expr::Expr; 2]; 2],
+    frame: Attachment,
+    gap: &Point2,
+    rate: &Point2,
+) -> Result<Point2, Diagnostic> {
+    let (cos, sin) = match frame {
+        Attachment::Ground => (Expr::one(), Expr::zero()),
+        Attachment::Body(id) => (motions[id.0].cos.clone(), motions[id.0].sin.clone()),
+    };
+    let along = |v: &Point2| [&(&cos * &v[0]) + &(&sin * &v[1]), &(&cos * &v[1]) - &(&sin * &v[0])];
+    let (gap_local, rate_local) = (along(gap), along(rate));
+    let mut local: Vec<Expr> = Vec::with_capacity(2);
+    for axis in 0..2 {
+        let k = s.expr(&stiffness[axis])?;
+        let d = s.expr(&damping[axis])?;
+        local.push(&(&k * &gap_local[axis]) + &(&d * &rate_local[axis]));
+    }
+    Ok([&(&cos * &local[0]) - &(&sin * &local[1]), &(&sin * &local[0]) + &(&cos * &local[1])])
 }

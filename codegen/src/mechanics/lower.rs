@@ -4,11 +4,12 @@
 //! [`Algebra`]. The loader runs the same walk over shapes first, so a model that loaded
 //! lowers; an engine error is still a diagnostic that points at the expression in the file.
 
+use super::kinematics::{BodyMotion, gap};
 use crate::symbolic::{Expr, LinearForm, Rational, SymbolId, SymbolicError, Symbols};
 use exo_model_spec::checks::RATE_SUFFIX;
 use exo_model_spec::exact::{self, Algebra, Trig};
 use exo_model_spec::expr::Expr as Syntax;
-use exo_model_spec::model::{ContactKind, CoordinateKind, Model, ParameterDefinition};
+use exo_model_spec::model::{ContactKind, CoordinateKind, ForceKind, Model, ParameterDefinition};
 use exo_model_spec::{Diagnostic, ErrorKind, Span};
 
 /// The symbols of a model's equations, in a fixed order: parameters, coordinates (each with
@@ -27,10 +28,31 @@ pub struct ModelSymbols {
     pub reactions: Vec<Vec<SymbolId>>,
     /// Per loop: its pin's force on the second body along world x and y.
     pub loop_reactions: Vec<[SymbolId; 2]>,
+    /// The length of every spring force element, in model order ([`Length`]).
+    pub lengths: Vec<Length>,
     /// ∂(derived parameter)/∂(given parameter) for every pair where the one depends on the
     /// other, as parameter symbols: the chain rule of a derivative with respect to the given
     /// parameters reads them, and the parameters' program computes them from the definitions.
     pub sensitivities: Vec<Sensitivity>,
+}
+
+/// The length ℓ = |Δ| of a spring force element, a square root that stays outside the
+/// polynomial core (as division by anything but parameters does): ℓ², a polynomial of the
+/// state, ℓ and 1/ℓ are symbols, which the generated code binds in that order before what
+/// reads them ([`value`](Length::value) is ℓ²'s expression), and which derivatives take
+/// by the chain rule, ∂ℓ/∂x = (1/ℓ)·Δ·∂Δ/∂x and ∂(1/ℓ)/∂x = −(1/ℓ)³·Δ·∂Δ/∂x
+/// ([`ModelSymbols::partial`]).
+#[derive(Debug, Clone)]
+pub struct Length {
+    /// The force element's place in the model file.
+    pub force: usize,
+    pub squared: SymbolId,
+    pub length: SymbolId,
+    pub inverse: SymbolId,
+    /// Δ, the second point minus the first, and ℓ² = ΔᵀΔ, set once the bodies' motions are
+    /// known ([`ModelSymbols::set_lengths`]).
+    pub gap: [Expr; 2],
+    pub value: Expr,
 }
 
 /// The symbol of ∂p_derived/∂p_given, a number computed once from the parameters.
@@ -113,6 +135,24 @@ impl ModelSymbols {
                 ])
             })
             .collect::<Result<Vec<_>, Diagnostic>>()?;
+        let mut lengths = Vec::new();
+        for (force, element) in model.forces.iter().enumerate() {
+            if let ForceKind::Spring { .. } = element.kind {
+                let mut add = |suffix: &str| {
+                    symbols
+                        .add_input(&format!("{}_{suffix}", element.name))
+                        .map_err(at(element.span))
+                };
+                lengths.push(Length {
+                    force,
+                    squared: add("length_squared")?,
+                    length: add("length")?,
+                    inverse: add("inverse_length")?,
+                    gap: [Expr::zero(), Expr::zero()],
+                    value: Expr::zero(),
+                });
+            }
+        }
         // Last, so that every other symbol keeps the id it has without them.
         let sensitivities = sensitivities(model, &mut symbols).map_err(at(Span::default()))?;
         let mut model_symbols = ModelSymbols {
@@ -125,10 +165,49 @@ impl ModelSymbols {
             springs,
             reactions,
             loop_reactions,
+            lengths,
             sensitivities,
         };
         model_symbols.name_in_latex(model);
         Ok(model_symbols)
+    }
+
+    /// Sets every spring's ℓ² from the bodies' motions: ΔᵀΔ of its gap.
+    pub fn set_lengths(&mut self, model: &Model, motions: &[BodyMotion]) -> Result<(), Diagnostic> {
+        for k in 0..self.lengths.len() {
+            let element = &model.forces[self.lengths[k].force];
+            let [x, y] = gap(self, motions, element.between, &element.at)?;
+            self.lengths[k].value = &(&x * &x) + &(&y * &y);
+            self.lengths[k].gap = [x, y];
+        }
+        Ok(())
+    }
+
+    /// The spring element's length, where the element is a spring.
+    pub fn length_of(&self, force: usize) -> Option<&Length> {
+        self.lengths.iter().find(|l| l.force == force)
+    }
+
+    /// ∂expr/∂atom for any atom the equations are written in (a coordinate, rate,
+    /// acceleration or parameter), through the springs' lengths by the chain rule.
+    pub fn partial(&self, expr: &Expr, atom: SymbolId) -> Expr {
+        let mut total = expr.diff(atom);
+        for length in &self.lengths {
+            let (by_length, by_inverse) = (expr.diff(length.length), expr.diff(length.inverse));
+            if by_length.is_zero() && by_inverse.is_zero() {
+                continue;
+            }
+            // Δ·∂Δ/∂x = ½·∂ℓ²/∂x.
+            let [x, y] = &length.gap;
+            let dot = &(x * &x.diff(atom)) + &(y * &y.diff(atom));
+            if dot.is_zero() {
+                continue;
+            }
+            let inverse = Expr::symbol(length.inverse);
+            let cube = &(&inverse * &inverse) * &inverse;
+            total += &dot * &(&(&by_length * &inverse) - &(&by_inverse * &cube));
+        }
+        total
     }
 
     /// The symbols of the given parameters, in model order.
@@ -147,6 +226,19 @@ impl ModelSymbols {
         for (p, &id) in model.parameters.iter().zip(&self.parameters) {
             if let Some(base) = p.name.strip_suffix("_star") {
                 let _ = self.symbols.set_latex(id, &format!("{}_{{*}}", latex_base(base)));
+            }
+        }
+        // A spring's length is ℓ with the element's name below it.
+        for length in &self.lengths {
+            let name = model.forces[length.force].name.replace('_', "\\_");
+            let ell = format!("\\ell_{{\\mathrm{{{name}}}}}");
+            // Braced, so that a power of one stays one superscript: {ℓ^{-1}}^{2}.
+            for (symbol, latex) in [
+                (length.squared, format!("{{{ell}^{{2}}}}")),
+                (length.length, ell.clone()),
+                (length.inverse, format!("{{{ell}^{{-1}}}}")),
+            ] {
+                let _ = self.symbols.set_latex(symbol, &latex);
             }
         }
     }

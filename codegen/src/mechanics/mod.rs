@@ -99,8 +99,9 @@ impl Derivation {
 /// Derives the equations of `model`. Errors point at the model expression the symbolic
 /// engine cannot represent exactly.
 pub fn derive(model: &Model) -> Result<Derivation, Diagnostic> {
-    let symbols = ModelSymbols::new(model)?;
+    let mut symbols = ModelSymbols::new(model)?;
     let bodies = kinematics::body_motions(model, &symbols)?;
+    symbols.set_lengths(model, &bodies)?;
     let input_map = lagrange::input_map(model, &symbols, &bodies);
     let absolute = absolute_angles::absolute_angles(model, &symbols, &bodies)?;
     let in_coordinates_now = OnceLock::new();

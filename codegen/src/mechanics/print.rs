@@ -116,6 +116,36 @@ pub fn listing(derivation: &Derivation, format: Format) -> Result<String, Diagno
             }
         }
     }
+    if !derivation.model.forces.is_empty() {
+        p.heading("force elements: F on the first body, world axes (−F on the second)");
+        let forces = super::forces::element_forces(&derivation.model, s, &derivation.bodies)?;
+        for (element, force) in derivation.model.forces.iter().zip(&forces) {
+            for (axis, component) in ["x", "y"].iter().zip(&force.world) {
+                let left = match format {
+                    Format::Text => format!("F[{}, {axis}]", element.name),
+                    Format::Latex => {
+                        format!(r"F^{{\mathrm{{{}}}}}_{{{axis}}}", element.name.replace('_', r"\_"))
+                    }
+                };
+                let right = p.expr(component);
+                p.equation(&left, &right);
+            }
+        }
+        for length in &s.lengths {
+            let squared = p.expr(&length.value);
+            let (name_squared, name_length, name_inverse) =
+                (p.name(length.squared), p.name(length.length), p.name(length.inverse));
+            p.equation(&name_squared, &squared);
+            let (root, reciprocal) = match format {
+                Format::Text => (format!("sqrt({name_squared})"), format!("1/{name_length}")),
+                Format::Latex => {
+                    (format!("\\sqrt{{{name_squared}}}"), format!("\\frac{{1}}{{{name_length}}}"))
+                }
+            };
+            p.equation(&name_length, &root);
+            p.equation(&name_inverse, &reciprocal);
+        }
+    }
     for phase in &derivation.phases {
         let e = &phase.equations;
         p.heading(&format!(

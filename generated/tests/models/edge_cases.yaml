@@ -1,5 +1,7 @@
 # Emitter edge cases in one small mechanism (not a real device): trig arguments offset by a
-# parameter and by pi/3, a half angle in a spring law, a damper, a length coordinate, and
+# parameter and by pi/3, a half angle in a spring law, a damper, a length coordinate, a
+# spring element (whose length is a square root the code binds before use) and a bushing
+# with a force limit, and
 # names the generated code must spell carefully: a Rust keyword (`type`), an upper-case
 # coordinate (`Phi`), a derived parameter called like the module constant `N`, and a
 # parameter `k_mm_0_0` that has the name of a coefficient field.
@@ -47,6 +49,10 @@ actuators:
 
 springs:
   twist: {between: [arm, link], torque: -k_mm_0_0*sin(psi/2) - type*psi_dot}
+
+forces:
+  tether: {between: [ground, link], at: [[0, 1], end], kind: spring, stiffness: k_mm_0_0, damping: type, rest_length: l}
+  strap: {between: [cart, arm], at: [[0.1, 0], tip], kind: bushing, stiffness: [k_mm_0_0, 2*k_mm_0_0], damping: [type, type], frame: arm, max_force: 10*k_mm_0_0}
 
 contacts:
   end: {body: link, point: end, kind: point, reactions: {tangential: F, normal: R}}

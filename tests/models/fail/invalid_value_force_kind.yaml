@@ -35,7 +35,7 @@ bodies:
 actuators:
   hip: {between: [ground, thigh]}
 forces:
-  cuff: {between: [thigh, shank], at: [knee, [0, 0]], kind: spring, stiffness: [k, k]}
+  cuff: {between: [thigh, shank], at: [knee, [0, 0]], kind: rope, stiffness: [k, k]}
 springs:
   knee_spring: {between: [thigh, shank], torque: -k*(theta2 - theta1)}
 contacts:
