@@ -1,4 +1,4 @@
-//! Every derived quantity of both papers' models (and of the orthosis model), pinned: a change to a model file or to the
+//! Every derived quantity of both papers' models (and of the orthosis, four-bar and cuffed models), pinned: a change to a model file or to the
 //! derivation shows up as a reviewed diff of these listings (`cargo insta review`).
 
 use exo_codegen::mechanics::derive;
@@ -34,4 +34,16 @@ fn paper_b_equations_latex() {
 #[test]
 fn orthosis_equations_text() {
     insta::assert_snapshot!(listing_of("knee_ankle_orthosis.yaml", Format::Text));
+}
+
+#[test]
+fn four_bar_knee_orthosis_equations_text() {
+    // The loop's two constraints and reactions R_x, R_y in the stance phase, after the foot's.
+    insta::assert_snapshot!(listing_of("four_bar_knee_orthosis.yaml", Format::Text));
+}
+
+#[test]
+fn cuffed_exoskeleton_equations_text() {
+    // The cuffs' forces and their generalized forces in the stance phase's equations.
+    insta::assert_snapshot!(listing_of("cuffed_exoskeleton.yaml", Format::Text));
 }
