@@ -217,3 +217,23 @@ phases:
     );
     assert_eq!(summary["coordinates_left_to_loops"], serde_json::json!([]));
 }
+
+#[test]
+fn a_scenario_that_drives_the_linkage_apart_is_an_error_at_its_coordinates() {
+    // Prescribing the front link and turning it forward by 1.8 rad takes its tip beyond
+    // what the rear link and the thighs' two pivots can reach together.
+    let scratch = Scratch::new("loops_apart");
+    let path = scratch.0.join("apart.yaml");
+    std::fs::write(
+        &path,
+        "model: four_bar_knee_orthosis\nphase: stance\ncontact: floor\nduration_s: 2\nstep_s: 0.01\ncoordinates:\n  x_o: {held: 0}\n  y_o: {held: 0.08}\n  phi0: {held: 0}\n  phi1: {held: pi/2}\n  phi_front: {approach: {from: pi/2, to: pi/2 - 1.8, rate: 2}}\n  phi3: {held: pi/2}\n",
+    )
+    .unwrap();
+    let output = exo(&["feasibility", MODEL, "--scenario", &path.display().to_string(), "--json"]);
+    assert_eq!(output.status.code(), Some(1));
+    let error = &json(&output)["errors"][0];
+    assert_eq!(error["line"], 7, "{error}");
+    let message = error["message"].as_str().unwrap();
+    assert!(message.contains("cannot close at t = "), "{message}");
+    assert!(error["hint"].as_str().unwrap().contains("exo check"), "{error}");
+}

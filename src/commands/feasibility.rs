@@ -14,6 +14,7 @@ use crate::point_forces;
 use crate::report::Findings;
 use exo_interface::ModelInfo;
 use exo_model_spec::scenario::{Claim, Scenario};
+use exo_runtime::closure::ClosureError;
 use exo_runtime::feasibility::{ContactSample, Feasibility, FeasibilityError, assess};
 use exo_runtime::inverse_dynamics::{InverseDynamicsError, Trajectory, along_motion};
 use exo_runtime::sizing::{ActuatorSizing, SizingError, size_actuators};
@@ -134,6 +135,15 @@ pub fn run_scenario(
     )
     .map_err(|error| match error {
         InverseDynamicsError::NotFinite { t: Some(t) } => blame_law(scenario, info, t, error),
+        InverseDynamicsError::Closure(
+            ClosureError::DoesNotClose { .. } | ClosureError::Singular { .. },
+        ) => {
+            // The laws, not the model, put the linkage there: the place is the scenario's.
+            let place = scenario.input.line_column("coordinates");
+            Problem::input(scenario.input.file(), Some(place), error.to_string()).with_hint(
+                "the prescribed coordinates reach a pose where the loops cannot close (or a dead point of the linkage): change the laws' targets, or prescribe other coordinates (`exo check` names a choice)",
+            )
+        }
         error => Problem::request(error),
     })?;
     let samples: Vec<ContactSample> = (0..trajectory.len())
