@@ -138,20 +138,25 @@ fn exo_draw_marks_the_pin_at_both_of_its_points() {
     assert!((number("data-x2") - x).abs() < 1e-12 && (number("data-y2") - y).abs() < 1e-12);
 }
 
+/// `exo check --json` of a small model: a gravity `g` and a length `l`, then `rest` (the
+/// coordinates, bodies, loops and phases); it must pass.
+fn check_small_model(name: &str, rest: &str) -> serde_json::Value {
+    let scratch = Scratch::new(&format!("loops_{name}"));
+    let path = scratch.0.join(format!("{name}.yaml"));
+    let head = "gravity: [0, -g]\nparameters:\n  g: {value: 9.81, unit: m/s^2}\n  l: {value: 0.5, unit: m}\n";
+    std::fs::write(&path, format!("name: {name}\n{head}{rest}")).unwrap();
+    let output = exo(&["check", &path.display().to_string(), "--json"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stdout));
+    json(&output)
+}
+
 #[test]
 fn exo_check_warns_when_a_loop_leaves_a_phase_without_freedom() {
     // Two bars pinned at the origin and to each other, the second's tip pinned to the
     // ground: a triangle, rigid, at the reference pose (60° and −60°: an equilateral one).
-    let scratch = Scratch::new("loops_rigid");
-    let path = scratch.0.join("triangle.yaml");
-    std::fs::write(
-        &path,
-        r#"name: triangle
-gravity: [0, -g]
-parameters:
-  g: {value: 9.81, unit: m/s^2}
-  l: {value: 0.5, unit: m}
-coordinates:
+    let summary = check_small_model(
+        "triangle",
+        r#"coordinates:
   a: {kind: angle, measured_from: horizontal, positive: counterclockwise, reference: pi/3}
   b: {kind: angle, measured_from: horizontal, positive: counterclockwise, reference: -pi/3}
 bodies:
@@ -162,11 +167,7 @@ loops:
 phases:
   free: []
 "#,
-    )
-    .unwrap();
-    let output = exo(&["check", &path.display().to_string(), "--json"]);
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stdout));
-    let summary = json(&output);
+    );
     assert_eq!(summary["phase_details"][0]["degrees_of_freedom"], 0);
     let warning = summary["warnings"]
         .as_array()
@@ -182,16 +183,9 @@ phases:
 fn a_loop_on_a_joint_the_tree_already_has_is_a_warning_not_an_error() {
     // A bar pinned at the origin, and a loop pinning it there again: both of the loop's rows
     // are zero, so no coordinate can be left to it.
-    let scratch = Scratch::new("loops_redundant");
-    let path = scratch.0.join("redundant.yaml");
-    std::fs::write(
-        &path,
-        r#"name: redundant
-gravity: [0, -g]
-parameters:
-  g: {value: 9.81, unit: m/s^2}
-  l: {value: 0.5, unit: m}
-coordinates:
+    let summary = check_small_model(
+        "redundant",
+        r#"coordinates:
   a: {kind: angle, measured_from: horizontal, positive: counterclockwise}
 bodies:
   bar: {parent: ground, at: [0, 0], angle: a, mass: 1, inertia: 0.02, com: [l/2, 0], points: {tip: [l, 0]}}
@@ -200,11 +194,7 @@ loops:
 phases:
   free: []
 "#,
-    )
-    .unwrap();
-    let output = exo(&["check", &path.display().to_string(), "--json"]);
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stdout));
-    let summary = json(&output);
+    );
     let codes: Vec<&str> = summary["warnings"]
         .as_array()
         .unwrap()
