@@ -804,7 +804,7 @@ impl Loader<'_> {
             _ => {
                 self.reader.push(
                     Diagnostic::new(ErrorKind::WrongType, node.span, format!("`{key}` of {owner} must list two bodies, found {}", node.value.describe()))
-                        .with_hint(format!("write `{key}: [shin, thigh]`: the second body, then the first, as the section's reference explains")),
+                        .with_hint(format!("write `{key}: [shin, thigh]`: the first body, then the second (what acts on which is in this section's entry of model-spec/README.md)")),
                 );
                 None
             }

@@ -8,9 +8,10 @@
 //! - rates: J_d·q̇_d = −J_i·q̇_i, since ġ = J·q̇ = 0;
 //! - accelerations: J_d·q̈_d = −(J_i·q̈_i + J̇·q̇), since g̈ = J·q̈ + J̇·q̇ = 0.
 //!
-//! [`dependent_choice`] picks coordinates a scenario can leave to the loops: the columns of J
-//! that Gaussian elimination with complete pivoting takes first, the best conditioned J_d.
+//! [`dependent_choice`] picks coordinates a scenario can leave to the loops: the first, in a
+//! caller's order of preference, whose columns of J stay well independent of each other.
 
+use crate::inverse_dynamics::at;
 use exo_interface::motion::ProgrammeMotion;
 use exo_interface::{CoordinateId, Model, ModelError, PhaseId};
 use nalgebra::{DMatrix, DVector, Dyn, LU};
@@ -41,11 +42,10 @@ pub enum ClosureError {
     Singular { t: Option<f64>, dependent: String },
     #[error("the loops' solution is not finite {}", at(*t))]
     NotFinite { t: Option<f64> },
-}
-
-/// "at t = 0.5 s" along a motion; "at this state" for one state.
-fn at(t: Option<f64>) -> String {
-    t.map_or_else(|| "at this state".to_string(), |t| format!("at t = {t} s"))
+    #[error(
+        "the loops' constraints are dependent at this pose: no choice of coordinates can be solved from them"
+    )]
+    DependentConstraints,
 }
 
 /// The loops of a model closed in one phase, for one choice of dependent coordinates, with
@@ -265,10 +265,7 @@ pub fn dependent_choice(
         }
     }
     if chosen.len() < rows.len() {
-        return Err(ClosureError::Singular {
-            t: None,
-            dependent: "any choice: the loops' constraints are dependent at this pose".into(),
-        });
+        return Err(ClosureError::DependentConstraints);
     }
     chosen.sort_unstable();
     Ok(chosen)

@@ -33,7 +33,7 @@ pub enum InverseDynamicsError {
 }
 
 /// "at t = 0.5 s" along a motion; "at this state" for one state.
-fn at(t: Option<f64>) -> String {
+pub(crate) fn at(t: Option<f64>) -> String {
     t.map_or_else(|| "at this state".to_string(), |t| format!("at t = {t} s"))
 }
 

@@ -40,10 +40,10 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         None => Vec::new(),
     };
     let mut summary = Summary::new(&model, &overrides, args.q.as_ref())?;
-    let pose_name = if args.q.is_some() { "pose given by --q" } else { "reference pose" };
     summary.loops =
-        super::check_loops::check(&model, args.params.as_ref(), &summary.pose, pose_name)?;
-    summary.warnings.extend(summary.loops.as_ref().and_then(|loops| loops.warning(pose_name)));
+        super::check_loops::check(&model, args.params.as_ref(), &summary.pose, summary.pose_name)?;
+    let warning = summary.loops.as_ref().and_then(|loops| loops.warning(summary.pose_name));
+    summary.warnings.extend(warning);
     if json {
         output(&format!(
             "{}\n",
@@ -68,6 +68,8 @@ struct Summary {
     /// Per variant: (total mass, centre of mass at the same pose).
     variants: Vec<(f64, [f64; 2])>,
     warnings: Vec<Warning>,
+    /// "reference pose" or "pose given by --q", as messages name it.
+    pose_name: &'static str,
     /// The loops at the pose, if the model has any.
     loops: Option<super::check_loops::Loops>,
 }
@@ -211,6 +213,7 @@ impl Summary {
         let contacts = evaluator.contact_positions(&pose).map_err(describe)?;
         warnings.extend(phase_warnings(model, &phases, &contacts, pose.len(), pose_name));
         Ok(Summary {
+            pose_name,
             loops: None,
             warnings,
             total_mass,

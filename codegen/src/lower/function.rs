@@ -215,7 +215,7 @@ impl<'c, 'a> Builder<'c, 'a> {
                 let name = symbols.symbols.name(symbol).unwrap_or("length");
                 locals.insert(symbol, fresh(&mut program, &mut names, name));
             }
-            steps.push((length.squared, split(&length.value, symbols, &function.path)?));
+            steps.push((length.squared, split(&length.squared_value(), symbols, &function.path)?));
             roots.push([length.squared, length.length, length.inverse]);
         }
         for (symbol, value) in function.steps {

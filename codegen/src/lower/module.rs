@@ -19,8 +19,6 @@ use crate::mechanics::absolute_angles::AbsoluteAngles;
 use crate::mechanics::derivatives::{
     InverseDynamicsDerivatives, StateColumns, derivative_rows, inverse_dynamics_derivatives,
 };
-use crate::mechanics::forces::element_forces;
-use crate::mechanics::kinematics::gap;
 use crate::mechanics::newton_euler::Sweep;
 use crate::mechanics::{Derivation, InCoordinates};
 use crate::symbolic::Expr;
@@ -93,29 +91,9 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
             })
         })
         .collect::<Result<_, _>>()?;
-    let loop_gaps: Vec<Expr> = model
-        .loops
-        .iter()
-        .map(|closing| {
-            gap(s, &derivation.bodies, closing.bodies, &closing.at).map_err(|d| {
-                EmitError::Lowering {
-                    what: format!("the gap of loop `{}`", closing.name),
-                    message: d.message,
-                }
-            })
-        })
-        .collect::<Result<Vec<_>, _>>()?
-        .into_iter()
-        .flatten()
-        .collect();
-    let element_forces: Vec<Expr> = element_forces(model, s, &derivation.bodies)
-        .map_err(|d| EmitError::Lowering {
-            what: "the force elements' forces".into(),
-            message: d.message,
-        })?
-        .into_iter()
-        .flat_map(|force| force.world)
-        .collect();
+    let loop_gaps: Vec<&Expr> = derivation.loop_gaps.iter().flatten().collect();
+    let element_forces: Vec<&Expr> =
+        derivation.element_forces.iter().flat_map(|force| &force.world).collect();
     let np = points.names.len();
     let given: Vec<SymbolId> = s.given_parameters(model).collect();
     let equations = match form {
@@ -197,7 +175,7 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
                 ],
                 arrays: &[Array::Q],
                 shape: Shape::Matrix(model.loops.len(), 2),
-                outputs: loop_gaps.iter().collect(),
+                outputs: loop_gaps,
                 steps: &[],
             },
         ),
@@ -212,7 +190,7 @@ pub(crate) fn module(model: &Model, derivation: &Derivation) -> Result<ModuleIr,
                 ],
                 arrays: &[Array::Q, Array::Qd],
                 shape: Shape::Matrix(model.forces.len(), 2),
-                outputs: element_forces.iter().collect(),
+                outputs: element_forces,
                 steps: &[],
             },
         ),

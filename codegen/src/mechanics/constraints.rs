@@ -7,8 +7,8 @@
 //! reactions λ, entering as Q = Jᵀλ = (∂p₂/∂q)ᵀλ − (∂p₁/∂q)ᵀλ, are the force the first body
 //! exerts on the second at the pin, and the second's on the first is −λ.
 
-use super::forces::element_forces;
-use super::kinematics::{BodyMotion, Point2, at, gap, vector};
+use super::forces::ElementForce;
+use super::kinematics::{BodyMotion, Point2, at, vector};
 use super::lagrange::torque_direction;
 use super::lower::ModelSymbols;
 use crate::symbolic::{Expr, SymbolId};
@@ -61,10 +61,13 @@ impl PhaseEquations {
     }
 }
 
+/// Every phase's equations; `elements` are the force elements' forces and `loop_gaps` every
+/// loop's gap, derived once for all phases.
 pub fn phase_equations(
     model: &Model,
     s: &ModelSymbols,
     motions: &[BodyMotion],
+    (elements, loop_gaps): (&[ElementForce], &[Point2]),
 ) -> Result<Vec<PhaseEquations>, Diagnostic> {
     let springs = model
         .springs
@@ -79,8 +82,6 @@ pub fn phase_equations(
         })
         .collect::<Result<Vec<_>, Diagnostic>>()?;
     let n = s.coordinates.len();
-    // The force elements act in every phase, beside its springs.
-    let elements = element_forces(model, s, motions)?;
     let mut phases = Vec::with_capacity(model.phases.len());
     for (index, phase) in model.phases.iter().enumerate() {
         // (name, φ, reaction, where in the file) of every scalar constraint, in row order.
@@ -110,12 +111,11 @@ pub fn phase_equations(
             closing.extend(functions);
         }
         // The loops close in every phase, after its contacts.
-        for (index, loop_joint) in model.loops.iter().enumerate() {
-            let gap = gap(s, motions, loop_joint.bodies, &loop_joint.at)?;
-            let [x, y] = s.loop_reactions[index];
-            let [gap_x, gap_y] = gap;
-            closing.push((format!("{}.x", loop_joint.name), gap_x, x, loop_joint.span));
-            closing.push((format!("{}.y", loop_joint.name), gap_y, y, loop_joint.span));
+        for ((loop_joint, [gap_x, gap_y]), [x, y]) in
+            model.loops.iter().zip(loop_gaps).zip(&s.loop_reactions)
+        {
+            closing.push((format!("{}.x", loop_joint.name), gap_x.clone(), *x, loop_joint.span));
+            closing.push((format!("{}.y", loop_joint.name), gap_y.clone(), *y, loop_joint.span));
         }
         let mut constraints = Vec::with_capacity(closing.len());
         for (name, function, reaction, span) in closing {

@@ -39,7 +39,7 @@ pub struct ModelSymbols {
 /// The length ℓ = |Δ| of a spring force element, a square root that stays outside the
 /// polynomial core (as division by anything but parameters does): ℓ², a polynomial of the
 /// state, ℓ and 1/ℓ are symbols, which the generated code binds in that order before what
-/// reads them ([`value`](Length::value) is ℓ²'s expression), and which derivatives take
+/// reads them ([`Length::squared_value`] is ℓ²'s expression), and which derivatives take
 /// by the chain rule, ∂ℓ/∂x = (1/ℓ)·Δ·∂Δ/∂x and ∂(1/ℓ)/∂x = −(1/ℓ)³·Δ·∂Δ/∂x
 /// ([`ModelSymbols::partial`]).
 #[derive(Debug, Clone)]
@@ -49,10 +49,17 @@ pub struct Length {
     pub squared: SymbolId,
     pub length: SymbolId,
     pub inverse: SymbolId,
-    /// Δ, the second point minus the first, and ℓ² = ΔᵀΔ, set once the bodies' motions are
-    /// known ([`ModelSymbols::set_lengths`]).
+    /// Δ, the second point minus the first, set once the bodies' motions are known
+    /// ([`ModelSymbols::set_lengths`]).
     pub gap: [Expr; 2],
-    pub value: Expr,
+}
+
+impl Length {
+    /// ℓ² = ΔᵀΔ, the value of [`Length::squared`].
+    pub fn squared_value(&self) -> Expr {
+        let [x, y] = &self.gap;
+        &(x * x) + &(y * y)
+    }
 }
 
 /// The symbol of ∂p_derived/∂p_given, a number computed once from the parameters.
@@ -149,7 +156,6 @@ impl ModelSymbols {
                     length: add("length")?,
                     inverse: add("inverse_length")?,
                     gap: [Expr::zero(), Expr::zero()],
-                    value: Expr::zero(),
                 });
             }
         }
@@ -172,13 +178,11 @@ impl ModelSymbols {
         Ok(model_symbols)
     }
 
-    /// Sets every spring's ℓ² from the bodies' motions: ΔᵀΔ of its gap.
+    /// Sets every spring's gap Δ from the bodies' motions.
     pub fn set_lengths(&mut self, model: &Model, motions: &[BodyMotion]) -> Result<(), Diagnostic> {
         for k in 0..self.lengths.len() {
             let element = &model.forces[self.lengths[k].force];
-            let [x, y] = gap(self, motions, element.between, &element.at)?;
-            self.lengths[k].value = &(&x * &x) + &(&y * &y);
-            self.lengths[k].gap = [x, y];
+            self.lengths[k].gap = gap(self, motions, element.between, &element.at)?;
         }
         Ok(())
     }

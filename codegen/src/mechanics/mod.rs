@@ -55,6 +55,10 @@ pub struct Derivation {
     /// The free equations in absolute body angles, where the model's angles are sums of
     /// coordinates (the generated code evaluates these and maps them to the coordinates).
     pub absolute: Option<AbsoluteAngles>,
+    /// Every force element's force on its first body and its generalized force, and every
+    /// loop's gap (second point minus first), in model order; the phases share them.
+    pub element_forces: Vec<forces::ElementForce>,
+    pub loop_gaps: Vec<kinematics::Point2>,
     pub phases: Vec<DerivedPhase>,
     /// The model, for the equations in its coordinates when they are derived on first use.
     model: Model,
@@ -108,18 +112,27 @@ pub fn derive(model: &Model) -> Result<Derivation, Diagnostic> {
     if absolute.is_none() || !model.phases.is_empty() {
         let _ = in_coordinates_now.set(Ok(in_coordinates(model, &symbols, &bodies)?));
     }
+    let element_forces = forces::element_forces(model, &symbols, &bodies)?;
+    let loop_gaps = model
+        .loops
+        .iter()
+        .map(|l| kinematics::gap(&symbols, &bodies, l.bodies, &l.at))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut derivation = Derivation {
         model_name: model.name.clone(),
         symbols,
         bodies,
         input_map,
         absolute,
+        element_forces,
+        loop_gaps,
         phases: Vec::new(),
         model: model.clone(),
         in_coordinates: in_coordinates_now,
     };
+    let shared = (derivation.element_forces.as_slice(), derivation.loop_gaps.as_slice());
     let phase_equations =
-        constraints::phase_equations(model, &derivation.symbols, &derivation.bodies)?;
+        constraints::phase_equations(model, &derivation.symbols, &derivation.bodies, shared)?;
     for equations in phase_equations {
         let span = model.phases[equations.phase.0].span;
         let free = &derivation.in_coordinates()?.free;

@@ -118,8 +118,7 @@ pub fn listing(derivation: &Derivation, format: Format) -> Result<String, Diagno
     }
     if !derivation.model.forces.is_empty() {
         p.heading("force elements: F on the first body, world axes (−F on the second)");
-        let forces = super::forces::element_forces(&derivation.model, s, &derivation.bodies)?;
-        for (element, force) in derivation.model.forces.iter().zip(&forces) {
+        for (element, force) in derivation.model.forces.iter().zip(&derivation.element_forces) {
             for (axis, component) in ["x", "y"].iter().zip(&force.world) {
                 let left = match format {
                     Format::Text => format!("F[{}, {axis}]", element.name),
@@ -132,7 +131,7 @@ pub fn listing(derivation: &Derivation, format: Format) -> Result<String, Diagno
             }
         }
         for length in &s.lengths {
-            let squared = p.expr(&length.value);
+            let squared = p.expr(&length.squared_value());
             let (name_squared, name_length, name_inverse) =
                 (p.name(length.squared), p.name(length.length), p.name(length.inverse));
             p.equation(&name_squared, &squared);

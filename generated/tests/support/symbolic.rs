@@ -55,7 +55,7 @@ pub fn symbol_values(file: &ModelFile, s: &ModelSymbols, q: &[f64], qd: &[f64]) 
     }
     // A spring's ℓ², ℓ and 1/ℓ follow from the state, as the generated code binds them.
     for length in &s.lengths {
-        let squared = length.value.eval(|id: SymbolId| values[id.index()]);
+        let squared = length.squared_value().eval(|id: SymbolId| values[id.index()]);
         values[length.squared.index()] = squared;
         values[length.length.index()] = squared.sqrt();
         values[length.inverse.index()] = 1.0 / squared.sqrt();
