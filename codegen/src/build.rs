@@ -13,6 +13,11 @@
 //! crate depends on `runtime`. Every model file is loaded, derived and emitted; cargo reruns
 //! the build when one changes (`rerun-if-changed`), and an invalid file fails the build with
 //! the messages `exo check` prints, all of them at once.
+//!
+//! A model whose text and generator are those of the file already in the output folder is not
+//! derived again, and a file whose content is unchanged is not written again: cargo reruns a
+//! build script for a touched file, and rustc's incremental compilation then finds every
+//! module as it was.
 
 use std::fmt;
 use std::fs;
@@ -181,14 +186,42 @@ impl Build {
         let prefix = out_dir.strip_prefix(&base).map(Path::to_path_buf).unwrap_or_default();
         let mut failures = Vec::new();
         let mut models: Vec<Model> = Vec::new();
+        let generator = generator_identity();
         for loaded in self.load()? {
-            match loaded.and_then(|model| emit(&model).map(|source| (model, source))) {
-                Ok((model, source)) => {
-                    self.write(&out_dir, &format!("{}.rs", model.name), &source)?;
-                    models.push(model);
+            let model = match loaded {
+                Ok(model) => model,
+                Err(failure) => {
+                    failures.push(failure);
+                    continue;
                 }
-                Err(failure) => failures.push(failure),
+            };
+            let file = format!("{}.rs", model.name);
+            let key = made_from(&generator, &model);
+            let key_path = out_dir.join(format!("{file}.made-from"));
+            let current = fs::read_to_string(&key_path).is_ok_and(|stored| stored == key)
+                && out_dir.join(&file).is_file();
+            if current {
+                // Still copied, for a copy folder named since the module was made.
+                let path = out_dir.join(&file);
+                let source = fs::read_to_string(&path).map_err(|source| BuildError::File {
+                    action: FileAction::Read,
+                    path,
+                    source,
+                })?;
+                self.write(&out_dir, &file, &source)?;
+            } else {
+                match emit(&model) {
+                    Ok(source) => {
+                        self.write(&out_dir, &file, &source)?;
+                        write_if_changed(&key_path, &key)?;
+                    }
+                    Err(failure) => {
+                        failures.push(failure);
+                        continue;
+                    }
+                }
             }
+            models.push(model);
         }
         if !failures.is_empty() {
             return Err(BuildError::Models(failures));
@@ -238,13 +271,56 @@ impl Build {
         let mut folders = vec![out_dir.to_path_buf()];
         folders.extend(self.copy_to.clone());
         for folder in folders {
-            let path = folder.join(name);
-            fs::create_dir_all(&folder).and_then(|()| fs::write(&path, text)).map_err(
-                |source| BuildError::File { action: FileAction::Write, path: path.clone(), source },
-            )?;
+            fs::create_dir_all(&folder).map_err(|source| BuildError::File {
+                action: FileAction::Write,
+                path: folder.clone(),
+                source,
+            })?;
+            write_if_changed(&folder.join(name), text)?;
         }
         Ok(())
     }
+}
+
+/// Writes `text` unless the file already holds it, so that its time stamp moves only when
+/// its content does.
+fn write_if_changed(path: &Path, text: &str) -> Result<(), BuildError> {
+    if fs::read(path).is_ok_and(|held| held == text.as_bytes()) {
+        return Ok(());
+    }
+    fs::write(path, text).map_err(|source| BuildError::File {
+        action: FileAction::Write,
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The running generator: its executable's path, size and time stamp, which change whenever
+/// the generator is rebuilt. (A build script is relinked whenever `exo-codegen` changes.)
+fn generator_identity() -> String {
+    let executable = std::env::current_exe().ok();
+    let metadata = executable.as_ref().and_then(|path| fs::metadata(path).ok());
+    let modified = metadata
+        .as_ref()
+        .and_then(|metadata| metadata.modified().ok())
+        .and_then(|time| time.duration_since(std::time::UNIX_EPOCH).ok())
+        .map(|since| since.as_nanos());
+    format!(
+        "generator {} {:?} {:?}",
+        executable.map(|path| path.display().to_string()).unwrap_or_default(),
+        metadata.map(|metadata| metadata.len()),
+        modified
+    )
+}
+
+/// What a generated module is made from: the generator and the model file's path and text.
+fn made_from(generator: &str, model: &Model) -> String {
+    let source = &model.source;
+    format!(
+        "{generator}\nsource {}\nsha256 {}\n",
+        source.path,
+        crate::fingerprint::source_digest(&source.text)
+    )
 }
 
 /// The module's source, or why there is none.
@@ -289,6 +365,25 @@ mod tests {
         assert!(module.contains("impl ::exo_interface::compiled::Equations for Equations"));
         let index = fs::read_to_string(folder.join("index.rs")).expect("an index");
         assert!(index.contains("pub mod pendulum") && index.contains("pub mod other"), "{index}");
+        let _ = fs::remove_dir_all(&folder);
+    }
+
+    #[test]
+    fn an_unchanged_model_is_not_derived_again_and_a_changed_one_is() {
+        let folder = scratch("cache");
+        let build = |text: &str| {
+            Build::new().model_text("pendulum.yaml", text).out_dir(&folder).quiet().compile()
+        };
+        build(PENDULUM).expect("builds");
+        let module = folder.join("pendulum.rs");
+        // A module the second build would not write: only a build that derives again
+        // replaces it.
+        fs::write(&module, "// left by the first build").expect("writes");
+        build(PENDULUM).expect("builds again");
+        assert_eq!(fs::read_to_string(&module).expect("reads"), "// left by the first build");
+        build(&PENDULUM.replace("value: 2, unit: kg", "value: 3, unit: kg")).expect("builds");
+        let regenerated = fs::read_to_string(&module).expect("reads");
+        assert!(regenerated.starts_with("// Generated from pendulum.yaml"), "{regenerated}");
         let _ = fs::remove_dir_all(&folder);
     }
 

@@ -93,11 +93,20 @@ fn generated_code_needs_only_the_interface_crate() {
 fn each_layer_reaches_only_down() {
     let graph = normal_dependencies();
     // Each crate, and the workspace crates it must not depend on (those above or beside it).
-    let forbidden: [(&str, &[&str]); 4] = [
-        ("exo-codegen", &["exo-runtime", "exo-papers", "exo-generated", "exo"]),
-        ("exo-runtime", &["exo-model-spec", "exo-codegen", "exo-generated", "exo-papers", "exo"]),
-        ("exo-papers", &["exo-codegen", "exo-generated", "exo"]),
-        ("exo-generated", &["exo-model-spec", "exo-codegen", "exo-runtime", "exo-papers", "exo"]),
+    let forbidden: [(&str, &[&str]); 5] = [
+        ("exo-codegen", &["exo-runtime", "exo-papers", "exo-generated", "exo-cli", "exo"]),
+        (
+            "exo-runtime",
+            &["exo-model-spec", "exo-codegen", "exo-generated", "exo-papers", "exo-cli", "exo"],
+        ),
+        ("exo-papers", &["exo-codegen", "exo-generated", "exo-cli", "exo"]),
+        (
+            "exo-generated",
+            &["exo-model-spec", "exo-codegen", "exo-runtime", "exo-papers", "exo-cli", "exo"],
+        ),
+        // The commands take the compiled models as an argument, so that a model file's edit
+        // does not recompile them.
+        ("exo-cli", &["exo-generated", "exo"]),
     ];
     for (krate, above) in forbidden {
         let below = closure(&graph, krate);
@@ -105,11 +114,11 @@ fn each_layer_reaches_only_down() {
             assert!(!below.contains(*other), "{krate} depends on {other}");
         }
     }
-    // Only the command-line tool sits above the papers' studies.
+    // Only the commands sit above the papers' studies.
     let dependents: Vec<&str> = graph
         .iter()
         .filter(|(_, dependencies)| dependencies.contains("exo-papers"))
         .map(|(name, _)| name.as_str())
         .collect();
-    assert_eq!(dependents, ["exo"]);
+    assert_eq!(dependents, ["exo-cli"]);
 }

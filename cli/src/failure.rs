@@ -297,7 +297,7 @@ mod tests {
 
     #[test]
     fn the_readme_lists_every_code_with_its_meaning() {
-        let readme = include_str!("../README.md");
+        let readme = include_str!("../../README.md");
         for code in Code::ALL {
             let row = format!("| `{}` | {} |", code.as_str(), code.meaning());
             assert!(readme.contains(&row), "README lacks the row {row}");

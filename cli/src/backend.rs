@@ -8,7 +8,18 @@ use crate::failure::{Failure, Problem};
 use exo_codegen::interpret::InterpretError;
 use exo_codegen::open::{self, Interpretation, OpenError};
 use exo_interface::Model;
+use exo_interface::registry::CompiledModel;
 use std::path::Path;
+use std::sync::OnceLock;
+
+/// The compiled models the binary carries, set once by [`crate::main`].
+static COMPILED: OnceLock<&'static [CompiledModel]> = OnceLock::new();
+
+/// Makes `models` the compiled code that [`open`] matches model files against. The binary
+/// calls it once, first; a later call changes nothing.
+pub fn set_compiled(models: &'static [CompiledModel]) {
+    let _ = COMPILED.set(models);
+}
 
 /// `--backend`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -86,7 +97,7 @@ pub fn choose(
         file,
         backend.choice.into(),
         backend.max_terms,
-        exo_generated::MODELS,
+        COMPILED.get().copied().unwrap_or_default(),
         &mut progress,
     )
     .map_err(|error| failure(file, error))?;
@@ -138,7 +149,9 @@ pub fn failure(file: &exo_model_spec::Model, error: OpenError) -> Failure {
 
 /// The command that gives compiled speed for a file at `path`.
 fn how_to_compile(path: &str) -> String {
-    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("model-spec/models");
+    // The workspace's model folder, next to this crate's.
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new("."));
+    let models = workspace.join("model-spec/models");
     let inside = Path::new(path)
         .canonicalize()
         .ok()
