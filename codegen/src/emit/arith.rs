@@ -1,10 +1,8 @@
-//! Arithmetic trees ([`Node`]) as Rust tokens, with exactly the parentheses precedence needs
-//! (token streams do not carry grouping, and rustc warns on unnecessary parentheses), and the
-//! literal spellings clippy accepts.
+//! Arithmetic trees ([`Node`]) as Rust text, with exactly the parentheses precedence needs
+//! (rustc warns on unnecessary parentheses), and the literal spellings clippy accepts; a sum
+//! at the top is kept as its terms, for the layout to break (`layout`).
 
-use proc_macro2::{Literal, TokenStream};
-use quote::{ToTokens, quote};
-
+use super::layout::Piece;
 use super::program::Naming;
 use crate::ir::{Method, Node};
 
@@ -20,10 +18,12 @@ enum Level {
 
 /// A tree as Rust.
 pub(crate) trait Print {
-    /// The tokens, with operands spelled by `naming`.
-    fn tokens(&self, naming: &Naming<'_>) -> TokenStream;
+    /// The expression on one line, with operands spelled by `naming`.
+    fn text(&self, naming: &Naming<'_>) -> String;
+    /// The expression to be laid out: a sum as its terms, anything else whole.
+    fn piece(&self, naming: &Naming<'_>) -> Piece;
     /// `self.sin_cos()`: the one call that returns a pair (a statement, not a tree).
-    fn sin_cos_tokens(&self, naming: &Naming<'_>) -> TokenStream;
+    fn sin_cos_text(&self, naming: &Naming<'_>) -> String;
     /// Whether a literal of the tree is close to a constant of `std::f64::consts`, which
     /// clippy's `approx_constant` would flag (the test is wider than clippy's, so that an
     /// allowance is never missing).
@@ -31,13 +31,34 @@ pub(crate) trait Print {
 }
 
 impl Print for Node {
-    fn tokens(&self, naming: &Naming<'_>) -> TokenStream {
-        write(self, Level::Any, false, naming)
+    fn text(&self, naming: &Naming<'_>) -> String {
+        let mut out = String::new();
+        write(self, Level::Any, false, naming, &mut out);
+        out
     }
 
-    fn sin_cos_tokens(&self, naming: &Naming<'_>) -> TokenStream {
-        let receiver = write(self, Level::Postfix, is_constant(self), naming);
-        quote!(#receiver.sin_cos())
+    fn piece(&self, naming: &Naming<'_>) -> Piece {
+        let Node::Sum(terms) = self else {
+            return Piece::Text(self.text(naming));
+        };
+        let terms = terms.iter().enumerate().map(|(index, (negative, term))| {
+            let mut out = String::from(match (index, negative) {
+                (0, false) => "",
+                (0, true) => "-",
+                (_, false) => "+ ",
+                (_, true) => "- ",
+            });
+            write(term, Level::Product, false, naming, &mut out);
+            out
+        });
+        Piece::Terms(terms.collect())
+    }
+
+    fn sin_cos_text(&self, naming: &Naming<'_>) -> String {
+        let mut out = String::new();
+        write(self, Level::Postfix, is_constant(self), naming, &mut out);
+        out.push_str(".sin_cos()");
+        out
     }
 
     fn has_near_constant(&self) -> bool {
@@ -82,6 +103,8 @@ fn is_constant(node: &Node) -> bool {
 
 fn level(node: &Node) -> Level {
     match node {
+        // A negative literal is printed with its sign, which binds as a unary minus.
+        Node::Literal(value) if value.is_sign_negative() => Level::Unary,
         Node::Literal(_) | Node::Read(_) | Node::Method { .. } => Level::Postfix,
         Node::Sum(_) => Level::Sum,
         Node::Product(_) | Node::Quotient(..) => Level::Product,
@@ -89,66 +112,61 @@ fn level(node: &Node) -> Level {
     }
 }
 
-/// The tokens, parenthesised if this node binds more loosely than `context` requires.
-fn write(node: &Node, context: Level, suffixed: bool, naming: &Naming<'_>) -> TokenStream {
-    let inner = write_bare(node, suffixed, naming);
-    if level(node) < context { quote!((#inner)) } else { inner }
+/// The text, parenthesised if this node binds more loosely than `context` requires.
+fn write(node: &Node, context: Level, suffixed: bool, naming: &Naming<'_>, out: &mut String) {
+    if level(node) < context {
+        out.push('(');
+        write_bare(node, suffixed, naming, out);
+        out.push(')');
+    } else {
+        write_bare(node, suffixed, naming, out);
+    }
 }
 
-fn write_bare(node: &Node, suffixed: bool, naming: &Naming<'_>) -> TokenStream {
+fn write_bare(node: &Node, suffixed: bool, naming: &Naming<'_>, out: &mut String) {
     match node {
-        Node::Literal(value) => {
-            let literal = float_literal(*value, suffixed);
-            quote!(#literal)
-        }
-        Node::Read(operand) => naming.operand(*operand),
+        Node::Literal(value) => write_float(*value, suffixed, out),
+        Node::Read(operand) => naming.write_operand(*operand, out),
         Node::Sum(terms) => {
-            let mut tokens = TokenStream::new();
             for (index, (negative, term)) in terms.iter().enumerate() {
-                let written = write(term, Level::Product, suffixed, naming);
-                tokens.extend(match (index, negative) {
-                    (0, false) => written,
-                    (0, true) => quote!(-#written),
-                    (_, false) => quote!(+ #written),
-                    (_, true) => quote!(- #written),
+                out.push_str(match (index, negative) {
+                    (0, false) => "",
+                    (0, true) => "-",
+                    (_, false) => " + ",
+                    (_, true) => " - ",
                 });
+                write(term, Level::Product, suffixed, naming, out);
             }
-            tokens
         }
         Node::Product(factors) => {
-            let mut tokens = TokenStream::new();
             for (index, factor) in factors.iter().enumerate() {
                 if index > 0 {
-                    tokens.extend(quote!(*));
+                    out.push_str(" * ");
                 }
-                tokens.extend(write(factor, Level::Unary, suffixed, naming));
+                write(factor, Level::Unary, suffixed, naming, out);
             }
-            tokens
         }
         Node::Quotient(numerator, denominator) => {
-            let top = write(numerator, Level::Product, suffixed, naming);
-            let bottom = write(denominator, Level::Unary, suffixed, naming);
-            quote!(#top / #bottom)
+            write(numerator, Level::Product, suffixed, naming, out);
+            out.push_str(" / ");
+            write(denominator, Level::Unary, suffixed, naming, out);
         }
         Node::Negative(inner) => {
-            let written = write(inner, Level::Unary, suffixed, naming);
-            quote!(-#written)
+            out.push('-');
+            write(inner, Level::Unary, suffixed, naming, out);
         }
         Node::Method { receiver, method } => {
-            let receiver =
-                write(receiver, Level::Postfix, suffixed || is_constant(receiver), naming);
+            write(receiver, Level::Postfix, suffixed || is_constant(receiver), naming, out);
             match method {
-                Method::Sin => quote!(#receiver.sin()),
-                Method::Cos => quote!(#receiver.cos()),
-                Method::Sqrt => quote!(#receiver.sqrt()),
-                Method::Ln => quote!(#receiver.ln()),
-                Method::Powi(power) => {
-                    let power = Literal::i32_unsuffixed(*power);
-                    quote!(#receiver.powi(#power))
-                }
+                Method::Sin => out.push_str(".sin()"),
+                Method::Cos => out.push_str(".cos()"),
+                Method::Sqrt => out.push_str(".sqrt()"),
+                Method::Ln => out.push_str(".ln()"),
+                Method::Powi(power) => out.push_str(&format!(".powi({power})")),
                 Method::Powf(exponent) => {
-                    let exponent = write(exponent, Level::Any, suffixed, naming);
-                    quote!(#receiver.powf(#exponent))
+                    out.push_str(".powf(");
+                    write(exponent, Level::Any, suffixed, naming, out);
+                    out.push(')');
                 }
             }
         }
@@ -184,15 +202,11 @@ pub(crate) fn is_near_constant(value: f64) -> bool {
 }
 
 /// A float literal in the shortest form that reads back as the same `f64` (so clippy's
-/// `excessive_precision` never fires), with an exponent for very large or small values.
-fn float_literal(value: f64, suffixed: bool) -> TokenStream {
-    let text = format!("{value:?}");
-    let text = if suffixed { format!("{text}_f64") } else { text };
-    // `{:?}` of a finite f64 is a valid float literal ("2.0", "1e-20"); proc-macro2's own
-    // spelling (exact as well, but without exponent) is the fallback.
-    text.parse().unwrap_or_else(|_| {
-        let literal =
-            if suffixed { Literal::f64_suffixed(value) } else { Literal::f64_unsuffixed(value) };
-        literal.into_token_stream()
-    })
+/// `excessive_precision` never fires), with an exponent for very large or small values
+/// (`{:?}` of a finite `f64` is a valid literal: "2.0", "1e-20").
+fn write_float(value: f64, suffixed: bool, out: &mut String) {
+    out.push_str(&format!("{value:?}"));
+    if suffixed {
+        out.push_str("_f64");
+    }
 }

@@ -9,6 +9,7 @@ use quote::quote;
 use exo_model_spec::Model;
 
 use super::arith::is_near_constant;
+use super::layout::{Lines, Piece, placeholder};
 use super::names::{identifier, local};
 use super::params;
 use crate::ir::ModuleIr;
@@ -19,7 +20,7 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
     let n = Literal::usize_unsuffixed(info.coordinates.len());
     let given = Literal::usize_unsuffixed(ir.params.given.len());
     let parameters = Literal::usize_unsuffixed(info.parameters.len());
-    let description = info_tokens(info);
+    let description = info_block(info);
     let precompute = params::precompute(model, &ir.params, &ir.coefficients);
     let is_finite = params::is_finite(model, &ir.coefficients);
     let evaluate = evaluate(ir, &n);
@@ -156,28 +157,8 @@ fn arguments(reads: exo_interface::Reads) -> TokenStream {
     }
 }
 
-/// The description as a constant Rust expression (`Cow::Borrowed` throughout).
-fn info_tokens(info: &ModelInfo) -> TokenStream {
-    let text = |value: &str| quote!(B(#value));
-    let texts = |values: &[Text]| list(values.iter().map(|v| text(v)).collect());
-    let optional = |value: &Option<Text>| match value {
-        Some(value) => {
-            let value = text(value);
-            quote!(Some(#value))
-        }
-        None => quote!(None),
-    };
-    let place = |value: Option<usize>| match value {
-        Some(value) => {
-            let value = Literal::usize_unsuffixed(value);
-            quote!(Some(#value))
-        }
-        None => quote!(None),
-    };
-    let handle = |kind: &str, index: usize| {
-        let (kind, index) = (local(kind), Literal::usize_unsuffixed(index));
-        quote!(m::#kind::new(#index))
-    };
+/// The description as a constant Rust block (`Cow::Borrowed` throughout), printed as text.
+fn info_block(info: &ModelInfo) -> TokenStream {
     let ModelInfo {
         name,
         structure,
@@ -194,226 +175,211 @@ fn info_tokens(info: &ModelInfo) -> TokenStream {
         phases,
         drives,
     } = info;
-    let coordinates = list(
-        coordinates
-            .iter()
-            .map(|c| {
-                let (name, angle) = (text(&c.name), c.angle);
-                let reference = Literal::f64_unsuffixed(c.reference);
-                quote!(m::CoordinateInfo { name: #name, angle: #angle, reference: #reference })
-            })
-            .collect(),
+    let coordinates = slice(coordinates.iter().map(|c| {
+        record(
+            "m::CoordinateInfo",
+            vec![
+                ("name", text(&c.name)),
+                ("angle", Piece::Text(c.angle.to_string())),
+                ("reference", number(c.reference)),
+            ],
+        )
+    }));
+    let parameters = slice(parameters.iter().map(|p| {
+        let source = match p.source {
+            ParameterSource::Given { place, file_value } => record(
+                "m::ParameterSource::Given",
+                vec![("place", Piece::Text(place.to_string())), ("file_value", number(file_value))],
+            ),
+            ParameterSource::Derived => Piece::Text("m::ParameterSource::Derived".into()),
+        };
+        record(
+            "m::ParameterInfo",
+            vec![
+                ("name", text(&p.name)),
+                ("unit", optional(p.unit.as_ref().map(|unit| text(unit)))),
+                ("source", source),
+                ("positive", Piece::Text(p.positive.to_string())),
+            ],
+        )
+    }));
+    let quantities = slice(quantities.iter().map(|q| {
+        let rule = match q.rule {
+            Rule::Positive => "m::Rule::Positive",
+            Rule::NonNegative => "m::Rule::NonNegative",
+        };
+        record("m::QuantityInfo", vec![("what", text(&q.what)), ("rule", Piece::Text(rule.into()))])
+    }));
+    let contacts = slice(contacts.iter().map(|c| {
+        let kind = match c.kind {
+            exo_interface::ContactKind::Point => "m::ContactKind::Point",
+            exo_interface::ContactKind::Flat => "m::ContactKind::Flat",
+        };
+        record(
+            "m::ContactInfo",
+            vec![
+                ("name", text(&c.name)),
+                ("kind", Piece::Text(kind.into())),
+                ("body", text(&c.body)),
+                ("point", optional(c.point.as_ref().map(|point| text(point)))),
+                ("position", array(c.position.iter().map(|t| text(t)).collect())),
+                ("tangential", text(&c.tangential)),
+                ("normal", text(&c.normal)),
+                ("moment", optional(c.moment.as_ref().map(|moment| text(moment)))),
+                ("friction", place(c.friction)),
+                ("half_length", place(c.half_length)),
+            ],
+        )
+    }));
+    let forces = slice(forces.iter().map(|f| {
+        record(
+            "m::ForceInfo",
+            vec![
+                ("name", text(&f.name)),
+                ("bodies", array(f.bodies.iter().map(|t| text(t)).collect())),
+                ("max_force", place(f.max_force)),
+            ],
+        )
+    }));
+    let loops = slice(loops.iter().map(|l| {
+        let at = l.at.iter().map(|p| array(p.iter().map(|t| text(t)).collect())).collect();
+        record(
+            "m::LoopInfo",
+            vec![
+                ("name", text(&l.name)),
+                ("bodies", array(l.bodies.iter().map(|t| text(t)).collect())),
+                ("at", array(at)),
+                ("reactions", array(l.reactions.iter().map(|t| text(t)).collect())),
+            ],
+        )
+    }));
+    let phases = slice(phases.iter().map(|phase| {
+        let phase_loops = slice(phase.loops.iter().map(|r| {
+            record(
+                "m::LoopReactions",
+                vec![
+                    ("x", handle("ReactionId", r.x.index())),
+                    ("y", handle("ReactionId", r.y.index())),
+                ],
+            )
+        }));
+        let contacts = slice(phase.contacts.iter().map(|c| {
+            let r = &c.reactions;
+            let reactions = record(
+                "m::ContactReactions",
+                vec![
+                    ("tangential", handle("ReactionId", r.tangential.index())),
+                    ("normal", handle("ReactionId", r.normal.index())),
+                    ("moment", optional(r.moment.map(|m| handle("ReactionId", m.index())))),
+                ],
+            );
+            record(
+                "m::PhaseContact",
+                vec![("contact", handle("ContactId", c.contact.index())), ("reactions", reactions)],
+            )
+        }));
+        let closed_form = optional(phase.closed_form.as_ref().map(|closed| {
+            let free = slice(closed.free.iter().map(|c| handle("CoordinateId", c.index())));
+            record("m::ClosedFormInfo", vec![("free", free)])
+        }));
+        record(
+            "m::PhaseInfo",
+            vec![
+                ("name", text(&phase.name)),
+                ("contacts", contacts),
+                ("loops", phase_loops),
+                ("constraints", texts(&phase.constraints)),
+                ("reactions", texts(&phase.reactions)),
+                ("columns", texts(&phase.columns)),
+                ("springs", texts(&phase.springs)),
+                ("closed_form", closed_form),
+            ],
+        )
+    }));
+    let drives = slice(drives.iter().map(|d| {
+        record(
+            "m::DriveInfo",
+            vec![
+                ("actuator", handle("ActuatorId", d.actuator.index())),
+                ("gear_ratio", Piece::Text(d.gear_ratio.to_string())),
+                ("rotor_inertia", place(d.rotor_inertia)),
+                ("max_torque", place(d.max_torque)),
+                ("max_speed", place(d.max_speed)),
+            ],
+        )
+    }));
+    let description = record(
+        "m::ModelInfo",
+        vec![
+            ("name", text(name)),
+            ("structure", text(structure)),
+            ("source_sha256", text(source_sha256)),
+            ("coordinates", coordinates),
+            ("actuators", texts(actuators)),
+            ("springs", texts(springs)),
+            ("parameters", parameters),
+            ("points", texts(points)),
+            ("quantities", quantities),
+            ("contacts", contacts),
+            ("forces", forces),
+            ("loops", loops),
+            ("phases", phases),
+            ("drives", drives),
+        ],
     );
-    let parameters = list(
-        parameters
-            .iter()
-            .map(|p| {
-                let (name, unit, positive) = (text(&p.name), optional(&p.unit), p.positive);
-                let source = match p.source {
-                    ParameterSource::Given { place, file_value } => {
-                        let place = Literal::usize_unsuffixed(place);
-                        let value = Literal::f64_unsuffixed(file_value);
-                        quote!(m::ParameterSource::Given { place: #place, file_value: #value })
-                    }
-                    ParameterSource::Derived => quote!(m::ParameterSource::Derived),
-                };
-                quote!(m::ParameterInfo { name: #name, unit: #unit, source: #source, positive: #positive })
-            })
-            .collect(),
-    );
-    let quantities = list(
-        quantities
-            .iter()
-            .map(|q| {
-                let what = text(&q.what);
-                let rule = match q.rule {
-                    Rule::Positive => quote!(m::Rule::Positive),
-                    Rule::NonNegative => quote!(m::Rule::NonNegative),
-                };
-                quote!(m::QuantityInfo { what: #what, rule: #rule })
-            })
-            .collect(),
-    );
-    let contacts = list(
-        contacts
-            .iter()
-            .map(|c| {
-                let kind = match c.kind {
-                    exo_interface::ContactKind::Point => quote!(m::ContactKind::Point),
-                    exo_interface::ContactKind::Flat => quote!(m::ContactKind::Flat),
-                };
-                let (name, body, point) = (text(&c.name), text(&c.body), optional(&c.point));
-                let (x, y) = (text(&c.position[0]), text(&c.position[1]));
-                let (tangential, normal, moment) =
-                    (text(&c.tangential), text(&c.normal), optional(&c.moment));
-                let (friction, half_length) = (place(c.friction), place(c.half_length));
-                quote! {
-                    m::ContactInfo {
-                        name: #name,
-                        kind: #kind,
-                        body: #body,
-                        point: #point,
-                        position: [#x, #y],
-                        tangential: #tangential,
-                        normal: #normal,
-                        moment: #moment,
-                        friction: #friction,
-                        half_length: #half_length,
-                    }
-                }
-            })
-            .collect(),
-    );
-    let forces = list(
-        forces
-            .iter()
-            .map(|f| {
-                let name = text(&f.name);
-                let [first, second] = f.bodies.each_ref().map(|t| text(t));
-                let max_force = place(f.max_force);
-                quote!(m::ForceInfo { name: #name, bodies: [#first, #second], max_force: #max_force })
-            })
-            .collect(),
-    );
-    let loops = list(
-        loops
-            .iter()
-            .map(|l| {
-                let name = text(&l.name);
-                let [first, second] = l.bodies.each_ref().map(|t| text(t));
-                let [[x1, y1], [x2, y2]] = l.at.each_ref().map(|p| p.each_ref().map(|t| text(t)));
-                let [rx, ry] = l.reactions.each_ref().map(|t| text(t));
-                quote! {
-                    m::LoopInfo {
-                        name: #name,
-                        bodies: [#first, #second],
-                        at: [[#x1, #y1], [#x2, #y2]],
-                        reactions: [#rx, #ry],
-                    }
-                }
-            })
-            .collect(),
-    );
-    let phases = list(
-        phases
-            .iter()
-            .map(|phase| {
-                let name = text(&phase.name);
-                let phase_loops = list(
-                    phase
-                        .loops
-                        .iter()
-                        .map(|r| {
-                            let (x, y) = (
-                                handle("ReactionId", r.x.index()),
-                                handle("ReactionId", r.y.index()),
-                            );
-                            quote!(m::LoopReactions { x: #x, y: #y })
-                        })
-                        .collect(),
-                );
-                let contacts = list(
-                    phase
-                        .contacts
-                        .iter()
-                        .map(|c| {
-                            let contact = handle("ContactId", c.contact.index());
-                            let r = &c.reactions;
-                            let tangential = handle("ReactionId", r.tangential.index());
-                            let normal = handle("ReactionId", r.normal.index());
-                            let moment = match r.moment {
-                                Some(moment) => {
-                                    let moment = handle("ReactionId", moment.index());
-                                    quote!(Some(#moment))
-                                }
-                                None => quote!(None),
-                            };
-                            quote! {
-                                m::PhaseContact {
-                                    contact: #contact,
-                                    reactions: m::ContactReactions {
-                                        tangential: #tangential,
-                                        normal: #normal,
-                                        moment: #moment,
-                                    },
-                                }
-                            }
-                        })
-                        .collect(),
-                );
-                let (constraints, reactions) = (texts(&phase.constraints), texts(&phase.reactions));
-                let (columns, springs) = (texts(&phase.columns), texts(&phase.springs));
-                let closed_form = match &phase.closed_form {
-                    Some(closed) => {
-                        let free = list(
-                            closed.free.iter().map(|c| handle("CoordinateId", c.index())).collect(),
-                        );
-                        quote!(Some(m::ClosedFormInfo { free: #free }))
-                    }
-                    None => quote!(None),
-                };
-                quote! {
-                    m::PhaseInfo {
-                        name: #name,
-                        contacts: #contacts,
-                        loops: #phase_loops,
-                        constraints: #constraints,
-                        reactions: #reactions,
-                        columns: #columns,
-                        springs: #springs,
-                        closed_form: #closed_form,
-                    }
-                }
-            })
-            .collect(),
-    );
-    let drives = list(
-        drives
-            .iter()
-            .map(|d| {
-                let actuator = handle("ActuatorId", d.actuator.index());
-                let gear_ratio = Literal::usize_unsuffixed(d.gear_ratio);
-                let (rotor_inertia, max_torque, max_speed) =
-                    (place(d.rotor_inertia), place(d.max_torque), place(d.max_speed));
-                quote! {
-                    m::DriveInfo {
-                        actuator: #actuator,
-                        gear_ratio: #gear_ratio,
-                        rotor_inertia: #rotor_inertia,
-                        max_torque: #max_torque,
-                        max_speed: #max_speed,
-                    }
-                }
-            })
-            .collect(),
-    );
-    let (name, structure, source_sha256) = (text(name), text(structure), text(source_sha256));
-    let (actuators, springs, points) = (texts(actuators), texts(springs), texts(points));
-    quote! {
-        {
-            use ::exo_interface as m;
-            use ::std::borrow::Cow::Borrowed as B;
-            m::ModelInfo {
-                name: #name,
-                structure: #structure,
-                source_sha256: #source_sha256,
-                coordinates: #coordinates,
-                actuators: #actuators,
-                springs: #springs,
-                parameters: #parameters,
-                points: #points,
-                quantities: #quantities,
-                contacts: #contacts,
-                forces: #forces,
-                loops: #loops,
-                phases: #phases,
-                drives: #drives,
-            }
+    let mut lines = Lines::new();
+    lines.line(0, &["use ::exo_interface as m;"]);
+    lines.line(0, &["use ::std::borrow::Cow::Borrowed as B;"]);
+    lines.put(0, "", &description, "");
+    placeholder(lines)
+}
+
+/// `B("…")`: a borrowed string (`{:?}` of a `str` is a Rust string literal).
+fn text(value: &str) -> Piece {
+    Piece::Text(format!("B({value:?})"))
+}
+
+fn texts(values: &[Text]) -> Piece {
+    slice(values.iter().map(|value| text(value)))
+}
+
+/// A number as its shortest literal that reads back the same.
+fn number(value: f64) -> Piece {
+    Piece::Text(format!("{value:?}"))
+}
+
+fn place(value: Option<usize>) -> Piece {
+    optional(value.map(|value| Piece::Text(value.to_string())))
+}
+
+fn handle(kind: &str, index: usize) -> Piece {
+    Piece::Text(format!("m::{kind}::new({index})"))
+}
+
+fn optional(value: Option<Piece>) -> Piece {
+    match value {
+        Some(value) => {
+            Piece::List { open: "Some(".into(), items: vec![value], close: ")", padded: false }
         }
+        None => Piece::Text("None".into()),
     }
 }
 
+/// `[a, b, …]`.
+fn array(items: Vec<Piece>) -> Piece {
+    Piece::List { open: "[".into(), items, close: "]", padded: false }
+}
+
 /// `B(&[a, b, …])`, a borrowed static slice.
-fn list(items: Vec<TokenStream>) -> TokenStream {
-    quote!(B(&[#(#items),*]))
+fn slice(items: impl Iterator<Item = Piece>) -> Piece {
+    Piece::List { open: "B(&[".into(), items: items.collect(), close: "])", padded: false }
+}
+
+/// `Type { field: value, … }`.
+fn record(type_name: &str, fields: Vec<(&str, Piece)>) -> Piece {
+    let items = fields
+        .into_iter()
+        .map(|(field, value)| Piece::Field { name: format!("{field}: "), value: Box::new(value) })
+        .collect();
+    Piece::List { open: format!("{type_name} {{"), items, close: "}", padded: true }
 }

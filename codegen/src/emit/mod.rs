@@ -15,7 +15,8 @@
 //!
 //! # Determinism
 //! The same instruction list gives the same bytes: the printer walks its lists in order,
-//! and the text is formatted by `prettyplease` (no rustfmt at build time). The first line
+//! and the text is formatted by `prettyplease` (no rustfmt at build time), except the
+//! functions' bodies, which `layout` prints in its manner and splices in. The first line
 //! names the model file and the SHA-256 of its text.
 //!
 //! The arithmetic trees are printed with exactly the needed parentheses (`arith`); names
@@ -26,6 +27,7 @@ mod arith;
 mod constants;
 mod function;
 mod interface;
+mod layout;
 mod module;
 mod names;
 mod params;
@@ -144,7 +146,7 @@ fn format(tokens: TokenStream, what: &str) -> Result<String, EmitError> {
         what: what.to_string(),
         message: error.to_string(),
     })?;
-    Ok(prettyplease::unparse(&file))
+    Ok(layout::splice(&prettyplease::unparse(&file)))
 }
 
 #[cfg(test)]

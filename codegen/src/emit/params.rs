@@ -8,34 +8,46 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
 use super::arith::Print;
+use super::layout::{Lines, Piece, item_placeholder, placeholder};
 use super::names::{identifier, is_snake_case};
-use super::program::Naming;
+use super::program::{Naming, list};
 use crate::ir::{Coefficient, Node, Operand, ParamsIr};
 use crate::lower::params::parameter_doc;
 
-/// The `Precomputed` struct, one field per parameter and per coefficient.
+/// The `Precomputed` struct, one field per parameter and per coefficient (printed as text:
+/// a field and its doc for each coefficient make it long).
 pub(crate) fn precomputed(model: &Model, coefficients: &[Coefficient]) -> TokenStream {
-    let mut fields: Vec<Ident> = model.parameters.iter().map(|p| identifier(&p.name)).collect();
-    let mut docs: Vec<String> =
-        model.parameters.iter().map(|p| format!(" {}", parameter_doc(p))).collect();
-    for coefficient in coefficients {
-        fields.push(identifier(&coefficient.field));
-        docs.push(format!(
-            " Precomputed coefficient `{}`, first read in {}.",
-            coefficient.value, coefficient.first_use
-        ));
+    let mut lines = Lines::new();
+    for doc in [
+        "Everything the equations read, computed once from the given parameters: every",
+        "parameter, given and derived, and the parameter-only coefficients of the",
+        "equations. The functions take it through [`Params`], which dereferences to it.",
+    ] {
+        lines.line(0, &["/// ", doc]);
     }
-    let allow = allow_non_snake_case(model.parameters.iter().map(|p| p.name.as_str()));
-    quote! {
-        /// Everything the equations read, computed once from the given parameters: every
-        /// parameter, given and derived, and the parameter-only coefficients of the
-        /// equations. The functions take it through [`Params`], which dereferences to it.
-        #[derive(Debug, Clone, Copy, PartialEq)]
-        #allow
-        pub struct Precomputed {
-            #(#[doc = #docs] pub #fields: f64,)*
+    lines.line(0, &["#[derive(Debug, Clone, Copy, PartialEq)]"]);
+    if !model.parameters.iter().all(|p| is_snake_case(&p.name)) {
+        lines.line(0, &["#[allow(non_snake_case)]"]);
+    }
+    lines.line(0, &["pub struct Precomputed {"]);
+    let mut field = |name: &str, doc: &str| {
+        for doc_line in doc.lines() {
+            lines.line(4, &["/// ", doc_line]);
         }
+        lines.line(4, &["pub ", &identifier(name).to_string(), ": f64,"]);
+    };
+    for parameter in &model.parameters {
+        field(&parameter.name, &parameter_doc(parameter));
     }
+    for coefficient in coefficients {
+        let doc = format!(
+            "Precomputed coefficient `{}`, first read in {}.",
+            coefficient.value, coefficient.first_use
+        );
+        field(&coefficient.field, &doc);
+    }
+    lines.line(0, &["}"]);
+    item_placeholder(lines)
 }
 
 /// `fn precompute` of the module's `Equations`: the given values bound by name, the derived
@@ -56,42 +68,47 @@ pub(crate) fn precompute(
         locals: &locals,
         inputs: &[],
     };
-    let given: Vec<&Ident> = params.given.iter().map(|local| &locals[local.0 as usize]).collect();
+    let given: Vec<String> =
+        params.given.iter().map(|local| locals[local.0 as usize].to_string()).collect();
     let count = Literal::usize_unsuffixed(given.len());
-    let (argument, binding) = if given.is_empty() {
-        (quote!(_given), quote!())
+    let mut lines = Lines::new();
+    let argument = if given.is_empty() {
+        quote!(_given)
     } else {
-        (quote!(given), quote!(let [#(#given),*] = *given;))
+        lines.line(0, &["let [", &given.join(", "), "] = *given;"]);
+        quote!(given)
     };
     let mut near_constant = false;
-    let mut statements = Vec::new();
     for statement in &program.statements {
         if let crate::ir::Statement::Let(local, value) = statement {
             near_constant |= value.has_near_constant();
-            let local = &locals[local.0 as usize];
-            let value = value.tokens(&naming);
-            statements.push(quote!(let #local = #value;));
+            let head = format!("let {} = ", locals[local.0 as usize]);
+            lines.put(0, &head, &value.piece(&naming), ";");
         }
     }
     let (values, coefficient_values) = program.outputs.split_at(parameters.len());
-    let values: Vec<TokenStream> = values.iter().map(|value| value.tokens(&naming)).collect();
-    let mut initialisers: Vec<TokenStream> = Vec::new();
+    let values = values.iter().map(|value| Piece::Text(value.text(&naming))).collect();
+    let mut initialisers = Vec::new();
+    let initialiser = |field: &Ident, value: &Node| Piece::Field {
+        name: format!("{field}: "),
+        value: Box::new(value.piece(&naming)),
+    };
     for (field, value) in parameters.iter().zip(&program.outputs) {
         initialisers.push(match value {
             Node::Read(Operand::Local(local)) if &locals[local.0 as usize] == field => {
-                quote!(#field)
+                Piece::Text(field.to_string())
             }
-            value => {
-                let value = value.tokens(&naming);
-                quote!(#field: #value)
-            }
+            value => initialiser(field, value),
         });
     }
     for (field, value) in coefficient_fields.iter().zip(coefficient_values) {
         near_constant |= value.has_near_constant();
-        let value = value.tokens(&naming);
-        initialisers.push(quote!(#field: #value));
+        initialisers.push(initialiser(field, value));
     }
+    let precomputed =
+        Piece::List { open: "Precomputed {".into(), items: initialisers, close: "}", padded: true };
+    lines.put(0, "", &list("(", vec![list("[", values, "]"), precomputed], ")"), "");
+    let block = placeholder(lines);
     let size = Literal::usize_unsuffixed(parameters.len());
     // Derived parameters are the model file's formulas, with its numbers.
     let approx = near_constant.then(|| quote!(#[allow(clippy::approx_constant)]));
@@ -99,11 +116,7 @@ pub(crate) fn precompute(
     quote! {
         #approx
         #allow
-        fn precompute(#argument: &[f64; #count]) -> ([f64; #size], Precomputed) {
-            #binding
-            #(#statements)*
-            ([#(#values),*], Precomputed { #(#initialisers),* })
-        }
+        fn precompute(#argument: &[f64; #count]) -> ([f64; #size], Precomputed) #block
     }
 }
 

@@ -1,10 +1,11 @@
 //! A program ([`Program`]) as a Rust block: the inputs bound by name, the statements as
-//! `let`s, the batched trig call, and the outputs laid out in the function's shape.
+//! `let`s, the batched trig call, and the outputs laid out in the function's shape. The
+//! block is printed as text (`layout`), the bulk of a module's source.
 
-use proc_macro2::{Ident, Literal, TokenStream};
-use quote::quote;
+use proc_macro2::{Ident, TokenStream};
 
 use super::arith::Print;
+use super::layout::{INDENT, Lines, Piece, placeholder};
 use super::names::{identifier, local};
 use crate::ir::{ABSOLUTE_MODULE, Array, Local, Operand, Program, Shape, Statement};
 
@@ -21,31 +22,31 @@ pub(crate) fn block(program: &Program, naming: &Naming<'_>, shape: Shape) -> Tok
     let pattern = |array: Array| {
         let names = inputs.iter().find(|(a, _)| *a == array).map(|(_, names)| names);
         let elements = names.into_iter().flatten().enumerate().map(|(index, name)| {
-            if read.contains(&(array, index)) { quote!(#name) } else { quote!(_) }
+            if read.contains(&(array, index)) { name.to_string() } else { "_".to_string() }
         });
-        quote!([#(#elements),*])
+        format!("[{}]", elements.collect::<Vec<_>>().join(", "))
     };
+    let mut lines = Lines::new();
     let mapped = program.mapped_arrays();
-    let bindings = program
+    let bound = program
         .inputs
         .iter()
         .filter(|(array, _)| !mapped.contains(array) && read.iter().any(|(a, _)| a == array));
-    let bindings = bindings.map(|(array, _)| {
-        let (pattern, argument) = (pattern(*array), local(array.name()));
-        quote!(let #pattern = *#argument;)
-    });
-    let statements = program.statements.iter().map(|statement| match statement {
-        Statement::AbsoluteAngles(array) => {
-            let (pattern, module, argument) =
-                (pattern(*array), local(ABSOLUTE_MODULE), local(array.name()));
-            quote!(let #pattern = #module::angles(#argument);)
+    for (array, _) in bound {
+        lines.line(0, &["let ", &pattern(*array), " = *", array.name(), ";"]);
+    }
+    for statement in &program.statements {
+        match statement {
+            Statement::AbsoluteAngles(array) => {
+                let call = format!("{ABSOLUTE_MODULE}::angles({});", array.name());
+                lines.line(0, &["let ", &pattern(*array), " = ", &call]);
+            }
+            statement => write_statement(statement, &naming, &mut lines),
         }
-        statement => statement_tokens(statement, &naming),
-    });
-    let entries: Vec<TokenStream> =
-        program.outputs.iter().map(|output| output.tokens(&naming)).collect();
-    let returned = arrange(shape, &entries);
-    quote!({ #(#bindings)* #(#statements)* #returned })
+    }
+    let entries: Vec<Piece> = program.outputs.iter().map(|output| output.piece(&naming)).collect();
+    lines.put(0, "", &arrange(shape, entries), "");
+    placeholder(lines)
 }
 
 /// Whether every local is a snake-case name (else the function needs an allowance).
@@ -67,103 +68,106 @@ pub(crate) struct Naming<'a> {
 }
 
 impl Naming<'_> {
-    pub(crate) fn operand(&self, operand: Operand) -> TokenStream {
-        match operand {
-            Operand::Parameter(index) => {
-                let field = &self.parameters[index];
-                quote!(p.#field)
-            }
-            Operand::Coefficient(number) => {
-                let field = &self.coefficients[number];
-                quote!(p.#field)
-            }
+    /// The operand as Rust, appended to `out`.
+    pub(crate) fn write_operand(&self, operand: Operand, out: &mut String) {
+        use std::fmt::Write;
+        // Writing into a `String` cannot fail.
+        let _ = match operand {
+            Operand::Parameter(index) => write!(out, "p.{}", self.parameters[index]),
+            Operand::Coefficient(number) => write!(out, "p.{}", self.coefficients[number]),
             Operand::Input(array, index) => {
                 let named = self.inputs.iter().find(|(a, _)| *a == array);
-                if let Some(name) = named.and_then(|(_, names)| names.get(index)) {
-                    return quote!(#name);
+                match named.and_then(|(_, names)| names.get(index)) {
+                    Some(name) => write!(out, "{name}"),
+                    None => write!(out, "{}[{index}]", local(array.name())),
                 }
-                let array = local(array.name());
-                let index = Literal::usize_unsuffixed(index);
-                quote!(#array[#index])
             }
-            Operand::Local(name) => {
-                let name = &self.locals[name.0 as usize];
-                quote!(#name)
-            }
-            Operand::Pi => quote!(core::f64::consts::PI),
-        }
+            Operand::Local(name) => write!(out, "{}", self.locals[name.0 as usize]),
+            Operand::Pi => write!(out, "core::f64::consts::PI"),
+        };
     }
 }
 
-fn statement_tokens(statement: &Statement, naming: &Naming<'_>) -> TokenStream {
-    let name = |local: &Local| naming.locals[local.0 as usize].clone();
+fn write_statement(statement: &Statement, naming: &Naming<'_>, lines: &mut Lines) {
+    let name = |local: &Local| naming.locals[local.0 as usize].to_string();
     match statement {
         Statement::Let(target, value) => {
-            let target = name(target);
-            let value = value.tokens(naming);
-            quote!(let #target = #value;)
+            lines.put(0, &format!("let {} = ", name(target)), &value.piece(naming), ";");
         }
         Statement::SinCos { angle, sin, cos } => {
-            let call = |method| angle.clone().method(method).tokens(naming);
+            let call = |method| angle.clone().method(method).text(naming);
             use crate::ir::Method;
             match (sin.as_ref().map(name), cos.as_ref().map(name)) {
                 (Some(s), Some(c)) => {
-                    let call = angle.sin_cos_tokens(naming);
-                    quote!(let (#s, #c) = #call;)
+                    lines.line(
+                        0,
+                        &["let (", &s, ", ", &c, ") = ", &angle.sin_cos_text(naming), ";"],
+                    );
                 }
-                (Some(s), None) => {
-                    let call = call(Method::Sin);
-                    quote!(let #s = #call;)
-                }
-                (None, Some(c)) => {
-                    let call = call(Method::Cos);
-                    quote!(let #c = #call;)
-                }
-                (None, None) => quote!(),
+                (Some(s), None) => lines.line(0, &["let ", &s, " = ", &call(Method::Sin), ";"]),
+                (None, Some(c)) => lines.line(0, &["let ", &c, " = ", &call(Method::Cos), ";"]),
+                (None, None) => {}
             }
         }
         Statement::SinCosBatch(angles) => {
-            let pattern = |value: &Option<Local>| match value {
-                Some(value) => {
-                    let value = name(value);
-                    quote!(#value)
+            let pattern = |value: &Option<Local>| value.as_ref().map_or("_".to_string(), name);
+            let sines: Vec<String> = angles.iter().map(|(_, sin, _)| pattern(sin)).collect();
+            let cosines: Vec<String> = angles.iter().map(|(_, _, cos)| pattern(cos)).collect();
+            let text = |names: Vec<String>| names.into_iter().map(Piece::Text).collect();
+            let (sines, cosines) = (list("[", text(sines), "]"), list("[", text(cosines), "]"));
+            let angles =
+                angles.iter().map(|(angle, _, _)| Piece::Text(angle.text(naming))).collect();
+            let call = list("::exo_interface::kernel::sin_cos_batch([", angles, "])");
+            let pattern = list("(", vec![sines, cosines], ")");
+            if lines.fits(
+                0,
+                &format!("let {} = ::exo_interface::kernel::sin_cos_batch([", pattern.flat()),
+            ) {
+                lines.put(0, &format!("let {} = ", pattern.flat()), &call, ";");
+            } else {
+                // The patterns on lines of their own, then the call.
+                let Piece::List { items: patterns, .. } = pattern else { return };
+                lines.line(0, &["let ("]);
+                for pattern in &patterns {
+                    lines.put(INDENT, "", pattern, ",");
                 }
-                None => quote!(_),
-            };
-            let sines = angles.iter().map(|(_, sin, _)| pattern(sin));
-            let cosines = angles.iter().map(|(_, _, cos)| pattern(cos));
-            let angles = angles.iter().map(|(angle, _, _)| angle.tokens(naming));
-            quote! {
-                let ([#(#sines),*], [#(#cosines),*]) =
-                    ::exo_interface::kernel::sin_cos_batch([#(#angles),*]);
+                lines.put(0, ") = ", &call, ";");
             }
         }
         // Printed by `block`, which binds the mapped array's names.
-        Statement::AbsoluteAngles(_) => quote!(),
+        Statement::AbsoluteAngles(_) => {}
     }
 }
 
+/// `open items close`.
+pub(crate) fn list(open: &str, items: Vec<Piece>, close: &'static str) -> Piece {
+    Piece::List { open: open.to_string(), items, close, padded: false }
+}
+
 /// The entries laid out in the shape.
-fn arrange(shape: Shape, entries: &[TokenStream]) -> TokenStream {
+fn arrange(shape: Shape, mut entries: Vec<Piece>) -> Piece {
     // Row by row; a matrix without columns is still `rows` empty rows.
-    let matrix = |rows: usize, columns: usize, entries: &[TokenStream]| {
-        let rows = (0..rows).map(|row| {
-            let row = entries.get(row * columns..(row + 1) * columns).unwrap_or_default();
-            quote!([#(#row),*])
-        });
-        quote!([#(#rows),*])
+    let matrix = |rows: usize, columns: usize, entries: &mut std::vec::IntoIter<Piece>| {
+        let rows = (0..rows).map(|_| list("[", entries.by_ref().take(columns).collect(), "]"));
+        list("[", rows.collect(), "]")
     };
     match shape {
-        Shape::Scalar => entries.first().cloned().unwrap_or_else(|| quote!(0.0)),
-        Shape::Vector(_) => quote!([#(#entries),*]),
+        Shape::Scalar => {
+            if entries.is_empty() {
+                Piece::Text("0.0".into())
+            } else {
+                entries.swap_remove(0)
+            }
+        }
+        Shape::Vector(_) => list("[", entries, "]"),
         Shape::Matrix(..) | Shape::Jacobians { .. } | Shape::Forces { .. } => {
             let (rows, columns) = shape.rows_and_columns();
-            matrix(rows, columns, entries)
+            matrix(rows, columns, &mut entries.into_iter())
         }
         Shape::System { rows, columns } => {
-            let (matrix_entries, rhs) = entries.split_at((rows * columns).min(entries.len()));
-            let matrix = matrix(rows, columns, matrix_entries);
-            quote!((#matrix, [#(#rhs),*]))
+            let mut entries = entries.into_iter();
+            let matrix = matrix(rows, columns, &mut entries);
+            list("(", vec![matrix, list("[", entries.collect(), "]")], ")")
         }
     }
 }
