@@ -50,6 +50,20 @@ pub trait Equations: Send + Sync + Sized + 'static {
         state: [&Self::State; 3],
         call: Call<'_>,
     ) -> bool;
+
+    /// Writes `function` at up to [`LANES`](crate::lanes::LANES) states at once into `out`
+    /// (each state's output in turn), from `states` (each array's `count` states one after
+    /// another), with the module's `*_lanes` function; `false` if it has none for
+    /// `function`.
+    fn evaluate_lanes(
+        _function: Function,
+        _params: &Params<Self>,
+        _states: [&[f64]; 3],
+        _count: usize,
+        _out: &mut [f64],
+    ) -> bool {
+        false
+    }
 }
 
 /// The parameters of a generated module: the given values, every parameter's value and
@@ -309,5 +323,30 @@ impl<E: Equations> Model for Compiled<E> {
         } else {
             Err(missing())
         }
+    }
+
+    /// Runs of [`LANES`](crate::lanes::LANES) states through the module's lanes version of
+    /// `function`, where it has one; else state by state.
+    fn evaluate_states(
+        &self,
+        function: Function,
+        count: usize,
+        states: [&[f64]; 3],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let n = E::info().coordinates.len();
+        let size = out.len() / count.max(1);
+        let mut done = 0;
+        while done < count {
+            let run = (count - done).min(crate::lanes::LANES);
+            let part = crate::model::states_in(states, done * n, (done + run) * n);
+            let out = &mut out[done * size..(done + run) * size];
+            if !E::evaluate_lanes(function, &self.params, part, run, out) {
+                break;
+            }
+            done += run;
+        }
+        let rest = crate::model::states_in(states, done * n, count * n);
+        crate::model::state_by_state(self, function, count - done, rest, &mut out[done * size..])
     }
 }

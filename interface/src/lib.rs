@@ -25,6 +25,7 @@ mod function;
 mod handle;
 mod info;
 pub mod kernel;
+pub mod lanes;
 mod model;
 pub mod motion;
 pub mod names;

@@ -36,6 +36,21 @@ pub trait Model: Send + Sync {
     /// code for it.
     fn evaluate(&self, call: Call<'_>) -> Result<(), ModelError>;
 
+    /// Evaluates `function` at `count` states whose lengths [`Model::evaluate_batch`] has
+    /// checked: `states` holds each array's states one after another, `out` each state's
+    /// output. The provided version goes state by state; a backend with code for several
+    /// states at once overrides it.
+    #[doc(hidden)]
+    fn evaluate_states(
+        &self,
+        function: Function,
+        count: usize,
+        states: [&[f64]; 3],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        state_by_state(self, function, count, states, out)
+    }
+
     fn parameter(&self, parameter: ParameterId) -> Result<f64, ModelError> {
         self.info().parameter_info(parameter)?;
         Ok(self.parameter_values()[parameter.index()])
@@ -123,6 +138,50 @@ pub trait Model: Send + Sync {
             return Err(wrong_length(self.info(), what, expected, first.len()));
         }
         self.evaluate_split(function, state, first, second, second_what)
+    }
+
+    /// Evaluates `function` at many states in one call: `states` holds q, q̇ and q̈ of every
+    /// state one after another (`count · n` entries each; an array the function does not read
+    /// may be empty), and `out` receives every state's output one after another
+    /// ([`output_len`](ModelInfo::output_len) entries each, laid out as
+    /// [`Model::evaluate_into`] lays out one). Compiled code evaluates several states per
+    /// call where it has lanes versions of the function (`exo_interface::lanes`), which the
+    /// compiler vectorizes across states; each state's result is what a call for it alone
+    /// gives.
+    fn evaluate_batch(
+        &self,
+        function: Function,
+        states: [&[f64]; 3],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let info = self.info();
+        let n = info.coordinates.len();
+        let size = info.output_len(function)?;
+        let count = out.len() / size.max(1);
+        if out.len() != count * size {
+            return Err(wrong_length(info, "the batch's outputs", (count + 1) * size, out.len()));
+        }
+        let reads = function.reads();
+        for ((name, values), read) in
+            ["q", "qd", "qdd"].into_iter().zip(states).zip([reads.q, reads.qd, reads.qdd])
+        {
+            if values.len() != count * n && (read || !values.is_empty()) {
+                return Err(wrong_length(info, name, count * n, values.len()));
+            }
+        }
+        self.evaluate_states(function, count, states, out)
+    }
+
+    /// [`Model::mass_matrix_and_bias`] at many states: `q` and `qd` hold the states one after
+    /// another (n entries each), and `out` receives, for each state in turn, M row by row and
+    /// then h (n² + n entries).
+    fn mass_matrix_and_bias_batch(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        self.evaluate_batch(Function::MassMatrixAndBias, [q, qd, &[]], out)
     }
 
     /// M(q), n × n, row by row.
@@ -353,6 +412,28 @@ pub trait Model: Send + Sync {
         let function = Function::Phase(phase, PhaseFunction::Torques);
         self.evaluate_split(function, state, torques, &mut [], "the torques")
     }
+}
+
+/// [`Model::evaluate_states`] one state at a time.
+pub(crate) fn state_by_state<M: Model + ?Sized>(
+    model: &M,
+    function: Function,
+    count: usize,
+    states: [&[f64]; 3],
+    out: &mut [f64],
+) -> Result<(), ModelError> {
+    let size = out.len() / count.max(1);
+    let n = model.info().coordinates.len();
+    for (index, out) in out.chunks_exact_mut(size.max(1)).take(count).enumerate() {
+        let state = states_in(states, index * n, (index + 1) * n);
+        model.evaluate(Call::new(function, state, [out, &mut []]))?;
+    }
+    Ok(())
+}
+
+/// The entries `from..to` of each array of `states`; an empty one (not read) stays empty.
+pub(crate) fn states_in(states: [&[f64]; 3], from: usize, to: usize) -> [&[f64]; 3] {
+    states.map(|values| values.get(from..to).unwrap_or(&[]))
 }
 
 fn wrong_length(info: &ModelInfo, what: &'static str, expected: usize, found: usize) -> ModelError {

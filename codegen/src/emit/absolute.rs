@@ -77,7 +77,7 @@ impl Change<'_> {
         let forward = self.steps.iter().map(|step| {
             let j = index(step.coordinate);
             match (step.parent.map(index), step.negated) {
-                (Some(parent), false) => quote!(theta[#j] += theta[#parent];),
+                (Some(parent), false) => quote!(theta[#j] = theta[#j] + theta[#parent];),
                 (Some(parent), true) => quote!(theta[#j] = theta[#parent] - theta[#j];),
                 (None, true) => quote!(theta[#j] = -theta[#j];),
                 (None, false) => quote!(),
@@ -131,9 +131,13 @@ impl Change<'_> {
         vec![
             quote! {
                 /// p = A·q: each absolute angle is its parent body's plus (or minus) one
-                /// coordinate. The same map takes rates q̇ to ṗ.
+                /// coordinate. The same map takes rates q̇ to ṗ, of one state (`f64`) or of
+                /// several (`exo_interface::lanes::Lanes`).
                 #[inline]
-                pub fn angles(q: &[f64; #n]) -> [f64; #n] {
+                pub fn angles<T>(q: &[T; #n]) -> [T; #n]
+                where
+                    T: Copy + ::core::ops::Add<Output = T> + ::core::ops::Sub<Output = T> + ::core::ops::Neg<Output = T>,
+                {
                     let mut theta = *q;
                     #(#forward)*
                     theta

@@ -6,7 +6,7 @@ use quote::quote;
 
 use super::absolute::delegate_item;
 use super::names::local;
-use super::program::{Naming, all_snake_case, block};
+use super::program::{Naming, States, all_snake_case, block};
 use crate::ir::{Body, FunctionIr, Shape};
 
 /// The function item `name`, operands spelled by `naming`, for `n` coordinates.
@@ -16,24 +16,61 @@ pub(crate) fn item(
     naming: &Naming<'_>,
     n: usize,
 ) -> TokenStream {
-    let Body::Program(program) = &function.body else {
-        return delegate_item(name, function, n);
-    };
+    match &function.body {
+        Body::Program(_) => printed(name, function, naming, n, States::One),
+        _ => delegate_item(name, function, n),
+    }
+}
+
+/// `<name>_lanes`: the function at [`exo_interface::lanes::LANES`] states at once, the same
+/// statements with lanes for numbers (a function computed as a whole in another module,
+/// like an energy of a model in joint angles, has none).
+pub(crate) fn lanes_item(
+    name: &str,
+    function: &FunctionIr,
+    naming: &Naming<'_>,
+    n: usize,
+) -> Option<TokenStream> {
+    let Body::Program(_) = &function.body else { return None };
+    Some(printed(&format!("{name}_lanes"), function, naming, n, States::Lanes))
+}
+
+fn printed(
+    name: &str,
+    function: &FunctionIr,
+    naming: &Naming<'_>,
+    n: usize,
+    states: States,
+) -> TokenStream {
+    let Body::Program(program) = &function.body else { return TokenStream::new() };
     let reads = program.reads();
     let argument =
         |name: &str, used: bool| local(&if used { name.to_string() } else { format!("_{name}") });
     let p = argument("p", reads.parameters);
     let size = Literal::usize_unsuffixed(n);
+    let number = match states {
+        States::One => quote!(f64),
+        States::Lanes => quote!(::exo_interface::lanes::Lanes),
+    };
     let arrays = function.arrays.iter().map(|array| {
         let name = argument(array.name(), reads.arrays.contains(array));
-        quote!(#name: &[f64; #size])
+        quote!(#name: &[#number; #size])
     });
-    let output = shape_type(function.shape);
+    let output = shape_type(function.shape, &number);
     let name = local(name);
-    let doc = documented(function);
+    let mut doc = documented(function);
+    if states == States::Lanes {
+        doc.insert(0, String::new());
+        doc.insert(
+            0,
+            "At `exo_interface::lanes::LANES` states at once, each lane one state: the same \
+             statements as the one-state function, with lanes for numbers."
+                .into(),
+        );
+    }
     let doc = doc.iter().map(|line| format!(" {line}"));
     let allow = (!all_snake_case(program)).then(|| quote!(#[allow(non_snake_case)]));
-    let block = block(program, naming, function.shape);
+    let block = block(program, naming, function.shape, states);
     quote! {
         #(#[doc = #doc])*
         #allow
@@ -56,22 +93,23 @@ pub(crate) fn documented(function: &FunctionIr) -> Vec<String> {
     doc
 }
 
-fn shape_type(shape: Shape) -> TokenStream {
+/// The return type of a function of `shape` whose entries are `number`s.
+fn shape_type(shape: Shape, number: &TokenStream) -> TokenStream {
     let size = Literal::usize_unsuffixed;
     match shape {
-        Shape::Scalar => quote!(f64),
+        Shape::Scalar => quote!(#number),
         Shape::Vector(n) => {
             let n = size(n);
-            quote!([f64; #n])
+            quote!([#number; #n])
         }
         Shape::Matrix(..) | Shape::Jacobians { .. } | Shape::Forces { .. } => {
             let (rows, columns) = shape.rows_and_columns();
             let (rows, columns) = (size(rows), size(columns));
-            quote!([[f64; #columns]; #rows])
+            quote!([[#number; #columns]; #rows])
         }
         Shape::System { rows, columns } => {
             let (rows, columns) = (size(rows), size(columns));
-            quote!(([[f64; #columns]; #rows], [f64; #rows]))
+            quote!(([[#number; #columns]; #rows], [#number; #rows]))
         }
     }
 }

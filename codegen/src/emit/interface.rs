@@ -24,6 +24,7 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
     let precompute = params::precompute(model, &ir.params, &ir.coefficients);
     let is_finite = params::is_finite(model, &ir.coefficients);
     let evaluate = evaluate(ir, &n);
+    let evaluate_lanes = evaluate_lanes(ir);
     // The file's numbers (a reference pose of π/2, a parameter of 3.14) are written as they
     // are, not as the constants clippy would have them be.
     let file_values = info.parameters.iter().filter_map(|p| match p.source {
@@ -76,6 +77,62 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
             }
 
             #evaluate
+
+            #evaluate_lanes
+        }
+    }
+}
+
+/// `fn evaluate_lanes`: one arm per function with a `*_lanes` version, which reads the
+/// states into lanes and writes each lane's result back as its state's output.
+fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
+    let arms: Vec<TokenStream> = ir
+        .dynamics
+        .functions()
+        .iter()
+        .filter(|(key, function)| {
+            super::module::LANES_FUNCTIONS.contains(key)
+                && matches!(function.body, crate::ir::Body::Program(_))
+        })
+        .map(|(function, _)| {
+            let variant = local(&format!("{function:?}"));
+            let name = local(&format!("{}_lanes", function.name()));
+            let reads = function.reads();
+            let arguments = match (reads.qd, reads.qdd) {
+                (false, _) => quote!(&gather(q)),
+                (true, false) => quote!(&gather(q), &gather(qd)),
+                (true, true) => quote!(&gather(q), &gather(qd), &gather(qdd)),
+            };
+            quote!(F::#variant => scatter(&#name(p, #arguments), count, out),)
+        })
+        .collect();
+    if arms.is_empty() {
+        return quote!();
+    }
+    let reads = |read: fn(exo_interface::Reads) -> bool, name: &str| {
+        let used = ir
+            .dynamics
+            .functions()
+            .iter()
+            .any(|(key, _)| super::module::LANES_FUNCTIONS.contains(&key) && read(key.reads()));
+        local(&if used { name.to_string() } else { format!("_{name}") })
+    };
+    let (qd, qdd) = (reads(|r| r.qd, "qd"), reads(|r| r.qdd, "qdd"));
+    quote! {
+        fn evaluate_lanes(
+            function: ::exo_interface::Function,
+            p: &Params,
+            [q, #qd, #qdd]: [&[f64]; 3],
+            count: usize,
+            out: &mut [f64],
+        ) -> bool {
+            use ::exo_interface::Function as F;
+            use ::exo_interface::lanes::{gather, scatter};
+            match function {
+                #(#arms)*
+                _ => return false,
+            }
+            true
         }
     }
 }

@@ -7,11 +7,17 @@ use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
 use super::constants::{counts_table, model_constants};
-use super::function::item;
+use super::function::{item, lanes_item};
 use super::names::identifier;
 use super::program::Naming;
 use super::{absolute, interface, params, phase};
 use crate::ir::{Array, Body, DynamicsIr, FunctionIr, ModuleIr, Shape};
+
+/// The functions a module also has for [`exo_interface::lanes::LANES`] states at once
+/// (`<name>_lanes`): what batches of independent states evaluate (sweeps, tables, the Python
+/// package's arrays).
+pub(crate) const LANES_FUNCTIONS: [exo_interface::Function; 1] =
+    [exo_interface::Function::MassMatrixAndBias];
 
 /// The module's items; `model` gives the docs of its parameters, coordinates and the like.
 pub(crate) fn print(model: &Model, ir: &ModuleIr) -> TokenStream {
@@ -27,6 +33,12 @@ pub(crate) fn print(model: &Model, ir: &ModuleIr) -> TokenStream {
             .collect::<Vec<_>>()
     };
     let mut items = print_all(ir.dynamics.functions());
+    // The functions that also evaluate several states at once.
+    for (key, function) in ir.dynamics.functions().iter() {
+        if LANES_FUNCTIONS.contains(&key) {
+            items.extend(lanes_item(key.name(), function, &naming, n));
+        }
+    }
     if let DynamicsIr::InAbsoluteAngles(absolute) = &ir.dynamics {
         items.push(absolute::module(absolute, &naming, n));
     }

@@ -9,8 +9,24 @@ use super::layout::{INDENT, Lines, Piece, placeholder};
 use super::names::{identifier, local};
 use crate::ir::{ABSOLUTE_MODULE, Array, Local, Operand, Program, Shape, Statement};
 
-/// `{ inputs; statements; returned }` with operands spelled by `naming`.
-pub(crate) fn block(program: &Program, naming: &Naming<'_>, shape: Shape) -> TokenStream {
+/// How many states a printed function evaluates: one (`f64`), or several at once
+/// (`exo_interface::lanes::Lanes`, the same statements with lanes for numbers).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum States {
+    One,
+    Lanes,
+}
+
+/// The type of a state-dependent value for `states`.
+pub(crate) const LANES_TYPE: &str = "::exo_interface::lanes::Lanes";
+
+/// `{ inputs; statements; returned }` with operands spelled by `naming`, for `states`.
+pub(crate) fn block(
+    program: &Program,
+    naming: &Naming<'_>,
+    shape: Shape,
+    states: States,
+) -> TokenStream {
     let locals: Vec<Ident> = program.locals.iter().map(|name| identifier(name)).collect();
     let inputs: Vec<(Array, Vec<Ident>)> = program
         .inputs
@@ -35,16 +51,28 @@ pub(crate) fn block(program: &Program, naming: &Naming<'_>, shape: Shape) -> Tok
     for (array, _) in bound {
         lines.line(0, &["let ", &pattern(*array), " = *", array.name(), ";"]);
     }
+    let varying = Varying::of(program);
     for statement in &program.statements {
         match statement {
             Statement::AbsoluteAngles(array) => {
                 let call = format!("{ABSOLUTE_MODULE}::angles({});", array.name());
                 lines.line(0, &["let ", &pattern(*array), " = ", &call]);
             }
-            statement => write_statement(statement, &naming, &mut lines),
+            statement => write_statement(statement, &naming, &varying, states, &mut lines),
         }
     }
-    let entries: Vec<Piece> = program.outputs.iter().map(|output| output.piece(&naming)).collect();
+    // In lanes, an output that does not depend on the state (a zero, a parameter) is the
+    // same in every lane.
+    let entries: Vec<Piece> = program
+        .outputs
+        .iter()
+        .map(|output| match states {
+            States::Lanes if !varying.reads(output) => {
+                Piece::Text(format!("{LANES_TYPE}::splat({})", output.text(&naming)))
+            }
+            _ => output.piece(&naming),
+        })
+        .collect();
     lines.put(0, "", &arrange(shape, entries), "");
     placeholder(lines)
 }
@@ -88,7 +116,79 @@ impl Naming<'_> {
     }
 }
 
-fn write_statement(statement: &Statement, naming: &Naming<'_>, lines: &mut Lines) {
+/// Which locals depend on the state (the inputs): in lanes they are lanes, the others
+/// numbers.
+struct Varying {
+    locals: Vec<bool>,
+}
+
+impl Varying {
+    fn of(program: &Program) -> Varying {
+        let mut varying = Varying { locals: vec![false; program.locals.len()] };
+        for statement in &program.statements {
+            match statement {
+                Statement::Let(target, value) => {
+                    let reads = varying.reads(value);
+                    varying.set(target, reads);
+                }
+                Statement::SinCos { angle, sin, cos } => {
+                    let reads = varying.reads(angle);
+                    for value in [sin, cos].into_iter().flatten() {
+                        varying.set(value, reads);
+                    }
+                }
+                Statement::SinCosBatch(angles) => {
+                    for (angle, sin, cos) in angles {
+                        let reads = varying.reads(angle);
+                        for value in [sin, cos].into_iter().flatten() {
+                            varying.set(value, reads);
+                        }
+                    }
+                }
+                // Its names are inputs.
+                Statement::AbsoluteAngles(_) => {}
+            }
+        }
+        varying
+    }
+
+    fn set(&mut self, local: &Local, varies: bool) {
+        if let Some(slot) = self.locals.get_mut(local.0 as usize) {
+            *slot = varies;
+        }
+    }
+
+    /// Whether `node` reads an input or a local that does.
+    fn reads(&self, node: &crate::ir::Node) -> bool {
+        use crate::ir::{Method, Node};
+        match node {
+            Node::Literal(_) => false,
+            Node::Read(Operand::Input(..)) => true,
+            Node::Read(Operand::Local(local)) => {
+                self.locals.get(local.0 as usize).copied().unwrap_or(true)
+            }
+            Node::Read(_) => false,
+            Node::Sum(terms) => terms.iter().any(|(_, term)| self.reads(term)),
+            Node::Product(factors) => factors.iter().any(|factor| self.reads(factor)),
+            Node::Quotient(numerator, denominator) => {
+                self.reads(numerator) || self.reads(denominator)
+            }
+            Node::Negative(inner) => self.reads(inner),
+            Node::Method { receiver, method } => {
+                self.reads(receiver)
+                    || matches!(method, Method::Powf(exponent) if self.reads(exponent))
+            }
+        }
+    }
+}
+
+fn write_statement(
+    statement: &Statement,
+    naming: &Naming<'_>,
+    varying: &Varying,
+    states: States,
+    lines: &mut Lines,
+) {
     let name = |local: &Local| naming.locals[local.0 as usize].to_string();
     match statement {
         Statement::Let(target, value) => {
@@ -115,14 +215,21 @@ fn write_statement(statement: &Statement, naming: &Naming<'_>, lines: &mut Lines
             let cosines: Vec<String> = angles.iter().map(|(_, _, cos)| pattern(cos)).collect();
             let text = |names: Vec<String>| names.into_iter().map(Piece::Text).collect();
             let (sines, cosines) = (list("[", text(sines), "]"), list("[", text(cosines), "]"));
-            let angles =
-                angles.iter().map(|(angle, _, _)| Piece::Text(angle.text(naming))).collect();
-            let call = list("::exo_interface::kernel::sin_cos_batch([", angles, "])");
+            // In lanes, every angle is lanes (a constant one the same in each).
+            let angle = |angle: &crate::ir::Node| match states {
+                States::Lanes if !varying.reads(angle) => {
+                    Piece::Text(format!("{LANES_TYPE}::splat({})", angle.text(naming)))
+                }
+                _ => Piece::Text(angle.text(naming)),
+            };
+            let angles = angles.iter().map(|(value, _, _)| angle(value)).collect();
+            let kernel = match states {
+                States::One => "::exo_interface::kernel::sin_cos_batch([",
+                States::Lanes => "::exo_interface::lanes::sin_cos_batch([",
+            };
+            let call = list(kernel, angles, "])");
             let pattern = list("(", vec![sines, cosines], ")");
-            if lines.fits(
-                0,
-                &format!("let {} = ::exo_interface::kernel::sin_cos_batch([", pattern.flat()),
-            ) {
+            if lines.fits(0, &format!("let {} = {kernel}", pattern.flat())) {
                 lines.put(0, &format!("let {} = ", pattern.flat()), &call, ";");
             } else {
                 // The patterns on lines of their own, then the call.

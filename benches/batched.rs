@@ -1,0 +1,150 @@
+//! Many states per call: `mass_matrix_and_bias` of both papers' models over 1,024 different
+//! states, one call per state (the generated function itself, and through the interface)
+//! against one `mass_matrix_and_bias_batch` call for all of them (the generated `*_lanes`
+//! function, four states per call). Per-state times, and the batch's share of the one-state
+//! call as the median (10th–90th percentile) of 101 interleaved pairs, since this shared
+//! machine's speed drifts.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use exo_generated::{garcia2023_exoskeleton as paper_a, lavrovsky2014_biped as paper_b};
+use exo_interface::Model;
+use std::hint::black_box;
+use std::time::Instant;
+
+const STATES: usize = 1024;
+
+/// `count` different states of `n` coordinates and rates, one after another.
+fn states(count: usize, n: usize) -> (Vec<f64>, Vec<f64>) {
+    let value = |k: usize, scale: f64| scale * (0.37 * k as f64).sin() + 0.05 * (k % n) as f64;
+    (
+        (0..count * n).map(|k| value(k, 2.5)).collect(),
+        (0..count * n).map(|k| value(k + 11, 1.5)).collect(),
+    )
+}
+
+/// The generated one-state function: (q, q̇) into M row by row, then h.
+type OneState<'m> = Box<dyn Fn(&[f64], &[f64], &mut [f64]) + 'm>;
+
+/// The three ways to evaluate every state, each giving nanoseconds per state.
+struct Ways<'m> {
+    model: &'m dyn Model,
+    /// The generated one-state function, called once per state.
+    direct: OneState<'m>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    out: Vec<f64>,
+}
+
+impl Ways<'_> {
+    fn n(&self) -> usize {
+        self.model.info().coordinates.len()
+    }
+
+    fn time(&mut self, mut run: impl FnMut(&mut Self)) -> f64 {
+        let start = Instant::now();
+        run(self);
+        start.elapsed().as_nanos() as f64 / STATES as f64
+    }
+
+    fn direct(&mut self) -> f64 {
+        self.time(|ways| {
+            let n = ways.n();
+            let mut out = vec![0.0; n * n + n];
+            for (q, qd) in ways.q.chunks_exact(n).zip(ways.qd.chunks_exact(n)) {
+                (ways.direct)(black_box(q), black_box(qd), &mut out);
+                black_box(&out);
+            }
+        })
+    }
+
+    fn interface(&mut self) -> f64 {
+        self.time(|ways| {
+            let n = ways.n();
+            let (mut mass, mut bias) = (vec![0.0; n * n], vec![0.0; n]);
+            for (q, qd) in ways.q.chunks_exact(n).zip(ways.qd.chunks_exact(n)) {
+                ways.model
+                    .mass_matrix_and_bias(black_box(q), black_box(qd), &mut mass, &mut bias)
+                    .expect("runs");
+                black_box((&mass, &bias));
+            }
+        })
+    }
+
+    fn batch(&mut self) -> f64 {
+        let mut out = std::mem::take(&mut self.out);
+        let time = self.time(|ways| {
+            ways.model
+                .mass_matrix_and_bias_batch(black_box(&ways.q), black_box(&ways.qd), &mut out)
+                .expect("runs");
+            black_box(&out);
+        });
+        self.out = out;
+        time
+    }
+}
+
+fn ways<'m>(model: &'m dyn Model, direct: OneState<'m>) -> Ways<'m> {
+    let n = model.info().coordinates.len();
+    let (q, qd) = states(STATES, n);
+    Ways { model, direct, q, qd, out: vec![0.0; STATES * (n * n + n)] }
+}
+
+/// Copies M and h of a generated function into `out`.
+fn write<const N: usize>((mass, bias): ([[f64; N]; N], [f64; N]), out: &mut [f64]) {
+    out[..N * N].copy_from_slice(mass.as_flattened());
+    out[N * N..].copy_from_slice(&bias);
+}
+
+fn paired(name: &str, ways: &mut Ways<'_>) {
+    let mut pairs: Vec<[f64; 3]> =
+        (0..101).map(|_| [ways.direct(), ways.interface(), ways.batch()]).collect();
+    let median = |index: usize, pairs: &mut Vec<[f64; 3]>| {
+        pairs.sort_by(|a, b| a[index].total_cmp(&b[index]));
+        pairs[50][index]
+    };
+    let (direct, interface, batch) =
+        (median(0, &mut pairs), median(1, &mut pairs), median(2, &mut pairs));
+    let mut shares: Vec<f64> = pairs.iter().map(|[direct, _, batch]| batch / direct).collect();
+    shares.sort_by(f64::total_cmp);
+    println!(
+        "  {name}: one call {direct:.1} ns (through the interface {interface:.1} ns), batched {batch:.1} ns per state: {:.2} of the one-state call (10th–90th {:.2}–{:.2})",
+        shares[50], shares[10], shares[90]
+    );
+}
+
+fn benchmarks(c: &mut Criterion) {
+    let a = paper_a::Model::default();
+    let b = paper_b::Model::default();
+    let (pa, pb) = (paper_a::Params::default(), paper_b::Params::default());
+    let direct_a = Box::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
+        let (q, qd) = (q.try_into().expect("6"), qd.try_into().expect("6"));
+        write(paper_a::mass_matrix_and_bias(&pa, q, qd), out)
+    });
+    let direct_b = Box::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
+        let (q, qd) = (q.try_into().expect("7"), qd.try_into().expect("7"));
+        write(paper_b::mass_matrix_and_bias(&pb, q, qd), out)
+    });
+    let mut all = [
+        ("garcia2023_exoskeleton", ways(&a, direct_a)),
+        ("lavrovsky2014_biped", ways(&b, direct_b)),
+    ];
+    println!("\nmass_matrix_and_bias over {STATES} states, median of 101 interleaved runs:");
+    for (name, ways) in &mut all {
+        paired(name, ways);
+    }
+    for (name, ways) in &mut all {
+        c.bench_function(&format!("{name}: {STATES} states, one call each"), |bench| {
+            bench.iter(|| ways.direct())
+        });
+        c.bench_function(&format!("{name}: {STATES} states, one batch"), |bench| {
+            bench.iter(|| ways.batch())
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30);
+    targets = benchmarks
+}
+criterion_main!(benches);
