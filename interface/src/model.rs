@@ -108,15 +108,7 @@ pub trait Model: Send + Sync {
         what: &'static str,
     ) -> Result<(), ModelError> {
         let info = self.info();
-        let n = info.coordinates.len();
-        let reads = function.reads();
-        for ((name, values), read) in
-            ["q", "qd", "qdd"].into_iter().zip(state).zip([reads.q, reads.qd, reads.qdd])
-        {
-            if values.len() != n && (read || !values.is_empty()) {
-                return Err(wrong_length(info, name, n, values.len()));
-            }
-        }
+        check_states(info, function, state, 1)?;
         let expected = info.output_len(function)?;
         if first.len() + second.len() != expected {
             return Err(wrong_length(info, what, expected, first.len() + second.len()));
@@ -155,20 +147,12 @@ pub trait Model: Send + Sync {
         out: &mut [f64],
     ) -> Result<(), ModelError> {
         let info = self.info();
-        let n = info.coordinates.len();
         let size = info.output_len(function)?;
         let count = out.len() / size.max(1);
         if out.len() != count * size {
             return Err(wrong_length(info, "the batch's outputs", (count + 1) * size, out.len()));
         }
-        let reads = function.reads();
-        for ((name, values), read) in
-            ["q", "qd", "qdd"].into_iter().zip(states).zip([reads.q, reads.qd, reads.qdd])
-        {
-            if values.len() != count * n && (read || !values.is_empty()) {
-                return Err(wrong_length(info, name, count * n, values.len()));
-            }
-        }
+        check_states(info, function, states, count)?;
         self.evaluate_states(function, count, states, out)
     }
 
@@ -427,6 +411,26 @@ pub(crate) fn state_by_state<M: Model + ?Sized>(
     for (index, out) in out.chunks_exact_mut(size.max(1)).take(count).enumerate() {
         let state = states_in(states, index * n, (index + 1) * n);
         model.evaluate(Call::new(function, state, [out, &mut []]))?;
+    }
+    Ok(())
+}
+
+/// Checks that each array of `states` that `function` reads holds `count` states of the
+/// model's coordinates, and that one it does not read holds as many or is empty.
+fn check_states(
+    info: &ModelInfo,
+    function: Function,
+    states: [&[f64]; 3],
+    count: usize,
+) -> Result<(), ModelError> {
+    let expected = count * info.coordinates.len();
+    let reads = function.reads();
+    for ((name, values), read) in
+        ["q", "qd", "qdd"].into_iter().zip(states).zip([reads.q, reads.qd, reads.qdd])
+    {
+        if values.len() != expected && (read || !values.is_empty()) {
+            return Err(wrong_length(info, name, expected, values.len()));
+        }
     }
     Ok(())
 }
