@@ -3,7 +3,8 @@
 //! against one `mass_matrix_and_bias_batch` call for all of them (the generated `*_lanes`
 //! function, four states per call). Per-state times, and the batch's share of the one-state
 //! call as the median (10th–90th percentile) of 101 interleaved pairs, since this shared
-//! machine's speed drifts.
+//! machine's speed drifts. Then the interpreter's batch (four states per run of a program)
+//! against its one call per state.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use exo_generated::{garcia2023_exoskeleton as paper_a, lavrovsky2014_biped as paper_b};
@@ -112,6 +113,24 @@ fn paired(name: &str, ways: &mut Ways<'_>) {
     );
 }
 
+/// The interpreter the same way: one call per state against one batch, both through the
+/// interface (the batch runs each program on four states at once).
+fn interpreted(name: &str, text: &str) {
+    let file = exo_model_spec::load_str(text, &format!("{name}.yaml")).expect("loads");
+    let model = exo_codegen::interpret::Interpreted::new(&file).expect("interprets");
+    let mut ways = ways(&model, Box::new(|_: &[f64], _: &[f64], _: &mut [f64]| {}));
+    let mut pairs: Vec<[f64; 2]> = (0..101).map(|_| [ways.interface(), ways.batch()]).collect();
+    let mut shares: Vec<f64> = pairs.iter().map(|[one, batch]| batch / one).collect();
+    shares.sort_by(f64::total_cmp);
+    pairs.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let one = pairs[50][0];
+    pairs.sort_by(|a, b| a[1].total_cmp(&b[1]));
+    println!(
+        "  {name}, interpreted: one call {one:.1} ns, batched {:.1} ns per state: {:.2} of the one-state call (10th–90th {:.2}–{:.2})",
+        pairs[50][1], shares[50], shares[10], shares[90]
+    );
+}
+
 fn benchmarks(c: &mut Criterion) {
     let a = paper_a::Model::default();
     let b = paper_b::Model::default();
@@ -132,6 +151,14 @@ fn benchmarks(c: &mut Criterion) {
     for (name, ways) in &mut all {
         paired(name, ways);
     }
+    interpreted(
+        "garcia2023_exoskeleton",
+        include_str!("../model-spec/models/garcia2023_exoskeleton.yaml"),
+    );
+    interpreted(
+        "lavrovsky2014_biped",
+        include_str!("../model-spec/models/lavrovsky2014_biped.yaml"),
+    );
     for (name, ways) in &mut all {
         c.bench_function(&format!("{name}: {STATES} states, one call each"), |bench| {
             bench.iter(|| ways.direct())

@@ -1,10 +1,14 @@
 //! A batch of states gives each state what a call for it alone gives: for every compiled
 //! model, `mass_matrix_and_bias_batch` (which runs the generated `*_lanes` function on four
 //! states at a time, and the rest one by one) against one `mass_matrix_and_bias` call per
-//! state, to the bit, for batches of every length from 0 to 11; the interpreter's batch the
-//! same way; and a batch whose buffers do not fit is an error that says which.
+//! state, to the bit, for batches of every length from 0 to 11; the interpreter's batch (its
+//! programs run on four states at once) the same way; and a batch whose buffers do not fit
+//! is an error that says which.
 
 use exo_interface::{Function, Model, ModelError};
+
+#[path = "support/model_files.rs"]
+mod model_files;
 
 /// A state per index, every coordinate and rate different, the angles within a few turns.
 fn states(count: usize, n: usize) -> (Vec<f64>, Vec<f64>) {
@@ -50,15 +54,23 @@ fn every_compiled_models_batch_gives_each_state_its_own_call() {
 }
 
 #[test]
-fn the_interpreters_batch_gives_each_state_its_own_call() {
+fn every_interpreted_models_batch_gives_each_state_its_own_call() {
+    // The interpreter runs each program on four states at once (every instruction dispatched
+    // once for the four): every model file, batches of every length from 0 to 9.
+    for path in model_files::model_files("../model-spec/models") {
+        let file = exo_model_spec::load_file(&path).expect("loads");
+        let interpreted = exo_codegen::interpret::Interpreted::new(&file).expect("interprets");
+        for count in 0..10 {
+            let (batch, calls) = batch_and_calls(&interpreted, count);
+            assert!(batch == calls, "{}: a batch of {count} differs from its calls", file.name);
+        }
+    }
+    // And the two backends agree on a batch (they run the same programs).
     let text = include_str!("../../model-spec/models/lavrovsky2014_biped.yaml");
     let file = exo_model_spec::load_str(text, "lavrovsky2014_biped.yaml").expect("loads");
     let interpreted = exo_codegen::interpret::Interpreted::new(&file).expect("interprets");
-    let (batch, calls) = batch_and_calls(&interpreted, 7);
-    assert!(batch == calls);
-    // And the two backends agree on it (they run the same programs).
     let compiled = exo_generated::lavrovsky2014_biped::Model::default();
-    assert_eq!(batch_and_calls(&compiled, 7).0, batch);
+    assert_eq!(batch_and_calls(&compiled, 7).0, batch_and_calls(&interpreted, 7).0);
 }
 
 #[test]

@@ -137,6 +137,29 @@ pub fn sin_cos_batch<const K: usize>(angles: [Lanes; K]) -> ([Lanes; K], [Lanes;
     (sines.map(Lanes), cosines.map(Lanes))
 }
 
+/// [`sin_cos_batch`] for any number of angles: the sines and cosines of `angles` into the
+/// first `angles.len()` places of `sines` and `cosines` (as
+/// [`crate::kernel::sin_cos_slice`] for one state).
+pub fn sin_cos_slice(angles: &[Lanes], sines: &mut [Lanes], cosines: &mut [Lanes]) {
+    // Two lanes' worth at a time, the kernel's eight angles, on the stack.
+    let chunks = angles.chunks(2).zip(sines.chunks_mut(2)).zip(cosines.chunks_mut(2));
+    for ((angles, sines), cosines) in chunks {
+        let mut flat = [0.0; 2 * LANES];
+        for (slots, angle) in flat.chunks_exact_mut(LANES).zip(angles) {
+            slots.copy_from_slice(&angle.0);
+        }
+        let used = angles.len() * LANES;
+        let (mut flat_sines, mut flat_cosines) = ([0.0; 2 * LANES], [0.0; 2 * LANES]);
+        crate::kernel::sin_cos_slice(&flat[..used], &mut flat_sines, &mut flat_cosines);
+        for (sine, values) in sines.iter_mut().zip(flat_sines.chunks_exact(LANES)) {
+            sine.0.copy_from_slice(values);
+        }
+        for (cosine, values) in cosines.iter_mut().zip(flat_cosines.chunks_exact(LANES)) {
+            cosine.0.copy_from_slice(values);
+        }
+    }
+}
+
 /// `N` values of [`LANES`] states, from `states`: the states one after another, `N` values
 /// each (the first `LANES · N` entries are read; lanes past the end of a shorter slice are
 /// zeros).

@@ -5,10 +5,16 @@
 //!
 //! Registers live in a per-thread scratch buffer that grows to the largest program once and
 //! is reused, so a call allocates nothing (and parallel sweeps share no state).
+//!
+//! A register holds an `f64`, or a [`Lanes`] of several states, which the same runs fill
+//! with the same operations lane by lane ([`Code::run_lanes`]): the dispatch is paid once
+//! for all the lanes.
 
 use std::cell::RefCell;
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use exo_interface::kernel::sin_cos_slice;
+use exo_interface::lanes::{LANES, Lanes};
 
 /// Where a register's starting value comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -144,8 +150,85 @@ impl Outputs<'_> {
     }
 }
 
+/// What a register holds: a number, or one for each of several states.
+pub(crate) trait Register:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    fn sqrt(self) -> Self;
+    fn ln(self) -> Self;
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+    fn sin_cos(self) -> (Self, Self);
+    fn powi(self, power: i32) -> Self;
+    fn powf(self, exponent: Self) -> Self;
+    /// The kernel's sines and cosines of `angles` (libm's beyond its range, as for `f64`).
+    fn sin_cos_slice(angles: &[Self], sines: &mut [Self], cosines: &mut [Self]);
+}
+
+impl Register for f64 {
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    fn ln(self) -> f64 {
+        f64::ln(self)
+    }
+    fn sin(self) -> f64 {
+        f64::sin(self)
+    }
+    fn cos(self) -> f64 {
+        f64::cos(self)
+    }
+    fn sin_cos(self) -> (f64, f64) {
+        f64::sin_cos(self)
+    }
+    fn powi(self, power: i32) -> f64 {
+        f64::powi(self, power)
+    }
+    fn powf(self, exponent: f64) -> f64 {
+        f64::powf(self, exponent)
+    }
+    fn sin_cos_slice(angles: &[f64], sines: &mut [f64], cosines: &mut [f64]) {
+        sin_cos_slice(angles, sines, cosines);
+    }
+}
+
+/// Lane by lane what `f64` does (libm's sine and cosine for a single `Sin`, `Cos` or
+/// `SinCos`, as the one-state machine and the generated code).
+impl Register for Lanes {
+    fn sqrt(self) -> Lanes {
+        Lanes::sqrt(self)
+    }
+    fn ln(self) -> Lanes {
+        Lanes::ln(self)
+    }
+    fn sin(self) -> Lanes {
+        Lanes(self.0.map(f64::sin))
+    }
+    fn cos(self) -> Lanes {
+        Lanes(self.0.map(f64::cos))
+    }
+    fn sin_cos(self) -> (Lanes, Lanes) {
+        (Register::sin(self), Register::cos(self))
+    }
+    fn powi(self, power: i32) -> Lanes {
+        Lanes::powi(self, power)
+    }
+    fn powf(self, exponent: Lanes) -> Lanes {
+        Lanes::powf(self, exponent)
+    }
+    fn sin_cos_slice(angles: &[Lanes], sines: &mut [Lanes], cosines: &mut [Lanes]) {
+        exo_interface::lanes::sin_cos_slice(angles, sines, cosines);
+    }
+}
+
 thread_local! {
     static REGISTERS: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+    static LANE_REGISTERS: RefCell<Vec<Lanes>> = const { RefCell::new(Vec::new()) };
 }
 
 impl Code {
@@ -155,20 +238,53 @@ impl Code {
             if registers.len() < self.registers {
                 registers.resize(self.registers, 0.0);
             }
-            self.execute(inputs, registers);
-            read(Outputs { registers, outputs: &self.outputs })
-        })
-    }
-
-    fn execute(&self, inputs: Inputs<'_>, r: &mut [f64]) {
-        let value = |values: &[f64], k: u32| values.get(k as usize).copied().unwrap_or(0.0);
-        for &(register, source) in &self.loads {
-            r[register as usize] = match source {
+            let value = |values: &[f64], k: u32| values.get(k as usize).copied().unwrap_or(0.0);
+            self.execute(registers, |source| match source {
                 Source::Params(k) => value(inputs.params, k),
                 Source::Given(k) => value(inputs.given, k),
                 Source::State(array, k) => value(inputs.state[array as usize], k),
                 Source::Constant(constant) => constant,
+            });
+            read(Outputs { registers, outputs: &self.outputs })
+        })
+    }
+
+    /// Runs the program on up to [`LANES`] states at once (`inputs.state`: each array's
+    /// `count` states one after another) and writes each state's outputs, one state after
+    /// another, into `out`.
+    pub(crate) fn run_lanes(&self, inputs: Inputs<'_>, count: usize, out: &mut [f64]) {
+        LANE_REGISTERS.with_borrow_mut(|registers| {
+            if registers.len() < self.registers {
+                registers.resize(self.registers, Lanes::splat(0.0));
+            }
+            let value = |values: &[f64], k: u32| values.get(k as usize).copied().unwrap_or(0.0);
+            let state = |array: u8, k: u32| {
+                let values = inputs.state[array as usize];
+                let n = values.len() / count.max(1);
+                Lanes(std::array::from_fn(|lane| {
+                    if lane < count { value(values, lane as u32 * n as u32 + k) } else { 0.0 }
+                }))
             };
+            self.execute(registers, |source| match source {
+                Source::Params(k) => Lanes::splat(value(inputs.params, k)),
+                Source::Given(k) => Lanes::splat(value(inputs.given, k)),
+                Source::State(array, k) => state(array, k),
+                Source::Constant(constant) => Lanes::splat(constant),
+            });
+            let size = self.outputs.len();
+            for (lane, state) in
+                out.chunks_exact_mut(size.max(1)).take(count.min(LANES)).enumerate()
+            {
+                for (slot, &register) in state.iter_mut().zip(&self.outputs) {
+                    *slot = registers[register as usize].0[lane];
+                }
+            }
+        })
+    }
+
+    fn execute<R: Register>(&self, r: &mut [R], load: impl Fn(Source) -> R) {
+        for &(register, source) in &self.loads {
+            r[register as usize] = load(source);
         }
         for run in &self.runs {
             run.execute(r);
@@ -177,20 +293,20 @@ impl Code {
 }
 
 impl Run {
-    pub(crate) fn execute(&self, r: &mut [f64]) {
+    pub(crate) fn execute<R: Register>(&self, r: &mut [R]) {
         let ops = &self.registers;
         match self.kind {
             Kind::Add => binary(ops, r, |a, b| a + b),
             Kind::Sub => binary(ops, r, |a, b| a - b),
             Kind::Mul => binary(ops, r, |a, b| a * b),
             Kind::Div => binary(ops, r, |a, b| a / b),
-            Kind::Powf => binary(ops, r, f64::powf),
+            Kind::Powf => binary(ops, r, R::powf),
             Kind::Neg => unary(ops, r, |a| -a),
             Kind::Copy => unary(ops, r, |a| a),
-            Kind::Sqrt => unary(ops, r, f64::sqrt),
-            Kind::Ln => unary(ops, r, f64::ln),
-            Kind::Sin => unary(ops, r, f64::sin),
-            Kind::Cos => unary(ops, r, f64::cos),
+            Kind::Sqrt => unary(ops, r, R::sqrt),
+            Kind::Ln => unary(ops, r, R::ln),
+            Kind::Sin => unary(ops, r, R::sin),
+            Kind::Cos => unary(ops, r, R::cos),
             Kind::Powi => {
                 for &[out, a, power] in ops {
                     r[out as usize] = r[a as usize].powi(power as i32);
@@ -206,20 +322,20 @@ impl Run {
                     let (start, count) = (start as usize, count as usize);
                     let (angles, rest) = r[start..].split_at_mut(count);
                     let (sines, rest) = rest.split_at_mut(count);
-                    sin_cos_slice(angles, sines, &mut rest[..count]);
+                    R::sin_cos_slice(angles, sines, &mut rest[..count]);
                 }
             }
         }
     }
 }
 
-fn binary(ops: &[[u32; 3]], r: &mut [f64], f: impl Fn(f64, f64) -> f64) {
+fn binary<R: Register>(ops: &[[u32; 3]], r: &mut [R], f: impl Fn(R, R) -> R) {
     for &[out, a, b] in ops {
         r[out as usize] = f(r[a as usize], r[b as usize]);
     }
 }
 
-fn unary(ops: &[[u32; 3]], r: &mut [f64], f: impl Fn(f64) -> f64) {
+fn unary<R: Register>(ops: &[[u32; 3]], r: &mut [R], f: impl Fn(R) -> R) {
     for &[out, a, _] in ops {
         r[out as usize] = f(r[a as usize]);
     }

@@ -205,4 +205,33 @@ impl Model for Interpreted {
         code.run(inputs, |outputs| call.write_each(|k| outputs.entry(k)));
         Ok(())
     }
+
+    /// [`LANES`](exo_interface::lanes::LANES) states per run of the program: each
+    /// instruction is dispatched once for all of them.
+    fn evaluate_states(
+        &self,
+        function: Function,
+        count: usize,
+        states: [&[f64]; 3],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let Some(code) = self.code.of(function) else {
+            return Err(ModelError::NoFunction {
+                model: self.info.name.to_string(),
+                function: function.name(),
+            });
+        };
+        let n = self.info.coordinates.len();
+        let size = out.len() / count.max(1);
+        let lanes = exo_interface::lanes::LANES;
+        for (run, out) in out.chunks_mut(lanes * size.max(1)).enumerate() {
+            let states_in_run = (count - run * lanes).min(lanes);
+            let from = run * lanes * n;
+            let state =
+                states.map(|values| values.get(from..from + states_in_run * n).unwrap_or(&[]));
+            let inputs = Inputs { params: &self.params, given: &self.given, state };
+            code.run_lanes(inputs, states_in_run, out);
+        }
+        Ok(())
+    }
 }
