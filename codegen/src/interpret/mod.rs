@@ -54,6 +54,14 @@ struct Codes {
 }
 
 impl Interpreted {
+    /// The program of `function`, or the error that the model has none.
+    fn code_of(&self, function: Function) -> Result<&Code, ModelError> {
+        self.code.of(function).ok_or_else(|| ModelError::NoFunction {
+            model: self.info.name.to_string(),
+            function: function.name(),
+        })
+    }
+
     /// Derives `model` and prepares its programs, with the file's parameter values.
     pub fn new(model: &ModelFile) -> Result<Interpreted, InterpretError> {
         compile::interpreted(model)
@@ -195,12 +203,7 @@ impl Model for Interpreted {
 
     fn evaluate(&self, call: Call<'_>) -> Result<(), ModelError> {
         let function = call.function();
-        let Some(code) = self.code.of(function) else {
-            return Err(ModelError::NoFunction {
-                model: self.info.name.to_string(),
-                function: function.name(),
-            });
-        };
+        let code = self.code_of(function)?;
         let inputs = Inputs { params: &self.params, given: &self.given, state: call.state() };
         code.run(inputs, |outputs| call.write_each(|k| outputs.entry(k)));
         Ok(())
@@ -215,12 +218,7 @@ impl Model for Interpreted {
         states: [&[f64]; 3],
         out: &mut [f64],
     ) -> Result<(), ModelError> {
-        let Some(code) = self.code.of(function) else {
-            return Err(ModelError::NoFunction {
-                model: self.info.name.to_string(),
-                function: function.name(),
-            });
-        };
+        let code = self.code_of(function)?;
         let n = self.info.coordinates.len();
         let size = out.len() / count.max(1);
         let lanes = exo_interface::lanes::LANES;
