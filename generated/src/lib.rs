@@ -11,7 +11,8 @@
 //! names behind every index, the parameters with the model file's values), `Params` (the
 //! interface's generic parameters: by name or handle, validated, computed once into
 //! `Precomputed`), the free equations M(q)·q̈ + h(q, q̇) = B(q)·u + Q_springs
-//! (`mass_matrix`, `bias`, `input_map`, …), energies and point kinematics, one submodule per
+//! (`mass_matrix`, `bias`, `input_map`, …; `mass_matrix_and_bias_lanes` for four states at
+//! once, `exo_interface::lanes`), energies and point kinematics, one submodule per
 //! phase with its constraints and inverse-dynamics system, and `Model`, the module behind
 //! the runtime's interface (`exo_interface::Model`). The build script is
 //! `exo_codegen::Build`, which a crate of one's own can use the same way.
