@@ -335,18 +335,16 @@ impl<E: Equations> Model for Compiled<E> {
         out: &mut [f64],
     ) -> Result<(), ModelError> {
         let n = E::info().coordinates.len();
-        let size = out.len() / count.max(1);
-        let mut done = 0;
-        while done < count {
-            let run = (count - done).min(crate::lanes::LANES);
-            let part = crate::model::states_in(states, done * n, (done + run) * n);
-            let out = &mut out[done * size..(done + run) * size];
-            if !E::evaluate_lanes(function, &self.params, part, run, out) {
-                break;
-            }
-            done += run;
+        // Whether the module has a lanes version depends on the function alone, so a `false`
+        // comes at the first run, before anything is written.
+        let has_lanes =
+            crate::lanes::runs(count, n, states, &mut *out).all(|(in_run, part, run_out)| {
+                E::evaluate_lanes(function, &self.params, part, in_run, run_out)
+            });
+        if has_lanes {
+            Ok(())
+        } else {
+            crate::model::state_by_state(self, function, count, states, out)
         }
-        let rest = crate::model::states_in(states, done * n, count * n);
-        crate::model::state_by_state(self, function, count - done, rest, &mut out[done * size..])
     }
 }

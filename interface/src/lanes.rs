@@ -7,9 +7,9 @@
 //! turn a batch of states laid out state after state into lanes and back, which is how
 //! [`crate::Model::evaluate_batch`] runs them. Every lane is computed by the same
 //! arithmetic as the one-state function, in the same order, so each state's result is the
-//! same to the bit, the sine–cosine kernel's included ([`sin_cos_batch`]) while every angle
-//! of the batch is within its range (2²⁰ rad; beyond it the whole batch takes libm's, within
-//! an ulp).
+//! same to the bit, the sine–cosine kernel's included ([`sin_cos_batch`]) while the angles
+//! are within its range (2²⁰ rad; beyond it, the numbers computed in one pass with such an
+//! angle take libm's, within an ulp).
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -54,21 +54,23 @@ impl Lanes {
         Lanes(std::array::from_fn(|lane| self.0[lane].powf(exponent.0[lane])))
     }
 
+    /// libm's sine of every lane, as `f64::sin` of one state (the kernel is for the angles
+    /// a function reads, [`sin_cos_batch`]).
     #[inline(always)]
     pub fn sin(self) -> Lanes {
-        self.sin_cos().0
+        self.map(f64::sin)
     }
 
+    /// libm's cosine of every lane, as `f64::cos`.
     #[inline(always)]
     pub fn cos(self) -> Lanes {
-        self.sin_cos().1
+        self.map(f64::cos)
     }
 
-    /// The sine and cosine of every lane, by the kernel of [`crate::kernel`].
+    /// libm's sine and cosine of every lane, as `f64::sin_cos`.
     #[inline(always)]
     pub fn sin_cos(self) -> (Lanes, Lanes) {
-        let ([sines], [cosines]) = sin_cos_batch([self]);
-        (sines, cosines)
+        (self.sin(), self.cos())
     }
 }
 
@@ -123,7 +125,9 @@ impl Neg for Lanes {
 }
 
 /// The sines and cosines of `angles`, every lane of every angle in one pass of the kernel
-/// ([`crate::kernel::sin_cos_slice`]): the same values as the one-state functions get.
+/// ([`crate::kernel::sin_cos_slice`]): the same values as the one-state functions get. (The
+/// angles are flattened into one array on the stack, which their count being known allows;
+/// going through [`sin_cos_slice`]'s runs of two made the whole batch 10–20 % slower.)
 #[inline(always)]
 pub fn sin_cos_batch<const K: usize>(angles: [Lanes; K]) -> ([Lanes; K], [Lanes; K]) {
     let flat: [[f64; LANES]; K] = angles.map(|angle| angle.0);
@@ -137,9 +141,10 @@ pub fn sin_cos_batch<const K: usize>(angles: [Lanes; K]) -> ([Lanes; K], [Lanes;
     (sines.map(Lanes), cosines.map(Lanes))
 }
 
-/// [`sin_cos_batch`] for any number of angles: the sines and cosines of `angles` into the
-/// first `angles.len()` places of `sines` and `cosines` (as
-/// [`crate::kernel::sin_cos_slice`] for one state).
+/// The kernel's sines and cosines of `angles` into the first `angles.len()` places of
+/// `sines` and `cosines` (as [`crate::kernel::sin_cos_slice`] for one state), two angles'
+/// lanes (the kernel's eight numbers) at a time.
+#[inline(always)]
 pub fn sin_cos_slice(angles: &[Lanes], sines: &mut [Lanes], cosines: &mut [Lanes]) {
     // Two lanes' worth at a time, the kernel's eight angles, on the stack.
     let chunks = angles.chunks(2).zip(sines.chunks_mut(2)).zip(cosines.chunks_mut(2));
@@ -158,6 +163,24 @@ pub fn sin_cos_slice(angles: &[Lanes], sines: &mut [Lanes], cosines: &mut [Lanes
             cosine.0.copy_from_slice(values);
         }
     }
+}
+
+/// A batch of `count` states of `n` values each, cut into runs of at most [`LANES`]: each
+/// run's number of states, its part of each state array (an empty array stays empty) and
+/// its part of `out`, which holds each state's output in turn. How every backend with code
+/// for several states at once walks a batch.
+pub fn runs<'a>(
+    count: usize,
+    n: usize,
+    states: [&'a [f64]; 3],
+    out: &'a mut [f64],
+) -> impl Iterator<Item = (usize, [&'a [f64]; 3], &'a mut [f64])> {
+    let size = out.len() / count.max(1);
+    out.chunks_mut((LANES * size).max(1)).enumerate().map(move |(run, out)| {
+        let first = run * LANES;
+        let in_run = (count - first).min(LANES);
+        (in_run, crate::model::states_in(states, first * n, (first + in_run) * n), out)
+    })
 }
 
 /// `N` values of [`LANES`] states, from `states`: the states one after another, `N` values
@@ -251,12 +274,33 @@ mod tests {
     fn each_lane_is_computed_as_one_f64_would_be() {
         let x = Lanes([0.3, -1.2, 7.5, 1e-3]);
         let y = Lanes([2.0, 0.25, -3.0, 5.0]);
-        let mixed = (2.0 * x - y / 3.0) * x.powi(3) + (-x).sqrt().ln() + x.powf(y);
+        let mixed = (2.0 * x - y / 3.0) * x.powi(3) + (-x).sqrt().ln() + x.powf(y)
+            - x.sin() * y.cos()
+            + x.sin_cos().1 / y.sin_cos().0;
         for lane in 0..LANES {
             let (x, y) = (x.0[lane], y.0[lane]);
-            let expected = (2.0 * x - y / 3.0) * x.powi(3) + (-x).sqrt().ln() + x.powf(y);
+            let expected = (2.0 * x - y / 3.0) * x.powi(3) + (-x).sqrt().ln() + x.powf(y)
+                - x.sin() * y.cos()
+                + x.sin_cos().1 / y.sin_cos().0;
             let got = mixed.0[lane];
             assert!(got.to_bits() == expected.to_bits() || got.is_nan() && expected.is_nan());
+        }
+    }
+
+    #[test]
+    fn a_lanes_sin_and_cos_are_libms_as_an_f64s_are() {
+        // cos 40 is one of the angles where the kernel and libm differ by an ulp; a generated
+        // `.cos()` must give libm's in lanes as it does for one state.
+        let angles = Lanes([40.0, 0.3, -2.0, 1e5]);
+        let (_, [kernel_cosine]) = crate::kernel::sin_cos_batch([40.0]);
+        assert_ne!(kernel_cosine.to_bits(), 40.0f64.cos().to_bits(), "the case still differs");
+        let (sines, cosines) = angles.sin_cos();
+        for lane in 0..LANES {
+            let angle = angles.0[lane];
+            assert_eq!(angles.sin().0[lane].to_bits(), angle.sin().to_bits());
+            assert_eq!(angles.cos().0[lane].to_bits(), angle.cos().to_bits());
+            assert_eq!(sines.0[lane].to_bits(), angle.sin_cos().0.to_bits());
+            assert_eq!(cosines.0[lane].to_bits(), angle.sin_cos().1.to_bits());
         }
     }
 

@@ -42,12 +42,7 @@ impl Print for Node {
             return Piece::Text(self.text(naming));
         };
         let terms = terms.iter().enumerate().map(|(index, (negative, term))| {
-            let mut out = String::from(match (index, negative) {
-                (0, false) => "",
-                (0, true) => "-",
-                (_, false) => "+ ",
-                (_, true) => "- ",
-            });
+            let mut out = String::from(operator(index, *negative));
             write(term, Level::Product, false, naming, &mut out);
             out
         });
@@ -101,6 +96,17 @@ fn is_constant(node: &Node) -> bool {
     }
 }
 
+/// What precedes a sum's term: a sign on the first (`-a`), an operator and a space on the
+/// others (`+ b`, `- c`).
+fn operator(index: usize, negative: bool) -> &'static str {
+    match (index, negative) {
+        (0, false) => "",
+        (0, true) => "-",
+        (_, false) => "+ ",
+        (_, true) => "- ",
+    }
+}
+
 fn level(node: &Node) -> Level {
     match node {
         // A negative literal is printed with its sign, which binds as a unary minus.
@@ -129,12 +135,10 @@ fn write_bare(node: &Node, suffixed: bool, naming: &Naming<'_>, out: &mut String
         Node::Read(operand) => naming.write_operand(*operand, out),
         Node::Sum(terms) => {
             for (index, (negative, term)) in terms.iter().enumerate() {
-                out.push_str(match (index, negative) {
-                    (0, false) => "",
-                    (0, true) => "-",
-                    (_, false) => " + ",
-                    (_, true) => " - ",
-                });
+                if index > 0 {
+                    out.push(' ');
+                }
+                out.push_str(operator(index, *negative));
                 write(term, Level::Product, suffixed, naming, out);
             }
         }

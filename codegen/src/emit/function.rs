@@ -7,7 +7,7 @@ use quote::quote;
 use super::absolute::delegate_item;
 use super::names::local;
 use super::program::{Naming, States, all_snake_case, block};
-use crate::ir::{Body, FunctionIr, Shape};
+use crate::ir::{Body, FunctionIr, Program, Shape};
 
 /// The function item `name`, operands spelled by `naming`, for `n` coordinates.
 pub(crate) fn item(
@@ -17,7 +17,7 @@ pub(crate) fn item(
     n: usize,
 ) -> TokenStream {
     match &function.body {
-        Body::Program(_) => printed(name, function, naming, n, States::One),
+        Body::Program(program) => printed(name, function, program, naming, n, States::One),
         _ => delegate_item(name, function, n),
     }
 }
@@ -31,18 +31,19 @@ pub(crate) fn lanes_item(
     naming: &Naming<'_>,
     n: usize,
 ) -> Option<TokenStream> {
-    let Body::Program(_) = &function.body else { return None };
-    Some(printed(&format!("{name}_lanes"), function, naming, n, States::Lanes))
+    let Body::Program(program) = &function.body else { return None };
+    Some(printed(&format!("{name}_lanes"), function, program, naming, n, States::Lanes))
 }
 
+/// The item of `function`, whose body is `program`.
 fn printed(
     name: &str,
     function: &FunctionIr,
+    program: &Program,
     naming: &Naming<'_>,
     n: usize,
     states: States,
 ) -> TokenStream {
-    let Body::Program(program) = &function.body else { return TokenStream::new() };
     let reads = program.reads();
     let argument =
         |name: &str, used: bool| local(&if used { name.to_string() } else { format!("_{name}") });

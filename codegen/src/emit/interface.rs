@@ -86,14 +86,7 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
 /// `fn evaluate_lanes`: one arm per function with a `*_lanes` version, which reads the
 /// states into lanes and writes each lane's result back as its state's output.
 fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
-    let arms: Vec<TokenStream> = ir
-        .dynamics
-        .functions()
-        .iter()
-        .filter(|(key, function)| {
-            super::module::LANES_FUNCTIONS.contains(key)
-                && matches!(function.body, crate::ir::Body::Program(_))
-        })
+    let arms: Vec<TokenStream> = super::module::lanes_functions(ir)
         .map(|(function, _)| {
             let variant = local(&format!("{function:?}"));
             let name = local(&format!("{}_lanes", function.name()));
@@ -110,11 +103,7 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
         return quote!();
     }
     let reads = |read: fn(exo_interface::Reads) -> bool, name: &str| {
-        let used = ir
-            .dynamics
-            .functions()
-            .iter()
-            .any(|(key, _)| super::module::LANES_FUNCTIONS.contains(&key) && read(key.reads()));
+        let used = super::module::lanes_functions(ir).any(|(key, _)| read(key.reads()));
         local(&if used { name.to_string() } else { format!("_{name}") })
     };
     let (qd, qdd) = (reads(|r| r.qd, "qd"), reads(|r| r.qdd, "qdd"));

@@ -16,8 +16,17 @@ use crate::ir::{Array, Body, DynamicsIr, FunctionIr, ModuleIr, Shape};
 /// The functions a module also has for [`exo_interface::lanes::LANES`] states at once
 /// (`<name>_lanes`): what batches of independent states evaluate (sweeps, tables, the Python
 /// package's arrays).
-pub(crate) const LANES_FUNCTIONS: [exo_interface::Function; 1] =
-    [exo_interface::Function::MassMatrixAndBias];
+const LANES_FUNCTIONS: [exo_interface::Function; 1] = [exo_interface::Function::MassMatrixAndBias];
+
+/// The functions of `ir` that get a `<name>_lanes` version: those of [`LANES_FUNCTIONS`]
+/// printed from a program of their own (not computed as a whole in another module).
+pub(crate) fn lanes_functions(
+    ir: &ModuleIr,
+) -> impl Iterator<Item = (exo_interface::Function, &FunctionIr)> {
+    ir.dynamics.functions().iter().filter(|(key, function)| {
+        LANES_FUNCTIONS.contains(key) && matches!(function.body, Body::Program(_))
+    })
+}
 
 /// The module's items; `model` gives the docs of its parameters, coordinates and the like.
 pub(crate) fn print(model: &Model, ir: &ModuleIr) -> TokenStream {
@@ -34,10 +43,8 @@ pub(crate) fn print(model: &Model, ir: &ModuleIr) -> TokenStream {
     };
     let mut items = print_all(ir.dynamics.functions());
     // The functions that also evaluate several states at once.
-    for (key, function) in ir.dynamics.functions().iter() {
-        if LANES_FUNCTIONS.contains(&key) {
-            items.extend(lanes_item(key.name(), function, &naming, n));
-        }
+    for (key, function) in lanes_functions(ir) {
+        items.extend(lanes_item(key.name(), function, &naming, n));
     }
     if let DynamicsIr::InAbsoluteAngles(absolute) = &ir.dynamics {
         items.push(absolute::module(absolute, &naming, n));

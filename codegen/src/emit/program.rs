@@ -66,11 +66,8 @@ pub(crate) fn block(
     let entries: Vec<Piece> = program
         .outputs
         .iter()
-        .map(|output| match states {
-            States::Lanes if !varying.reads(output) => {
-                Piece::Text(format!("{LANES_TYPE}::splat({})", output.text(&naming)))
-            }
-            _ => output.piece(&naming),
+        .map(|output| {
+            varying.splatted(output, &naming, states).unwrap_or_else(|| output.piece(&naming))
         })
         .collect();
     lines.put(0, "", &arrange(shape, entries), "");
@@ -158,6 +155,18 @@ impl Varying {
         }
     }
 
+    /// In lanes, a value that does not depend on the state (a zero, a parameter, a constant
+    /// angle) as `Lanes::splat(value)`, the same in every lane; `None` for any other.
+    fn splatted(
+        &self,
+        node: &crate::ir::Node,
+        naming: &Naming<'_>,
+        states: States,
+    ) -> Option<Piece> {
+        (states == States::Lanes && !self.reads(node))
+            .then(|| Piece::Text(format!("{LANES_TYPE}::splat({})", node.text(naming))))
+    }
+
     /// Whether `node` reads an input or a local that does.
     fn reads(&self, node: &crate::ir::Node) -> bool {
         use crate::ir::{Method, Node};
@@ -214,26 +223,23 @@ fn write_statement(
             let sines: Vec<String> = angles.iter().map(|(_, sin, _)| pattern(sin)).collect();
             let cosines: Vec<String> = angles.iter().map(|(_, _, cos)| pattern(cos)).collect();
             let text = |names: Vec<String>| names.into_iter().map(Piece::Text).collect();
-            let (sines, cosines) = (list("[", text(sines), "]"), list("[", text(cosines), "]"));
+            let patterns = [list("[", text(sines), "]"), list("[", text(cosines), "]")];
             // In lanes, every angle is lanes (a constant one the same in each).
-            let angle = |angle: &crate::ir::Node| match states {
-                States::Lanes if !varying.reads(angle) => {
-                    Piece::Text(format!("{LANES_TYPE}::splat({})", angle.text(naming)))
-                }
-                _ => Piece::Text(angle.text(naming)),
-            };
-            let angles = angles.iter().map(|(value, _, _)| angle(value)).collect();
+            let angles = angles.iter().map(|(angle, _, _)| {
+                varying
+                    .splatted(angle, naming, states)
+                    .unwrap_or_else(|| Piece::Text(angle.text(naming)))
+            });
             let kernel = match states {
                 States::One => "::exo_interface::kernel::sin_cos_batch([",
                 States::Lanes => "::exo_interface::lanes::sin_cos_batch([",
             };
-            let call = list(kernel, angles, "])");
-            let pattern = list("(", vec![sines, cosines], ")");
-            if lines.fits(0, &format!("let {} = {kernel}", pattern.flat())) {
-                lines.put(0, &format!("let {} = ", pattern.flat()), &call, ";");
+            let call = list(kernel, angles.collect(), "])");
+            let head = format!("let ({}, {}) = ", patterns[0].flat(), patterns[1].flat());
+            if lines.fits(0, &format!("{head}{kernel}")) {
+                lines.put(0, &head, &call, ";");
             } else {
                 // The patterns on lines of their own, then the call.
-                let Piece::List { items: patterns, .. } = pattern else { return };
                 lines.line(0, &["let ("]);
                 for pattern in &patterns {
                     lines.put(INDENT, "", pattern, ",");

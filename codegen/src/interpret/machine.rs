@@ -197,8 +197,8 @@ impl Register for f64 {
     }
 }
 
-/// Lane by lane what `f64` does (libm's sine and cosine for a single `Sin`, `Cos` or
-/// `SinCos`, as the one-state machine and the generated code).
+/// Lane by lane what `f64` does (`Lanes` mirrors its methods, libm's sine and cosine
+/// included).
 impl Register for Lanes {
     fn sqrt(self) -> Lanes {
         Lanes::sqrt(self)
@@ -207,13 +207,13 @@ impl Register for Lanes {
         Lanes::ln(self)
     }
     fn sin(self) -> Lanes {
-        Lanes(self.0.map(f64::sin))
+        Lanes::sin(self)
     }
     fn cos(self) -> Lanes {
-        Lanes(self.0.map(f64::cos))
+        Lanes::cos(self)
     }
     fn sin_cos(self) -> (Lanes, Lanes) {
-        (Register::sin(self), Register::cos(self))
+        Lanes::sin_cos(self)
     }
     fn powi(self, power: i32) -> Lanes {
         Lanes::powi(self, power)

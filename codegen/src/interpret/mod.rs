@@ -220,15 +220,9 @@ impl Model for Interpreted {
     ) -> Result<(), ModelError> {
         let code = self.code_of(function)?;
         let n = self.info.coordinates.len();
-        let size = out.len() / count.max(1);
-        let lanes = exo_interface::lanes::LANES;
-        for (run, out) in out.chunks_mut(lanes * size.max(1)).enumerate() {
-            let states_in_run = (count - run * lanes).min(lanes);
-            let from = run * lanes * n;
-            let state =
-                states.map(|values| values.get(from..from + states_in_run * n).unwrap_or(&[]));
+        for (in_run, state, out) in exo_interface::lanes::runs(count, n, states, out) {
             let inputs = Inputs { params: &self.params, given: &self.given, state };
-            code.run_lanes(inputs, states_in_run, out);
+            code.run_lanes(inputs, in_run, out);
         }
         Ok(())
     }
