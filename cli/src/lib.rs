@@ -25,7 +25,7 @@ mod svg;
 
 use clap::{Parser, Subcommand};
 use commands::{
-    check, derive, draw, eval, feasibility, reproduce, sensitivity, step, sweep, tune, walk,
+    check, derive, draw, eval, feasibility, gait, reproduce, sensitivity, step, sweep, tune, walk,
 };
 use std::process::ExitCode;
 
@@ -58,6 +58,10 @@ enum Command {
     /// text reports: rho at the paper's beta0 and tuned, the torso's range, both feet's
     /// reactions and friction, the other readings' effect, Figs. 5 and 6, in parallel.
     Step(step::Args),
+    /// Paper B's biped walking on: full step after full step with the touchdown impacts
+    /// between, the legs swapped, until it falls, slips, lifts a foot or has walked --steps:
+    /// each step's rho, torso range, reactions, friction and touchdown, and a figure of them.
+    Gait(gait::Args),
     /// Paper B's Tables 1 and 2: every row's ankle-spring neutral angle tuned for the most
     /// accurate step, next to the paper's, in parallel.
     Tune(tune::Args),
@@ -148,6 +152,7 @@ pub fn main(models: &'static [exo_interface::registry::CompiledModel]) -> ExitCo
         Command::Draw(args) => draw::run(args, json),
         Command::Walk(args) => walk::run(args, json),
         Command::Step(args) => step::run(args, json),
+        Command::Gait(args) => gait::run(args, json),
         Command::Tune(args) => tune::run(args, json),
         Command::Derive(args) => derive::run(args, json),
         Command::Eval(args) => eval::run(args, json),

@@ -21,6 +21,10 @@ pub const TABLE_ROWS: u64 = 1_000;
 /// six, and a hundred take about ten minutes on 2 cores.
 pub const CASES: u64 = 100;
 
+/// Steps of one walk (`exo gait`), each a full step of about 1.5 ms with its touchdown:
+/// 10,000 take about 15 s.
+pub const WALKED_STEPS: u64 = 10_000;
+
 /// Bytes of one input file (a model, scenario, tables or cases file): the model format's own
 /// limit, 16 MiB, far past any file written by hand.
 pub const INPUT_BYTES: u64 = exo_model_spec::load::MAX_FILE_BYTES;

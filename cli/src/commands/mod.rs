@@ -14,6 +14,7 @@ pub mod draw;
 pub mod eval;
 mod eval_impact;
 pub mod feasibility;
+pub mod gait;
 pub mod reproduce;
 pub mod sensitivity;
 pub mod step;

@@ -229,11 +229,11 @@ pub struct Foot {
 }
 
 impl Foot {
-    fn new() -> Foot {
+    pub(crate) fn new() -> Foot {
         Foot { min_normal_force: f64::INFINITY, required_friction: None }
     }
 
-    fn push(&mut self, [tangential, normal]: [f64; 2], weight: f64) {
+    pub(crate) fn push(&mut self, [tangential, normal]: [f64; 2], weight: f64) {
         self.min_normal_force = self.min_normal_force.min(normal);
         if normal >= LOADED_SHARE * weight {
             let ratio = tangential.abs() / normal;

@@ -99,6 +99,20 @@ pub fn full_step(
     model: &mut dyn Model,
     biped: &Biped,
     settings: &FullStepSettings,
+    observe: Option<&mut dyn FnMut(FullStepSample<'_>)>,
+) -> Result<FullStepEnd, WalkError> {
+    full_step_from(model, biped, settings, None, observe)
+}
+
+/// [`full_step`] from `start` = (q, q̇) at t = 0 where given (a state of double support: both
+/// feet still, the front one at the origin, as the walk hands over from the step before),
+/// else from the desired state. The controller tracks the same desired motion either way, so
+/// a start off it is an error the error dynamics (9) take out.
+pub fn full_step_from(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &FullStepSettings,
+    start: Option<[&[f64]; 2]>,
     mut observe: Option<&mut dyn FnMut(FullStepSample<'_>)>,
 ) -> Result<FullStepEnd, WalkError> {
     let step = &settings.step;
@@ -137,9 +151,16 @@ pub fn full_step(
         },
         move |t| rear.along_desired(t),
     );
-    let start = double_desired.at(0.0, n)?;
-    let q0: Vec<f64> = start.iter().map(|a| a.value).collect();
-    let qd0: Vec<f64> = start.iter().map(|a| a.rate).collect();
+    let (q0, qd0): (Vec<f64>, Vec<f64>) = match start {
+        Some([q, qd]) if q.len() == n && qd.len() == n => (q.to_vec(), qd.to_vec()),
+        Some([q, qd]) => {
+            return Err(WalkError::StartLength { coordinates: n, q: q.len(), qd: qd.len() });
+        }
+        None => {
+            let desired = double_desired.at(0.0, n)?;
+            (desired.iter().map(|a| a.value).collect(), desired.iter().map(|a| a.rate).collect())
+        }
+    };
 
     // Double support.
     let leg = |coordinate| Tracking { coordinate, roots: step.leg_roots };

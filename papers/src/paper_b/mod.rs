@@ -5,7 +5,8 @@
 //! with double support first: its torso laws ([`torso`]), the load sharing and heel-off of double
 //! support ([`double_support`]) and the step itself ([`full_step`]); and the studies of them
 //! the `exo` commands report: one step with the paper's figures ([`one_step_study`]), the
-//! tables tuned ([`tables_study`]) and the full-step cases ([`cases_study`]).
+//! tables tuned ([`tables_study`]) and the full-step cases ([`cases_study`]); and walking on,
+//! full step after full step with the touchdown impacts between ([`walking`]).
 
 pub mod cases;
 pub mod cases_study;
@@ -20,6 +21,7 @@ pub mod tables;
 pub mod tables_study;
 pub mod torso;
 pub mod tuning;
+pub mod walking;
 
 /// The model file, as built into the program (and into its compiled code).
 pub const MODEL: (&str, &str) = (

@@ -22,6 +22,7 @@ use exo_interface::{
 use exo_runtime::control::{
     ControlError, Goals, Sample, SimulationError, Stepping, Tracking, TrackingController, simulate,
 };
+use exo_runtime::impact::ImpactError;
 use exo_runtime::integrate::Tolerances;
 use exo_runtime::sizing::SizingError;
 
@@ -107,6 +108,8 @@ pub enum WalkError {
     Control(#[from] ControlError),
     #[error(transparent)]
     Sizing(#[from] SizingError),
+    #[error("at touchdown: {0}")]
+    Impact(#[from] ImpactError),
     #[error("the {leg} leg's desired pose is out of reach at t = {t:.4} s: {error}")]
     Reach { leg: &'static str, t: f64, error: LegError },
     #[error(
@@ -140,6 +143,10 @@ pub enum WalkError {
     NotAMinimum { neutral_angle: f64, curvature: f64 },
     #[error("the ankle spring's neutral angle is derived in the model file: tuning needs it given")]
     DerivedNeutralAngle,
+    #[error(
+        "a step's start needs a value and a rate for each of the model's {coordinates} coordinates, not {q} values and {qd} rates"
+    )]
+    StartLength { coordinates: usize, q: usize, qd: usize },
 }
 
 impl Biped {

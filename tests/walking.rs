@@ -1,0 +1,194 @@
+//! Paper B's biped walking on, checked by routes independent of the walk: a walk from the
+//! desired start begins with the full step itself; the touchdown hands the next step a state
+//! of double support (the model's own point positions put the landed foot at the origin and
+//! the old stance foot where it stood, both feet still) with the kinetic energy the impact
+//! left, which swapping two identical legs keeps; the walk's stub is where the model's own
+//! swing-foot position first dips a millimetre into the floor; and `exo gait` reports the
+//! public keys and refuses bad flags by name.
+
+use exo_interface::{Model, owned};
+use exo_papers::paper_b::cases::{Cases, Reading};
+use exo_papers::paper_b::full_step::{FullStepSample, FullStepSettings, full_step, full_step_from};
+use exo_papers::paper_b::step::{Biped, BipedNames};
+use exo_papers::paper_b::walking::{
+    FLOOR_TOLERANCE, FootName, WalkFailureReason, WalkSettings, touch_down, walk,
+};
+use exo_runtime::impact::PULLING;
+use support::cli::{Scratch, exo, json};
+
+mod support;
+
+/// The β₀ that `exo step` tunes paper B's first case to (ρ = 1.5e-7 m): a setting here, not a
+/// result checked.
+const TUNED_BETA0: f64 = 0.5205371511957204;
+
+fn compiled() -> (Box<dyn Model>, Biped) {
+    let model: Box<dyn Model> = Box::new(exo_generated::lavrovsky2014_biped::Model::default());
+    let biped = Biped::new(model.as_ref(), &BipedNames::default()).expect("paper B's layout");
+    (model, biped)
+}
+
+/// Paper B's first full-step case at the tuned β₀, its load set on `model`.
+fn first_case(model: &mut dyn Model) -> FullStepSettings {
+    let cases = Cases::paper().expect("the paper's cases");
+    let load = model.info().parameter(&cases.load_parameter).expect("the load parameter");
+    model.set_parameter(load, cases.load_kg).expect("a load");
+    cases.settings(&cases.cases[0], TUNED_BETA0, &Reading::default())
+}
+
+fn kinetic_energy(model: &dyn Model, q: &[f64], qd: &[f64]) -> f64 {
+    let mass = owned::mass_matrix(model, q).expect("M");
+    let n = q.len();
+    (0..n).map(|i| (0..n).map(|j| qd[i] * mass.at(i, j) * qd[j]).sum::<f64>()).sum::<f64>() / 2.0
+}
+
+#[test]
+fn a_walk_from_the_desired_start_begins_with_the_full_step() {
+    let (mut model, biped) = compiled();
+    let settings = first_case(model.as_mut());
+    let mut psi_range = [f64::INFINITY, f64::NEG_INFINITY];
+    let mut observe = |s: FullStepSample<'_>| {
+        let psi = s.q[biped.psi.index()];
+        psi_range = [psi_range[0].min(psi), psi_range[1].max(psi)];
+    };
+    let step = full_step(model.as_mut(), &biped, &settings, Some(&mut observe)).expect("a step");
+    let walk_settings =
+        WalkSettings { step: settings, steps: 1, friction: None, touchdown_duration: 0.0 };
+    let walked = walk(model.as_mut(), &biped, &walk_settings).expect("a walk");
+    let first = &walked.steps[0];
+    assert_eq!(first.rho, step.end.rho);
+    assert_eq!(first.psi_range, psi_range);
+}
+
+#[test]
+fn the_next_step_starts_in_double_support_with_the_legs_swapped_and_the_impacts_energy() {
+    let (mut model, biped) = compiled();
+    let settings = first_case(model.as_mut());
+    let mut stance_load = 0.0;
+    let mut observe = |s: FullStepSample<'_>| stance_load = s.front[1];
+    let end = full_step(model.as_mut(), &biped, &settings, Some(&mut observe)).expect("a step").end;
+    let touched = touch_down(model.as_ref(), &biped, [&end.q, &end.qd], stance_load).expect("down");
+    let [q, qd] = &touched.next_start;
+    let landing = touched.touchdown.landing;
+    let before = owned::point_positions(model.as_ref(), &end.q).expect("points");
+    let after = owned::point_positions(model.as_ref(), q).expect("points");
+    let [front, rear] = biped.ankles.map(|a| after[a.index()]);
+    let old_stance = before[biped.ankles[0].index()];
+    for axis in 0..2 {
+        assert!(front[axis].abs() < 1e-12, "the landed foot at the origin: {front:?}");
+        let stood = old_stance[axis] - landing[axis];
+        assert!((rear[axis] - stood).abs() < 1e-12, "the old stance foot where it stood: {rear:?}");
+    }
+    let double = biped.double_support.expect("double support").phase;
+    let jacobian = owned::constraint_jacobian(model.as_ref(), double, q).expect("J");
+    for row in jacobian.row_slices() {
+        let rate: f64 = row.iter().zip(qd).map(|(j, v)| j * v).sum();
+        assert!(rate.abs() < 1e-10, "both feet still after the impact: {rate:e}");
+    }
+    // The legs are identical, so relabelling them keeps the kinetic energy; the impact's loss
+    // is the energy before less the energy after.
+    let energy_before = kinetic_energy(model.as_ref(), &end.q, &end.qd);
+    let energy_after = kinetic_energy(model.as_ref(), q, qd);
+    let loss = touched.touchdown.energy_loss;
+    assert!(
+        (energy_before - energy_after - loss).abs() < 1e-9 * energy_before,
+        "{energy_before} − {energy_after} against {loss}"
+    );
+    assert!(loss > 0.0 && touched.touchdown.speed > 0.0, "the swing foot lands moving");
+}
+
+#[test]
+fn a_rigid_touchdown_of_the_tuned_step_pulls_the_trailing_foot_off_the_floor() {
+    let (mut model, biped) = compiled();
+    let settings = first_case(model.as_mut());
+    let walk_settings =
+        WalkSettings { step: settings, steps: 5, friction: None, touchdown_duration: 0.0 };
+    let walked = walk(model.as_mut(), &biped, &walk_settings).expect("a walk");
+    let failure = walked.failure.expect("the rigid touchdown fails");
+    assert_eq!(failure.step, 1);
+    let WalkFailureReason::Touchdown { foot, condition, impulse } = failure.reason else {
+        panic!("not a touchdown: {}", failure.reason)
+    };
+    assert_eq!((foot, condition), (FootName::Trailing, PULLING));
+    let touchdown = walked.steps[0].touchdown;
+    assert_eq!(impulse, touchdown.trailing_impulse);
+    // The trailing foot's load cancels the pull within microseconds.
+    let unloading = touchdown.unloading_time();
+    assert!(unloading > 0.0 && unloading < 1e-3, "{unloading} s");
+    assert_eq!(unloading, -impulse.normal / touchdown.trailing_load);
+}
+
+#[test]
+fn the_tuned_step_walked_on_stubs_its_swing_foot_where_the_model_puts_it_into_the_floor() {
+    let (mut model, biped) = compiled();
+    let settings = first_case(model.as_mut());
+    let touchdown_duration = 0.005;
+    let walk_settings =
+        WalkSettings { step: settings, steps: 5, friction: None, touchdown_duration };
+    let walked = walk(model.as_mut(), &biped, &walk_settings).expect("a walk");
+    let failure = walked.failure.expect("the walk stops");
+    assert_eq!((failure.step, walked.steps.len()), (2, 1), "{}", failure.reason);
+    let WalkFailureReason::Stub { depth } = failure.reason else {
+        panic!("not a stub: {}", failure.reason)
+    };
+    // Step 2 again, from the first touchdown, with the swing foot from the model's points.
+    let mut stance_load = 0.0;
+    let mut observe = |s: FullStepSample<'_>| stance_load = s.front[1];
+    let end = full_step(model.as_mut(), &biped, &settings, Some(&mut observe)).expect("a step").end;
+    let touched = touch_down(model.as_ref(), &biped, [&end.q, &end.qd], stance_load).expect("down");
+    let [q, qd] = &touched.next_start;
+    let mut heights = Vec::new();
+    let mut observe = |s: FullStepSample<'_>| {
+        if !s.double_support {
+            heights.push((s.t, s.q.to_vec()));
+        }
+    };
+    let start = Some([q.as_slice(), qd.as_slice()]);
+    let _ = full_step_from(model.as_mut(), &biped, &settings, start, Some(&mut observe));
+    let (t, depth_here) = heights
+        .iter()
+        .map(|(t, q)| {
+            let points = owned::point_positions(model.as_ref(), q).expect("points");
+            (*t, -points[biped.ankles[1].index()][1])
+        })
+        .find(|&(_, depth)| depth > FLOOR_TOLERANCE)
+        .expect("the swing foot dips into the floor");
+    let period = settings.step.gait.period;
+    assert!((failure.t - (period + t)).abs() < 1e-12, "{} against {}", failure.t, period + t);
+    assert!((depth - depth_here).abs() < 1e-12, "{depth} against {depth_here}");
+}
+
+#[test]
+fn exo_gait_reports_the_public_keys_and_refuses_bad_flags_by_name() {
+    let scratch = Scratch::new("gait-cli");
+    let model = "model-spec/models/lavrovsky2014_biped.yaml";
+    let out = scratch.0.join("gait").display().to_string();
+    let args = ["gait", model, "--tuned", "--touchdown-s", "0.005", "--json", "--out", &out];
+    let output = exo(&args);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let result = json(&output);
+    let step = &result["steps"][0];
+    for key in [
+        "step",
+        "rho_cm",
+        "psi_min_rad",
+        "psi_max_rad",
+        "min_normal_force_front_n",
+        "min_normal_force_rear_n",
+        "required_friction",
+        "touchdown_speed_m_s",
+        "impact_energy_loss_j",
+    ] {
+        assert!(step[key].is_number(), "{key}: {step}");
+    }
+    let failure = &result["failure"];
+    assert_eq!((failure["step"].as_u64(), failure["kind"].as_str()), (Some(2), Some("stub")));
+    assert!(failure["t_s"].is_number() && failure["reason"].is_string(), "{failure}");
+    assert!(scratch.0.join("gait/per_step.svg").exists());
+    for (flag, value) in [("--case", "7"), ("--steps", "0"), ("--touchdown-s", "-1")] {
+        let output = exo(&["gait", model, flag, value, "--json", "--out", &out]);
+        assert_eq!(output.status.code(), Some(2), "{flag} {value}");
+        let refusal = json(&output);
+        assert_eq!(refusal["errors"][0]["flag"].as_str(), Some(flag), "{refusal}");
+    }
+}
