@@ -1,16 +1,21 @@
 //! Paper B's single-support step: one step with the controller's solve at every integration
 //! stage, through both backends; Tables 1 and 2 tuned, every row's β₁⁰ by a scan and Brent's
 //! method, in parallel, as `exo tune` runs them; and the full step (double support, then
-//! single support): one step, and the six reported settings tuned in parallel.
+//! single support): one step, and the six reported settings tuned in parallel; walking on: a
+//! step of the level-ground periodic gait with its touchdown, and that gait found with its
+//! Floquet multipliers.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use exo_codegen::interpret::Interpreted;
 use exo_interface::Model;
+use exo_papers::paper_b::cases::{Cases, Reading};
 use exo_papers::paper_b::full_step::{FullStepSettings, TorsoChoice, full_step, tune_full_step};
 use exo_papers::paper_b::gait::Gait;
+use exo_papers::paper_b::periodic_gait::{Unknowns, periodic_gait};
 use exo_papers::paper_b::step::{Biped, BipedNames, StepSettings, single_support_step};
 use exo_papers::paper_b::torso::{GainUnits, TorsoGains};
 use exo_papers::paper_b::tuning::{Search, tune};
+use exo_papers::paper_b::walking::{WalkSettings, walk_from};
 use rayon::prelude::*;
 use std::hint::black_box;
 
@@ -125,9 +130,48 @@ fn full_step_benchmarks(c: &mut Criterion) {
     });
 }
 
+fn walking_on_benchmarks(c: &mut Criterion) {
+    let mut compiled: Box<dyn Model> =
+        Box::new(exo_generated::lavrovsky2014_biped::Model::default());
+    let biped = Biped::new(compiled.as_ref(), &BipedNames::default()).expect("layout");
+    let cases = Cases::paper().expect("the paper's cases");
+    let load = compiled.info().parameter(&cases.load_parameter).expect("the load");
+    compiled.set_parameter(load, cases.load_kg).expect("a load");
+    // Paper B's first case from the β₀ `exo step` tunes it to.
+    let step = cases.settings(&cases.cases[0], 0.5205371511957204, &Reading::default());
+    let settings = WalkSettings { step, steps: 1, friction: None, touchdown_duration: 0.005 };
+    c.bench_function("paper B: the level-ground periodic gait with its multipliers", |b| {
+        b.iter(|| {
+            periodic_gait(compiled.as_mut(), &biped, black_box(&settings), Unknowns::LevelGround)
+                .expect("a periodic gait")
+                .spectral_radius()
+        })
+    });
+    let periodic = periodic_gait(compiled.as_mut(), &biped, &settings, Unknowns::LevelGround)
+        .expect("a periodic gait");
+    let step = FullStepSettings {
+        step: StepSettings { neutral_angle: periodic.neutral_angle, ..step.step },
+        ..step
+    };
+    let [q, qd] = &periodic.state;
+    for steps in [1, 5] {
+        let walk = WalkSettings { step, steps, ..settings };
+        let name =
+            format!("paper B: {steps} steps of the periodic gait walked, touchdowns included");
+        c.bench_function(&name, |b| {
+            b.iter(|| {
+                let walked = walk_from(compiled.as_mut(), &biped, &walk, Some([q, qd]), None)
+                    .expect("a walk");
+                assert!(walked.failure.is_none());
+                walked.steps.len()
+            })
+        });
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = benchmarks, full_step_benchmarks
+    targets = benchmarks, full_step_benchmarks, walking_on_benchmarks
 }
 criterion_main!(benches);

@@ -131,4 +131,10 @@ fn commands_work_from_any_working_directory() {
     assert!(output.status.success(), "{}", stderr(&output));
     let report = std::fs::read_to_string(scratch.0.join("report/report.md")).expect("a report");
     assert!(report.contains("548.4"), "{report}");
+    // Paper B's walk on, its periodic gaits and the region, figures included.
+    assert!(report.contains("### Walking on: does the gait repeat?"), "{report}");
+    assert!(report.contains("(level ground)"), "{report}");
+    for figure in ["walk.svg", "per_step.svg", "region.svg", "region_ankle.svg"] {
+        assert!(scratch.0.join("report/paper_b/gait").join(figure).exists(), "{figure}");
+    }
 }

@@ -93,6 +93,22 @@ fn no_command_prints_or_writes_a_non_finite_number() {
         ],
         vec!["tune", BIPED, "--tables", &one_row, "--out", &out("tune")],
         vec!["step", BIPED, "--cases", &one_case, "--out", &out("step")],
+        vec![
+            "gait",
+            BIPED,
+            "--tuned",
+            "--steps",
+            "3",
+            "--touchdown-s",
+            "0.005",
+            "--periodic",
+            "--level-ground",
+            "--region",
+            "--region-points",
+            "5",
+            "--out",
+            &out("gait"),
+        ],
     ]
     .into_iter()
     .map(|args| args.into_iter().map(String::from).collect())
@@ -119,7 +135,7 @@ fn no_command_prints_or_writes_a_non_finite_number() {
     let mut read = 0;
     found.extend(non_finite_in_files(&scratch.0.join("out"), &mut read));
     // The draw, three walks of seven files, two feasibility runs, the sensitivity chart, a
-    // sweep, the tables and the step: every folder was written.
+    // sweep, the tables, the step and the walk on: every folder was written.
     for folder in [
         "draw",
         "walk",
@@ -131,6 +147,7 @@ fn no_command_prints_or_writes_a_non_finite_number() {
         "sweep",
         "tune",
         "step",
+        "gait",
     ] {
         let files =
             std::fs::read_dir(scratch.0.join("out").join(folder)).map_or(0, Iterator::count);

@@ -3,13 +3,24 @@
 //! of double support (the model's own point positions put the landed foot at the origin and
 //! the old stance foot where it stood, both feet still) with the kinetic energy the impact
 //! left, which swapping two identical legs keeps; the walk's stub is where the model's own
-//! swing-foot position first dips a millimetre into the floor; and `exo gait` reports the
-//! public keys and refuses bad flags by name.
+//! swing-foot position first dips a millimetre into the floor; a step's start rebuilt from
+//! its eight numbers is the state it was read from; at the periodic gait one more step returns
+//! to its start, and the largest Floquet multiplier is how much the return map itself grows an
+//! error along its direction; the periodic gait on level ground walks on as it repeats; an
+//! ankle perturbation turns the front shin about the foot; and `exo gait` reports the public keys and refuses bad flags
+//! by name.
 
 use exo_interface::{Model, owned};
 use exo_papers::paper_b::cases::{Cases, Reading};
-use exo_papers::paper_b::full_step::{FullStepSample, FullStepSettings, full_step, full_step_from};
+use exo_papers::paper_b::full_step::{
+    FullStepSample, FullStepSettings, desired_start, full_step, full_step_from,
+};
+use exo_papers::paper_b::periodic_gait::{
+    StepStart, TOLERANCES, Unknowns, periodic_gait, return_map,
+};
 use exo_papers::paper_b::step::{Biped, BipedNames};
+use exo_papers::paper_b::walk_region::Perturbation;
+use exo_papers::paper_b::walking::walk_from;
 use exo_papers::paper_b::walking::{
     FLOOR_TOLERANCE, FootName, WalkFailureReason, WalkSettings, touch_down, walk,
 };
@@ -163,7 +174,8 @@ fn exo_gait_reports_the_public_keys_and_refuses_bad_flags_by_name() {
     let scratch = Scratch::new("gait-cli");
     let model = "model-spec/models/lavrovsky2014_biped.yaml";
     let out = scratch.0.join("gait").display().to_string();
-    let args = ["gait", model, "--tuned", "--touchdown-s", "0.005", "--json", "--out", &out];
+    let args =
+        ["gait", model, "--tuned", "--touchdown-s", "0.005", "--periodic", "--json", "--out", &out];
     let output = exo(&args);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let result = json(&output);
@@ -184,11 +196,120 @@ fn exo_gait_reports_the_public_keys_and_refuses_bad_flags_by_name() {
     let failure = &result["failure"];
     assert_eq!((failure["step"].as_u64(), failure["kind"].as_str()), (Some(2), Some("stub")));
     assert!(failure["t_s"].is_number() && failure["reason"].is_string(), "{failure}");
-    assert!(scratch.0.join("gait/per_step.svg").exists());
+    assert!(result["fixed_point"]["psi_rate"].is_number(), "{}", result["fixed_point"]);
+    let multiplier = &result["floquet_multipliers"][0];
+    assert!(["re", "im", "abs"].iter().all(|key| multiplier[key].is_number()), "{multiplier}");
+    assert!(result["stable"].is_boolean());
+    for figure in ["per_step.svg", "walk.svg"] {
+        assert!(scratch.0.join("gait").join(figure).exists(), "{figure}");
+    }
     for (flag, value) in [("--case", "7"), ("--steps", "0"), ("--touchdown-s", "-1")] {
         let output = exo(&["gait", model, flag, value, "--json", "--out", &out]);
         assert_eq!(output.status.code(), Some(2), "{flag} {value}");
         let refusal = json(&output);
         assert_eq!(refusal["errors"][0]["flag"].as_str(), Some(flag), "{refusal}");
     }
+}
+
+#[test]
+fn a_step_start_rebuilt_from_its_eight_numbers_is_the_state_it_was_read_from() {
+    let (mut model, biped) = compiled();
+    let settings = first_case(model.as_mut());
+    let [q, qd] = desired_start(model.as_mut(), &biped, &settings).expect("the desired start");
+    let biped = biped.measured(model.as_ref()).expect("measured");
+    let start = StepStart::of(model.as_ref(), &biped, [&q, &qd]).expect("its numbers");
+    let [q_again, qd_again] = start.state(&biped, q.len()).expect("rebuilt");
+    for (a, b) in q.iter().zip(&q_again).chain(qd.iter().zip(&qd_again)) {
+        assert!((a - b).abs() < 1e-12, "{q:?} {qd:?} against {q_again:?} {qd_again:?}");
+    }
+}
+
+#[test]
+fn the_largest_floquet_multiplier_is_how_the_return_map_grows_an_error_along_it() {
+    let (mut model, biped) = compiled();
+    let step = first_case(model.as_mut());
+    let settings = WalkSettings { step, steps: 1, friction: None, touchdown_duration: 0.005 };
+    let periodic =
+        periodic_gait(model.as_mut(), &biped, &settings, Unknowns::Start).expect("a periodic gait");
+    assert!(periodic.residual < 1e-10, "{}", periodic.residual);
+    // One more step at the walk's own tolerances returns to the start to about those.
+    assert!(periodic.residual_at_settings < 1e-6, "{}", periodic.residual_at_settings);
+    let largest = periodic.multipliers[0];
+    assert_eq!(largest.im, 0.0, "a real multiplier: {largest}");
+    // Its direction: the null vector of J − μ·I, the singular vector of its least singular
+    // value.
+    let n = periodic.jacobian.nrows();
+    let shifted = &periodic.jacobian - nalgebra::DMatrix::identity(n, n) * largest.re;
+    let svd = shifted.svd(false, true);
+    let least = svd.singular_values.imin();
+    let direction = svd.v_t.expect("V").row(least).transpose();
+    // An error 1e-4 along it, ten times the Jacobian's difference step, through the map.
+    let size = 1e-4;
+    let fixed = nalgebra::DVector::from_row_slice(&periodic.fixed_point.numbers());
+    let moved = &fixed + &direction * size;
+    let accurate = FullStepSettings {
+        step: exo_papers::paper_b::step::StepSettings { tolerances: TOLERANCES, ..step.step },
+        ..step
+    };
+    let biped = biped.measured(model.as_ref()).expect("measured");
+    let (image, _) =
+        return_map(model.as_mut(), &biped, &accurate, &StepStart::from_numbers(moved.as_slice()))
+            .expect("one step");
+    let grown = (nalgebra::DVector::from_row_slice(&image.numbers()) - &fixed) / size;
+    let expected = &direction * largest.re;
+    let miss = (&grown - &expected).amax() / expected.amax();
+    assert!(miss < 1e-2, "grown {grown} against μ·v {expected}: {miss}");
+}
+
+#[test]
+fn the_level_ground_periodic_gait_walks_on_as_it_repeats() {
+    let (mut model, biped) = compiled();
+    let step = first_case(model.as_mut());
+    let settings = WalkSettings { step, steps: 3, friction: None, touchdown_duration: 0.005 };
+    let periodic = periodic_gait(model.as_mut(), &biped, &settings, Unknowns::LevelGround)
+        .expect("a periodic gait on level ground");
+    let start = periodic.fixed_point;
+    assert_eq!(start.rear_foot[1], 0.0, "the rear foot on the floor");
+    assert!(periodic.residual < 1e-10, "{}", periodic.residual);
+    // Walked at its β₀ from its start, every step lands where the start's rear foot stood.
+    let step = FullStepSettings {
+        step: exo_papers::paper_b::step::StepSettings {
+            neutral_angle: periodic.neutral_angle,
+            ..step.step
+        },
+        ..step
+    };
+    let [q, qd] = &periodic.state;
+    let walk_settings = WalkSettings { step, ..settings };
+    let walked =
+        walk_from(model.as_mut(), &biped, &walk_settings, Some([q, qd]), None).expect("a walk");
+    assert!(walked.failure.is_none(), "{:?}", walked.failure);
+    for s in &walked.steps {
+        let [x, y] = s.touchdown.landing;
+        assert!(
+            (x + start.rear_foot[0]).abs() < 1e-5 && y.abs() < 1e-5,
+            "step {}: {x}, {y}",
+            s.step
+        );
+    }
+}
+
+#[test]
+fn an_ankle_perturbation_turns_the_front_shin_about_the_foot() {
+    let (mut model, biped) = compiled();
+    let settings = first_case(model.as_mut());
+    let [q, qd] = desired_start(model.as_mut(), &biped, &settings).expect("the desired start");
+    let biped = biped.measured(model.as_ref()).expect("measured");
+    let start = StepStart::of(model.as_ref(), &biped, [&q, &qd]).expect("its numbers");
+    let change = Perturbation { torso: 0.01, torso_rate: -0.1, ankle: 0.02 };
+    let moved = change.applied(&biped, &start).expect("moved");
+    let [q_moved, qd_moved] = moved.state(&biped, q.len()).expect("a state");
+    let [alpha, beta, psi] = [biped.alpha[0], biped.beta[0], biped.psi].map(|c| c.index());
+    assert!((q_moved[alpha] - q[alpha]).abs() < 1e-12, "the thigh kept");
+    assert!((q_moved[beta] - q[beta] - 0.02).abs() < 1e-12, "the shin turned");
+    assert!((q_moved[psi] - q[psi] - 0.01).abs() < 1e-15);
+    assert!((qd_moved[psi] - qd[psi] + 0.1).abs() < 1e-15);
+    let points = owned::point_positions(model.as_ref(), &q_moved).expect("points");
+    let [x, y] = points[biped.ankles[0].index()];
+    assert!(x.abs() < 1e-12 && y.abs() < 1e-12, "the front foot stays at the origin: {x}, {y}");
 }

@@ -9,12 +9,14 @@
 //! with the line they are on; with `--json` they are an `errors` list, and the exit code is 1.
 //! A flag's value that cannot be used exits with 2, as a command line that does not parse.
 
+mod animation;
 mod backend;
 mod bars;
 mod commands;
 mod failure;
 mod files;
 mod flags;
+mod heat_map;
 mod interrupt;
 mod limits;
 mod plot;
@@ -59,8 +61,10 @@ enum Command {
     /// reactions and friction, the other readings' effect, Figs. 5 and 6, in parallel.
     Step(step::Args),
     /// Paper B's biped walking on: full step after full step with the touchdown impacts
-    /// between, the legs swapped, until it falls, slips, lifts a foot or has walked --steps:
-    /// each step's rho, torso range, reactions, friction and touchdown, and a figure of them.
+    /// between, the legs swapped, until it falls, stubs, slips, lifts a foot or has walked
+    /// --steps: each step's rho, torso range, reactions, friction and touchdown, a figure of
+    /// them and the walk animated; --periodic: the periodic gait and its Floquet multipliers;
+    /// --region: steps walked from perturbed starts.
     Gait(gait::Args),
     /// Paper B's Tables 1 and 2: every row's ankle-spring neutral angle tuned for the most
     /// accurate step, next to the paper's, in parallel.

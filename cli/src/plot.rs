@@ -194,6 +194,17 @@ fn draw_panel(
     for (index, series) in panel.series.iter().enumerate() {
         let colour = COLOURS[(first_colour + index) % COLOURS.len()];
         for run in unbroken_runs(&series.points) {
+            // A point with no plotted neighbour has no line through it: it is drawn as a dot
+            // (a walk of one step, a gap on either side).
+            if let [(x, y)] = run {
+                let _ = writeln!(
+                    svg,
+                    r#"<circle cx="{:.2}" cy="{:.2}" r="3" fill="{colour}"/>"#,
+                    px(*x),
+                    py(*y)
+                );
+                continue;
+            }
             let points: Vec<String> =
                 run.iter().map(|&(x, y)| format!("{:.2},{:.2}", px(x), py(y))).collect();
             let _ = writeln!(
@@ -361,6 +372,7 @@ fn scientific(value: f64, step_exponent: i32) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::svg::assert_all_numbers_finite;
 
     fn axis_for(values: &[f64]) -> Axis {
         Axis::fit(values.iter().copied())
@@ -368,18 +380,6 @@ mod tests {
 
     fn labels(axis: &Axis) -> Vec<String> {
         axis.ticks().into_iter().map(|(_, label)| label).collect()
-    }
-
-    /// No NaN or infinity anywhere in `svg`, and every number in its attributes finite.
-    fn assert_all_numbers_finite(svg: &str) {
-        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{svg}");
-        for attribute in svg.split('"').skip(1).step_by(2) {
-            for word in attribute.split([' ', ',', '(', ')']).filter(|w| !w.is_empty()) {
-                if let Ok(number) = word.parse::<f64>() {
-                    assert!(number.is_finite(), "{word} in {svg}");
-                }
-            }
-        }
     }
 
     #[test]
@@ -534,6 +534,14 @@ mod tests {
             "",
             &[Panel { y_label: "", series: vec![], references }],
         ));
+    }
+
+    #[test]
+    fn a_point_with_no_neighbour_is_drawn_as_a_dot() {
+        let points = vec![(0.0, 0.0), (1.0, f64::NAN), (2.0, 1.0), (3.0, 2.0)];
+        let svg = line_chart("", "", "", &[Series { name: "lone", points }]);
+        assert_eq!(svg.matches("<circle").count(), 1, "{svg}");
+        assert_eq!(svg.matches("<polyline").count(), 1, "{svg}");
     }
 
     #[test]

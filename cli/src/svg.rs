@@ -18,3 +18,18 @@ pub fn escape(text: &str) -> String {
     }
     escaped
 }
+
+/// No NaN or infinity anywhere in `svg`, every number in its attributes finite, and the
+/// document whole: what every figure's tests check.
+#[cfg(test)]
+pub fn assert_all_numbers_finite(svg: &str) {
+    assert!(!svg.contains("NaN") && !svg.contains("inf"), "{svg}");
+    for attribute in svg.split('"').skip(1).step_by(2) {
+        for word in attribute.split([' ', ',', '(', ')']).filter(|w| !w.is_empty()) {
+            if let Ok(number) = word.parse::<f64>() {
+                assert!(number.is_finite(), "{word} in {svg}");
+            }
+        }
+    }
+    assert!(svg.starts_with("<svg ") && svg.ends_with("</svg>\n"), "{svg}");
+}

@@ -50,6 +50,10 @@ pub const SLIDING: &str = "|tangential impulse| <= f * normal impulse (the conta
 /// The tipping condition, as reports name it.
 pub const TIPPING: &str = "|moment impulse| <= a * normal impulse (the foot tips)";
 
+/// How fast, relative to the largest rate (or 1), the constraints of the phase before may
+/// still move their points for the rates to count as that phase's.
+pub const IN_PHASE_TOLERANCE: f64 = 1e-6;
+
 /// What an impact does.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Impact {
@@ -86,7 +90,10 @@ pub fn impact(
     let moving = &held * DVector::from_row_slice(before);
     let residual = moving.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale = before.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-    if residual > 1e-9 * scale {
+    // A state integrated under the phase's constraints (held at the acceleration level)
+    // drifts off them by about the integration's tolerance, 1e-8 over a step of paper B's
+    // biped; a state of another phase breaks them by its contacts' whole speed.
+    if residual > IN_PHASE_TOLERANCE * scale {
         return Err(ImpactError::NotInPhase { phase: from_info.name.to_string(), residual });
     }
     let jacobian = constraint_jacobian(model, to, q)?;

@@ -1,21 +1,34 @@
 //! `exo gait MODEL.yaml [--steps N] [--case K] [--cases FILE] [--tuned] [--friction F]
-//! [--out DIR] [--json] [--backend …]`: paper B's biped walking on, full step after full step
-//! with the touchdown impacts between and the legs swapped
+//! [--touchdown-s S] [--periodic [--level-ground]] [--region …] [--out DIR] [--json]
+//! [--backend …]`: paper B's biped walking
+//! on, full step after full step with the touchdown impacts between and the legs swapped
 //! ([`exo_papers::paper_b::walking`]), for one of the cases file's settings: each step's ρ,
 //! torso range, feet's smallest vertical reactions, needed friction, touchdown speed and
-//! impact loss, a figure of them against the step number, and where and why the walk
-//! stopped if it did.
+//! impact loss, a figure of them against the step number, the walk as an animated stick
+//! figure, and where and why the walk stopped if it did; with `--periodic`, the periodic gait,
+//! its Floquet multipliers and whether its step can be walked
+//! ([`exo_papers::paper_b::periodic_gait`]); with `--region`, the steps walked from starts
+//! perturbed in the torso and the ankle ([`exo_papers::paper_b::walk_region`]), mapped.
 
+use crate::animation::{Frame, animated_walk};
 use crate::backend::Backend;
 use crate::failure::{Failure, Problem};
 use crate::flags::positive;
-use crate::plot::{Panel, Series, panels};
+use crate::heat_map::{Grid, heat_map};
+use crate::plot::{Panel, Series, line_chart, panels};
 use crate::report::Findings;
+use exo_interface::{Model, ModelError, ModelInfo, PointId, owned};
 use exo_papers::paper_b::cases::{CASES, Cases, Reading, SEARCH};
 use exo_papers::paper_b::full_step::tune_full_step;
+use exo_papers::paper_b::full_step::{FullStepSettings, desired_start};
+use exo_papers::paper_b::periodic_gait::StepStart;
+use exo_papers::paper_b::periodic_gait::{PeriodicGait, START_NAMES, Unknowns, periodic_gait};
+use exo_papers::paper_b::periodic_study::{Beta0, study_periodic_gaits};
+use exo_papers::paper_b::step::StepSettings;
 use exo_papers::paper_b::step::{Biped, BipedNames, WalkError};
+use exo_papers::paper_b::walk_region::{Outcome, Region, walk_region};
 use exo_papers::paper_b::walking::{
-    Impulse, Walk, WalkFailure, WalkFailureReason, WalkSettings, WalkedStep, walk,
+    Impulse, Walk, WalkFailure, WalkFailureReason, WalkSample, WalkSettings, WalkedStep, walk_from,
 };
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -48,6 +61,31 @@ pub struct Args {
     /// rigid impact's rule: every normal impulse must push).
     #[arg(long = "touchdown-s", value_name = "S", default_value_t = 0.0, value_parser = crate::flags::finite, allow_hyphen_values = true)]
     touchdown_s: f64,
+    /// Also find the periodic gait: the return map's fixed point by Newton's method, its
+    /// Floquet multipliers, whether it is stable, and whether its step can be walked.
+    #[arg(long)]
+    periodic: bool,
+    /// With --periodic: the periodic gait on level ground, β₀ chosen with the start (from the
+    /// case's, or the tuned one) so that the rear foot starts every step at the floor's level.
+    #[arg(long, requires = "periodic")]
+    level_ground: bool,
+    /// Also walk from starts perturbed over a grid of the torso's angle and rate (and along
+    /// the passive ankle's angle): around the periodic gait's start with --periodic, else the
+    /// desired one; steps walked until failure, in parallel, and a map of them (region.svg).
+    #[arg(long)]
+    region: bool,
+    /// The grid's half-width in the torso's angle, rad.
+    #[arg(long, value_name = "RAD", default_value_t = 0.004, value_parser = positive, allow_hyphen_values = true)]
+    region_torso: f64,
+    /// The grid's half-width in the torso's rate, rad/s.
+    #[arg(long, value_name = "RAD_S", default_value_t = 0.04, value_parser = positive, allow_hyphen_values = true)]
+    region_torso_rate: f64,
+    /// The line's half-width in the front ankle's (shin's) angle, rad.
+    #[arg(long, value_name = "RAD", default_value_t = 0.004, value_parser = positive, allow_hyphen_values = true)]
+    region_ankle: f64,
+    /// Points along each of the grid's axes and the ankle's line (2 to 101).
+    #[arg(long, value_name = "N", default_value_t = 21, allow_hyphen_values = true)]
+    region_points: i64,
     /// Where to write the figure (default `out/gait/<model>`).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -82,6 +120,22 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
                 format!("case {}: the cases file has cases 1 to {count}", args.case),
             )
         })?;
+    let region_points = match usize::try_from(args.region_points) {
+        Ok(points @ 2..=101) => points,
+        _ => {
+            return Err(Problem::flag(
+                "--region-points",
+                format!("{} points: give 2 to 101", args.region_points),
+            )
+            .into());
+        }
+    };
+    let region = args.region.then_some(RegionRequest {
+        torso: args.region_torso,
+        torso_rate: args.region_torso_rate,
+        ankle: args.region_ankle,
+        points: region_points,
+    });
     let folder = super::output_folder(args.out.as_deref(), "gait", &model.name);
     let request = Request {
         cases: &cases,
@@ -90,6 +144,9 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         tuned: args.tuned,
         friction: args.friction,
         touchdown_duration: args.touchdown_s,
+        periodic: args.periodic,
+        level_ground: args.level_ground,
+        region,
     };
     analyse(&model, &request, &folder, args.backend)?.print(json);
     Ok(())
@@ -104,6 +161,33 @@ pub struct Request<'a> {
     pub tuned: bool,
     pub friction: Option<f64>,
     pub touchdown_duration: f64,
+    pub periodic: bool,
+    pub level_ground: bool,
+    pub region: Option<RegionRequest>,
+}
+
+/// The perturbations of `--region`: half-widths and points per axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegionRequest {
+    pub torso: f64,
+    pub torso_rate: f64,
+    pub ankle: f64,
+    pub points: usize,
+}
+
+impl RegionRequest {
+    /// `points` values evenly from −`half_width` to `half_width`.
+    fn axis(&self, half_width: f64) -> Vec<f64> {
+        let last = (self.points - 1) as f64;
+        (0..self.points).map(|k| half_width * (2.0 * k as f64 / last - 1.0)).collect()
+    }
+}
+
+impl Request<'_> {
+    /// What the periodic gait's search may change.
+    fn unknowns(&self) -> Unknowns {
+        if self.level_ground { Unknowns::LevelGround } else { Unknowns::Start }
+    }
 }
 
 /// The walk a request asks for, its figure written into `folder`, and its report.
@@ -139,15 +223,101 @@ pub fn analyse(
         friction: request.friction,
         touchdown_duration: request.touchdown_duration,
     };
-    let walked = walk(model.as_mut(), &biped, &walk_settings).map_err(in_case)?;
+    let mut states = Vec::new();
+    let mut record = |s: WalkSample<'_>| states.push((s.step, s.t, s.origin, s.q.to_vec()));
+    let walked = walk_from(model.as_mut(), &biped, &walk_settings, None, Some(&mut record))
+        .map_err(in_case)?;
+    let periodic = match request.periodic {
+        true => Some(
+            periodic_gait(model.as_mut(), &biped, &walk_settings, request.unknowns()).map_err(
+                |error| {
+                    Problem::input(
+                        cases.input.file(),
+                        Some(place),
+                        format!("case {}: the periodic gait: {error}", request.case + 1),
+                    )
+                },
+            )?,
+        ),
+        false => None,
+    };
+    let region = match request.region {
+        Some(asked) => {
+            let (start, step) = match &periodic {
+                Some(gait) => (gait.fixed_point, with_neutral_angle(&settings, gait.neutral_angle)),
+                None => {
+                    let [q, qd] =
+                        desired_start(model.as_mut(), &biped, &settings).map_err(in_case)?;
+                    let measured = biped.measured(model.as_ref()).map_err(in_case)?;
+                    (
+                        StepStart::of(model.as_ref(), &measured, [&q, &qd]).map_err(in_case)?,
+                        settings,
+                    )
+                }
+            };
+            let axes =
+                [asked.axis(asked.torso), asked.axis(asked.torso_rate), asked.axis(asked.ankle)];
+            let region_settings = WalkSettings { step, ..walk_settings };
+            let region = walk_region(
+                model.as_ref(),
+                &biped,
+                &region_settings,
+                &start,
+                [&axes[0], &axes[1], &axes[2]],
+                &super::ProgressBars::default(),
+            )
+            .map_err(in_case)?;
+            Some(region)
+        }
+        None => None,
+    };
     let report = Report {
         request,
         neutral_angle: settings.step.neutral_angle,
         period: settings.step.gait.period,
         walk: &walked,
+        periodic: periodic.as_ref(),
+        region: region.as_ref(),
+        info: model.info(),
     };
-    let files = crate::files::write_files(folder, [("per_step.svg", report.figure())])?;
+    let frames = frames(model.as_ref(), &biped, &states).map_err(Problem::request)?;
+    let title = format!("{}: case {} walking on", cases.model, request.case + 1);
+    let mut figures = vec![("per_step.svg", report.figure())];
+    figures.extend(animated_walk(&title, &frames).map(|svg| ("walk.svg", svg)));
+    if let Some(region) = &region {
+        figures.extend(region_figures(region, request.steps));
+    }
+    let files = crate::files::write_files(folder, figures)?;
     Ok(Findings::with_files(report.text(), report.json(), model.backend().name(), files))
+}
+
+/// The walk's states as the animation's frames: the model's points moved from each step's
+/// frame into the first step's, the torso drawn from the hip through its centre of mass to
+/// twice that distance.
+fn frames(
+    model: &dyn Model,
+    biped: &Biped,
+    states: &[(usize, f64, [f64; 2], Vec<f64>)],
+) -> Result<Vec<Frame>, ModelError> {
+    states
+        .iter()
+        .map(|(step, t, origin, q)| {
+            let points = owned::point_positions(model, q)?;
+            let at = |point: PointId| {
+                let [x, y] = points[point.index()];
+                [origin[0] + x, origin[1] + y]
+            };
+            let (hip, com) = (at(biped.hip), at(biped.torso_com));
+            Ok(Frame {
+                t: *t,
+                hip,
+                knees: biped.knees.map(at),
+                ankles: biped.ankles.map(at),
+                torso_top: [2.0 * com[0] - hip[0], 2.0 * com[1] - hip[1]],
+                step: *step,
+            })
+        })
+        .collect()
 }
 
 /// A walk, for the text and JSON reports.
@@ -156,6 +326,14 @@ struct Report<'a> {
     neutral_angle: f64,
     period: f64,
     walk: &'a Walk,
+    periodic: Option<&'a PeriodicGait>,
+    region: Option<&'a Region>,
+    info: &'a ModelInfo,
+}
+
+/// `settings` with the ankle springs' β₀ at `neutral_angle`.
+fn with_neutral_angle(settings: &FullStepSettings, neutral_angle: f64) -> FullStepSettings {
+    FullStepSettings { step: StepSettings { neutral_angle, ..settings.step }, ..*settings }
 }
 
 /// A failure's kind, as the JSON names it.
@@ -205,10 +383,120 @@ fn failure_json(failure: &WalkFailure) -> Value {
     })
 }
 
+/// The periodic gait's keys: the fixed point by coordinate (and `<coordinate>_rate`), the
+/// multipliers, stability, and the periodic step walked.
+fn periodic_json(info: &ModelInfo, periodic: &PeriodicGait) -> Vec<(&'static str, Value)> {
+    let [q, qd] = &periodic.state;
+    let mut fixed_point = serde_json::Map::new();
+    for (k, coordinate) in info.coordinates.iter().enumerate() {
+        fixed_point.insert(coordinate.name.to_string(), json!(q[k]));
+    }
+    for (k, coordinate) in info.coordinates.iter().enumerate() {
+        fixed_point.insert(format!("{}_rate", coordinate.name), json!(qd[k]));
+    }
+    let multipliers: Vec<Value> = periodic
+        .multipliers
+        .iter()
+        .map(|m| json!({"re": m.re, "im": m.im + 0.0, "abs": m.norm()}))
+        .collect();
+    let start: serde_json::Map<String, Value> = START_NAMES
+        .iter()
+        .zip(periodic.fixed_point.numbers())
+        .map(|(name, value)| (name.to_string(), json!(value)))
+        .collect();
+    vec![
+        ("fixed_point", Value::Object(fixed_point)),
+        ("periodic_beta0_rad", json!(periodic.neutral_angle)),
+        ("fixed_point_start", Value::Object(start)),
+        ("floquet_multipliers", json!(multipliers)),
+        ("stable", json!(periodic.stable())),
+        ("spectral_radius", json!(periodic.spectral_radius())),
+        ("newton_iterations", json!(periodic.iterations)),
+        ("fixed_point_residual", json!(periodic.residual)),
+        ("return_residual", json!(periodic.residual_at_settings)),
+        (
+            "periodic_step",
+            json!({
+                "steps": periodic.walked.steps.iter().map(step_json).collect::<Vec<_>>(),
+                "failure": periodic.walked.failure.as_ref().map(failure_json),
+            }),
+        ),
+    ]
+}
+
+/// The region's map over the torso's angle and rate, and the steps against the ankle's change.
+fn region_figures(region: &Region, asked: usize) -> [(&'static str, String); 2] {
+    let values: Vec<Vec<Option<f64>>> =
+        region.grid.iter().map(|row| row.iter().map(|o| Some(o.steps as f64)).collect()).collect();
+    let grid = Grid {
+        x_label: "change of psi, rad",
+        y_label: "change of psi rate, rad/s",
+        columns: &region.torso,
+        rows: &region.torso_rate,
+        values: &values,
+        value_label: "steps walked",
+        range: [0.0, asked as f64],
+    };
+    let map = heat_map("Steps walked from perturbed starts", &grid, Some([0.0, 0.0]));
+    let line = Series {
+        name: "steps walked",
+        points: region.ankle.iter().map(|o| (o.perturbation.ankle, o.steps as f64)).collect(),
+    };
+    let ankle = line_chart(
+        "Steps walked with the front ankle's angle changed at the start",
+        "change of beta1, rad",
+        "steps",
+        &[line],
+    );
+    [("region.svg", map), ("region_ankle.svg", ankle)]
+}
+
+/// Steps walked from each perturbed start, and the failures that stopped them.
+fn region_json(region: &Region) -> Value {
+    let steps = |outcomes: &[Outcome]| outcomes.iter().map(|o| o.steps).collect::<Vec<_>>();
+    let kinds = |outcomes: &[Outcome]| {
+        outcomes.iter().map(|o| o.failure.as_ref().map(kind)).collect::<Vec<_>>()
+    };
+    json!({
+        "torso_rad": region.torso,
+        "torso_rate_rad_s": region.torso_rate,
+        "steps_walked": region.grid.iter().map(|row| steps(row)).collect::<Vec<_>>(),
+        "failures": region.grid.iter().map(|row| kinds(row)).collect::<Vec<_>>(),
+        "ankle_rad": region.ankle.iter().map(|o| o.perturbation.ankle).collect::<Vec<_>>(),
+        "ankle_steps_walked": steps(&region.ankle),
+        "ankle_failures": kinds(&region.ankle),
+    })
+}
+
+/// How many perturbed starts walked how far.
+fn region_text(out: &mut String, region: &Region, asked: usize) {
+    let outcomes: Vec<&Outcome> = region.grid.iter().flatten().chain(&region.ankle).collect();
+    let all = outcomes.iter().filter(|o| o.steps == asked).count();
+    let fewest = outcomes.iter().map(|o| o.steps).min().unwrap_or(0);
+    let most = outcomes.iter().map(|o| o.steps).max().unwrap_or(0);
+    let mut reasons = std::collections::BTreeMap::new();
+    for outcome in &outcomes {
+        if let Some(failure) = &outcome.failure {
+            *reasons.entry(kind(failure)).or_insert(0usize) += 1;
+        }
+    }
+    let reasons: Vec<String> =
+        reasons.iter().map(|(kind, count)| format!("{kind} {count}")).collect();
+    let _ = writeln!(
+        out,
+        "\nfrom {} perturbed starts (torso ±{:.3} rad × ±{:.3} rad/s, ankle ±{:.3} rad): {all} walked all {asked} steps; the others {fewest} to {most} steps; stopped by: {}",
+        outcomes.len(),
+        region.torso.last().copied().unwrap_or(0.0),
+        region.torso_rate.last().copied().unwrap_or(0.0),
+        region.ankle.last().map_or(0.0, |o| o.perturbation.ankle),
+        if reasons.is_empty() { "nothing".to_string() } else { reasons.join(", ") },
+    );
+}
+
 impl Report<'_> {
     fn json(&self) -> Value {
         let request = self.request;
-        json!({
+        let mut json = json!({
             "model": request.cases.model,
             "case": request.case + 1,
             "beta0_rad": self.neutral_angle,
@@ -218,7 +506,16 @@ impl Report<'_> {
             "steps_asked": request.steps,
             "steps": self.walk.steps.iter().map(step_json).collect::<Vec<_>>(),
             "failure": self.walk.failure.as_ref().map(failure_json),
-        })
+        });
+        if let (Some(periodic), Value::Object(map)) = (self.periodic, &mut json) {
+            for (key, value) in periodic_json(self.info, periodic) {
+                map.insert(key.into(), value);
+            }
+        }
+        if let (Some(region), Value::Object(map)) = (self.region, &mut json) {
+            map.insert("region".into(), region_json(region));
+        }
+        json
     }
 
     fn text(&self) -> String {
@@ -279,11 +576,63 @@ impl Report<'_> {
                 );
             }
         }
+        if let Some(periodic) = self.periodic {
+            self.periodic_text(&mut out, periodic);
+        }
+        if let Some(region) = self.region {
+            region_text(&mut out, region, self.request.steps);
+        }
         let _ = writeln!(
             out,
             "\neach step starts where the one before ended, after its touchdown impact, the legs swapped and the origin at the foot that landed; R_2y is over double support only"
         );
         out
+    }
+
+    fn periodic_text(&self, out: &mut String, periodic: &PeriodicGait) {
+        let verdict = if periodic.stable() { "stable" } else { "unstable" };
+        let chosen = if self.request.level_ground { ", chosen for level ground" } else { "" };
+        let _ = writeln!(
+            out,
+            "\nthe periodic gait at β₀ = {:.4} rad{chosen}: the step that returns to its own start, by Newton's method on the return map ({} iterations, start and image {:.1e} apart; {:.1e} at the walk's tolerances); {verdict}: a small error is multiplied by up to {:.4} per step",
+            periodic.neutral_angle,
+            periodic.iterations,
+            periodic.residual,
+            periodic.residual_at_settings,
+            periodic.spectral_radius(),
+        );
+        let numbers: Vec<String> = START_NAMES
+            .iter()
+            .zip(periodic.fixed_point.numbers())
+            .map(|(name, value)| format!("{name} = {value:.5}"))
+            .collect();
+        let _ = writeln!(out, "its start: {}", numbers.join(", "));
+        let multipliers: Vec<String> = periodic
+            .multipliers
+            .iter()
+            .map(|m| match m.im {
+                0.0 => format!("{:.4}", m.re),
+                im => format!(
+                    "{:.4} {} {:.4}i (|{:.4}|)",
+                    m.re,
+                    if im < 0.0 { "−" } else { "+" },
+                    im.abs(),
+                    m.norm()
+                ),
+            })
+            .collect();
+        let _ = writeln!(out, "Floquet multipliers: {}", multipliers.join(", "));
+        let walked = match (&periodic.walked.failure, periodic.walked.steps.first()) {
+            (None, Some(step)) => format!(
+                "it can be walked: ρ = {:.3} cm, touchdown at {:.3} m/s losing {:.3} J",
+                step.rho * 100.0,
+                step.touchdown.speed,
+                step.touchdown.energy_loss
+            ),
+            (Some(failure), _) => format!("it cannot be walked: {}", failure.reason),
+            (None, None) => "it was not walked".to_string(),
+        };
+        let _ = writeln!(out, "{walked}");
     }
 
     /// The per-step figures against the step number.
@@ -311,4 +660,91 @@ impl Report<'_> {
         ];
         panels("Walking on: each step's figures", "step", &figures)
     }
+}
+
+/// The periodic gait of every case of `cases` at the paper's and at the tuned β₀, with a
+/// touchdown of `touchdown_duration`: a Markdown table and its JSON.
+pub fn periodic_study(
+    file: &exo_model_spec::Model,
+    cases: &Cases,
+    touchdown_duration: f64,
+    backend: Backend,
+) -> Result<Findings, Failure> {
+    let model = crate::backend::open(file, backend)?;
+    cases.check_model(model.info())?;
+    let template = WalkSettings {
+        step: cases.settings(&cases.cases[0], cases.cases[0].beta0_rad, &Reading::default()),
+        steps: 1,
+        friction: None,
+        touchdown_duration,
+    };
+    let rows =
+        study_periodic_gaits(model.as_ref(), cases, &template, &super::ProgressBars::default())
+            .map_err(Problem::request)?;
+    let mut text = String::from(
+        "| case | law | c, N·m/rad | β₀, rad | periodic gait | largest abs(μ) | stable | rear foot's height at its start, mm | its step walked |\n| ---: | ---: | ---: | ---: | --- | ---: | :---: | ---: | --- |\n",
+    );
+    let mut json_rows = Vec::new();
+    for row in &rows {
+        let case = &cases.cases[row.case];
+        let beta0 = match (row.beta0, &row.gait) {
+            (Beta0::Paper, _) => format!("{:.4} (paper's)", row.neutral_angle),
+            (Beta0::Tuned, _) => format!("{:.4} (tuned)", row.neutral_angle),
+            (Beta0::LevelGround, Ok(gait)) => format!("{:.4} (level ground)", gait.neutral_angle),
+            (Beta0::LevelGround, Err(_)) => "level ground".to_string(),
+        };
+        let (cells, value) = match &row.gait {
+            Ok(gait) => {
+                let walked = match &gait.walked.failure {
+                    None => "yes".to_string(),
+                    Some(failure) => format!("no: {}", failure.reason),
+                };
+                let cells = format!(
+                    "found ({} Newton steps) | {:.4} | {} | {:+.2} | {walked}",
+                    gait.iterations,
+                    gait.spectral_radius(),
+                    if gait.stable() { "yes" } else { "no" },
+                    gait.fixed_point.rear_foot[1] * 1e3,
+                );
+                let mut value = Value::Object(
+                    periodic_json(model.info(), gait)
+                        .into_iter()
+                        .map(|(k, v)| (k.to_string(), v))
+                        .collect(),
+                );
+                if let Value::Object(map) = &mut value {
+                    map.insert("error".into(), Value::Null);
+                }
+                (cells, value)
+            }
+            Err(error) => {
+                (format!("not found: {error} | — | — | — | —"), json!({"error": error.to_string()}))
+            }
+        };
+        let _ = writeln!(
+            text,
+            "| {} | {} | {} | {beta0} | {cells} |",
+            row.case + 1,
+            case.law,
+            case.c_nm
+        );
+        let mut value = value;
+        if let Value::Object(map) = &mut value {
+            map.insert("case".into(), json!(row.case + 1));
+            let (kind, beta0) = match (row.beta0, &row.gait) {
+                (Beta0::Paper, _) => ("paper", Some(row.neutral_angle)),
+                (Beta0::Tuned, _) => ("tuned", Some(row.neutral_angle)),
+                (Beta0::LevelGround, gait) => {
+                    ("level_ground", gait.as_ref().ok().map(|g| g.neutral_angle))
+                }
+            };
+            map.insert("beta0".into(), json!(kind));
+            map.insert("beta0_rad".into(), json!(beta0));
+        }
+        json_rows.push(value);
+    }
+    Ok(Findings {
+        text,
+        json: json!({ "touchdown_s": touchdown_duration, "periodic_gaits": json_rows }),
+    })
 }

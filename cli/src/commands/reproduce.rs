@@ -1,14 +1,15 @@
 //! `exo reproduce [--out DIR]`: the main job. Runs every paper reproduction the project has
 //! (paper A's feasibility study, Figs. 2–3; paper B's single-support step, Figs. 2–4, its
 //! Tables 1 and 2 tuned, with the other readings of the paper as variants, and its full step
-//! with double support, the six reported settings and Fig. 6) and writes
+//! with double support, the six reported settings and Fig. 6, and whether its gait repeats:
+//! walked on, and its periodic gait's stability) and writes
 //! `DIR/report.md` with the tables next to the papers' numbers and the figures, each run's
 //! files in a folder of its own. The papers' model files, scenarios and tables are part of
 //! the program, so it runs from any folder.
 
 use crate::backend::Backend;
 use crate::commands::sensitivity::{self, Figure};
-use crate::commands::{feasibility, step, tune, walk};
+use crate::commands::{feasibility, gait, step, tune, walk};
 use crate::failure::{Failure, Problem};
 use crate::report::output;
 use exo_papers::paper_a::{self, StaticLoad};
@@ -117,6 +118,17 @@ fn paper_a_sensitivity(figures: &[Figure]) -> String {
     section
 }
 
+/// Writes each of `figures`, (title, file name), into `section` as an image of `folder`.
+fn embed(section: &mut String, folder: &str, figures: &[(&str, &str)]) {
+    for (title, file) in figures {
+        let _ = writeln!(section, "\n![{title}]({folder}/{file})");
+    }
+}
+
+/// How long the walks' touchdowns last, s: long enough for the trailing foot's load to cancel
+/// the rigid impact's pull on it (about 0.03 ms at the first case's touchdown).
+const TOUCHDOWN_S: f64 = 0.005;
+
 /// Paper B's section: one step of Table 1's first row with the paper's figures, both tables
 /// tuned with the variants, then the full step's six cases; with each run's JSON.
 fn paper_b(out: &Path) -> Result<(String, Value), Failure> {
@@ -137,16 +149,39 @@ fn paper_b(out: &Path) -> Result<(String, Value), Failure> {
         load: Some(first.load_kg),
     };
     let cases = Cases::paper()?;
-    let (walk_folder, tune_folder, full_folder) =
-        (out.join("paper_b/walk"), out.join("paper_b/tune"), out.join("paper_b/step"));
+    let (walk_folder, tune_folder, full_folder, gait_folder) = (
+        out.join("paper_b/walk"),
+        out.join("paper_b/tune"),
+        out.join("paper_b/step"),
+        out.join("paper_b/gait"),
+    );
     let step = walk::analyse(&model, &flags, &walk_folder, Backend::default())?;
     let asked = tune::Asked { variants: true, sensitivity: false };
     let tuning = tune::analyse(&model, &tables, asked, &tune_folder, Backend::default())?;
     let full = step::analyse(&model, &cases, &full_folder, Backend::default())?;
+    let walking = gait::Request {
+        cases: &cases,
+        case: 0,
+        steps: 20,
+        tuned: true,
+        friction: None,
+        touchdown_duration: TOUCHDOWN_S,
+        periodic: true,
+        level_ground: true,
+        region: Some(gait::RegionRequest {
+            torso: 0.004,
+            torso_rate: 0.04,
+            ankle: 0.004,
+            points: 21,
+        }),
+    };
+    let walked = gait::analyse(&model, &walking, &gait_folder, Backend::default())?;
+    let periodic = gait::periodic_study(&model, &cases, TOUCHDOWN_S, Backend::default())?;
     let relative = |text: &str| {
         text.replace(&format!("{}/", walk_folder.display()), "paper_b/walk/")
             .replace(&format!("{}/", tune_folder.display()), "paper_b/tune/")
             .replace(&format!("{}/", full_folder.display()), "paper_b/step/")
+            .replace(&format!("{}/", gait_folder.display()), "paper_b/gait/")
     };
     let mut section = String::from(
         "\n## Paper B — Lavrovsky & Pismennaya (2014): walking with four motors and a passive ankle spring\n\n",
@@ -156,38 +191,71 @@ fn paper_b(out: &Path) -> Result<(String, Value), Failure> {
         "Single support: the thighs, the rear shin and the torso track the comfortable gait (10)–(12) by the error dynamics (9); the front shin moves under its ankle spring M11 = c(β1 − β1⁰); ρ (16) measures how well the step closes. One step at Table 1's first row and the paper's β1⁰:\n"
     );
     section.push_str(&relative(&step.text));
-    for (title, file) in [
-        ("Fig. 2: the ankle torque against β1", "fig2_ankle_torque.svg"),
-        ("Fig. 3: the torso angle", "fig3_torso.svg"),
-        ("Fig. 4: the swing foot's path", "fig4_swing_foot.svg"),
-        ("The step", "stick_figure.svg"),
-    ] {
-        let _ = writeln!(section, "\n![{title}](paper_b/walk/{file})");
-    }
+    embed(
+        &mut section,
+        "paper_b/walk",
+        &[
+            ("Fig. 2: the ankle torque against β1", "fig2_ankle_torque.svg"),
+            ("Fig. 3: the torso angle", "fig3_torso.svg"),
+            ("Fig. 4: the swing foot's path", "fig4_swing_foot.svg"),
+            ("The step", "stick_figure.svg"),
+        ],
+    );
     let _ = writeln!(section, "\n### Tables 1 and 2\n");
     section.push_str(&relative(&tuning.text));
-    for (title, file) in [
-        ("Tuned β1⁰ per row", "beta0_per_row.svg"),
-        ("ρ against β1⁰ about row 1's optimum", "rho_band_row1.svg"),
-    ] {
-        let _ = writeln!(section, "\n![{title}](paper_b/tune/{file})");
-    }
+    embed(
+        &mut section,
+        "paper_b/tune",
+        &[
+            ("Tuned β1⁰ per row", "beta0_per_row.svg"),
+            ("ρ against β1⁰ about row 1's optimum", "rho_band_row1.svg"),
+        ],
+    );
     let _ = writeln!(
         section,
         "\n### The full step: double support, then single support\n\nBoth feet held to τ = 0.17 s with the load passing to the front foot by (20), the rear heel lifting once the rear leg cannot reach the floor, then single support to T; the first torso law (24)–(25) tracks ψ throughout, the second (26)–(27) leaves ψ free on double support and predicts it on single support. The six settings the text reports:\n"
     );
     section.push_str(&relative(&full.text));
-    for (title, file) in [
-        ("Fig. 6: ψ under both laws", "fig6_torso.svg"),
-        (
-            "The front foot's reactions (the paper's Fig. 5 shows human gait)",
-            "fig5_front_reactions.svg",
-        ),
-        ("ρ against β₀ for each case", "rho_against_beta0.svg"),
-    ] {
-        let _ = writeln!(section, "\n![{title}](paper_b/step/{file})");
-    }
-    let runs = json!({ "walk": step.json, "tune": tuning.json, "step": full.json });
+    embed(
+        &mut section,
+        "paper_b/step",
+        &[
+            ("Fig. 6: ψ under both laws", "fig6_torso.svg"),
+            (
+                "The front foot's reactions (the paper's Fig. 5 shows human gait)",
+                "fig5_front_reactions.svg",
+            ),
+            ("ρ against β₀ for each case", "rho_against_beta0.svg"),
+        ],
+    );
+    let _ = writeln!(
+        section,
+        "\n### Walking on: does the gait repeat?\n\nThe tuning closes one step: it ends where the next should begin (ρ). Walked on, each step from where the one before ended, the touchdown a rigid inelastic impact into double support and the legs swapped (`exo gait`), paper B's first case at its tuned β₀, with touchdowns lasting {TOUCHDOWN_S} s over which the trailing foot's load pushes too (instantaneous, the impact's impulse pulls the trailing foot off the floor at the first touchdown):\n"
+    );
+    section.push_str(&relative(&walked.text));
+    embed(
+        &mut section,
+        "paper_b/gait",
+        &[
+            ("The walk, animated", "walk.svg"),
+            ("Each step's figures", "per_step.svg"),
+            ("Steps walked from the level-ground periodic gait's start, perturbed", "region.svg"),
+            ("... and with the front ankle's angle changed", "region_ankle.svg"),
+        ],
+    );
+    let _ = writeln!(
+        section,
+        "\nThe periodic gait of each setting: the step start that the step, its touchdown and the swap return to, by Newton's method on the return map from the desired start, and the return map's eigenvalues there, the Floquet multipliers, by central differences: the gait is stable if every abs(μ) < 1, and a small error is multiplied by the largest each step. Its step is then walked with the walk's checks. ({} s touchdowns.)\n",
+        TOUCHDOWN_S
+    );
+    section.push_str(&periodic.text);
+    let runs = json!({
+        "walk": step.json,
+        "tune": tuning.json,
+        "step": full.json,
+        "gait": walked.json,
+        "periodic_gaits": periodic.json,
+    });
     Ok((section, runs))
 }
 

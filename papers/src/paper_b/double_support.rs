@@ -99,6 +99,9 @@ pub struct RearAnkle {
     reach: [f64; 2],
     /// When the heel lifts with the hip on its desired path (10).
     pub desired_heel_off: f64,
+    /// Where the flat foot stands: (−L, 0) as the gait places it, or where the step before
+    /// left it in a walk.
+    foot: [f64; 2],
 }
 
 /// The rear ankle's height for a hip at (x, y) moving at (ẋ, ẏ): the height g, its rate,
@@ -157,17 +160,27 @@ impl RearAnkle {
             });
         }
         let desired_heel_off = (horizontal.sqrt() - sigma) / gait.speed();
-        Ok(RearAnkle { gait, reach, desired_heel_off })
+        Ok(RearAnkle { gait, reach, desired_heel_off, foot: [-gait.length, 0.0] })
+    }
+
+    /// The same ankle with its flat foot standing at `foot` (the lift measured from there).
+    pub fn standing_at(self, foot: [f64; 2]) -> RearAnkle {
+        RearAnkle { foot, ..self }
+    }
+
+    /// Where the flat foot stands.
+    pub fn foot(&self) -> [f64; 2] {
+        self.foot
     }
 
     /// The ankle's height for the hip at `hip` moving at `rate`.
     pub fn lift(&self, hip: [f64; 2], rate: [f64; 2]) -> Lift {
         let [start, longest] = self.reach;
         // X: the hip ahead of the ankle; u: the flat foot's distance from the hip.
-        let (along, up) = (hip[0] + self.gait.length, hip[1]);
+        let (along, up) = (hip[0] - self.foot[0], hip[1] - self.foot[1]);
         let u = along.hypot(up);
         if u <= start {
-            return Lift::default();
+            return Lift { height: self.foot[1], ..Lift::default() };
         }
         let [vx, vy] = rate;
         let u_rate = (along * vx + up * vy) / u;
@@ -187,7 +200,7 @@ impl RearAnkle {
         let w_rate = 2.0 * (d * d_rate - along * vx);
         let w_curvature = 2.0 * (d_rate * d_rate + d * d_curvature - vx * vx);
         Lift {
-            height: up - root,
+            height: hip[1] - root,
             rate: vy - w_rate / (2.0 * root),
             gradient: [
                 -(d * approach * along / u - along) / root,
@@ -202,7 +215,7 @@ impl RearAnkle {
         let hip = self.gait.hip(t);
         let lift = self.lift(hip.position, hip.rate);
         Path {
-            position: [-self.gait.length, lift.height],
+            position: [self.foot[0], lift.height],
             rate: [0.0, lift.rate],
             acceleration: [0.0, lift.curvature],
         }

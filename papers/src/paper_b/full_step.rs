@@ -11,12 +11,14 @@
 //! second, predicted at τ so that the torso's motion is periodic ([`crate::paper_b::torso`]).
 
 use crate::paper_b::double_support::{Handover, HeelOff, LoadSharing, RearAnkle};
-use crate::paper_b::gait::{Gait, Path};
+use crate::paper_b::gait::{Gait, Path, Torso};
 use crate::paper_b::leg::Angle;
-use crate::paper_b::step::{Biped, Desired, StepEnd, StepSettings, WalkError, track, tracked};
+use crate::paper_b::step::{
+    Biped, Desired, DoubleSupportPhase, StepEnd, StepSettings, WalkError, track, tracked,
+};
 use crate::paper_b::torso::{PredictedTorso, TorsoGains, TwoPhaseTorso};
 use crate::paper_b::tuning::{Search, Tuned, tune_by};
-use exo_interface::Model;
+use exo_interface::{Model, owned};
 use exo_runtime::control::{Goals, Sample, Tracking, TrackingController};
 
 /// The torso law a full step runs, built from its [`TorsoChoice`]: the first law's ψ*(t),
@@ -116,50 +118,24 @@ pub fn full_step_from(
     mut observe: Option<&mut dyn FnMut(FullStepSample<'_>)>,
 ) -> Result<FullStepEnd, WalkError> {
     let step = &settings.step;
-    model.set_parameters(&[
-        (biped.stiffness, step.stiffness),
-        (biped.neutral_angle, step.neutral_angle),
-    ])?;
-    let model: &dyn Model = model;
-    let double = biped.double_support.ok_or(WalkError::NoDoubleSupport)?;
     let gait = step.gait;
     let tau = settings.load_sharing.duration;
-    if !(tau > 0.0 && tau < gait.period) {
-        return Err(WalkError::DoubleSupportDuration { duration: tau, period: gait.period });
-    }
+    let model = with_springs(model, biped, settings)?;
     let n = model.info().coordinates.len();
     let biped = &biped.measured(model)?;
-    let torso = biped.torso(model)?;
-    let leg_length = biped.legs[1].thigh + biped.legs[1].shin;
-    let rear = RearAnkle::new(gait, leg_length, settings.heel_off)?;
-    let torso_law = match settings.torso {
-        TorsoChoice::First(gains) => TorsoLaw::First(
-            TwoPhaseTorso::new(gait, &torso, tau, &gains).ok_or(WalkError::NoPeriodicTorsoLaw)?,
-        ),
-        TorsoChoice::Second { start } => TorsoLaw::Second(start),
+    let rear_foot = match start {
+        Some([q, _]) => Some(owned::point_positions(model, q)?[biped.ankles[1].index()]),
+        None => None,
     };
-    let start_torso = match torso_law {
-        TorsoLaw::First(law) => law.at(0.0),
-        TorsoLaw::Second([value, rate]) => Angle { value, rate, acceleration: 0.0 },
-    };
-    let double_desired = Desired::with(
-        biped,
-        move |t| gait.hip(t),
-        move |t| match torso_law {
-            TorsoLaw::First(law) => law.at(t),
-            TorsoLaw::Second(_) => start_torso,
-        },
-        move |t| rear.along_desired(t),
-    );
+    let plan = DoubleSupportPlan::new(model, biped, settings, rear_foot)?;
+    let (double, rear, torso, torso_law) = (plan.phase, plan.rear, plan.torso, plan.torso_law);
+    let double_desired = &plan.desired;
     let (q0, qd0): (Vec<f64>, Vec<f64>) = match start {
         Some([q, qd]) if q.len() == n && qd.len() == n => (q.to_vec(), qd.to_vec()),
         Some([q, qd]) => {
             return Err(WalkError::StartLength { coordinates: n, q: q.len(), qd: qd.len() });
         }
-        None => {
-            let desired = double_desired.at(0.0, n)?;
-            (desired.iter().map(|a| a.value).collect(), desired.iter().map(|a| a.rate).collect())
-        }
+        None => plan.start(n)?,
     };
 
     // Double support.
@@ -209,7 +185,7 @@ pub fn full_step_from(
         if observing { Some(&mut forward) } else { None };
     let (q, qd) = track(
         &mut controller,
-        &double_desired,
+        double_desired,
         &mut rest,
         [0.0, tau],
         [&q0, &qd0],
@@ -221,7 +197,7 @@ pub fn full_step_from(
     let lift = rear
         .lift([q[biped.x.index()], q[biped.y.index()]], [qd[biped.x.index()], qd[biped.y.index()]]);
     let ankle = Path {
-        position: [-gait.length, lift.height],
+        position: [rear.foot()[0], lift.height],
         rate: [0.0, lift.rate],
         acceleration: [0.0, lift.curvature],
     };
@@ -278,6 +254,93 @@ pub fn full_step_from(
     )?;
     let heel_off = rear.desired_heel_off;
     Ok(FullStepEnd { end: StepEnd::at(model, biped, gait, q, qd)?, heel_off })
+}
+
+/// The desired state at t = 0 of a full step with `settings` (both ankle springs set to its c
+/// and β₀): where [`full_step`] starts, and a walk's first step.
+pub fn desired_start(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &FullStepSettings,
+) -> Result<[Vec<f64>; 2], WalkError> {
+    let model = with_springs(model, biped, settings)?;
+    let biped = &biped.measured(model)?;
+    let plan = DoubleSupportPlan::new(model, biped, settings, None)?;
+    let (q, qd) = plan.start(model.info().coordinates.len())?;
+    Ok([q, qd])
+}
+
+/// `model` with both ankle springs set to the settings' c and β₀, to be read only from here on.
+fn with_springs<'m>(
+    model: &'m mut dyn Model,
+    biped: &Biped,
+    settings: &FullStepSettings,
+) -> Result<&'m dyn Model, WalkError> {
+    let step = &settings.step;
+    model.set_parameters(&[
+        (biped.stiffness, step.stiffness),
+        (biped.neutral_angle, step.neutral_angle),
+    ])?;
+    Ok(model)
+}
+
+/// What double support runs with: its phase, the rear ankle's lift, the torso (its mass
+/// moments and its law) and the desired motion.
+struct DoubleSupportPlan<'b> {
+    phase: DoubleSupportPhase,
+    rear: RearAnkle,
+    torso: Torso,
+    torso_law: TorsoLaw,
+    desired: Desired<'b>,
+}
+
+impl<'b> DoubleSupportPlan<'b> {
+    /// The plan of `settings` on `model`, whose springs are set, for `biped` as measured on it,
+    /// with the rear foot standing at `rear_foot` (where the gait puts it if `None`).
+    fn new(
+        model: &dyn Model,
+        biped: &'b Biped,
+        settings: &FullStepSettings,
+        rear_foot: Option<[f64; 2]>,
+    ) -> Result<DoubleSupportPlan<'b>, WalkError> {
+        let phase = biped.double_support.ok_or(WalkError::NoDoubleSupport)?;
+        let gait = settings.step.gait;
+        let tau = settings.load_sharing.duration;
+        if !(tau > 0.0 && tau < gait.period) {
+            return Err(WalkError::DoubleSupportDuration { duration: tau, period: gait.period });
+        }
+        let torso = biped.torso(model)?;
+        let leg_length = biped.legs[1].thigh + biped.legs[1].shin;
+        let rear = RearAnkle::new(gait, leg_length, settings.heel_off)?;
+        let rear = rear_foot.map_or(rear, |foot| rear.standing_at(foot));
+        let torso_law = match settings.torso {
+            TorsoChoice::First(gains) => TorsoLaw::First(
+                TwoPhaseTorso::new(gait, &torso, tau, &gains)
+                    .ok_or(WalkError::NoPeriodicTorsoLaw)?,
+            ),
+            TorsoChoice::Second { start } => TorsoLaw::Second(start),
+        };
+        let start_torso = match torso_law {
+            TorsoLaw::First(law) => law.at(0.0),
+            TorsoLaw::Second([value, rate]) => Angle { value, rate, acceleration: 0.0 },
+        };
+        let desired = Desired::with(
+            biped,
+            move |t| gait.hip(t),
+            move |t| match torso_law {
+                TorsoLaw::First(law) => law.at(t),
+                TorsoLaw::Second(_) => start_torso,
+            },
+            move |t| rear.along_desired(t),
+        );
+        Ok(DoubleSupportPlan { phase, rear, torso, torso_law, desired })
+    }
+
+    /// The desired (q, q̇) at t = 0, of `n` coordinates.
+    fn start(&self, n: usize) -> Result<(Vec<f64>, Vec<f64>), WalkError> {
+        let desired = self.desired.at(0.0, n)?;
+        Ok((desired.iter().map(|a| a.value).collect(), desired.iter().map(|a| a.rate).collect()))
+    }
 }
 
 /// The β₀ that minimises ρ of the full step with `settings` (its own β₀ is not used).

@@ -255,6 +255,32 @@ pub fn walk(
     biped: &Biped,
     settings: &WalkSettings,
 ) -> Result<Walk, WalkError> {
+    walk_from(model, biped, settings, None, None)
+}
+
+/// One accepted integration step of a walk.
+pub struct WalkSample<'a> {
+    /// The step, from 1.
+    pub step: usize,
+    /// Since the walk began, s.
+    pub t: f64,
+    /// In the step's frame.
+    pub q: &'a [f64],
+    pub qd: &'a [f64],
+    /// Where the step's frame has its origin (its stance foot), in the first step's frame.
+    pub origin: [f64; 2],
+    pub double_support: bool,
+}
+
+/// [`walk`] from `start` = (q, q̇), a state of double support in the first step's frame, where
+/// given; `observe` sees every accepted integration step of every step.
+pub fn walk_from(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &WalkSettings,
+    start: Option<[&[f64]; 2]>,
+    mut observe: Option<&mut dyn FnMut(WalkSample<'_>)>,
+) -> Result<Walk, WalkError> {
     if biped.double_support.is_none() {
         return Err(WalkError::NoDoubleSupport);
     }
@@ -270,19 +296,32 @@ pub fn walk(
     };
     let leg_length = biped.legs[0].thigh + biped.legs[0].shin;
     let mut steps = Vec::with_capacity(settings.steps);
-    let mut start: Option<[Vec<f64>; 2]> = None;
+    let mut start: Option<[Vec<f64>; 2]> = start.map(|[q, qd]| [q.to_vec(), qd.to_vec()]);
+    let mut origin = [0.0; 2];
     for step in 1..=settings.steps {
         let mut watch = StepWatch::new(weight, leg_length, settings.friction);
-        let mut observe = |sample: FullStepSample<'_>| watch.push(biped, &sample);
+        let began = (step - 1) as f64 * period;
+        let mut watched = |sample: FullStepSample<'_>| {
+            watch.push(biped, &sample);
+            if let Some(observe) = observe.as_mut() {
+                observe(WalkSample {
+                    step,
+                    t: began + sample.t,
+                    q: sample.q,
+                    qd: sample.qd,
+                    origin,
+                    double_support: sample.double_support,
+                });
+            }
+        };
         let ran = full_step_from(
             model,
             biped,
             &settings.step,
             start.as_ref().map(|[q, qd]| [q.as_slice(), qd.as_slice()]),
-            Some(&mut observe),
+            Some(&mut watched),
         );
-        let failure =
-            |t: f64, reason| WalkFailure { step, t: (step - 1) as f64 * period + t, reason };
+        let failure = |t: f64, reason| WalkFailure { step, t: began + t, reason };
         if let Some((t, reason)) = watch.failure.take() {
             return Ok(Walk { steps, failure: Some(failure(t, reason)) });
         }
@@ -324,6 +363,7 @@ pub fn walk(
             return Ok(Walk { steps, failure: Some(failure(period, reason)) });
         }
         start = Some(touched.next_start);
+        origin = [origin[0] + touchdown.landing[0], origin[1] + touchdown.landing[1]];
     }
     Ok(Walk { steps, failure: None })
 }
