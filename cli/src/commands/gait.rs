@@ -23,7 +23,7 @@ use exo_papers::paper_b::full_step::tune_full_step;
 use exo_papers::paper_b::full_step::{FullStepSettings, desired_start};
 use exo_papers::paper_b::periodic_gait::StepStart;
 use exo_papers::paper_b::periodic_gait::{PeriodicGait, START_NAMES, Unknowns, periodic_gait};
-use exo_papers::paper_b::periodic_study::{Beta0, study_periodic_gaits};
+use exo_papers::paper_b::periodic_study::{Beta0, PeriodicRow, study_periodic_gaits};
 use exo_papers::paper_b::step::StepSettings;
 use exo_papers::paper_b::step::{Biped, BipedNames, WalkError};
 use exo_papers::paper_b::walk_region::{Outcome, Region, walk_region};
@@ -385,7 +385,7 @@ fn failure_json(failure: &WalkFailure) -> Value {
 
 /// The periodic gait's keys: the fixed point by coordinate (and `<coordinate>_rate`), the
 /// multipliers, stability, and the periodic step walked.
-fn periodic_json(info: &ModelInfo, periodic: &PeriodicGait) -> Vec<(&'static str, Value)> {
+fn periodic_json(info: &ModelInfo, periodic: &PeriodicGait) -> serde_json::Map<String, Value> {
     let [q, qd] = &periodic.state;
     let mut fixed_point = serde_json::Map::new();
     for (k, coordinate) in info.coordinates.iter().enumerate() {
@@ -404,7 +404,7 @@ fn periodic_json(info: &ModelInfo, periodic: &PeriodicGait) -> Vec<(&'static str
         .zip(periodic.fixed_point.numbers())
         .map(|(name, value)| (name.to_string(), json!(value)))
         .collect();
-    vec![
+    [
         ("fixed_point", Value::Object(fixed_point)),
         ("periodic_beta0_rad", json!(periodic.neutral_angle)),
         ("fixed_point_start", Value::Object(start)),
@@ -422,6 +422,9 @@ fn periodic_json(info: &ModelInfo, periodic: &PeriodicGait) -> Vec<(&'static str
             }),
         ),
     ]
+    .into_iter()
+    .map(|(key, value)| (key.to_string(), value))
+    .collect()
 }
 
 /// The region's map over the torso's angle and rate, and the steps against the ankle's change.
@@ -508,9 +511,7 @@ impl Report<'_> {
             "failure": self.walk.failure.as_ref().map(failure_json),
         });
         if let (Some(periodic), Value::Object(map)) = (self.periodic, &mut json) {
-            for (key, value) in periodic_json(self.info, periodic) {
-                map.insert(key.into(), value);
-            }
+            map.extend(periodic_json(self.info, periodic));
         }
         if let (Some(region), Value::Object(map)) = (self.region, &mut json) {
             map.insert("region".into(), region_json(region));
@@ -662,8 +663,8 @@ impl Report<'_> {
     }
 }
 
-/// The periodic gait of every case of `cases` at the paper's and at the tuned β₀, with a
-/// touchdown of `touchdown_duration`: a Markdown table and its JSON.
+/// The periodic gait of every case of `cases` at the paper's and at the tuned β₀, and on
+/// level ground, with touchdowns of `touchdown_duration`: a Markdown table and its JSON.
 pub fn periodic_study(
     file: &exo_model_spec::Model,
     cases: &Cases,
@@ -672,79 +673,65 @@ pub fn periodic_study(
 ) -> Result<Findings, Failure> {
     let model = crate::backend::open(file, backend)?;
     cases.check_model(model.info())?;
-    let template = WalkSettings {
-        step: cases.settings(&cases.cases[0], cases.cases[0].beta0_rad, &Reading::default()),
-        steps: 1,
-        friction: None,
-        touchdown_duration,
-    };
-    let rows =
-        study_periodic_gaits(model.as_ref(), cases, &template, &super::ProgressBars::default())
-            .map_err(Problem::request)?;
+    let progress = super::ProgressBars::default();
+    let rows = study_periodic_gaits(model.as_ref(), cases, None, touchdown_duration, &progress)
+        .map_err(Problem::request)?;
     let mut text = String::from(
         "| case | law | c, N·m/rad | β₀, rad | periodic gait | largest abs(μ) | stable | rear foot's height at its start, mm | its step walked |\n| ---: | ---: | ---: | ---: | --- | ---: | :---: | ---: | --- |\n",
     );
-    let mut json_rows = Vec::new();
     for row in &rows {
         let case = &cases.cases[row.case];
-        let beta0 = match (row.beta0, &row.gait) {
-            (Beta0::Paper, _) => format!("{:.4} (paper's)", row.neutral_angle),
-            (Beta0::Tuned, _) => format!("{:.4} (tuned)", row.neutral_angle),
-            (Beta0::LevelGround, Ok(gait)) => format!("{:.4} (level ground)", gait.neutral_angle),
-            (Beta0::LevelGround, Err(_)) => "level ground".to_string(),
+        let beta0 = row_beta0(row).1.map_or(String::new(), |value| format!("{value:.4} "));
+        let cells = match &row.gait {
+            Ok(gait) => format!(
+                "found ({} Newton steps) | {:.4} | {} | {:+.2} | {}",
+                gait.iterations,
+                gait.spectral_radius(),
+                if gait.stable() { "yes" } else { "no" },
+                gait.fixed_point.rear_foot[1] * 1e3,
+                gait.walked
+                    .failure
+                    .as_ref()
+                    .map_or("yes".to_string(), |f| format!("no: {}", f.reason)),
+            ),
+            Err(error) => format!("not found: {error} | — | — | — | —"),
         };
-        let (cells, value) = match &row.gait {
-            Ok(gait) => {
-                let walked = match &gait.walked.failure {
-                    None => "yes".to_string(),
-                    Some(failure) => format!("no: {}", failure.reason),
-                };
-                let cells = format!(
-                    "found ({} Newton steps) | {:.4} | {} | {:+.2} | {walked}",
-                    gait.iterations,
-                    gait.spectral_radius(),
-                    if gait.stable() { "yes" } else { "no" },
-                    gait.fixed_point.rear_foot[1] * 1e3,
-                );
-                let mut value = Value::Object(
-                    periodic_json(model.info(), gait)
-                        .into_iter()
-                        .map(|(k, v)| (k.to_string(), v))
-                        .collect(),
-                );
-                if let Value::Object(map) = &mut value {
-                    map.insert("error".into(), Value::Null);
-                }
-                (cells, value)
-            }
-            Err(error) => {
-                (format!("not found: {error} | — | — | — | —"), json!({"error": error.to_string()}))
-            }
+        let (law, c) = (case.law, case.c_nm);
+        let kind = match row.beta0 {
+            Beta0::Paper => "paper's",
+            Beta0::Tuned => "tuned",
+            Beta0::LevelGround => "level ground",
         };
-        let _ = writeln!(
-            text,
-            "| {} | {} | {} | {beta0} | {cells} |",
-            row.case + 1,
-            case.law,
-            case.c_nm
-        );
-        let mut value = value;
-        if let Value::Object(map) = &mut value {
-            map.insert("case".into(), json!(row.case + 1));
-            let (kind, beta0) = match (row.beta0, &row.gait) {
-                (Beta0::Paper, _) => ("paper", Some(row.neutral_angle)),
-                (Beta0::Tuned, _) => ("tuned", Some(row.neutral_angle)),
-                (Beta0::LevelGround, gait) => {
-                    ("level_ground", gait.as_ref().ok().map(|g| g.neutral_angle))
-                }
-            };
-            map.insert("beta0".into(), json!(kind));
-            map.insert("beta0_rad".into(), json!(beta0));
-        }
-        json_rows.push(value);
+        let _ = writeln!(text, "| {} | {law} | {c} | {beta0}({kind}) | {cells} |", row.case + 1);
     }
+    let json_rows: Vec<Value> =
+        rows.iter().map(|row| periodic_row_json(model.info(), row)).collect();
     Ok(Findings {
         text,
         json: json!({ "touchdown_s": touchdown_duration, "periodic_gaits": json_rows }),
     })
+}
+
+/// Where a row's β₀ came from, as the JSON names it, and its value (the gait's own on level
+/// ground, unknown if none was found).
+fn row_beta0(row: &PeriodicRow) -> (&'static str, Option<f64>) {
+    match (row.beta0, &row.gait) {
+        (Beta0::Paper, _) => ("paper", Some(row.neutral_angle)),
+        (Beta0::Tuned, _) => ("tuned", Some(row.neutral_angle)),
+        (Beta0::LevelGround, gait) => ("level_ground", gait.as_ref().ok().map(|g| g.neutral_angle)),
+    }
+}
+
+/// A row of the study: its case, its β₀, and the periodic gait's keys or why there is none.
+fn periodic_row_json(info: &ModelInfo, row: &PeriodicRow) -> Value {
+    let mut map = match &row.gait {
+        Ok(gait) => periodic_json(info, gait),
+        Err(_) => serde_json::Map::new(),
+    };
+    let (kind, beta0) = row_beta0(row);
+    map.insert("case".into(), json!(row.case + 1));
+    map.insert("beta0".into(), json!(kind));
+    map.insert("beta0_rad".into(), json!(beta0));
+    map.insert("error".into(), json!(row.gait.as_ref().err().map(ToString::to_string)));
+    Value::Object(map)
 }

@@ -51,12 +51,13 @@ pub struct PeriodicRow {
 }
 
 /// Every case at the paper's and at the tuned β₀, and on level ground, in that order case by
-/// case, with the floor and touchdown of `template` (its step and step count are the cases');
-/// the cases are one pass of `progress`.
+/// case, on a floor of `friction` (if known) with touchdowns of `touchdown_duration`; the cases
+/// are one pass of `progress`.
 pub fn study_periodic_gaits(
     model: &dyn Model,
     cases: &Cases,
-    template: &WalkSettings,
+    friction: Option<f64>,
+    touchdown_duration: f64,
     progress: &dyn Progress,
 ) -> Result<Vec<PeriodicRow>, PeriodicStudyError> {
     let biped = Biped::new(model, &BipedNames::default())?;
@@ -79,7 +80,7 @@ pub fn study_periodic_gaits(
         let rows: Vec<PeriodicRow> = runs
             .into_iter()
             .map(|(beta0, step, unknowns)| {
-                let settings = WalkSettings { step, steps: 1, ..*template };
+                let settings = WalkSettings { step, steps: 1, friction, touchdown_duration };
                 PeriodicRow {
                     case: index,
                     beta0,
