@@ -245,7 +245,7 @@ fn paper_b(out: &Path) -> Result<(String, Value), Failure> {
     );
     let _ = writeln!(
         section,
-        "\nThe periodic gait of each setting: the step start that the step, its touchdown and the swap return to, by Newton's method on the return map from the desired start, and the return map's eigenvalues there, the Floquet multipliers, by central differences: the gait is stable if every abs(μ) < 1, and a small error is multiplied by the largest each step. Its step is then walked with the walk's checks. ({} s touchdowns.)\n",
+        "\nThe periodic gait of each setting: the step start that the step, its touchdown and the swap return to, by Newton's method on the return map from the desired start, and the return map's eigenvalues there, the Floquet multipliers, by central differences: the gait is stable if every abs(μ) < 1, and a small error is multiplied by the largest each step. Its step is then walked with the walk's checks. At a given β₀ (the paper's, the tuned) all eight numbers of the start are free, the rear foot's height among them, so a step that repeats may do so only on a floor that rises or falls by that height each step; on level ground the rear foot's height is held at the floor's and β₀ is found with the start instead. ({} s touchdowns.)\n",
         TOUCHDOWN_S
     );
     section.push_str(&periodic.text);
