@@ -203,6 +203,24 @@ fn exo_gait_reports_the_public_keys_and_refuses_bad_flags_by_name() {
     for figure in ["per_step.svg", "walk.svg"] {
         assert!(scratch.0.join("gait").join(figure).exists(), "{figure}");
     }
+    // A setting with no periodic gait from its desired start says why, beside its walk.
+    let args = [
+        "gait",
+        model,
+        "--case",
+        "4",
+        "--tuned",
+        "--touchdown-s",
+        "0.005",
+        "--periodic",
+        "--json",
+        "--out",
+        &out,
+    ];
+    let output = exo(&args);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let result = json(&output);
+    assert!(result["periodic_error"].is_string() && result["steps"][0].is_object(), "{result}");
     for (flag, value) in [("--case", "7"), ("--steps", "0"), ("--touchdown-s", "-1")] {
         let output = exo(&["gait", model, flag, value, "--json", "--out", &out]);
         assert_eq!(output.status.code(), Some(2), "{flag} {value}");

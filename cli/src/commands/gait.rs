@@ -22,7 +22,9 @@ use exo_papers::paper_b::cases::{CASES, Cases, Reading, SEARCH};
 use exo_papers::paper_b::full_step::tune_full_step;
 use exo_papers::paper_b::full_step::{FullStepSettings, desired_start};
 use exo_papers::paper_b::periodic_gait::StepStart;
-use exo_papers::paper_b::periodic_gait::{PeriodicGait, START_NAMES, Unknowns, periodic_gait};
+use exo_papers::paper_b::periodic_gait::{
+    PeriodicGait, PeriodicGaitError, START_NAMES, Unknowns, periodic_gait,
+};
 use exo_papers::paper_b::periodic_study::{Beta0, PeriodicRow, study_periodic_gaits};
 use exo_papers::paper_b::step::StepSettings;
 use exo_papers::paper_b::step::{Biped, BipedNames, WalkError};
@@ -62,7 +64,8 @@ pub struct Args {
     #[arg(long = "touchdown-s", value_name = "S", default_value_t = 0.0, value_parser = crate::flags::finite, allow_hyphen_values = true)]
     touchdown_s: f64,
     /// Also find the periodic gait: the return map's fixed point by Newton's method, its
-    /// Floquet multipliers, whether it is stable, and whether its step can be walked.
+    /// Floquet multipliers, whether it is stable, and whether its step can be walked (or why
+    /// none was found: JSON `periodic_error`).
     #[arg(long)]
     periodic: bool,
     /// With --periodic: the periodic gait on level ground, β₀ chosen with the start (from the
@@ -227,25 +230,17 @@ pub fn analyse(
     let mut record = |s: WalkSample<'_>| states.push((s.step, s.t, s.origin, s.q.to_vec()));
     let walked = walk_from(model.as_mut(), &biped, &walk_settings, None, Some(&mut record))
         .map_err(in_case)?;
-    let periodic = match request.periodic {
-        true => Some(
-            periodic_gait(model.as_mut(), &biped, &walk_settings, request.unknowns()).map_err(
-                |error| {
-                    Problem::input(
-                        cases.input.file(),
-                        Some(place),
-                        format!("case {}: the periodic gait: {error}", request.case + 1),
-                    )
-                },
-            )?,
-        ),
-        false => None,
-    };
+    // A setting with no periodic gait is a finding, reported beside the walk.
+    let periodic = request
+        .periodic
+        .then(|| periodic_gait(model.as_mut(), &biped, &walk_settings, request.unknowns()));
     let region = match request.region {
         Some(asked) => {
             let (start, step) = match &periodic {
-                Some(gait) => (gait.fixed_point, with_neutral_angle(&settings, gait.neutral_angle)),
-                None => {
+                Some(Ok(gait)) => {
+                    (gait.fixed_point, with_neutral_angle(&settings, gait.neutral_angle))
+                }
+                _ => {
                     let [q, qd] =
                         desired_start(model.as_mut(), &biped, &settings).map_err(in_case)?;
                     let measured = biped.measured(model.as_ref()).map_err(in_case)?;
@@ -326,7 +321,7 @@ struct Report<'a> {
     neutral_angle: f64,
     period: f64,
     walk: &'a Walk,
-    periodic: Option<&'a PeriodicGait>,
+    periodic: Option<&'a Result<PeriodicGait, PeriodicGaitError>>,
     region: Option<&'a Region>,
     info: &'a ModelInfo,
 }
@@ -511,7 +506,12 @@ impl Report<'_> {
             "failure": self.walk.failure.as_ref().map(failure_json),
         });
         if let (Some(periodic), Value::Object(map)) = (self.periodic, &mut json) {
-            map.extend(periodic_json(self.info, periodic));
+            match periodic {
+                Ok(gait) => map.extend(periodic_json(self.info, gait)),
+                Err(error) => {
+                    map.insert("periodic_error".into(), json!(error.to_string()));
+                }
+            }
         }
         if let (Some(region), Value::Object(map)) = (self.region, &mut json) {
             map.insert("region".into(), region_json(region));
@@ -577,8 +577,12 @@ impl Report<'_> {
                 );
             }
         }
-        if let Some(periodic) = self.periodic {
-            self.periodic_text(&mut out, periodic);
+        match self.periodic {
+            Some(Ok(gait)) => self.periodic_text(&mut out, gait),
+            Some(Err(error)) => {
+                let _ = writeln!(out, "\nno periodic gait found: {error}");
+            }
+            None => {}
         }
         if let Some(region) = self.region {
             region_text(&mut out, region, self.request.steps);
