@@ -123,10 +123,19 @@ fn a_rigid_touchdown_of_the_tuned_step_pulls_the_trailing_foot_off_the_floor() {
     assert_eq!((foot, condition), (FootName::Trailing, PULLING));
     let touchdown = walked.steps[0].touchdown;
     assert_eq!(impulse, touchdown.trailing_impulse);
-    // The trailing foot's load cancels the pull within microseconds.
+    // At the end of single support the stance foot carries about the whole weight, M·g from
+    // the model's mass matrix (the legs accelerate it by a few per cent), so its load
+    // cancels the pull within microseconds.
+    let torso = biped.torso(model.as_ref()).expect("the mass moments");
+    let weight = torso.total_mass * torso.gravity;
+    let share = touchdown.trailing_load / weight;
+    assert!(
+        (share - 1.0).abs() < 0.2,
+        "{} N against a weight of {weight} N",
+        touchdown.trailing_load
+    );
     let unloading = touchdown.unloading_time();
     assert!(unloading > 0.0 && unloading < 1e-3, "{unloading} s");
-    assert_eq!(unloading, -impulse.normal / touchdown.trailing_load);
 }
 
 #[test]

@@ -204,9 +204,10 @@ impl<E: Equations> std::ops::Deref for Params<E> {
 }
 
 /// What a generated function returns: its entries row by row, as one or two slices (a
-/// system's matrix, then its right-hand side).
-pub trait Values {
-    fn slices(&self) -> [&[f64]; 2];
+/// system's matrix, then its right-hand side), of `f64` for one state or of
+/// [`Lanes`](crate::lanes::Lanes) for a `*_lanes` function's states.
+pub trait Values<T = f64> {
+    fn slices(&self) -> [&[T]; 2];
 }
 
 impl Values for f64 {
@@ -215,20 +216,20 @@ impl Values for f64 {
     }
 }
 
-impl<const N: usize> Values for [f64; N] {
-    fn slices(&self) -> [&[f64]; 2] {
+impl<T, const N: usize> Values<T> for [T; N] {
+    fn slices(&self) -> [&[T]; 2] {
         [self, &[]]
     }
 }
 
-impl<const R: usize, const C: usize> Values for [[f64; C]; R] {
-    fn slices(&self) -> [&[f64]; 2] {
+impl<T, const R: usize, const C: usize> Values<T> for [[T; C]; R] {
+    fn slices(&self) -> [&[T]; 2] {
         [self.as_flattened(), &[]]
     }
 }
 
-impl<const R: usize, const C: usize> Values for ([[f64; C]; R], [f64; R]) {
-    fn slices(&self) -> [&[f64]; 2] {
+impl<T, const R: usize, const C: usize> Values<T> for ([[T; C]; R], [T; R]) {
+    fn slices(&self) -> [&[T]; 2] {
         [self.0.as_flattened(), &self.1]
     }
 }

@@ -11,6 +11,7 @@
 //! are within its range (2²⁰ rad; beyond it, the numbers computed in one pass with such an
 //! angle take libm's, within an ulp).
 
+use crate::compiled::Values;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// How many states a [`Lanes`] holds: four `f64`, one AVX register or two SSE2 ones.
@@ -204,37 +205,12 @@ pub fn gather<const N: usize>(states: &[f64]) -> [Lanes; N] {
     lanes
 }
 
-/// A `*_lanes` function's result: its entries row by row, as one or two parts (a system's
-/// matrix, then its right-hand side).
-pub trait LaneValues {
-    /// The parts, each a slice of lanes.
-    fn parts(&self) -> [&[Lanes]; 2];
-}
-
-impl<const N: usize> LaneValues for [Lanes; N] {
-    fn parts(&self) -> [&[Lanes]; 2] {
-        [self, &[]]
-    }
-}
-
-impl<const R: usize, const C: usize> LaneValues for [[Lanes; C]; R] {
-    fn parts(&self) -> [&[Lanes]; 2] {
-        [self.as_flattened(), &[]]
-    }
-}
-
-impl<const R: usize, const C: usize> LaneValues for ([[Lanes; C]; R], [Lanes; R]) {
-    fn parts(&self) -> [&[Lanes]; 2] {
-        [self.0.as_flattened(), &self.1]
-    }
-}
-
 /// Writes the first `states` lanes of `values` into `out`, state after state, each state's
 /// whole output (its first part, then its second) together: the layout of
 /// [`crate::Model::evaluate_batch`].
 #[inline]
-pub fn scatter(values: &impl LaneValues, states: usize, out: &mut [f64]) {
-    let [first, second] = values.parts();
+pub fn scatter(values: &impl Values<Lanes>, states: usize, out: &mut [f64]) {
+    let [first, second] = values.slices();
     let size = first.len() + second.len();
     // A whole batch: each value's four lanes written at fixed strides (see `gather`).
     if states >= LANES

@@ -17,10 +17,11 @@ use crate::flags::positive;
 use crate::heat_map::{Grid, heat_map};
 use crate::plot::{Panel, Series, line_chart, panels};
 use crate::report::Findings;
-use exo_interface::{Model, ModelError, ModelInfo, PointId, owned};
+use exo_interface::{Model, ModelInfo};
 use exo_papers::paper_b::cases::{CASES, Cases, Reading, SEARCH};
 use exo_papers::paper_b::full_step::tune_full_step;
 use exo_papers::paper_b::full_step::{FullStepSettings, desired_start};
+use exo_papers::paper_b::one_step_study::Pose;
 use exo_papers::paper_b::periodic_gait::StepStart;
 use exo_papers::paper_b::periodic_gait::{
     PeriodicGait, PeriodicGaitError, START_NAMES, Unknowns, periodic_gait,
@@ -286,29 +287,24 @@ pub fn analyse(
     Ok(Findings::with_files(report.text(), report.json(), model.backend().name(), files))
 }
 
-/// The walk's states as the animation's frames: the model's points moved from each step's
-/// frame into the first step's, the torso drawn from the hip through its centre of mass to
-/// twice that distance.
+/// The walk's states as the animation's frames: the biped's pose in each step's frame
+/// ([`Pose::at`]) moved into the first step's.
 fn frames(
     model: &dyn Model,
     biped: &Biped,
     states: &[(usize, f64, [f64; 2], Vec<f64>)],
-) -> Result<Vec<Frame>, ModelError> {
+) -> Result<Vec<Frame>, WalkError> {
     states
         .iter()
-        .map(|(step, t, origin, q)| {
-            let points = owned::point_positions(model, q)?;
-            let at = |point: PointId| {
-                let [x, y] = points[point.index()];
-                [origin[0] + x, origin[1] + y]
-            };
-            let (hip, com) = (at(biped.hip), at(biped.torso_com));
+        .map(|(step, t, [x, y], q)| {
+            let pose = Pose::at(model, biped, q)?;
+            let moved = |[px, py]: [f64; 2]| [x + px, y + py];
             Ok(Frame {
                 t: *t,
-                hip,
-                knees: biped.knees.map(at),
-                ankles: biped.ankles.map(at),
-                torso_top: [2.0 * com[0] - hip[0], 2.0 * com[1] - hip[1]],
+                hip: moved(pose.hip),
+                knees: pose.knees.map(moved),
+                ankles: pose.ankles.map(moved),
+                torso_top: moved(pose.torso_top),
                 step: *step,
             })
         })

@@ -181,18 +181,21 @@ pub fn study_one_step(
 /// The biped at nine instants evenly spread over the recorded step (`positions` non-empty).
 fn poses(model: &dyn Model, biped: &Biped, positions: &[Vec<f64>]) -> Result<Vec<Pose>, WalkError> {
     let last = positions.len() - 1;
-    (0..9)
-        .map(|k| {
-            let points = owned::point_positions(model, &positions[last * k / 8])?;
-            let at = |point: exo_interface::PointId| points[point.index()];
-            let (hip, torso) = (at(biped.hip), at(biped.torso_com));
-            Ok(Pose {
-                hip,
-                knees: biped.knees.map(at),
-                ankles: biped.ankles.map(at),
-                torso_top: [2.0 * torso[0] - hip[0], 2.0 * torso[1] - hip[1]],
-                points,
-            })
+    (0..9).map(|k| Pose::at(model, biped, &positions[last * k / 8])).collect()
+}
+
+impl Pose {
+    /// The biped at `q`, from the model's own points.
+    pub fn at(model: &dyn Model, biped: &Biped, q: &[f64]) -> Result<Pose, WalkError> {
+        let points = owned::point_positions(model, q)?;
+        let at = |point: exo_interface::PointId| points[point.index()];
+        let (hip, torso) = (at(biped.hip), at(biped.torso_com));
+        Ok(Pose {
+            hip,
+            knees: biped.knees.map(at),
+            ankles: biped.ankles.map(at),
+            torso_top: [2.0 * torso[0] - hip[0], 2.0 * torso[1] - hip[1]],
+            points,
         })
-        .collect()
+    }
 }
