@@ -19,7 +19,14 @@ fn study(model: &dyn Model) -> Study {
     let phase = info.phase("stance").expect("a stance phase");
     let contact = info.contact("floor").expect("a floor contact");
     let reactions = info.phase_contact(phase, contact).expect("the floor is held").reactions;
-    Study { phase, duration: 20.0, steps: 20_000, contact: reactions }
+    Study {
+        phase,
+        duration: 20.0,
+        steps: 20_000,
+        contact: reactions,
+        friction: None,
+        half_length: None,
+    }
 }
 
 fn benchmarks(c: &mut Criterion) {

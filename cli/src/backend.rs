@@ -67,11 +67,22 @@ impl Default for Backend {
     }
 }
 
-/// The model of `file` behind the interface, by `backend`; a note on standard error says
-/// which backend runs it.
+/// Whether [`open`] prints its note: the command line does, a library call
+/// ([`crate::run_json`]) leaves it to its caller.
+static NOTES: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Makes [`open`] print which backend runs a model, as the command line does.
+pub fn print_notes() {
+    NOTES.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// The model of `file` behind the interface, by `backend`; on the command line a note on
+/// standard error says which backend runs it.
 pub fn open(file: &exo_model_spec::Model, backend: Backend) -> Result<Box<dyn Model>, Failure> {
     let (model, note) = choose(file, backend)?;
-    eprintln!("exo: {note}");
+    if NOTES.load(std::sync::atomic::Ordering::Relaxed) {
+        eprintln!("exo: {note}");
+    }
     Ok(model)
 }
 

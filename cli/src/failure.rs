@@ -217,19 +217,34 @@ impl Failure {
     /// On standard error for a person; as one JSON object on standard output with `--json`.
     pub fn print(&self, json: bool) {
         match (self, json) {
-            (Failure::Model(error), true) => {
-                crate::report::output(&format!("{}\n", model_errors_json(error)))
+            (_, true) => crate::report::output(&format!("{}\n", self.to_json())),
+            (Failure::Model(error), false) => {
+                let colour =
+                    std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+                eprint!("{}", render_model_errors(error, colour));
             }
-            (Failure::Model(error), false) => eprint!("{}", render_model_errors(error)),
-            (Failure::Problem(problem), true) => {
-                crate::report::output(&format!("{}\n", problem_json(problem)))
-            }
-            (Failure::Problem(problem), false) => {
-                eprintln!("error: {problem}");
-                if let Some(hint) = &problem.place.hint {
-                    eprintln!("  help: {hint}");
-                }
-            }
+            (Failure::Problem(_), false) => eprint!("{}", self.to_text()),
+        }
+    }
+
+    /// `{"file", "errors": [{"code", "message", "line", "column", "hint", "flag"}, …]}`, what
+    /// `--json` prints.
+    pub fn to_json(&self) -> serde_json::Value {
+        match self {
+            Failure::Model(error) => model_errors_json(error),
+            Failure::Problem(problem) => problem_json(problem),
+        }
+    }
+
+    /// What a person reads, without colour: a model file's errors with their lines and
+    /// carets, or one problem and its hint.
+    pub fn to_text(&self) -> String {
+        match self {
+            Failure::Model(error) => render_model_errors(error, false),
+            Failure::Problem(problem) => match &problem.place.hint {
+                Some(hint) => format!("error: {problem}\n  help: {hint}\n"),
+                None => format!("error: {problem}\n"),
+            },
         }
     }
 }
@@ -269,9 +284,8 @@ pub fn model_errors_json(error: &LoadError) -> serde_json::Value {
     json!({ "file": error.file, "errors": errors })
 }
 
-/// Every diagnostic with its source line and a caret, then a count.
-pub fn render_model_errors(error: &LoadError) -> String {
-    let colour = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+/// Every diagnostic with its source line and a caret, then a count; `colour` for a terminal.
+fn render_model_errors(error: &LoadError, colour: bool) -> String {
     let theme = if colour { GraphicalTheme::unicode() } else { GraphicalTheme::unicode_nocolor() };
     let handler = GraphicalReportHandler::new_themed(theme);
     let mut out = String::new();

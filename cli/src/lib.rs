@@ -29,6 +29,8 @@ use clap::{Parser, Subcommand};
 use commands::{
     check, derive, draw, eval, feasibility, gait, reproduce, sensitivity, step, sweep, tune, walk,
 };
+pub use failure::{Code, Failure, Problem};
+use report::Findings;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -92,7 +94,7 @@ enum Command {
 /// malformed line as clap prints it, or as JSON when `--json` was among the words. Both exit
 /// with clap's code 2.
 fn parse_command_line() -> Result<Cli, ExitCode> {
-    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    use clap::error::ErrorKind;
     let error = match Cli::try_parse() {
         Ok(cli) => return Ok(cli),
         Err(error) => error,
@@ -105,38 +107,49 @@ fn parse_command_line() -> Result<Cli, ExitCode> {
     );
     // The line did not parse, so whether JSON was asked for is read from the words given.
     let json = std::env::args().any(|argument| argument == "--json");
-    let flag = match error.get(ContextKind::InvalidArg) {
+    if informational || (!json && refused_value(&error).is_none()) {
+        error.exit()
+    }
+    failure::Failure::from(command_line_problem(&error)).print(json);
+    Err(ExitCode::from(2))
+}
+
+/// The flag a command line's error is about, as clap names it.
+fn erring_flag(error: &clap::Error) -> Option<String> {
+    use clap::error::{ContextKind, ContextValue};
+    match error.get(ContextKind::InvalidArg) {
         Some(ContextValue::String(argument)) => {
             argument.split_whitespace().next().map(String::from)
         }
         _ => None,
-    };
-    let refused_value = match (error.kind(), std::error::Error::source(&error), &flag) {
-        (ErrorKind::ValueValidation, Some(cause), Some(flag)) => {
-            Some(failure::Problem::flag(flag, cause.to_string()))
+    }
+}
+
+/// A flag's value that its parser refused, as our problem with our message.
+fn refused_value(error: &clap::Error) -> Option<Problem> {
+    match (error.kind(), std::error::Error::source(error), erring_flag(error)) {
+        (clap::error::ErrorKind::ValueValidation, Some(cause), Some(flag)) => {
+            Some(Problem::flag(&flag, cause.to_string()))
         }
         _ => None,
-    };
-    let problem = match refused_value {
-        Some(problem) => problem,
-        None if informational || !json => error.exit(),
-        None => {
-            // clap's first paragraph, without its "error: " and the usage lines after it.
-            let rendered = error.to_string();
-            let paragraph: Vec<&str> = rendered
-                .lines()
-                .take_while(|line| !line.trim().is_empty())
-                .map(str::trim)
-                .collect();
-            let message = paragraph.join(" ").trim_start_matches("error: ").to_string();
-            let mut problem = failure::Problem::flag(flag.as_deref().unwrap_or(""), message)
-                .with_hint("see `exo <command> --help`");
-            problem.place.flag = flag;
-            problem
-        }
-    };
-    failure::Failure::from(problem).print(json);
-    Err(ExitCode::from(2))
+    }
+}
+
+/// A command line that does not parse, as a problem of code `flag`: a refused value with our
+/// message, anything else with clap's first paragraph (without its "error: " and the usage).
+fn command_line_problem(error: &clap::Error) -> Problem {
+    if let Some(problem) = refused_value(error) {
+        return problem;
+    }
+    let flag = erring_flag(error);
+    let rendered = error.to_string();
+    let paragraph: Vec<&str> =
+        rendered.lines().take_while(|line| !line.trim().is_empty()).map(str::trim).collect();
+    let message = paragraph.join(" ").trim_start_matches("error: ").to_string();
+    let mut problem = Problem::flag(flag.as_deref().unwrap_or(""), message)
+        .with_hint("see `exo <command> --help`");
+    problem.place.flag = flag;
+    problem
 }
 
 /// Runs the command line with `models` as the compiled code (`exo_generated::MODELS`): parses
@@ -145,31 +158,85 @@ fn parse_command_line() -> Result<Cli, ExitCode> {
 pub fn main(models: &'static [exo_interface::registry::CompiledModel]) -> ExitCode {
     interrupt::install();
     backend::set_compiled(models);
+    backend::print_notes();
     let cli = match parse_command_line() {
         Ok(cli) => cli,
         Err(code) => return code,
     };
-    let json = cli.json;
     limits::set_input_limit(cli.max_input_bytes);
-    let outcome = match &cli.command {
-        Command::Check(args) => check::run(args, json),
-        Command::Draw(args) => draw::run(args, json),
-        Command::Walk(args) => walk::run(args, json),
-        Command::Step(args) => step::run(args, json),
-        Command::Gait(args) => gait::run(args, json),
-        Command::Tune(args) => tune::run(args, json),
-        Command::Derive(args) => derive::run(args, json),
-        Command::Eval(args) => eval::run(args, json),
-        Command::Sweep(args) => sweep::run(args, json),
-        Command::Reproduce(args) => reproduce::run(args, json),
-        Command::Feasibility(args) => feasibility::run(args, json),
-        Command::Sensitivity(args) => sensitivity::run(args, json),
-    };
-    match outcome {
-        Ok(()) => ExitCode::SUCCESS,
+    match cli.command.run() {
+        Ok(findings) => {
+            findings.print(cli.json);
+            ExitCode::SUCCESS
+        }
         Err(failure) => {
-            failure.print(json);
+            failure.print(cli.json);
             ExitCode::from(failure.exit_code())
         }
     }
+}
+
+impl Command {
+    fn run(&self) -> Result<Findings, Failure> {
+        match self {
+            Command::Check(args) => check::run(args),
+            Command::Draw(args) => draw::run(args),
+            Command::Walk(args) => walk::run(args),
+            Command::Step(args) => step::run(args),
+            Command::Gait(args) => gait::run(args),
+            Command::Tune(args) => tune::run(args),
+            Command::Derive(args) => derive::run(args),
+            Command::Eval(args) => eval::run(args),
+            Command::Sweep(args) => sweep::run(args),
+            Command::Reproduce(args) => reproduce::run(args),
+            Command::Feasibility(args) => feasibility::run(args),
+            Command::Sensitivity(args) => sensitivity::run(args),
+        }
+    }
+}
+
+/// A command run as a library call, for bindings such as the Python package: `words` are a
+/// command line without the program's name (`["walk", "biped.yaml", "--T", "0.7"]`), and the
+/// result is the JSON object `--json` prints, or the failure that command line meets. Nothing
+/// is printed (the JSON's `backend` says which code ran); `models` is the compiled code, as
+/// for [`main`] (set by the first call of either).
+pub fn run_json<I, T>(
+    models: &'static [exo_interface::registry::CompiledModel],
+    words: I,
+) -> Result<serde_json::Value, Failure>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    backend::set_compiled(models);
+    let program = std::iter::once(std::ffi::OsString::from("exo"));
+    let cli = Cli::try_parse_from(program.chain(words.into_iter().map(Into::into)))
+        .map_err(|error| Failure::from(command_line_problem(&error)))?;
+    limits::set_input_limit(cli.max_input_bytes);
+    Ok(cli.command.run()?.json)
+}
+
+/// Which code evaluates a model opened by [`open_model`].
+pub use backend::Choice as BackendChoice;
+
+/// The model file at `path`, loaded and opened as the commands open it (`models` the compiled
+/// code, else the interpreter; `choice` as `--backend`), with the note that says which code
+/// runs it.
+pub fn open_model(
+    models: &'static [exo_interface::registry::CompiledModel],
+    path: &std::path::Path,
+    choice: BackendChoice,
+) -> Result<(Box<dyn exo_interface::Model>, String), Failure> {
+    backend::set_compiled(models);
+    let file = limits::load_model(path)?;
+    backend::choose(&file, backend::Backend { choice, ..backend::Backend::default() })
+}
+
+/// The scenario file at `path` (paper A's when `None`, for paper A's model) checked against
+/// the model of `info`, as `exo feasibility --scenario` reads it.
+pub fn read_scenario(
+    info: &exo_interface::ModelInfo,
+    path: Option<&std::path::Path>,
+) -> Result<exo_model_spec::scenario::Scenario, Failure> {
+    commands::scenario(info, path)
 }

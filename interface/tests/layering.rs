@@ -93,7 +93,7 @@ fn generated_code_needs_only_the_interface_crate() {
 fn each_layer_reaches_only_down() {
     let graph = normal_dependencies();
     // Each crate, and the workspace crates it must not depend on (those above or beside it).
-    let forbidden: [(&str, &[&str]); 5] = [
+    let forbidden: [(&str, &[&str]); 6] = [
         ("exo-codegen", &["exo-runtime", "exo-papers", "exo-generated", "exo-cli", "exo"]),
         (
             "exo-runtime",
@@ -106,7 +106,10 @@ fn each_layer_reaches_only_down() {
         ),
         // The commands take the compiled models as an argument, so that a model file's edit
         // does not recompile them.
-        ("exo-cli", &["exo-generated", "exo"]),
+        ("exo-cli", &["exo-generated", "exo", "exo-python"]),
+        // The Python package and the command-line binary are two products of the same layers,
+        // side by side.
+        ("exo-python", &["exo"]),
     ];
     for (krate, above) in forbidden {
         let below = closure(&graph, krate);

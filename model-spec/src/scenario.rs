@@ -280,14 +280,15 @@ impl Scenario {
         self.input.line_column(&format!("coordinates.{name}"))
     }
 
-    /// The motion with every approach law's rate set to `rate` and its initial deviation from
-    /// the target scaled by `deviation` (1 keeps the scenario's start).
-    pub fn varied_motion(&self, rate: f64, deviation: f64) -> ProgrammeMotion {
+    /// The motion with every approach law's rate set to `rate` (`None` keeps each law's own)
+    /// and its initial deviation from the target scaled by `deviation` (1 keeps the
+    /// scenario's start).
+    pub fn varied_motion(&self, rate: Option<f64>, deviation: f64) -> ProgrammeMotion {
         let laws = self.motion.laws.iter().map(|law| match *law {
-            Law::ExponentialApproach { start, target, .. } => Law::ExponentialApproach {
+            Law::ExponentialApproach { start, target, rate: own } => Law::ExponentialApproach {
                 start: target - deviation * (target - start),
                 target,
-                rate,
+                rate: rate.unwrap_or(own),
             },
             ref other => other.clone(),
         });

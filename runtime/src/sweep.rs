@@ -18,6 +18,10 @@ pub struct Study {
     pub steps: usize,
     /// Where the watched contact's reactions are among the phase's.
     pub contact: ContactReactions,
+    /// The friction coefficient and half-length the motions are checked against (slipping and
+    /// tipping are unchecked without them; the required values are computed either way).
+    pub friction: Option<f64>,
+    pub half_length: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -37,7 +41,7 @@ pub fn assess_motion(
     motion: &ProgrammeMotion,
 ) -> Result<Feasibility, SweepError> {
     let contact = study.contact;
-    let mut assessor = Assessor::new(None, None);
+    let mut assessor = Assessor::new(study.friction, study.half_length);
     let mut failure = None;
     for_each_instant(
         d,

@@ -3,7 +3,7 @@
 
 use crate::failure::{Failure, Problem};
 use crate::flags::Assignments;
-use crate::report::output;
+use crate::report::Findings;
 use exo_model_spec::ParameterValues;
 use exo_model_spec::degenerate::{Warning, mass_matrix_warnings, phase_warnings};
 use exo_model_spec::kinematics::Evaluator;
@@ -28,7 +28,7 @@ pub struct Args {
     q: Option<Assignments>,
 }
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let model = crate::limits::load_model(&args.model)?;
     let parameter_names: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
     let overrides: Vec<(ParameterId, f64)> = match &args.params {
@@ -44,15 +44,7 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         super::check_loops::check(&model, args.params.as_ref(), &summary.pose, summary.pose_name)?;
     let warning = summary.loops.as_ref().and_then(|loops| loops.warning(summary.pose_name));
     summary.warnings.extend(warning);
-    if json {
-        output(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&summary.to_json(&model)).unwrap_or_default()
-        ));
-    } else {
-        output(&summary.to_text(&model));
-    }
-    Ok(())
+    Ok(Findings { text: summary.to_text(&model), json: summary.to_json(&model) })
 }
 
 /// The numbers a summary shows, computed once for both output forms.

@@ -3,7 +3,7 @@
 //! and closed-form reactions — or the Rust module generated from them.
 
 use crate::failure::{Failure, Problem};
-use crate::report::output;
+use crate::report::Findings;
 use exo_codegen::mechanics::derive;
 use exo_codegen::mechanics::print::{Format, listing};
 use serde_json::json;
@@ -38,7 +38,7 @@ enum Output {
 }
 
 /// Prints the equations; with `json`, one object holding them as `text`.
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let (what, format_name) = match args.format {
         DeriveFormat::Text => (Output::Listing(Format::Text), "text"),
         DeriveFormat::Latex => (Output::Listing(Format::Latex), "latex"),
@@ -75,11 +75,6 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         )
         .map_err(|error| Problem::request(format!("{}: {error}", model.source.path)))?,
     };
-    if json {
-        let listing = json!({ "model": model.name, "format": format_name, "text": text });
-        output(&format!("{}\n", serde_json::to_string_pretty(&listing).unwrap_or_default()));
-    } else {
-        output(&text);
-    }
-    Ok(())
+    let json = json!({ "model": model.name, "format": format_name, "text": text });
+    Ok(Findings { text, json })
 }

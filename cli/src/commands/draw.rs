@@ -40,7 +40,7 @@
 
 use crate::failure::{Failure, Problem};
 use crate::flags::Assignments;
-use crate::report::output;
+use crate::report::Findings;
 use crate::svg::escape;
 use exo_model_spec::kinematics::Evaluator;
 use exo_model_spec::model::{CoordinateKind, Model, RotationSense};
@@ -66,7 +66,7 @@ pub struct Args {
     out: Option<PathBuf>,
 }
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let model = crate::limits::load_model(&args.model)?;
     let pose = args.q.as_ref();
     let scene = scene_at(&model, pose)?;
@@ -80,13 +80,10 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("out/draw").join(format!("{}.svg", model.name)));
     crate::files::write_file(&file, &svg)?;
-    if json {
-        let written = json!({ "model": model.name, "written": file.display().to_string() });
-        output(&format!("{}\n", serde_json::to_string_pretty(&written).unwrap_or_default()));
-    } else {
-        output(&format!("wrote {}\n", file.display()));
-    }
-    Ok(())
+    Ok(Findings {
+        text: format!("wrote {}\n", file.display()),
+        json: json!({ "model": model.name, "written": file.display().to_string() }),
+    })
 }
 
 /// The model's marks at its reference pose, changed where `--q` gives other values; an error

@@ -11,7 +11,7 @@ use super::eval_impact::PhaseSwitch;
 use crate::backend::{Backend, open};
 use crate::failure::{Failure, Problem};
 use crate::flags::Assignments;
-use crate::report::output;
+use crate::report::Findings;
 use exo_interface::owned::Matrix;
 use exo_interface::{Model, PhaseId, owned};
 use exo_runtime::derivatives::{
@@ -62,7 +62,7 @@ pub struct Args {
     backend: Backend,
 }
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let model = crate::limits::load_model(&args.model)?;
     let mut dynamics = open(&model, args.backend)?;
     let info = dynamics.info().clone();
@@ -106,16 +106,10 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         evaluation.limits =
             feasible_torques(dynamics.as_ref(), phase, &q, &qd).map_err(Problem::request)?;
     }
-    if json {
-        output(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&evaluation.to_json(dynamics.as_ref()))
-                .unwrap_or_default()
-        ));
-    } else {
-        output(&evaluation.to_text(dynamics.as_ref()));
-    }
-    Ok(())
+    Ok(Findings {
+        text: evaluation.to_text(dynamics.as_ref()),
+        json: evaluation.to_json(dynamics.as_ref()),
+    })
 }
 
 struct Evaluation {

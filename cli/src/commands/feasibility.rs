@@ -43,17 +43,15 @@ pub struct Args {
     max_instants: u64,
 }
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let model = crate::limits::load_model(&args.model)?;
-    let analysis = analyse(
+    analyse(
         &model,
         args.scenario.as_deref(),
         args.params.as_ref(),
         args.out.as_deref(),
         (args.backend, args.max_instants),
-    )?;
-    analysis.print(json);
-    Ok(())
+    )
 }
 
 /// Runs the scenario on the model, if it has at most `max_instants` instants, and writes the

@@ -100,7 +100,7 @@ pub struct Args {
     max_steps: u64,
 }
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     if args.touchdown_s < 0.0 {
         return Err(Problem::flag(
             "--touchdown-s",
@@ -152,8 +152,7 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         level_ground: args.level_ground,
         region,
     };
-    analyse(&model, &request, &folder, args.backend)?.print(json);
-    Ok(())
+    analyse(&model, &request, &folder, args.backend)
 }
 
 /// What to walk.

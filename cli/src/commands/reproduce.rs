@@ -11,7 +11,7 @@ use crate::backend::Backend;
 use crate::commands::sensitivity::{self, Figure};
 use crate::commands::{feasibility, gait, step, tune, walk};
 use crate::failure::{Failure, Problem};
-use crate::report::output;
+use crate::report::Findings;
 use exo_papers::paper_a::{self, StaticLoad};
 use exo_papers::paper_b::cases::Cases;
 use exo_papers::paper_b::tables::Tables;
@@ -28,7 +28,7 @@ pub struct Args {
 }
 
 /// Writes the report; prints it, or with `json` every run's JSON and the report's path.
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let out = args.out.as_path();
     let paper_a_folder = out.join("paper_a");
     let paper_a_model = exo_model_spec::load_str(paper_a::MODEL.1, paper_a::MODEL.0)?;
@@ -72,18 +72,15 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
     report.push_str(&paper_b);
     let path = out.join("report.md");
     crate::files::write_file(&path, &report)?;
-    if json {
-        let all = json!({
+    Ok(Findings {
+        text: format!("{}\n{paper_b}\nwrote {}\n", paper_a.text, path.display()),
+        json: json!({
             "report": path.display().to_string(),
             "paper_a": paper_a.json,
             "paper_a_sensitivity": sensitivity.findings.json,
             "paper_b": paper_b_json,
-        });
-        output(&format!("{}\n", serde_json::to_string_pretty(&all).unwrap_or_default()));
-    } else {
-        output(&format!("{}\n{paper_b}\nwrote {}\n", paper_a.text, path.display()));
-    }
-    Ok(())
+        }),
+    })
 }
 
 /// Which of paper A's parameters moves each figure most: the three largest elasticities per

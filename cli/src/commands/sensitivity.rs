@@ -52,7 +52,7 @@ pub struct Args {
 /// How many elasticities per figure the text and the chart show.
 const SHOWN: usize = 5;
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let model = crate::limits::load_model(&args.model)?;
     let study = analyse(
         &model,
@@ -61,8 +61,7 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         args.out.as_deref(),
         (args.backend, args.max_instants),
     )?;
-    study.findings.print(json);
-    Ok(())
+    Ok(study.findings)
 }
 
 /// One figure and its derivatives.

@@ -34,14 +34,13 @@ pub struct Args {
     max_cases: u64,
 }
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let model = crate::limits::load_model(&args.model)?;
     let cases = super::read_input(args.cases.as_deref(), "--cases", CASES, Cases::parse)?;
     let count = cases.cases.len() as f64;
     crate::limits::within(count, args.max_cases, "the cases file", "cases", "--max-cases")?;
     let folder = super::output_folder(args.out.as_deref(), "step", &model.name);
-    analyse(&model, &cases, &folder, args.backend)?.print(json);
-    Ok(())
+    analyse(&model, &cases, &folder, args.backend)
 }
 
 /// Runs every case with the file's reading and with each other one, writes the figures into

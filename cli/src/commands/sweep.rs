@@ -8,7 +8,7 @@ use crate::backend::{Backend, open};
 use crate::failure::{Failure, Problem};
 use crate::flags::Grid;
 use crate::plot::{Series, line_chart};
-use crate::report::output;
+use crate::report::Findings;
 use exo_runtime::feasibility::FeasibilityError;
 use exo_runtime::inverse_dynamics::InverseDynamicsError;
 use exo_runtime::sweep::{Study, SweepError, sweep};
@@ -49,7 +49,7 @@ pub struct Args {
     max_instants: u64,
 }
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let model = crate::limits::load_model(&args.model)?;
     let dynamics = open(&model, args.backend)?;
     let scenario = &super::scenario(dynamics.info(), args.scenario.as_deref())?;
@@ -64,10 +64,13 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
         duration: scenario.duration_s,
         steps: scenario.steps(),
         contact: scenario.reactions,
+        // The command reports what the motions need, not whether they meet given limits.
+        friction: None,
+        half_length: None,
     };
     let motion_of = |index: usize| {
         let (rate, deviation) = cases[index];
-        scenario.varied_motion(rate, deviation)
+        scenario.varied_motion(Some(rate), deviation)
     };
     let results = sweep(dynamics.as_ref(), &study, cases.len(), &motion_of, &|| bar.inc(1))
         .map_err(|error| blame(error, &cases))?;
@@ -86,24 +89,20 @@ pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
     let folder = super::output_folder(args.out.as_deref(), "sweep", &model.name);
     let files = write(&folder, &points, &deviations)?;
     let worst = |f: fn(&Point) -> Option<f64>| points.iter().filter_map(f).reduce(f64::max);
-    if json {
-        let grid: Vec<_> = points.iter().map(|p| json!({"rate": p.rate, "deviation": p.deviation, "required_friction_coefficient": p.friction, "required_half_foot_length_m": p.half_length, "min_normal_force_n": p.min_normal})).collect();
-        output(&format!("{}\n", json!({"scenarios": points.len(), "grid": grid, "files": files})));
-    } else {
-        let half_length = match worst(|p| p.half_length) {
-            Some(a) => format!("required a up to {:.2} cm", a * 100.0),
-            None => "no half foot length (the contact has no moment reaction)".into(),
-        };
-        output(&format!(
-            "{} scenarios ({} rates x {} deviation scales): required f up to {:.5}, {half_length}\nwrote {}\n",
-            points.len(),
-            rates.len(),
-            deviations.len(),
-            worst(|p| Some(p.friction)).unwrap_or(0.0),
-            files.join(", ")
-        ));
-    }
-    Ok(())
+    let half_length = match worst(|p| p.half_length) {
+        Some(a) => format!("required a up to {:.2} cm", a * 100.0),
+        None => "no half foot length (the contact has no moment reaction)".into(),
+    };
+    let text = format!(
+        "{} scenarios ({} rates x {} deviation scales): required f up to {:.5}, {half_length}\nwrote {}\n",
+        points.len(),
+        rates.len(),
+        deviations.len(),
+        worst(|p| Some(p.friction)).unwrap_or(0.0),
+        files.join(", ")
+    );
+    let grid: Vec<_> = points.iter().map(|p| json!({"rate": p.rate, "deviation": p.deviation, "required_friction_coefficient": p.friction, "required_half_foot_length_m": p.half_length, "min_normal_force_n": p.min_normal})).collect();
+    Ok(Findings { text, json: json!({"scenarios": points.len(), "grid": grid, "files": files}) })
 }
 
 /// A motion of the grid that fails is named by its grid point; one whose loads are not

@@ -46,16 +46,14 @@ pub struct Args {
     max_rows: u64,
 }
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let model = crate::limits::load_model(&args.model)?;
     let tables = super::read_input(args.tables.as_deref(), "--tables", TABLES, Tables::parse)?;
     let rows = tables.rows.len() as f64;
     crate::limits::within(rows, args.max_rows, "the tables", "rows", "--max-rows")?;
     let folder = super::output_folder(args.out.as_deref(), "tune", &model.name);
     let asked = Asked { variants: args.variants, sensitivity: args.sensitivity };
-    let tuning = analyse(&model, &tables, asked, &folder, args.backend)?;
-    tuning.print(json);
-    Ok(())
+    analyse(&model, &tables, asked, &folder, args.backend)
 }
 
 /// What a tuning is asked for beyond the tables.

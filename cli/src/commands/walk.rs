@@ -58,12 +58,10 @@ pub struct Flags {
     pub load: Option<f64>,
 }
 
-pub fn run(args: &Args, json: bool) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<Findings, Failure> {
     let model = crate::limits::load_model(&args.model)?;
     let folder = super::output_folder(args.out.as_deref(), "walk", &model.name);
-    let walk = analyse(&model, &args.flags, &folder, args.backend)?;
-    walk.print(json);
-    Ok(())
+    analyse(&model, &args.flags, &folder, args.backend)
 }
 
 /// The flags' defaults, Table 1's first row, as their declarations give them.

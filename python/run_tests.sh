@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The Python package's tests, from a clean checkout: a virtual environment of their own
+# (target/python-venv), the packages they need installed by name from PyPI, the package
+# built into it from this checkout (maturin's debug build: a test profile build of a library
+# is a test harness, which Python cannot load), then pytest, comparing against the `exo`
+# binary that `cargo test` builds (the test profile, so it is not compiled again after it).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+venv=target/python-venv
+python3 -m venv "$venv"
+"$venv/bin/pip" install --quiet --disable-pip-version-check "maturin>=1.9,<2" numpy pytest "dask[distributed]" matplotlib
+cargo build --locked --profile test --bin exo
+VIRTUAL_ENV="$PWD/$venv" PATH="$PWD/$venv/bin:$PATH" \
+    maturin develop --locked --quiet --manifest-path python/Cargo.toml
+EXO="$PWD/target/debug/exo" "$venv/bin/python" -m pytest -q python/tests "$@"
