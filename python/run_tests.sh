@@ -8,8 +8,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 venv=target/python-venv
 python3 -m venv "$venv"
-"$venv/bin/pip" install --quiet --disable-pip-version-check "maturin>=1.9,<2" numpy pytest "dask[distributed]" matplotlib
+"$venv/bin/pip" install --quiet --disable-pip-version-check \
+    "maturin>=1.9,<2" numpy pytest "dask[distributed]" matplotlib mypy
 cargo build --locked --profile test --bin exo
 VIRTUAL_ENV="$PWD/$venv" PATH="$PWD/$venv/bin:$PATH" \
     maturin develop --locked --quiet --manifest-path python/Cargo.toml
 EXO="$PWD/target/debug/exo" "$venv/bin/python" -m pytest -q python/tests "$@"
+# The stubs against the built module, and the package's own annotations against the stubs.
+export MYPY_CACHE_DIR="$PWD/target/mypy-cache"
+"$venv/bin/python" -m mypy.stubtest --mypy-config-file python/pyproject.toml exo_dynamics._native
+"$venv/bin/python" -m mypy --config-file python/pyproject.toml python/exo_dynamics

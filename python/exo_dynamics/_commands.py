@@ -26,7 +26,8 @@ Numbers = dict[str, float]
 def cli(*words: str | os.PathLike[str]) -> dict[str, Any]:
     """Any ``exo`` command line, e.g. ``cli("eval", "model.yaml", "--q", "phi1=0.3")``: the
     dict its ``--json`` prints, read as the other commands' results are."""
-    return _series(json.loads(_native.run_command([str(word) for word in words])))
+    result: dict[str, Any] = _series(json.loads(_native.run_command([str(w) for w in words])))
+    return result
 
 
 def check(
@@ -195,16 +196,16 @@ def _run(
         else:
             words += [flag, _flag_value(keyword, value)]
     try:
-        result = _series(json.loads(_native.run_command(words)))
+        result: dict[str, Any] = _series(json.loads(_native.run_command(words)))
     except _native.ArgumentError as error:
-        flag = getattr(error, "argument", None)
-        keyword = flag_of.get(flag)
-        if keyword is not None:
+        erring = error.argument
+        written = None if erring is None else flag_of.get(erring)
+        if written is not None:
             # The command's message names its flag; the caller wrote a keyword.
-            message = error.errors[0]["message"] if error.errors else str(error)
-            message = message.removeprefix(f"{flag}: ")
-            error.argument = keyword
-            error.args = (f"{keyword}: {message}",)
+            message = (error.errors[0]["message"] if error.errors else None) or str(error)
+            message = message.removeprefix(f"{erring}: ")
+            error.argument = written
+            error.args = (f"{written}: {message}",)
         raise
     csv_files = [f for f in result.get("files", []) if str(f).endswith(".csv")]
     if csv_files:
@@ -221,7 +222,7 @@ def _read_csv(path: str) -> dict[str, Any]:
     with open(path, newline="") as file:
         rows = list(csv.reader(file))
     header, body = rows[0], rows[1:]
-    columns = {}
+    columns: dict[str, Any] = {}
     for k, name in enumerate(header):
         cells = [row[k] for row in body]
         try:
@@ -245,7 +246,7 @@ def _flag_value(keyword: str, value: Any) -> str:
     if isinstance(value, dict):
         return ",".join(f"{name}={_number(v)}" for name, v in value.items())
     if isinstance(value, os.PathLike):
-        return os.fspath(value)
+        return str(os.fspath(value))
     if isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool):
         return _number(value)
     if isinstance(value, str):
@@ -253,7 +254,7 @@ def _flag_value(keyword: str, value: Any) -> str:
     raise argument_error(keyword, f"{value!r} is not a number, a path or a dict")
 
 
-def _number(value: float | int) -> str:
+def _number(value: float | int | np.floating[Any] | np.integer[Any]) -> str:
     return repr(float(value)) if isinstance(value, (float, np.floating)) else str(value)
 
 

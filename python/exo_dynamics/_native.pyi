@@ -2,7 +2,9 @@
 
 States are array-likes whose last axis holds the model's n coordinates (``Model.coordinates``)
 and whose leading axes ``...``, of any shape (none for one state), count the states; every
-result keeps those leading axes. ``q``, ``qd`` and ``qdd`` of one call share them.
+result keeps those leading axes. ``q``, ``qd`` and ``qdd`` of one call share them. A function
+with an array result takes ``out=``, a C-contiguous float64 array of the result's shape to
+write into (and return) instead of a new one.
 """
 
 import os
@@ -186,29 +188,47 @@ class Model:
         """A copy with given parameters changed, e.g. ``with_params(m=45.0)``."""
     def __reduce__(self) -> tuple[Any, ...]:
         """Pickled as its absolute file path, backend and given parameters' values."""
-    def mass_matrix(self, q: npt.ArrayLike) -> _Array:
+    def mass_matrix(self, q: npt.ArrayLike, *, out: _Array | None = None) -> _Array:
         """M(q): q (..., n) -> (..., n, n)."""
-    def bias(self, q: npt.ArrayLike, qd: npt.ArrayLike) -> _Array:
+    def bias(
+        self, q: npt.ArrayLike, qd: npt.ArrayLike, *, out: _Array | None = None
+    ) -> _Array:
         """h(q, q̇) = h_v + h_g: q, qd (..., n) -> (..., n)."""
-    def velocity_bias(self, q: npt.ArrayLike, qd: npt.ArrayLike) -> _Array:
+    def velocity_bias(
+        self, q: npt.ArrayLike, qd: npt.ArrayLike, *, out: _Array | None = None
+    ) -> _Array:
         """h_v(q, q̇), the velocity part of h: q, qd (..., n) -> (..., n)."""
-    def gravity_bias(self, q: npt.ArrayLike) -> _Array:
+    def gravity_bias(self, q: npt.ArrayLike, *, out: _Array | None = None) -> _Array:
         """h_g(q), the gravity part of h: q (..., n) -> (..., n)."""
-    def mass_matrix_and_bias(self, q: npt.ArrayLike, qd: npt.ArrayLike) -> tuple[_Array, _Array]:
-        """(M, h) from one call: q, qd (..., n) -> ((..., n, n), (..., n))."""
-    def input_map(self, q: npt.ArrayLike) -> _Array:
+    def mass_matrix_and_bias(
+        self,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        *,
+        out: tuple[_Array, _Array] | None = None,
+    ) -> tuple[_Array, _Array]:
+        """(M, h) from one call: q, qd (..., n) -> ((..., n, n), (..., n)); many states come back
+        as two views of one array; ``out=(M, h)``: C-contiguous arrays to write into."""
+    def input_map(self, q: npt.ArrayLike, *, out: _Array | None = None) -> _Array:
         """B(q), generalized force per unit actuator: q (..., n) -> (..., n, actuators)."""
     def inverse_dynamics(
-        self, q: npt.ArrayLike, qd: npt.ArrayLike, qdd: npt.ArrayLike
+        self,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        qdd: npt.ArrayLike,
+        *,
+        out: _Array | None = None,
     ) -> _Array:
         """τ = M(q)·q̈ + h(q, q̇): q, qd, qdd (..., n) -> (..., n)."""
     def inverse_dynamics_derivatives(
         self, q: npt.ArrayLike, qd: npt.ArrayLike, qdd: npt.ArrayLike
     ) -> _InverseDynamicsDerivatives:
         """τ (..., n) and its exact derivatives d_dq, d_dqd, d_dqdd (..., n, n), d_dp (..., n, p)."""
-    def kinetic_energy(self, q: npt.ArrayLike, qd: npt.ArrayLike) -> _Array:
+    def kinetic_energy(
+        self, q: npt.ArrayLike, qd: npt.ArrayLike, *, out: _Array | None = None
+    ) -> _Array:
         """T(q, q̇): q, qd (..., n) -> (...) (a 0-d array for one state)."""
-    def potential_energy(self, q: npt.ArrayLike) -> _Array:
+    def potential_energy(self, q: npt.ArrayLike, *, out: _Array | None = None) -> _Array:
         """V(q), gravity and springs: q (..., n) -> (...) (a 0-d array for one state)."""
     def point_positions(self, q: npt.ArrayLike) -> dict[str, _Array]:
         """Every named point's world [x, y] by name: q (..., n) -> each (..., 2)."""

@@ -7,7 +7,7 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping
 from concurrent.futures import Executor
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -64,16 +64,15 @@ def sweep(
     rows = np.ascontiguousarray(np.stack([axis.ravel() for axis in mesh], axis=1))
     path = None if scenario is None else os.path.abspath(os.fspath(scenario))
     if executor is None:
-        results = _native.feasibility_grid(model, path, names, rows)
+        parts = [_grid_chunk(model, path, names, rows)]
     else:
         pieces = np.array_split(rows, min(len(rows), chunks or _default_chunks(executor)))
         futures = [executor.submit(_grid_chunk, model, path, names, piece) for piece in pieces]
         parts = [future.result() for future in futures]
-        results = {key: np.concatenate([part[key] for part in parts]) for key in parts[0]}
     table = {name: rows[:, k].copy() for k, name in enumerate(names)}
-    table.update(results)
+    table.update({key: np.concatenate([part[key] for part in parts]) for key in parts[0]})
     if as_frame:
-        import pandas
+        import pandas  # type: ignore[import-untyped]  # optional, and without stubs
 
         return pandas.DataFrame(table)
     return table
@@ -83,7 +82,7 @@ def _grid_chunk(
     model: _native.Model, scenario: str | None, names: list[str], rows: np.ndarray
 ) -> dict[str, np.ndarray]:
     """One chunk of a sweep's rows, run where the executor runs it."""
-    return _native.feasibility_grid(model, scenario, names, rows)
+    return cast(dict[str, np.ndarray], _native.feasibility_grid(model, scenario, names, rows))
 
 
 def _default_chunks(executor: Any) -> int:

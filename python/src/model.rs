@@ -247,21 +247,25 @@ impl PyModel {
         self.info().given_parameter_names().into_iter().map(String::from).collect()
     }
 
+    /// The phases (sets of contacts and loops held), by name, as `phase` takes them.
     #[getter]
     fn phases(&self) -> Vec<String> {
         self.info().phases.iter().map(|p| p.name.to_string()).collect()
     }
 
+    /// The contacts, by name.
     #[getter]
     fn contacts(&self) -> Vec<String> {
         self.info().contacts.iter().map(|c| c.name.to_string()).collect()
     }
 
+    /// The actuators, in the order of the input map's columns and of a phase's torques.
     #[getter]
     fn actuators(&self) -> Vec<String> {
         self.info().actuators.iter().map(|a| a.to_string()).collect()
     }
 
+    /// The springs, by name.
     #[getter]
     fn springs(&self) -> Vec<String> {
         self.info().springs.iter().map(|s| s.to_string()).collect()

@@ -31,6 +31,7 @@ impl PyPhase {
 
 #[pymethods]
 impl PyPhase {
+    /// The phase's name in the model file.
     #[getter]
     fn name(&self, py: Python<'_>) -> PyResult<String> {
         let info = self.model.bind(py).get().info();
