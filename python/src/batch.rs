@@ -92,7 +92,7 @@ pub fn evaluate(
 /// Whether every value is finite, at a fraction of the cost of testing them one by one: 0·v
 /// is 0 for a finite v and NaN for an infinite or NaN one, and eight independent sums of it
 /// vectorize (one running sum, or a test per value with its early exit, do not).
-fn all_finite(values: &[f64]) -> bool {
+pub fn all_finite(values: &[f64]) -> bool {
     let mut sums = [0.0_f64; 8];
     let blocks = values.chunks_exact(8);
     let rest: f64 = blocks.remainder().iter().map(|v| v * 0.0).sum();

@@ -43,7 +43,10 @@ impl States {
             ));
         }
         let values = values(array)?;
-        if let Some(place) = values.iter().position(|v| !v.is_finite()) {
+        if let Some(place) = (!crate::batch::all_finite(&values))
+            .then(|| values.iter().position(|v| !v.is_finite()))
+            .flatten()
+        {
             let index = unravel(place, &shape);
             let coordinate = &info.coordinates[place % n.max(1)].name;
             return Err(errors::argument(
@@ -100,9 +103,33 @@ pub fn values(array: &Input<'_>) -> PyResult<Vec<f64>> {
 /// element), else in C order through the view. (numpy's `as_slice` also takes a Fortran-
 /// ordered array, whose memory is not in the order of the states.)
 fn contiguous(array: &numpy::PyReadonlyArrayDyn<'_, f64>) -> Vec<f64> {
+    let mut values = SPARE.with_borrow_mut(Vec::pop).unwrap_or_default();
+    values.clear();
     match array.as_slice() {
-        Ok(slice) if array.is_c_contiguous() => slice.to_vec(),
-        _ => array.as_array().iter().copied().collect(),
+        Ok(slice) if array.is_c_contiguous() => values.extend_from_slice(slice),
+        _ => values.extend(array.as_array().iter().copied()),
+    }
+    values
+}
+
+thread_local! {
+    /// Buffers of states read before, handed back when their call ends ([`States`]'s drop):
+    /// a fresh buffer of a large batch is memory the system maps and faults in anew at every
+    /// call. Calls read their states on the thread that holds the GIL, so a few suffice.
+    static SPARE: std::cell::RefCell<Vec<Vec<f64>>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// How many buffers [`SPARE`] keeps: one per argument of a call (q, q̇, q̈).
+const SPARE_BUFFERS: usize = 3;
+
+impl Drop for States {
+    fn drop(&mut self) {
+        let values = std::mem::take(&mut self.values);
+        SPARE.with_borrow_mut(|spare| {
+            if spare.len() < SPARE_BUFFERS {
+                spare.push(values);
+            }
+        });
     }
 }
 
