@@ -8,7 +8,9 @@
 use std::collections::BTreeMap;
 
 use exo_interface::motion::{Law, ProgrammeMotion};
-use exo_interface::{ContactId, ContactReactions, CoordinateId, ForceId, ModelInfo, PhaseId};
+use exo_interface::{
+    ContactId, ContactLimits, ContactReactions, CoordinateId, ForceId, ModelInfo, PhaseId,
+};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
@@ -278,6 +280,15 @@ impl Scenario {
     /// `(line, column)` of the law of the coordinate `name` in the file.
     pub fn law_place(&self, name: &str) -> (u64, u64) {
         self.input.line_column(&format!("coordinates.{name}"))
+    }
+
+    /// The friction coefficient and half-length a motion is checked against: the scenario's
+    /// where it gives them, else those of its contact in the model (`contact`).
+    pub fn checked_limits(&self, contact: ContactLimits) -> ContactLimits {
+        ContactLimits {
+            friction: self.friction.or(contact.friction),
+            half_length: self.half_length.or(contact.half_length),
+        }
     }
 
     /// The motion with every approach law's rate set to `rate` (`None` keeps each law's own)

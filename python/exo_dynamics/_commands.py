@@ -14,7 +14,7 @@ from typing import Any, Literal
 import numpy as np
 
 from . import _native
-from ._errors import argument_error
+from ._native import argument_error
 
 Model = _native.Model
 #: A file's path.

@@ -21,6 +21,7 @@ __all__ = [
     "Model",
     "Phase",
     "load",
+    "argument_error",
     "run_command",
     "feasibility_grid",
     "compiled_models",
@@ -259,6 +260,9 @@ class Phase:
 
 def load(path: _Path, backend: str = "auto") -> Model:
     """The model file at ``path``; backend ``"auto"``, ``"compiled"`` or ``"interpreted"``."""
+
+def argument_error(argument: str, message: str) -> ArgumentError:
+    """The ``ArgumentError`` for a bad value of the keyword ``argument``, every attribute set."""
 
 def run_command(words: Sequence[str]) -> str:
     """An ``exo`` command line's words (no program name) -> the JSON text ``--json`` prints."""

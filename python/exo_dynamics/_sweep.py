@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
-from ._errors import argument_error
+from ._native import argument_error
 
 
 def sweep(

@@ -85,26 +85,31 @@ fn scalar<'py>(py: Python<'py>, value: Option<&serde_json::Value>) -> PyResult<B
 /// A bad value of the call's argument `argument`: code `argument`, no file.
 pub fn argument(argument: &str, message: impl std::fmt::Display) -> PyErr {
     let message = format!("{argument}: {message}");
-    Python::attach(|py| {
-        let error = ArgumentError::new_err(message.clone());
-        let json = serde_json::json!({
-            "file": null,
-            "errors": [{"code": "argument", "message": message, "flag": argument}],
-        });
-        let _ = annotate(py, &error, &json);
-        error
-    })
+    single(ArgumentError::new_err(message.clone()), "argument", &message, Some(argument))
 }
 
 /// A model's refusal (a function it cannot evaluate there, a value that is not finite): code
 /// `request`, as the commands report it.
 pub fn model(error: impl std::fmt::Display) -> PyErr {
     let message = error.to_string();
+    single(ExoError::new_err(message.clone()), "request", &message, None)
+}
+
+/// `error` with the attributes of one problem of `code`, outside any file.
+fn single(error: PyErr, code: &str, message: &str, flag: Option<&str>) -> PyErr {
+    let json = serde_json::json!({
+        "file": null,
+        "errors": [{"code": code, "message": message, "flag": flag}],
+    });
     Python::attach(|py| {
-        let error = ExoError::new_err(message.clone());
-        let json =
-            serde_json::json!({"file": null, "errors": [{"code": "request", "message": message}]});
         let _ = annotate(py, &error, &json);
-        error
-    })
+    });
+    error
+}
+
+/// `argument_error(argument, message)`: the `ArgumentError` the package's Python code raises
+/// for its own keywords, with the attributes of every other.
+#[pyfunction]
+pub fn argument_error(py: Python<'_>, argument: &str, message: &str) -> Py<PyAny> {
+    self::argument(argument, message).into_value(py).into_any()
 }

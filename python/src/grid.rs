@@ -158,14 +158,15 @@ fn assess_row(
     };
     let rate = pick(|c| matches!(c, Column::Rate));
     let deviation = pick(|c| matches!(c, Column::Deviation)).unwrap_or(1.0);
-    let limits = model.contact_limits(scenario.contact).map_err(|e| e.to_string())?;
+    let contact = model.contact_limits(scenario.contact).map_err(|e| e.to_string())?;
+    let limits = scenario.checked_limits(contact);
     let study = Study {
         phase: scenario.phase,
         duration: scenario.duration_s,
         steps: scenario.steps(),
         contact: scenario.reactions,
-        friction: scenario.friction.or(limits.friction),
-        half_length: scenario.half_length.or(limits.half_length),
+        friction: limits.friction,
+        half_length: limits.half_length,
     };
     let motion = scenario.varied_motion(rate, deviation);
     match assess_motion(model, &study, &motion) {

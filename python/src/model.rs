@@ -139,9 +139,8 @@ impl PyModel {
         }
         let mut outs = Vec::with_capacity(K);
         for (writer, (_, range)) in writers.iter_mut().zip(&parts) {
-            let out = writer.as_slice_mut().map_err(|e| {
-                errors::argument("out", format!("{e}: give a C-contiguous float64 array"))
-            })?;
+            // Every array here is C-contiguous: checked above, or made so.
+            let out = writer.as_slice_mut().map_err(errors::model)?;
             outs.push(batch::Part { range: range.clone(), out });
         }
         py.detach(|| batch::evaluate(model, function, slices, (count, size), outs, what))?;

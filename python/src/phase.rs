@@ -5,12 +5,13 @@
 use crate::errors;
 use crate::model::{PyModel, array};
 use crate::states::Input;
-use exo_interface::PhaseId;
+use exo_interface::{PhaseId, Text};
 use exo_runtime::derivatives::load_derivatives;
 use exo_runtime::inverse_dynamics::PhaseSolver;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// A phase of a model, from `Model.phase(name)`.
 #[pyclass(frozen, module = "exo_dynamics._native", name = "Phase")]
@@ -67,19 +68,20 @@ impl PyPhase {
         let (states, count) = owner.read(&[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
         let info = owner.info();
         let reaction_names = &info.phase_info(self.phase).map_err(errors::model)?.reactions;
-        let (reactions, actuators) = (reaction_names.len(), info.actuators.len());
-        let per_state = reactions + actuators + 1;
+        let (actuators, loads) =
+            (info.actuators.len(), info.actuators.len() + reaction_names.len());
+        let width = loads + 1;
         let model = owner.model.as_ref();
         let phase = self.phase;
         let solved = py.detach(|| {
             for_states(
                 count,
-                per_state,
+                width,
                 || PhaseSolver::new(model, phase).map_err(|e| e.to_string()),
                 |solver, k, out| {
                     let [q, qd, qdd] = [0, 1, 2].map(|a| states[a].state(k));
-                    let (reaction_out, rest) = out.split_at_mut(reactions);
-                    let (torque_out, residual) = rest.split_at_mut(actuators);
+                    let (torque_out, rest) = out.split_at_mut(actuators);
+                    let (reaction_out, residual) = rest.split_at_mut(loads - actuators);
                     residual[0] = solver
                         .loads_into(None, [q, qd, qdd], reaction_out, torque_out)
                         .map_err(|e| e.to_string())?;
@@ -88,21 +90,10 @@ impl PyPhase {
             )
         });
         let out = solved.map_err(errors::model)?;
-        let column =
-            |k: usize| -> Vec<f64> { out.iter().skip(k).step_by(per_state).copied().collect() };
         let shape = states[0].shape(&[]);
-        let dict = PyDict::new(py);
-        let torques = PyDict::new(py);
-        for (k, name) in info.actuators.iter().enumerate() {
-            torques.set_item(&**name, array(py, shape.clone(), column(reactions + k))?)?;
-        }
-        let reactions_dict = PyDict::new(py);
-        for (k, name) in reaction_names.iter().enumerate() {
-            reactions_dict.set_item(&**name, array(py, shape.clone(), column(k))?)?;
-        }
-        dict.set_item("torques", torques)?;
-        dict.set_item("reactions", reactions_dict)?;
-        dict.set_item("residual", array(py, shape, column(reactions + actuators))?)?;
+        let column = |row: usize| array(py, shape.clone(), gather(&out, width, row..row + 1));
+        let dict = by_load(py, &info.actuators, reaction_names, |row| Ok(column(row)?.into_any()))?;
+        dict.set_item("residual", column(loads)?)?;
         Ok(dict)
     }
 
@@ -142,40 +133,52 @@ impl PyPhase {
         });
         let out = derived.map_err(errors::model)?;
         let width = loads * columns;
-        let block = |row: usize, from: usize, to: usize| -> Vec<f64> {
-            out.chunks_exact(width.max(1))
-                .flat_map(|state| &state[row * columns + from..row * columns + to])
-                .copied()
-                .collect()
-        };
-        let of_load = |row: usize| -> PyResult<Bound<'py, PyDict>> {
+        let of_load = |row: usize| -> PyResult<Bound<'py, PyAny>> {
             let entry = PyDict::new(py);
             for (key, from, to) in
                 [("dq", 0, n), ("dqd", n, 2 * n), ("dqdd", 2 * n, 3 * n), ("dp", 3 * n, columns)]
             {
-                entry.set_item(
-                    key,
-                    array(py, states[0].shape(&[to - from]), block(row, from, to))?,
-                )?;
+                let values = gather(&out, width, row * columns + from..row * columns + to);
+                entry.set_item(key, array(py, states[0].shape(&[to - from]), values)?)?;
             }
-            Ok(entry)
+            Ok(entry.into_any())
         };
-        let (torques, reactions) = (PyDict::new(py), PyDict::new(py));
-        for (k, name) in info.actuators.iter().enumerate() {
-            torques.set_item(&**name, of_load(k)?)?;
-        }
-        for (k, name) in reaction_names.iter().enumerate() {
-            reactions.set_item(&**name, of_load(info.actuators.len() + k)?)?;
-        }
-        let dict = PyDict::new(py);
-        dict.set_item("torques", torques)?;
-        dict.set_item("reactions", reactions)?;
-        Ok(dict)
+        by_load(py, &info.actuators, reaction_names, of_load)
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         Ok(format!("<exo_dynamics.Phase `{}`>", self.name(py)?))
     }
+}
+
+/// {"torques": {actuator: entry(k)}, "reactions": {reaction: entry(actuators + r)}}: a phase's
+/// loads by name, from rows laid out as every result here is, the torques first.
+fn by_load<'py>(
+    py: Python<'py>,
+    actuators: &[Text],
+    reactions: &[Text],
+    mut entry: impl FnMut(usize) -> PyResult<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (torques, reactions_dict) = (PyDict::new(py), PyDict::new(py));
+    for (k, name) in actuators.iter().enumerate() {
+        torques.set_item(&**name, entry(k)?)?;
+    }
+    for (k, name) in reactions.iter().enumerate() {
+        reactions_dict.set_item(&**name, entry(actuators.len() + k)?)?;
+    }
+    let dict = PyDict::new(py);
+    dict.set_item("torques", torques)?;
+    dict.set_item("reactions", reactions_dict)?;
+    Ok(dict)
+}
+
+/// The values `range` of every state's `width` in `values`, state after state.
+fn gather(values: &[f64], width: usize, range: Range<usize>) -> Vec<f64> {
+    let mut part = Vec::with_capacity(values.len() / width.max(1) * range.len());
+    for state in values.chunks_exact(width.max(1)) {
+        part.extend_from_slice(&state[range.clone()]);
+    }
+    part
 }
 
 /// `each` at every one of `count` states, `width` outputs per state, state after state, in

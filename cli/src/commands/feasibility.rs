@@ -12,7 +12,7 @@ use crate::flags::Assignments;
 use crate::plot::{Panel, Reference, Series, line_chart, panels};
 use crate::point_forces;
 use crate::report::Findings;
-use exo_interface::ModelInfo;
+use exo_interface::{ContactLimits, ModelInfo};
 use exo_model_spec::scenario::{Claim, Scenario};
 use exo_runtime::closure::ClosureError;
 use exo_runtime::feasibility::{ContactSample, Feasibility, FeasibilityError, assess};
@@ -113,10 +113,8 @@ pub fn run_scenario(
     max_instants: u64,
 ) -> Result<Run, Failure> {
     let info = dynamics.info();
-    // The friction coefficient and half-length to check: the scenario's, else the contact's.
-    let limits = dynamics.contact_limits(scenario.contact).map_err(Problem::request)?;
-    let friction = scenario.friction.or(limits.friction);
-    let half_length = scenario.half_length.or(limits.half_length);
+    let contact = dynamics.contact_limits(scenario.contact).map_err(Problem::request)?;
+    let ContactLimits { friction, half_length } = scenario.checked_limits(contact);
     crate::limits::within(
         scenario.instants(),
         max_instants,
