@@ -2,7 +2,8 @@
 //! stage, through both backends; Tables 1 and 2 tuned, every row's β₁⁰ by a scan and Brent's
 //! method, in parallel, as `exo tune` runs them; and the full step (double support, then
 //! single support): one step, and the six reported settings tuned in parallel; walking on: a
-//! step of the level-ground periodic gait with its touchdown, and that gait found with its
+//! step of the level-ground periodic gait with its touchdown, the same step with its
+//! variational equations (the return map and its Jacobian), and that gait found with its
 //! Floquet multipliers.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -11,7 +12,9 @@ use exo_interface::Model;
 use exo_papers::paper_b::cases::{Cases, Reading};
 use exo_papers::paper_b::full_step::{FullStepSettings, TorsoChoice, full_step, tune_full_step};
 use exo_papers::paper_b::gait::Gait;
-use exo_papers::paper_b::periodic_gait::{Unknowns, periodic_gait};
+use exo_papers::paper_b::periodic_gait::{
+    StepStart, TOLERANCES, Unknowns, periodic_gait, return_map_with_jacobian,
+};
 use exo_papers::paper_b::step::{Biped, BipedNames, StepSettings, single_support_step};
 use exo_papers::paper_b::torso::{GainUnits, TorsoGains};
 use exo_papers::paper_b::tuning::{Search, tune};
@@ -153,6 +156,23 @@ fn walking_on_benchmarks(c: &mut Criterion) {
         step: StepSettings { neutral_angle: periodic.neutral_angle, ..step.step },
         ..step
     };
+    let start: StepStart = periodic.fixed_point;
+    let accurate =
+        FullStepSettings { step: StepSettings { tolerances: TOLERANCES, ..step.step }, ..step };
+    for (tolerances, settings) in [("the walk's", &step), ("the return map's 1e-12", &accurate)] {
+        let name = format!(
+            "paper B: one step of the periodic gait with its variational equations (8 directions), {tolerances} tolerances"
+        );
+        c.bench_function(&name, |b| {
+            b.iter(|| {
+                let measured = biped.measured(compiled.as_ref()).expect("measured");
+                return_map_with_jacobian(compiled.as_mut(), &measured, settings, &start, false)
+                    .expect("the map and its Jacobian")
+                    .1
+                    .amax()
+            })
+        });
+    }
     let [q, qd] = &periodic.state;
     for steps in [1, 5] {
         let walk = WalkSettings { step, steps, ..settings };

@@ -16,7 +16,8 @@ use exo_papers::paper_b::full_step::{
     FullStepSample, FullStepSettings, desired_start, full_step, full_step_from,
 };
 use exo_papers::paper_b::periodic_gait::{
-    StepStart, TOLERANCES, Unknowns, periodic_gait, return_map,
+    CHECK_TOLERANCES, DIFFERENCE_STEP, START_NUMBERS, StepStart, TOLERANCES, Unknowns,
+    periodic_gait, return_map, return_map_with_jacobian,
 };
 use exo_papers::paper_b::step::{Biped, BipedNames};
 use exo_papers::paper_b::walk_region::Perturbation;
@@ -209,6 +210,12 @@ fn exo_gait_reports_the_public_keys_and_refuses_bad_flags_by_name() {
     let multiplier = &result["floquet_multipliers"][0];
     assert!(["re", "im", "abs"].iter().all(|key| multiplier[key].is_number()), "{multiplier}");
     assert!(result["stable"].is_boolean());
+    // The variational Jacobian against differences of the map: its entries are up to about 7
+    // here.
+    let check = result["jacobian_check"].as_f64().expect("jacobian_check");
+    assert!(check > 0.0 && check < 1e-5, "{check}");
+    let relative = result["jacobian_check_relative"].as_f64().expect("relative");
+    assert!(relative > 0.0 && relative < 1e-6, "{relative}");
     for figure in ["per_step.svg", "walk.svg"] {
         assert!(scratch.0.join("gait").join(figure).exists(), "{figure}");
     }
@@ -261,6 +268,9 @@ fn the_largest_floquet_multiplier_is_how_the_return_map_grows_an_error_along_it(
     assert!(periodic.residual < 1e-10, "{}", periodic.residual);
     // One more step at the walk's own tolerances returns to the start to about those.
     assert!(periodic.residual_at_settings < 1e-6, "{}", periodic.residual_at_settings);
+    // The multipliers' Jacobian, from the variational equations, is the map's differenced.
+    let check = periodic.relative_jacobian_check();
+    assert!(check < 1e-6, "the variational Jacobian against differences: {check:e}");
     let largest = periodic.multipliers[0];
     assert_eq!(largest.im, 0.0, "a real multiplier: {largest}");
     // Its direction: the null vector of J − μ·I, the singular vector of its least singular
@@ -270,7 +280,7 @@ fn the_largest_floquet_multiplier_is_how_the_return_map_grows_an_error_along_it(
     let svd = shifted.svd(false, true);
     let least = svd.singular_values.imin();
     let direction = svd.v_t.expect("V").row(least).transpose();
-    // An error 1e-4 along it, ten times the Jacobian's difference step, through the map.
+    // An error 1e-4 along it, a hundred times the Jacobian's difference step, through the map.
     let size = 1e-4;
     let fixed = nalgebra::DVector::from_row_slice(&periodic.fixed_point.numbers());
     let moved = &fixed + &direction * size;
@@ -339,4 +349,53 @@ fn an_ankle_perturbation_turns_the_front_shin_about_the_foot() {
     let points = owned::point_positions(model.as_ref(), &q_moved).expect("points");
     let [x, y] = points[biped.ankles[0].index()];
     assert!(x.abs() < 1e-12 && y.abs() < 1e-12, "the front foot stays at the origin: {x}, {y}");
+}
+
+#[test]
+fn the_return_maps_jacobian_from_the_variational_equations_matches_central_differences() {
+    let (mut model, biped) = compiled();
+    let step = first_case(model.as_mut());
+    let accurate = FullStepSettings {
+        step: exo_papers::paper_b::step::StepSettings { tolerances: TOLERANCES, ..step.step },
+        ..step
+    };
+    let biped = biped.measured(model.as_ref()).expect("measured");
+    // The desired start, which is not a fixed point: the map moves it.
+    let [q, qd] = desired_start(model.as_mut(), &biped, &accurate).expect("a start");
+    let start = StepStart::of(model.as_ref(), &biped, [&q, &qd]).expect("its numbers");
+    let (image, ours) =
+        return_map_with_jacobian(model.as_mut(), &biped, &accurate, &start, true).expect("a map");
+    let (plain, _) = return_map(model.as_mut(), &biped, &accurate, &start).expect("a map");
+    let moved =
+        image.numbers().iter().zip(plain.numbers()).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(moved < 1e-9, "the image is the plain map's: {moved:e}");
+    // Central differences of the whole map, in each start number and in β₀, integrated at
+    // the check's tighter tolerances.
+    let numbers = start.numbers();
+    let checking = FullStepSettings {
+        step: exo_papers::paper_b::step::StepSettings {
+            tolerances: CHECK_TOLERANCES,
+            ..accurate.step
+        },
+        ..accurate
+    };
+    let mut differenced = nalgebra::DMatrix::zeros(START_NUMBERS, START_NUMBERS + 1);
+    for k in 0..=START_NUMBERS {
+        let mut side = |sign: f64| {
+            let (mut moved, mut settings) = (numbers, checking);
+            match k {
+                START_NUMBERS => settings.step.neutral_angle += sign * DIFFERENCE_STEP,
+                k => moved[k] += sign * DIFFERENCE_STEP,
+            }
+            let start = StepStart::from_numbers(&moved);
+            return_map(model.as_mut(), &biped, &settings, &start).expect("a map").0.numbers()
+        };
+        let (plus, minus) = (side(1.0), side(-1.0));
+        for row in 0..START_NUMBERS {
+            differenced[(row, k)] = (plus[row] - minus[row]) / (2.0 * DIFFERENCE_STEP);
+        }
+    }
+    let difference = (&ours - &differenced).amax() / differenced.amax();
+    assert!(difference < 1e-6, "{difference:e}:\n{ours:.6}\nagainst\n{differenced:.6}");
+    assert!(differenced.amax() > 1.0, "the map moves with its start");
 }

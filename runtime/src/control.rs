@@ -62,10 +62,6 @@ pub enum ControlError {
     Integration(IntegrationError<Infallible>),
     #[error("the derivatives of the phase's solution failed at t = {t} s: {cause}")]
     Derivative { t: f64, cause: DerivativeError },
-    #[error(
-        "the variational equations are derived for a controller whose constraints hold their points still and that has no reaction relations"
-    )]
-    VariationsNeedFixedConstraints,
     #[error("a direction changes given parameter {place}, but the model has {given}")]
     DirectionParameter { place: usize, given: usize },
 }
@@ -401,30 +397,37 @@ fn reaction_map(
 /// copy of the matrix and an allocation per solve: this runs at every stage of every
 /// integration step, several times faster for the controllers' 9 × 9 systems, rows
 /// contiguous so that the elimination's inner loop vectorizes.
-fn solve_in_place(rows: &mut [f64], x: &mut [f64]) -> Option<()> {
+pub(crate) fn solve_in_place(rows: &mut [f64], x: &mut [f64]) -> Option<()> {
     // The sizes small models meet get a copy each with the size a constant, which the
     // compiler unrolls (three times faster at 9 × 9, paper B's single support; its double
     // support is 11 × 11); larger ones run the same code looped.
     match x.len() {
-        1 => eliminate(rows, x, 1),
-        2 => eliminate(rows, x, 2),
-        3 => eliminate(rows, x, 3),
-        4 => eliminate(rows, x, 4),
-        5 => eliminate(rows, x, 5),
-        6 => eliminate(rows, x, 6),
-        7 => eliminate(rows, x, 7),
-        8 => eliminate(rows, x, 8),
-        9 => eliminate(rows, x, 9),
-        10 => eliminate(rows, x, 10),
-        11 => eliminate(rows, x, 11),
-        12 => eliminate(rows, x, 12),
-        n => eliminate(rows, x, n),
+        1 => eliminate(rows, x, 1, 1),
+        2 => eliminate(rows, x, 2, 1),
+        3 => eliminate(rows, x, 3, 1),
+        4 => eliminate(rows, x, 4, 1),
+        5 => eliminate(rows, x, 5, 1),
+        6 => eliminate(rows, x, 6, 1),
+        7 => eliminate(rows, x, 7, 1),
+        8 => eliminate(rows, x, 8, 1),
+        9 => eliminate(rows, x, 9, 1),
+        10 => eliminate(rows, x, 10, 1),
+        11 => eliminate(rows, x, 11, 1),
+        12 => eliminate(rows, x, 12, 1),
+        n => eliminate(rows, x, n, 1),
     }
 }
 
+/// [`solve_in_place`] for `count` right-hand sides at once: `x` holds B (n × count, row by
+/// row) and receives X; the elimination is done once for all of them.
+pub(crate) fn solve_many_in_place(rows: &mut [f64], x: &mut [f64], count: usize) -> Option<()> {
+    let n = x.len().checked_div(count).unwrap_or(0);
+    eliminate(rows, x, n, count)
+}
+
 #[inline(always)]
-fn eliminate(rows: &mut [f64], x: &mut [f64], n: usize) -> Option<()> {
-    if x.len() != n {
+fn eliminate(rows: &mut [f64], x: &mut [f64], n: usize, count: usize) -> Option<()> {
+    if x.len() != n * count {
         return None;
     }
     if rows.len() != n * n {
@@ -456,13 +459,15 @@ fn eliminate(rows: &mut [f64], x: &mut [f64], n: usize) -> Option<()> {
         if pivot != column {
             let (upper, lower) = rows.split_at_mut(pivot * n);
             upper[column * n..(column + 1) * n].swap_with_slice(&mut lower[..n]);
-            x.swap(pivot, column);
+            let (upper, lower) = x.split_at_mut(pivot * count);
+            upper[column * count..(column + 1) * count].swap_with_slice(&mut lower[..count]);
         }
         let (upper, lower) = rows.split_at_mut((column + 1) * n);
         let pivot_row = &upper[column * n + column..(column + 1) * n];
         let inverse = 1.0 / pivot_row[0];
-        let pivot_value = x[column];
-        for (row, value) in lower.chunks_exact_mut(n).zip(x[column + 1..].iter_mut()) {
+        let (above, below) = x.split_at_mut((column + 1) * count);
+        let pivot_values = &above[column * count..];
+        for (row, values) in lower.chunks_exact_mut(n).zip(below.chunks_exact_mut(count.max(1))) {
             let row = &mut row[column..];
             let factor = row[0] * inverse;
             if factor == 0.0 {
@@ -471,13 +476,27 @@ fn eliminate(rows: &mut [f64], x: &mut [f64], n: usize) -> Option<()> {
             for (entry, above) in row[1..].iter_mut().zip(&pivot_row[1..]) {
                 *entry -= factor * above;
             }
-            *value -= factor * pivot_value;
+            for (value, pivot_value) in values.iter_mut().zip(pivot_values) {
+                *value -= factor * pivot_value;
+            }
         }
     }
     for row in (0..n).rev() {
         let entries = &rows[row * n..(row + 1) * n];
-        let sum: f64 = entries[row + 1..].iter().zip(&x[row + 1..]).map(|(a, b)| a * b).sum();
-        x[row] = (x[row] - sum) / entries[row];
+        if count == 1 {
+            let sum: f64 = entries[row + 1..].iter().zip(&x[row + 1..]).map(|(a, b)| a * b).sum();
+            x[row] = (x[row] - sum) / entries[row];
+            continue;
+        }
+        // Several right-hand sides: the rows below, whole, off this one (contiguous runs).
+        let (this, below) = x[row * count..].split_at_mut(count);
+        for (a, solved) in entries[row + 1..].iter().zip(below.chunks_exact(count)) {
+            for (value, known) in this.iter_mut().zip(solved) {
+                *value -= a * known;
+            }
+        }
+        let inverse = 1.0 / entries[row];
+        this.iter_mut().for_each(|value| *value *= inverse);
     }
     x.iter().all(|v| v.is_finite()).then_some(())
 }

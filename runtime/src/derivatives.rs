@@ -256,23 +256,24 @@ pub fn linearization(
 }
 
 /// Everything ∂R/∂θ is made of, at one state.
-struct Pieces {
-    n: usize,
-    actuators: usize,
-    constraints: usize,
+pub(crate) struct Pieces {
+    pub(crate) n: usize,
+    pub(crate) actuators: usize,
+    pub(crate) constraints: usize,
     given: usize,
     /// ∂τ/∂q and ∂τ/∂q̇ at (q, q̇, q̈), n × n each, row by row.
     d_dq: Vec<f64>,
     d_dqd: Vec<f64>,
-    mass_matrix: Vec<f64>,
+    /// M, then B and J (row by row): the unknowns' columns of the phase's system.
+    pub(crate) mass_matrix: Vec<f64>,
     /// dτ/dp, n × given.
     d_dparams: Vec<f64>,
     /// The phase's derivative rows (J's entries, J̇·q̇, the springs), 2n + given columns.
     phase_rows: Vec<f64>,
     /// B's derivative rows, 2n + given columns.
     input_map_rows: Vec<f64>,
-    input_map: Vec<f64>,
-    jacobian: Vec<f64>,
+    pub(crate) input_map: Vec<f64>,
+    pub(crate) jacobian: Vec<f64>,
     /// q̈ of the state.
     accelerations: Vec<f64>,
     /// τ − Q_springs and J̇·q̇ at the state, for the residual.
@@ -281,7 +282,11 @@ struct Pieces {
 }
 
 impl Pieces {
-    fn at(d: &dyn Model, phase: PhaseId, state: [&[f64]; 3]) -> Result<Pieces, ModelError> {
+    pub(crate) fn at(
+        d: &dyn Model,
+        phase: PhaseId,
+        state: [&[f64]; 3],
+    ) -> Result<Pieces, ModelError> {
         let [q, qd, qdd] = state;
         let info = d.info();
         let (n, actuators, given) = (q.len(), info.actuators.len(), info.given_parameters());
@@ -361,16 +366,29 @@ impl Pieces {
     }
 
     /// ∂R/∂θ at x = (q̈, `torques`, `reactions`) held fixed: (n + m) × (3n + given).
-    fn residual_derivatives(&self, torques: &[f64], reactions: &[f64]) -> DMatrix<f64> {
+    pub(crate) fn residual_derivatives(&self, torques: &[f64], reactions: &[f64]) -> DMatrix<f64> {
+        let columns: Vec<usize> = (0..3 * self.n + self.given).collect();
+        self.residual_derivatives_in(torques, reactions, &columns)
+    }
+
+    /// The `columns` of [`Pieces::residual_derivatives`] alone, in that order: what the
+    /// variational equations need (the state's and the directions' parameters') without the
+    /// rest.
+    pub(crate) fn residual_derivatives_in(
+        &self,
+        torques: &[f64],
+        reactions: &[f64],
+        columns: &[usize],
+    ) -> DMatrix<f64> {
         let (n, na, m) = (self.n, self.actuators, self.constraints);
         let springs = m * n + m;
-        let mut derivatives = DMatrix::zeros(n + m, 3 * n + self.given);
-        for c in 0..3 * n + self.given {
+        let mut derivatives = DMatrix::zeros(n + m, columns.len());
+        for (place, &c) in columns.iter().enumerate() {
             for i in 0..n {
                 let driven: f64 =
                     (0..na).map(|a| self.input_map_row(i * na + a, c) * torques[a]).sum();
                 let held: f64 = (0..m).map(|r| self.phase_row(r * n + i, c) * reactions[r]).sum();
-                derivatives[(i, c)] =
+                derivatives[(i, place)] =
                     self.torque_derivative(i, c) - driven - held - self.phase_row(springs + i, c);
             }
             for r in 0..m {
@@ -384,7 +402,7 @@ impl Pieces {
                         through_jacobian + self.phase_row(m * n + r, c)
                     }
                 };
-                derivatives[(n + r, c)] = value;
+                derivatives[(n + r, place)] = value;
             }
         }
         derivatives

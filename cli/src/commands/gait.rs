@@ -399,6 +399,8 @@ fn periodic_json(info: &ModelInfo, periodic: &PeriodicGait) -> serde_json::Map<S
         ("periodic_beta0_rad", json!(periodic.neutral_angle)),
         ("fixed_point_start", Value::Object(start)),
         ("floquet_multipliers", json!(multipliers)),
+        ("jacobian_check", json!(periodic.jacobian_check)),
+        ("jacobian_check_relative", json!(periodic.relative_jacobian_check())),
         ("stable", json!(periodic.stable())),
         ("spectral_radius", json!(periodic.spectral_radius())),
         ("newton_iterations", json!(periodic.iterations)),
@@ -621,7 +623,13 @@ impl Report<'_> {
                 ),
             })
             .collect();
-        let _ = writeln!(out, "Floquet multipliers: {}", multipliers.join(", "));
+        let _ = writeln!(
+            out,
+            "Floquet multipliers: {}, of the return map's Jacobian from the variational equations (central differences of the map differ from it by at most {:.1e}, {:.1e} of its largest entry)",
+            multipliers.join(", "),
+            periodic.jacobian_check,
+            periodic.relative_jacobian_check()
+        );
         let walked = match (&periodic.walked.failure, periodic.walked.steps.first()) {
             (None, Some(step)) => format!(
                 "it can be walked: ρ = {:.3} cm, touchdown at {:.3} m/s losing {:.3} J",
@@ -676,24 +684,25 @@ pub fn periodic_study(
     let rows = study_periodic_gaits(model.as_ref(), cases, None, touchdown_duration, &progress)
         .map_err(Problem::request)?;
     let mut text = String::from(
-        "| case | law | c, N·m/rad | β₀, rad | periodic gait | largest abs(μ) | stable | rear foot's height at its start, mm | its step walked |\n| ---: | ---: | ---: | ---: | --- | ---: | :---: | ---: | --- |\n",
+        "| case | law | c, N·m/rad | β₀, rad | periodic gait | largest abs(μ) | stable | Jacobian: variational against differences, relative | rear foot's height at its start, mm | its step walked |\n| ---: | ---: | ---: | ---: | --- | ---: | :---: | ---: | ---: | --- |\n",
     );
     for row in &rows {
         let case = &cases.cases[row.case];
         let beta0 = row_beta0(row).1.map_or(String::new(), |value| format!("{value:.4} "));
         let cells = match &row.gait {
             Ok(gait) => format!(
-                "found ({} Newton steps) | {:.4} | {} | {:+.2} | {}",
+                "found ({} Newton steps) | {:.4} | {} | {:.1e} | {:+.2} | {}",
                 gait.iterations,
                 gait.spectral_radius(),
                 if gait.stable() { "yes" } else { "no" },
+                gait.relative_jacobian_check(),
                 gait.fixed_point.rear_foot[1] * 1e3,
                 gait.walked
                     .failure
                     .as_ref()
                     .map_or("yes".to_string(), |f| format!("no: {}", f.reason)),
             ),
-            Err(error) => format!("not found: {error} | — | — | — | —"),
+            Err(error) => format!("not found: {error} | — | — | — | — | —"),
         };
         let (law, c) = (case.law, case.c_nm);
         let kind = match row.beta0 {

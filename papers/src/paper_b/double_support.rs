@@ -175,39 +175,96 @@ impl RearAnkle {
 
     /// The ankle's height for the hip at `hip` moving at `rate`.
     pub fn lift(&self, hip: [f64; 2], rate: [f64; 2]) -> Lift {
+        self.lift_with_tangent(hip, rate, [[0.0; 2]; 3]).0
+    }
+
+    /// [`RearAnkle::lift`] and its derivative along a change `[hip, rate, foot]` of the hip's
+    /// position and rate and of where the flat foot stands (each field's derivative in the
+    /// second [`Lift`]): forward-mode differentiation written out, each value's line followed
+    /// by its derivative's (`t_` for tangent), so the variational equations get the lift's
+    /// derivatives exact. The lift varies over the few millimetres between ℓ₀ and ℓ₁, too
+    /// short a scale for differences of it to be both accurate and free of rounding.
+    pub fn lift_with_tangent(
+        &self,
+        hip: [f64; 2],
+        rate: [f64; 2],
+        [t_hip, t_rate, t_foot]: [[f64; 2]; 3],
+    ) -> (Lift, Lift) {
         let [start, longest] = self.reach;
         // X: the hip ahead of the ankle; u: the flat foot's distance from the hip.
         let (along, up) = (hip[0] - self.foot[0], hip[1] - self.foot[1]);
+        let (t_along, t_up) = (t_hip[0] - t_foot[0], t_hip[1] - t_foot[1]);
         let u = along.hypot(up);
         if u <= start {
-            return Lift { height: self.foot[1], ..Lift::default() };
+            let flat = |height| Lift { height, ..Lift::default() };
+            return (flat(self.foot[1]), flat(t_foot[1]));
         }
+        let t_u = (along * t_along + up * t_up) / u;
         let [vx, vy] = rate;
+        let [t_vx, t_vy] = t_rate;
         let u_rate = (along * vx + up * vy) / u;
+        let t_u_rate = (t_along * vx + along * t_vx + t_up * vy + up * t_vy - u_rate * t_u) / u;
         let u_curvature = (vx * vx + vy * vy - u_rate * u_rate) / u;
+        let t_u_curvature =
+            (2.0 * (vx * t_vx + vy * t_vy - u_rate * t_u_rate) - u_curvature * t_u) / u;
         // d = ℓ₁ − (ℓ₁ − ℓ₀)·(1 + x)·e^(−2x), x = (u − ℓ₀)/(ℓ₁ − ℓ₀), and its slope in u.
         let span = longest - start;
         let x = (u - start) / span;
+        let t_x = t_u / span;
         let decay = (-2.0 * x).exp();
+        let t_decay = -2.0 * decay * t_x;
         let d = longest - span * (1.0 + x) * decay;
+        let t_d = -span * (t_x * decay + (1.0 + x) * t_decay);
         let approach = (1.0 + 2.0 * x) * decay;
+        let t_approach = 2.0 * t_x * decay + (1.0 + 2.0 * x) * t_decay;
         let bend = -4.0 * x * decay / span;
+        let t_bend = -4.0 * (t_x * decay + x * t_decay) / span;
         let d_rate = approach * u_rate;
+        let t_d_rate = t_approach * u_rate + approach * t_u_rate;
         let d_curvature = bend * u_rate * u_rate + approach * u_curvature;
+        let t_d_curvature = t_bend * u_rate * u_rate
+            + 2.0 * bend * u_rate * t_u_rate
+            + t_approach * u_curvature
+            + approach * t_u_curvature;
         // The height is y − √w with w = d² − X².
         let w = d * d - along * along;
+        let t_w = 2.0 * (d * t_d - along * t_along);
         let root = w.sqrt();
+        let t_root = t_w / (2.0 * root);
         let w_rate = 2.0 * (d * d_rate - along * vx);
+        let t_w_rate = 2.0 * (t_d * d_rate + d * t_d_rate - t_along * vx - along * t_vx);
         let w_curvature = 2.0 * (d_rate * d_rate + d * d_curvature - vx * vx);
-        Lift {
+        let t_w_curvature = 2.0
+            * (2.0 * d_rate * t_d_rate + t_d * d_curvature + d * t_d_curvature - 2.0 * vx * t_vx);
+        let ahead = d * approach * along / u;
+        let t_ahead = (t_d * approach * along + d * t_approach * along + d * approach * t_along)
+            / u
+            - ahead * t_u / u;
+        let above = d * approach * up / (u * root);
+        let t_above = (t_d * approach * up + d * t_approach * up + d * approach * t_up)
+            / (u * root)
+            - above * (t_u / u + t_root / root);
+        let bending = -w_curvature / (2.0 * root);
+        let t_bending = -t_w_curvature / (2.0 * root) + w_curvature * t_root / (2.0 * root * root);
+        let turning = w_rate * w_rate / (4.0 * w * root);
+        let t_turning =
+            2.0 * w_rate * t_w_rate / (4.0 * w * root) - turning * (t_w / w + t_root / root);
+        let value = Lift {
             height: hip[1] - root,
             rate: vy - w_rate / (2.0 * root),
+            gradient: [-(ahead - along) / root, 1.0 - above],
+            curvature: bending + turning,
+        };
+        let tangent = Lift {
+            height: t_hip[1] - t_root,
+            rate: t_vy - (t_w_rate * root - w_rate * t_root) / (2.0 * root * root),
             gradient: [
-                -(d * approach * along / u - along) / root,
-                1.0 - d * approach * up / (u * root),
+                -(t_ahead - t_along) / root + (ahead - along) * t_root / (root * root),
+                -t_above,
             ],
-            curvature: -w_curvature / (2.0 * root) + w_rate * w_rate / (4.0 * w * root),
-        }
+            curvature: t_bending + t_turning,
+        };
+        (value, tangent)
     }
 
     /// The ankle's path with the hip on its desired path (10) (which does not accelerate).
@@ -355,6 +412,54 @@ mod tests {
         assert!((middle.curvature - curvature).abs() < 1e-4, "{} vs {curvature}", middle.curvature);
         let too_long = Gait { length: 0.9, ..GAIT };
         assert!(RearAnkle::new(too_long, LEG, HeelOff::default()).is_err());
+    }
+
+    #[test]
+    fn the_lifts_tangent_is_its_derivative_along_the_change() {
+        let ankle =
+            RearAnkle::new(GAIT, LEG, HeelOff::default()).unwrap().standing_at([-0.5, 0.01]);
+        let change = [[0.3, -0.2], [1.5, 0.7], [-0.4, 0.25]];
+        // Lifted (the flat foot 0.93 m from the hip), just lifted (0.9075 m, ℓ₀ being 0.9068 m)
+        // and flat (0.87 m).
+        let poses = [
+            ([-0.1, 0.85], [0.7, -0.2], true),
+            ([-0.182, 0.86], [0.6, 0.1], true),
+            ([-0.4, 0.87], [0.5, 0.0], false),
+        ];
+        for (hip, rate, lifted) in poses {
+            let (value, tangent) = ankle.lift_with_tangent(hip, rate, change);
+            assert_eq!(value, ankle.lift(hip, rate));
+            assert_eq!(value.height > 0.01, lifted, "{hip:?}: {value:?}");
+            let moved = |h: f64| {
+                let [[a, b], [c, d], [e, f]] = change;
+                ankle
+                    .standing_at([-0.5 + h * e, 0.01 + h * f])
+                    .lift([hip[0] + h * a, hip[1] + h * b], [rate[0] + h * c, rate[1] + h * d])
+            };
+            let step = 1e-6;
+            let (plus, minus) = (moved(step), moved(-step));
+            let difference = |a: f64, b: f64| (a - b) / (2.0 * step);
+            let expected = [
+                difference(plus.height, minus.height),
+                difference(plus.rate, minus.rate),
+                difference(plus.gradient[0], minus.gradient[0]),
+                difference(plus.gradient[1], minus.gradient[1]),
+                difference(plus.curvature, minus.curvature),
+            ];
+            let ours = [
+                tangent.height,
+                tangent.rate,
+                tangent.gradient[0],
+                tangent.gradient[1],
+                tangent.curvature,
+            ];
+            for (k, (a, b)) in ours.iter().zip(expected).enumerate() {
+                assert!(
+                    (a - b).abs() < 1e-6 * b.abs().max(1.0),
+                    "hip {hip:?}, field {k}: {a} against {b}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -12,16 +12,29 @@
 //! rear foot's height is among them: a swing foot that lands off the floor's level leaves the
 //! next step's rear foot there.
 //!
-//! The Jacobian is taken by central differences of the map, each side a full step integrated
-//! with tolerances ([`TOLERANCES`]) tight enough that the integration's error over the
-//! difference step, about 1e-12/1e-5, stays far below the differences' truncation error.
+//! The map's Jacobian comes from the variational equations integrated along the step
+//! ([`return_map_with_jacobian`]): the start's eight numbers, and for level ground the ankle
+//! springs' β₀, are directions of [`full_step_with_variations`]. Its two ends are closed forms,
+//! differenced centrally along each direction: the start's state from its numbers (inverse
+//! kinematics), and the touchdown's impact, the swap and the next start's numbers from the
+//! end state. Newton's method steps with it, each map a full step integrated with tolerances
+//! of 1e-12 ([`TOLERANCES`]). At the fixed point it is checked against central differences of
+//! the whole map ([`PeriodicGait::jacobian_check`]), each side integrated ten times tighter
+//! ([`CHECK_TOLERANCES`]). At 1e-12 the two sides of a difference may take different
+//! sequences of adaptive steps, whose errors differ by some 1e-9 after the step's heel-off
+//! and touchdown; over the difference step that is a 1e-4 error in the reference itself (paper
+//! B's second case on level ground), while the variational Jacobian moves by under 3e-8 from
+//! 1e-10 to 1e-13.
 //! The map is the dynamics alone: whether the periodic step can be walked (no stub, no
 //! lift-off, a touchdown the floor can give) is checked after, by walking it
 //! ([`crate::paper_b::walking::walk_from`]).
 
-use crate::paper_b::full_step::{FullStepSample, FullStepSettings, full_step_from};
+use crate::paper_b::full_step::{
+    CLOSED_FORM_STEP, FullStepSample, FullStepSettings, StepDirections, difference_scale,
+    full_step_from, full_step_with_variations,
+};
 use crate::paper_b::leg::Reach;
-use crate::paper_b::step::{Biped, WalkError};
+use crate::paper_b::step::{Biped, WalkError, neutral_angle_place};
 use crate::paper_b::walking::{TouchedDown, Walk, WalkSettings, touch_down, walk_from};
 use exo_interface::{Model, owned};
 use exo_runtime::integrate::Tolerances;
@@ -37,8 +50,17 @@ pub const TOLERANCES: Tolerances = Tolerances {
     maximum_step: 0.02,
 };
 
+/// The tolerances of the central differences that check the variational Jacobian: 1e-13
+/// relative, 1e-14 absolute.
+pub const CHECK_TOLERANCES: Tolerances =
+    Tolerances { relative: 1e-13, absolute: 1e-14, ..TOLERANCES };
+
 /// The central differences' step in each of the start's eight numbers (m, rad, m/s, rad/s).
-pub const DIFFERENCE_STEP: f64 = 1e-5;
+/// The map bends sharply at the settings whose gait climbs or descends: at 1e-5 the
+/// differences' truncation error reaches 1e-4 of the Jacobian there (paper B's second case at
+/// the paper's β₀), at 1e-6 it is 1e-6; the integration's error over the step, 1e-13/1e-6,
+/// stays below that.
+pub const DIFFERENCE_STEP: f64 = 1e-6;
 
 /// Newton's method stops when the start and its image differ by less than this in every
 /// number, or after [`MOST_ITERATIONS`].
@@ -150,6 +172,63 @@ pub fn return_map(
     Ok((StepStart::of(model, biped, [q, qd])?, touched))
 }
 
+/// One application of the return map with its Jacobian from the variational equations: the
+/// next start and ∂(next start)/∂(start) in [`START_NAMES`]' order, a column per number, and a
+/// last column ∂(next start)/∂β₀ if `with_neutral_angle`.
+pub fn return_map_with_jacobian(
+    model: &mut dyn Model,
+    biped: &Biped,
+    settings: &FullStepSettings,
+    start: &StepStart,
+    with_neutral_angle: bool,
+) -> Result<(StepStart, DMatrix<f64>), WalkError> {
+    let n = model.info().coordinates.len();
+    let [q, qd] = start.state(biped, n)?;
+    let numbers = start.numbers();
+    let mut initial = Vec::with_capacity(2 * n * (START_NUMBERS + 1));
+    for k in 0..START_NUMBERS {
+        let state = |sign: f64| -> Result<Vec<f64>, WalkError> {
+            let mut moved = numbers;
+            moved[k] += sign * CLOSED_FORM_STEP;
+            let [q, qd] = StepStart::from_numbers(&moved).state(biped, n)?;
+            Ok([q, qd].concat())
+        };
+        let (plus, minus) = (state(1.0)?, state(-1.0)?);
+        initial.extend(plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * CLOSED_FORM_STEP)));
+    }
+    let mut parameters = vec![None; START_NUMBERS];
+    if with_neutral_angle {
+        initial.extend(std::iter::repeat_n(0.0, 2 * n));
+        parameters.push(Some(neutral_angle_place(model, biped)?));
+    }
+    let directions = StepDirections { initial, parameters };
+    let (end, sensitivities) =
+        full_step_with_variations(model, biped, settings, [&q, &qd], directions)?;
+    let end_state = [end.end.q, end.end.qd].concat();
+    // The touchdown, the swap and the next start's numbers, a closed form of the end state.
+    let next = |state: &[f64]| -> Result<[f64; START_NUMBERS], WalkError> {
+        let (q, qd) = state.split_at(n);
+        let touched = touch_down(model, biped, [q, qd], 0.0)?;
+        let [q, qd] = &touched.next_start;
+        Ok(StepStart::of(model, biped, [q, qd])?.numbers())
+    };
+    let image = next(&end_state)?;
+    let mut columns = Vec::with_capacity(sensitivities.len() / (2 * n));
+    for s in sensitivities.chunks_exact(2 * n) {
+        let h = difference_scale(s);
+        let side = |sign: f64| {
+            let moved: Vec<f64> = end_state.iter().zip(s).map(|(v, d)| v + sign * h * d).collect();
+            next(&moved)
+        };
+        let (plus, minus) = (side(1.0)?, side(-1.0)?);
+        columns.push(DVector::from_iterator(
+            START_NUMBERS,
+            plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * h)),
+        ));
+    }
+    Ok((StepStart::from_numbers(&image), DMatrix::from_columns(&columns)))
+}
+
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum PeriodicGaitError {
     #[error(transparent)]
@@ -173,8 +252,11 @@ pub struct PeriodicGait {
     pub neutral_angle: f64,
     /// The model's (q, q̇) at the fixed point.
     pub state: [Vec<f64>; 2],
-    /// ∂(next start)/∂(start) at the fixed point, in [`START_NAMES`]' order.
+    /// ∂(next start)/∂(start) at the fixed point, in [`START_NAMES`]' order, from the
+    /// variational equations.
     pub jacobian: DMatrix<f64>,
+    /// The largest difference between `jacobian` and central differences of the map.
+    pub jacobian_check: f64,
     /// The Jacobian's eigenvalues, largest modulus first.
     pub multipliers: Vec<Multiplier>,
     pub iterations: usize,
@@ -188,6 +270,11 @@ pub struct PeriodicGait {
 }
 
 impl PeriodicGait {
+    /// [`PeriodicGait::jacobian_check`] relative to the Jacobian's largest entry.
+    pub fn relative_jacobian_check(&self) -> f64 {
+        self.jacobian_check / self.jacobian.amax()
+    }
+
     /// Every multiplier inside the unit circle.
     pub fn stable(&self) -> bool {
         self.multipliers.iter().all(|m| m.norm() < 1.0)
@@ -264,21 +351,47 @@ pub fn periodic_gait(
                 .chain([given_angle]),
         ),
     };
-    let mut map = |start: &StepStart, neutral_angle: f64| -> Result<DVector<f64>, WalkError> {
-        let (next, _) = return_map(model, biped, &accurate(neutral_angle), start)?;
-        Ok(DVector::from_row_slice(&next.numbers()))
+    // The residual map(start) − start in z, and with it, if asked, its Jacobian: the map's
+    // less the identity in the start's free numbers, and the map's by β₀ on level ground.
+    let columns: Vec<usize> = match unknowns {
+        Unknowns::Start => (0..START_NUMBERS).collect(),
+        Unknowns::LevelGround => (0..=START_NUMBERS).filter(|&k| k != REAR_FOOT_HEIGHT).collect(),
     };
-    let mut residual = |z: &DVector<f64>| -> Result<DVector<f64>, WalkError> {
+    let identity = DMatrix::<f64>::identity(START_NUMBERS, START_NUMBERS + 1);
+    let mut residual = |z: &DVector<f64>, with_jacobian: bool| -> Result<Residual, WalkError> {
         let (start, neutral_angle) = split(z);
-        Ok(map(&start, neutral_angle)? - DVector::from_row_slice(&start.numbers()))
+        let accurate = accurate(neutral_angle);
+        let here = DVector::from_row_slice(&start.numbers());
+        if !with_jacobian {
+            let (next, _) = return_map(model, biped, &accurate, &start)?;
+            return Ok((DVector::from_row_slice(&next.numbers()) - here, None));
+        }
+        let level = unknowns == Unknowns::LevelGround;
+        let (next, map) = return_map_with_jacobian(model, biped, &accurate, &start, level)?;
+        let jacobian = DMatrix::from_columns(
+            &columns.iter().map(|&k| map.column(k) - identity.column(k)).collect::<Vec<_>>(),
+        );
+        Ok((DVector::from_row_slice(&next.numbers()) - here, Some(jacobian)))
     };
     let (z, iterations, closed) = newton(&mut residual, z0)?;
     let (start, neutral_angle) = split(&z);
     let numbers = DVector::from_row_slice(&start.numbers());
-    let jacobian = central_differences(
-        &mut |x| map(&StepStart::from_numbers(x.as_slice()), neutral_angle),
-        &numbers,
-    )?;
+    let at_fixed_point = accurate(neutral_angle);
+    let (_, jacobian) = return_map_with_jacobian(model, biped, &at_fixed_point, &start, false)?;
+    let checking = FullStepSettings {
+        step: crate::paper_b::step::StepSettings {
+            tolerances: CHECK_TOLERANCES,
+            ..at_fixed_point.step
+        },
+        ..at_fixed_point
+    };
+    let mut map = |x: &DVector<f64>| -> Result<DVector<f64>, WalkError> {
+        let start = StepStart::from_numbers(x.as_slice());
+        let (next, _) = return_map(model, biped, &checking, &start)?;
+        Ok(DVector::from_row_slice(&next.numbers()))
+    };
+    let differenced = central_differences(&mut map, &numbers)?;
+    let jacobian_check = (&jacobian - &differenced).amax();
     let mut multipliers: Vec<Multiplier> = jacobian.complex_eigenvalues().iter().copied().collect();
     multipliers.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
     let state = start.state(biped, n)?;
@@ -302,6 +415,7 @@ pub fn periodic_gait(
         neutral_angle,
         state,
         jacobian,
+        jacobian_check,
         multipliers,
         iterations,
         residual: closed,
@@ -310,21 +424,26 @@ pub fn periodic_gait(
     })
 }
 
-/// A zero of `residual` by Newton's method from `z`, its Jacobian by central differences and
-/// each step halved until the residual shrinks: the zero, the iterations taken, and the
+/// A residual's value, and its Jacobian where asked for.
+type Residual = (DVector<f64>, Option<DMatrix<f64>>);
+
+/// A zero of `residual` by Newton's method from `z` (`residual(z, true)` gives the Jacobian
+/// too), each step halved until the residual shrinks: the zero, the iterations taken, and the
 /// residual's largest entry there.
 fn newton(
-    residual: &mut impl FnMut(&DVector<f64>) -> Result<DVector<f64>, WalkError>,
+    residual: &mut impl FnMut(&DVector<f64>, bool) -> Result<Residual, WalkError>,
     mut z: DVector<f64>,
 ) -> Result<(DVector<f64>, usize, f64), PeriodicGaitError> {
-    let mut value = residual(&z)?;
+    let (mut value, mut jacobian) = residual(&z, true)?;
     let mut iterations = 0;
     while value.amax() > FIXED_POINT_TOLERANCE {
         if iterations == MOST_ITERATIONS {
             return Err(PeriodicGaitError::NoFixedPoint { iterations, residual: value.amax() });
         }
         iterations += 1;
-        let step = central_differences(residual, &z)?
+        let step = jacobian
+            .take()
+            .ok_or(PeriodicGaitError::Singular)?
             .lu()
             .solve(&-&value)
             .ok_or(PeriodicGaitError::Singular)?;
@@ -332,8 +451,8 @@ fn newton(
         let mut scale = 1.0;
         loop {
             let trial = &z + &step * scale;
-            match residual(&trial) {
-                Ok(trial_value) if trial_value.amax() < value.amax() || scale < 1e-3 => {
+            match residual(&trial, false) {
+                Ok((trial_value, _)) if trial_value.amax() < value.amax() || scale < 1e-3 => {
                     z = trial;
                     value = trial_value;
                     break;
@@ -341,6 +460,9 @@ fn newton(
                 Err(error) if scale < 1e-3 => return Err(error.into()),
                 _ => scale /= 2.0,
             }
+        }
+        if value.amax() > FIXED_POINT_TOLERANCE {
+            (value, jacobian) = residual(&z, true)?;
         }
     }
     Ok((z, iterations, value.amax()))

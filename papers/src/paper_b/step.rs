@@ -25,6 +25,7 @@ use exo_runtime::control::{
 use exo_runtime::impact::ImpactError;
 use exo_runtime::integrate::Tolerances;
 use exo_runtime::sizing::SizingError;
+use exo_runtime::variational::{Directions, Variations, simulate_with_variations};
 
 /// The names a biped's model uses for what the step needs.
 #[derive(Debug, Clone, PartialEq)]
@@ -362,6 +363,33 @@ pub(super) fn track(
 ) -> Result<(Vec<f64>, Vec<f64>), WalkError> {
     let mut goals = tracking_goals(controller.tracked(), start[0].len(), desired, rest);
     simulate(controller, &mut goals, span, start, Stepping::Adaptive(tolerances), observe)
+        .map_err(walk_error)
+}
+
+/// The place of the ankle springs' β₀ among `model`'s given parameters; an error if β₀ is
+/// derived from others.
+pub fn neutral_angle_place(model: &dyn Model, biped: &Biped) -> Result<usize, WalkError> {
+    let info = model.info();
+    info.given_parameter_names()
+        .iter()
+        .position(|&name| info.parameter(name).is_ok_and(|id| id == biped.neutral_angle))
+        .ok_or(WalkError::DerivedNeutralAngle)
+}
+
+/// [`track`] with the variational equations integrated beside it along `directions`
+/// ([`simulate_with_variations`]): the span's end and its sensitivities.
+pub(super) fn track_with_variations(
+    controller: &mut TrackingController<'_>,
+    desired: &Desired<'_>,
+    rest: &mut MoreGoals<'_>,
+    span: [f64; 2],
+    start: [&[f64]; 2],
+    tolerances: Tolerances,
+    directions: Directions<'_, WalkError>,
+) -> Result<Variations, WalkError> {
+    let mut goals = tracking_goals(controller.tracked(), start[0].len(), desired, rest);
+    let stepping = Stepping::Adaptive(tolerances);
+    simulate_with_variations(controller, &mut goals, span, start, stepping, directions)
         .map_err(walk_error)
 }
 

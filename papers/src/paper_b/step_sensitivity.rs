@@ -24,7 +24,7 @@ use crate::paper_b::step::{
 };
 use exo_interface::{Model, ParameterId, owned};
 use exo_runtime::control::{Goals, Stepping, TrackingController};
-use exo_runtime::variational::{Directions, simulate_with_variations};
+use exo_runtime::variational::{Directions, StepControl, simulate_with_variations};
 
 /// A step's end and how its ρ moves.
 #[derive(Debug, Clone, PartialEq)]
@@ -156,18 +156,15 @@ pub fn single_support_step_sensitivity(
     let tracked = tracked(biped, settings, false);
     let coordinates: Vec<usize> = tracked.iter().map(|t| t.coordinate.index()).collect();
     let mut nominal = vec![Angle::default(); n];
-    let mut along = |t: f64, out: &mut [[f64; 3]]| -> Result<(), WalkError> {
+    // The desired motion does not depend on the state: only the legs and the torso move it.
+    let mut along = |t: f64, _: [&[f64]; 2], _: &[f64], out: &mut [Goals]| {
         desired.at_into(t, &mut nominal)?;
-        let columns = out.chunks_exact_mut(coordinates.len()).zip(&moved_desired);
-        for (column, entry) in columns {
-            let Some((stencil, pair)) = entry else {
-                column.fill([0.0; 3]);
-                continue;
-            };
+        for (along, entry) in out.iter_mut().zip(&moved_desired) {
+            let Some((stencil, pair)) = entry else { continue };
             for (buffer, desired) in buffers.iter_mut().zip(pair) {
                 desired.at_into(t, buffer)?;
             }
-            for (slot, &k) in column.iter_mut().zip(&coordinates) {
+            for (slot, &k) in along.motion.iter_mut().zip(&coordinates) {
                 let [first, second, at] = [&buffers[0][k], &buffers[1][k], &nominal[k]];
                 *slot = [
                     stencil.apply([first.value, second.value], at.value),
@@ -176,10 +173,11 @@ pub fn single_support_step_sensitivity(
                 ];
             }
         }
-        Ok(())
+        Ok::<(), WalkError>(())
     };
     let parameters = (0..given.len()).map(Some).collect();
-    let directions = Directions { initial, parameters, desired: &mut along };
+    let step_control = StepControl::State;
+    let directions = Directions { initial, parameters, goals: &mut along, step_control };
     let mut controller = TrackingController::new(model, biped.single_support, tracked, 0)?;
     let mut no_more = |_: f64, _: &[f64], _: &[f64], _: &mut Goals| {};
     let mut goals = tracking_goals(controller.tracked(), n, &desired, &mut no_more);

@@ -17,7 +17,9 @@ use argmin::core::{CostFunction, Error as ArgminError, Executor};
 use argmin::solver::brent::BrentOpt;
 use std::cell::{Cell, RefCell};
 
-use crate::paper_b::step::{Biped, StepSettings, WalkError, single_support_step};
+use crate::paper_b::step::{
+    Biped, StepSettings, WalkError, neutral_angle_place, single_support_step,
+};
 use crate::paper_b::step_sensitivity::single_support_step_sensitivity;
 use exo_interface::Model;
 
@@ -197,12 +199,7 @@ pub fn tuned_sensitivity(
     settings: &StepSettings,
     tuned: &Tuned,
 ) -> Result<TunedSensitivity, WalkError> {
-    let info = model.info();
-    let place = info
-        .given_parameter_names()
-        .iter()
-        .position(|&name| info.parameter(name).is_ok_and(|id| id == biped.neutral_angle))
-        .ok_or(WalkError::DerivedNeutralAngle)?;
+    let place = neutral_angle_place(model, biped)?;
     let at = |model: &mut dyn Model, offset: f64| {
         let neutral_angle = tuned.neutral_angle + offset;
         single_support_step_sensitivity(model, biped, &StepSettings { neutral_angle, ..*settings })
