@@ -1,9 +1,11 @@
 //! Per-call cost of the generated mass matrix + bias, next to numerical algorithms in the same
-//! run: both papers' models, and planar n-link chains against a recursive Newton–Euler pass
-//! (bias) plus a composite-rigid-body mass matrix (`tests/support/recursive.rs`). Before the
-//! timed runs it prints the generated code's operation counts against n, with the
-//! composite-rigid-body algorithm's 4n² + 10n flops for scale, then the chains' speed-ups
-//! measured in interleaved pairs (below), then criterion's timings.
+//! run: both papers' models, and planar n-link chains against their straight-line baseline, a
+//! recursive Newton–Euler pass (bias) plus a composite-rigid-body mass matrix written for one
+//! chain length at a time, allocation-free, into the caller's buffers
+//! (`exo_test_support::recursive`). Before the timed runs it prints the generated code's
+//! operation counts against n, with the composite-rigid-body algorithm's 4n² + 10n flops for
+//! scale, then the chains' speed-ups measured in interleaved pairs (below), then criterion's
+//! timings.
 //!
 //! Why pairs: this machine is shared, and its speed drifts by tens of percent within a
 //! minute, which criterion's separate runs of the two sides turn into noise in the ratio.
@@ -61,7 +63,7 @@ fn paired(label: String, mut generated: impl FnMut(), mut recursive: impl FnMut(
 
 fn print_paired(rows: &[Paired]) {
     println!(
-        "| chain | generated mass_matrix_and_bias | recursive CRBA + RNEA | speed-up (median of pairs) | 10th–90th percentile |"
+        "| chain | generated mass_matrix_and_bias | straight-line recursive CRBA + RNEA | speed-up (median of pairs) | 10th–90th percentile |"
     );
     println!("| --- | ---: | ---: | ---: | ---: |");
     for row in rows {
@@ -130,13 +132,13 @@ macro_rules! chains {
         let p = model::Params::default();
         let q: [f64; model::N] = std::array::from_fn(|i| 0.3 + 0.1 * i as f64);
         let qd: [f64; model::N] = std::array::from_fn(|i| 0.2 - 0.05 * i as f64);
-        let chain = Chain::like_model($links, $style);
-        let zero = vec![0.0; model::N];
+        let chain = Chain::<$links>::like_model($style);
+        let (mut mass, mut bias) = ([0.0; model::N * model::N], [0.0; model::N]);
         let label = format!("{} n={}", $style.name(), $links);
         $rows.push(paired(
             label.clone(),
             || { black_box(model::mass_matrix_and_bias(black_box(&p), black_box(&q), black_box(&qd))); },
-            || { black_box((chain.mass_matrix(black_box(&q)), chain.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&zero)))); },
+            || { chain.mass_matrix_and_bias(black_box(&q), black_box(&qd), &mut mass, &mut bias); black_box((&mass, &bias)); },
         ));
         $group.bench_with_input(BenchmarkId::new("generated, two calls", &label), &(), |b, _| {
             b.iter(|| (model::mass_matrix(black_box(&p), black_box(&q)), model::bias(black_box(&p), black_box(&q), black_box(&qd))))
@@ -144,8 +146,8 @@ macro_rules! chains {
         $group.bench_with_input(BenchmarkId::new("generated, one call", &label), &(), |b, _| {
             b.iter(|| model::mass_matrix_and_bias(black_box(&p), black_box(&q), black_box(&qd)))
         });
-        $group.bench_with_input(BenchmarkId::new("recursive (CRBA + RNEA)", &label), &(), |b, _| {
-            b.iter(|| (chain.mass_matrix(black_box(&q)), chain.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&zero))))
+        $group.bench_with_input(BenchmarkId::new("recursive (CRBA + RNEA), straight-line", &label), &(), |b, _| {
+            b.iter(|| { chain.mass_matrix_and_bias(black_box(&q), black_box(&qd), &mut mass, &mut bias); black_box((&mass, &bias)); })
         });
     })*};
 }

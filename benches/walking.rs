@@ -3,8 +3,8 @@
 //! method, in parallel, as `exo tune` runs them; and the full step (double support, then
 //! single support): one step, and the six reported settings tuned in parallel; walking on: a
 //! step of the level-ground periodic gait with its touchdown, the same step with its
-//! variational equations (the return map and its Jacobian), and that gait found with its
-//! Floquet multipliers.
+//! variational equations (the return map and its Jacobian), twenty steps of it asked for
+//! (walked until the unstable gait fails), and that gait found with its Floquet multipliers.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use exo_codegen::interpret::Interpreted;
@@ -187,6 +187,17 @@ fn walking_on_benchmarks(c: &mut Criterion) {
             })
         });
     }
+    // Twenty asked for: the unstable gait walks 11 and stubs its foot in the twelfth.
+    let walk = WalkSettings { step, steps: 20, ..settings };
+    let name = "paper B: 20 steps of the periodic gait asked for, walked until it fails";
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            let walked =
+                walk_from(compiled.as_mut(), &biped, &walk, Some([q, qd]), None).expect("a walk");
+            assert!(walked.failure.is_some() && walked.steps.len() < 20);
+            walked.steps.len()
+        })
+    });
 }
 
 criterion_group! {

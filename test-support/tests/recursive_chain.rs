@@ -8,32 +8,41 @@ use exo_test_support::recursive::Chain;
 use exo_test_support::reference::Reference;
 use proptest::prelude::*;
 
-fn check(links: usize, style: AngleStyle, state: &[f64]) {
-    let model = load_str(&chain_model(links, style), "chain.yaml").expect("chain loads");
+fn check<const LINKS: usize>(style: AngleStyle, state: &[f64]) {
+    let model = load_str(&chain_model(LINKS, style), "chain.yaml").expect("chain loads");
     let reference = Reference::new(&model, ParameterValues::new(&model, &[]).expect("parameters"));
-    let chain = Chain::like_model(links, style);
-    let n = links + 2;
+    let chain = Chain::<LINKS>::like_model(style);
+    let n = LINKS + 2;
     let (q, qd, qdd) = (&state[..n], &state[n..2 * n], &state[2 * n..3 * n]);
-    let (exact_m, ours_m) = (reference.mass_matrix(q), chain.mass_matrix(q));
+    let exact_m = reference.mass_matrix(q);
+    let mut ours_m = vec![0.0; n * n];
+    chain.mass_matrix(q, &mut ours_m);
     for i in 0..n {
         for j in 0..n {
             assert!(
-                (exact_m[i][j] - ours_m[i][j]).abs() < 1e-10,
-                "{links} {style:?}: M[{i}][{j}] {} vs {}",
-                ours_m[i][j],
+                (exact_m[i][j] - ours_m[i * n + j]).abs() < 1e-10,
+                "{LINKS} {style:?}: M[{i}][{j}] {} vs {}",
+                ours_m[i * n + j],
                 exact_m[i][j]
             );
         }
     }
-    let (exact, ours) = (reference.equations(q, qd, qdd), chain.inverse_dynamics(q, qd, qdd));
+    let exact = reference.equations(q, qd, qdd);
+    let mut ours = vec![0.0; n];
+    chain.inverse_dynamics(q, qd, qdd, &mut ours);
     for i in 0..n {
         assert!(
             (exact[i] - ours[i]).abs() < 1e-9 * exact[i].abs().max(1.0),
-            "{links} {style:?}: row {i}: {} vs {}",
+            "{LINKS} {style:?}: row {i}: {} vs {}",
             ours[i],
             exact[i]
         );
     }
+    // M and h from one pass are the two passes' (h is the inverse dynamics at q̈ = 0).
+    let (mut mass, mut bias, mut still) = (vec![0.0; n * n], vec![0.0; n], vec![0.0; n]);
+    chain.mass_matrix_and_bias(q, qd, &mut mass, &mut bias);
+    chain.inverse_dynamics(q, qd, &vec![0.0; n], &mut still);
+    assert_eq!((mass, bias), (ours_m, still));
 }
 
 proptest! {
@@ -42,6 +51,13 @@ proptest! {
     #[test]
     fn recursive_algorithms_match_the_reference(links in 1usize..7, relative: bool, state in prop::collection::vec(-2.0f64..2.0, 27)) {
         let style = if relative { AngleStyle::Relative } else { AngleStyle::Absolute };
-        check(links, style, &state);
+        match links {
+            1 => check::<1>(style, &state),
+            2 => check::<2>(style, &state),
+            3 => check::<3>(style, &state),
+            4 => check::<4>(style, &state),
+            5 => check::<5>(style, &state),
+            _ => check::<6>(style, &state),
+        }
     }
 }
