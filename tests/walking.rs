@@ -6,9 +6,10 @@
 //! swing-foot position first dips a millimetre into the floor; a step's start rebuilt from
 //! its eight numbers is the state it was read from; at the periodic gait one more step returns
 //! to its start, and the largest Floquet multiplier is how much the return map itself grows an
-//! error along its direction; the periodic gait on level ground walks on as it repeats; an
-//! ankle perturbation turns the front shin about the foot; and `exo gait` reports the public keys and refuses bad flags
-//! by name.
+//! error along its direction; the return map's Jacobian from the variational equations is
+//! the central differences of the map itself; the periodic gait on level ground walks on as
+//! it repeats; an ankle perturbation turns the front shin about the foot; and `exo gait`
+//! reports the public keys and refuses bad flags by name.
 
 use exo_interface::{Model, owned};
 use exo_papers::paper_b::cases::{Cases, Reading};

@@ -419,10 +419,13 @@ pub(crate) fn solve_in_place(rows: &mut [f64], x: &mut [f64]) -> Option<()> {
 }
 
 /// [`solve_in_place`] for `count` right-hand sides at once: `x` holds B (n × count, row by
-/// row) and receives X; the elimination is done once for all of them.
+/// row) and receives X; the elimination is done once for all of them. A has n² entries;
+/// with no right-hand sides there is nothing to solve.
 pub(crate) fn solve_many_in_place(rows: &mut [f64], x: &mut [f64], count: usize) -> Option<()> {
-    let n = x.len().checked_div(count).unwrap_or(0);
-    eliminate(rows, x, n, count)
+    if count == 0 {
+        return x.is_empty().then_some(());
+    }
+    eliminate(rows, x, rows.len().isqrt(), count)
 }
 
 #[inline(always)]
@@ -592,6 +595,27 @@ pub(crate) fn integration_failure<E>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn several_right_hand_sides_are_solved_as_each_alone_and_none_is_no_error() {
+        let matrix = [4.0, 1.0, -2.0, 1.0, 3.0, 0.5, -2.0, 0.5, 5.0];
+        let columns = [[1.0, -2.0, 0.5], [0.0, 3.0, -1.0]];
+        let mut together: Vec<f64> = (0..3).flat_map(|row| columns.map(|c| c[row])).collect();
+        solve_many_in_place(&mut matrix.clone(), &mut together, 2).expect("regular");
+        for (j, column) in columns.iter().enumerate() {
+            let mut alone = column.to_vec();
+            solve_in_place(&mut matrix.clone(), &mut alone).expect("regular");
+            for (row, value) in alone.iter().enumerate() {
+                assert!((together[row * 2 + j] - value).abs() < 1e-14, "{together:?} {alone:?}");
+            }
+            // A·x = b, checked by multiplying back.
+            for (row, &b) in column.iter().enumerate() {
+                let ax: f64 = (0..3).map(|k| matrix[row * 3 + k] * alone[k]).sum();
+                assert!((ax - b).abs() < 1e-13);
+            }
+        }
+        assert_eq!(solve_many_in_place(&mut matrix.clone(), &mut [], 0), Some(()));
+    }
 
     #[test]
     fn the_reaction_map_satisfies_the_relations_and_dependent_ones_are_refused() {

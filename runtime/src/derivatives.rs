@@ -264,7 +264,8 @@ pub(crate) struct Pieces {
     /// ∂τ/∂q and ∂τ/∂q̇ at (q, q̇, q̈), n × n each, row by row.
     d_dq: Vec<f64>,
     d_dqd: Vec<f64>,
-    /// M, then B and J (row by row): the unknowns' columns of the phase's system.
+    /// M row by row; with `input_map` (B) and `jacobian` (J), the unknowns' columns of the
+    /// phase's system.
     pub(crate) mass_matrix: Vec<f64>,
     /// dτ/dp, n × given.
     d_dparams: Vec<f64>,
