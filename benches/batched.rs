@@ -4,7 +4,8 @@
 //! function, four states per call). Per-state times, and the batch's share of the one-state
 //! call as the median (10th–90th percentile) of 101 interleaved pairs, since this shared
 //! machine's speed drifts. Then the interpreter's batch (four states per run of a program)
-//! against its one call per state.
+//! against its one call per state. With `--features chain-benchmarks`, the planar chains of
+//! 4 to 20 links in both angle styles the same way as the papers' models.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use exo_generated::{garcia2023_exoskeleton as paper_a, lavrovsky2014_biped as paper_b};
@@ -131,6 +132,21 @@ fn interpreted(name: &str, text: &str) {
     );
 }
 
+/// The chains' batches against their one-state calls, as `paired` does for the papers.
+#[cfg(feature = "chain-benchmarks")]
+macro_rules! chains {
+    ($($module:ident),*) => {$({
+        use exo_generated::chains::$module as chain;
+        let model = chain::Model::default();
+        let p = chain::Params::default();
+        let direct = Box::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
+            let (q, qd) = (q.try_into().expect("n"), qd.try_into().expect("n"));
+            write(chain::mass_matrix_and_bias(&p, q, qd), out)
+        });
+        paired(stringify!($module), &mut ways(&model, direct));
+    })*};
+}
+
 fn benchmarks(c: &mut Criterion) {
     let a = paper_a::Model::default();
     let b = paper_b::Model::default();
@@ -151,6 +167,19 @@ fn benchmarks(c: &mut Criterion) {
     for (name, ways) in &mut all {
         paired(name, ways);
     }
+    #[cfg(feature = "chain-benchmarks")]
+    chains!(
+        chain4_absolute,
+        chain8_absolute,
+        chain12_absolute,
+        chain16_absolute,
+        chain20_absolute,
+        chain4_relative,
+        chain8_relative,
+        chain12_relative,
+        chain16_relative,
+        chain20_relative
+    );
     interpreted(
         "garcia2023_exoskeleton",
         include_str!("../model-spec/models/garcia2023_exoskeleton.yaml"),
