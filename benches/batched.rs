@@ -97,6 +97,19 @@ fn write<const N: usize>((mass, bias): ([[f64; N]; N], [f64; N]), out: &mut [f64
     out[N * N..].copy_from_slice(&bias);
 }
 
+/// A generated module's one-state `mass_matrix_and_bias` at its file's parameters, as a
+/// [`OneState`].
+macro_rules! one_state {
+    ($module:path) => {{
+        use $module as module;
+        let p = module::Params::default();
+        Box::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
+            let (q, qd) = (q.try_into().expect("n values"), qd.try_into().expect("n values"));
+            write(module::mass_matrix_and_bias(&p, q, qd), out)
+        }) as OneState<'static>
+    }};
+}
+
 fn paired(name: &str, ways: &mut Ways<'_>) {
     let mut pairs: Vec<[f64; 3]> =
         (0..101).map(|_| [ways.direct(), ways.interface(), ways.batch()]).collect();
@@ -136,13 +149,8 @@ fn interpreted(name: &str, text: &str) {
 #[cfg(feature = "chain-benchmarks")]
 macro_rules! chains {
     ($($module:ident),*) => {$({
-        use exo_generated::chains::$module as chain;
-        let model = chain::Model::default();
-        let p = chain::Params::default();
-        let direct = Box::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
-            let (q, qd) = (q.try_into().expect("n"), qd.try_into().expect("n"));
-            write(chain::mass_matrix_and_bias(&p, q, qd), out)
-        });
+        let model = exo_generated::chains::$module::Model::default();
+        let direct = one_state!(exo_generated::chains::$module);
         paired(stringify!($module), &mut ways(&model, direct));
     })*};
 }
@@ -150,18 +158,9 @@ macro_rules! chains {
 fn benchmarks(c: &mut Criterion) {
     let a = paper_a::Model::default();
     let b = paper_b::Model::default();
-    let (pa, pb) = (paper_a::Params::default(), paper_b::Params::default());
-    let direct_a = Box::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
-        let (q, qd) = (q.try_into().expect("6"), qd.try_into().expect("6"));
-        write(paper_a::mass_matrix_and_bias(&pa, q, qd), out)
-    });
-    let direct_b = Box::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
-        let (q, qd) = (q.try_into().expect("7"), qd.try_into().expect("7"));
-        write(paper_b::mass_matrix_and_bias(&pb, q, qd), out)
-    });
     let mut all = [
-        ("garcia2023_exoskeleton", ways(&a, direct_a)),
-        ("lavrovsky2014_biped", ways(&b, direct_b)),
+        ("garcia2023_exoskeleton", ways(&a, one_state!(paper_a))),
+        ("lavrovsky2014_biped", ways(&b, one_state!(paper_b))),
     ];
     println!("\nmass_matrix_and_bias over {STATES} states, median of 101 interleaved runs:");
     for (name, ways) in &mut all {
