@@ -1,11 +1,12 @@
 //! A batch of states gives each state what a call for it alone gives: for every compiled
 //! model, `mass_matrix_and_bias_batch` (which runs the generated `*_lanes` function on four
 //! states at a time, and the rest one by one) against one `mass_matrix_and_bias` call per
-//! state, to the bit, for batches of every length from 0 to 11; the interpreter's batch (its
+//! state, to the bit, for batches of every length from 0 to 11, and the same for every
+//! phase's closed form (`reactions_lanes`, `torques_lanes`); the interpreter's batch (its
 //! programs run on four states at once) the same way; and a batch whose buffers do not fit
 //! is an error that says which.
 
-use exo_interface::{Function, Model, ModelError};
+use exo_interface::{Function, Model, ModelError, PhaseFunction};
 
 #[path = "support/model_files.rs"]
 mod model_files;
@@ -49,6 +50,68 @@ fn every_compiled_models_batch_gives_each_state_its_own_call() {
                 "{}: a batch of {count} differs from its calls",
                 model.info().name
             );
+        }
+    }
+}
+
+#[test]
+fn every_closed_forms_batch_gives_each_state_its_own_call() {
+    let mut checked = 0;
+    for model in exo_generated::all_models() {
+        let info = model.info();
+        let n = info.coordinates.len();
+        for phase in info.phase_ids() {
+            if info.phase_info(phase).unwrap().closed_form.is_none() {
+                continue;
+            }
+            for function in [PhaseFunction::Reactions, PhaseFunction::Torques] {
+                let function = Function::Phase(phase, function);
+                let size = info.output_len(function).unwrap();
+                for count in 0..12 {
+                    let (q, qd) = states(count, n);
+                    let (qdd, _) = states(count + 3, n);
+                    let qdd = &qdd[3 * n..];
+                    let mut batch = vec![f64::NAN; count * size];
+                    model.evaluate_batch(function, [&q, &qd, qdd], &mut batch).expect("a batch");
+                    for state in 0..count {
+                        let range = state * n..(state + 1) * n;
+                        let mut call = vec![0.0; size];
+                        let one = [&q[range.clone()], &qd[range.clone()], &qdd[range]];
+                        model.evaluate_into(function, one, &mut call).expect("a call");
+                        let bits =
+                            |values: &[f64]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                        assert_eq!(
+                            bits(&batch[state * size..(state + 1) * size]),
+                            bits(&call),
+                            "{}: {function:?}, state {state} of a batch of {count}",
+                            info.name
+                        );
+                    }
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked >= 24, "{checked} batches checked");
+    // The batch runs the lanes versions (not only one call per state): paper A's, lane by lane.
+    use exo_generated::garcia2023_exoskeleton::stance;
+    use exo_interface::lanes::{LANES, Lanes};
+    let p = exo_generated::garcia2023_exoskeleton::Params::default();
+    let (q, qd) = states(LANES, 6);
+    let lanes = |values: &[f64]| -> [Lanes; 6] {
+        std::array::from_fn(|index| Lanes(std::array::from_fn(|lane| values[lane * 6 + index])))
+    };
+    let (q_lanes, qd_lanes) = (lanes(&q), lanes(&qd));
+    let reactions = stance::reactions_lanes(&p, &q_lanes, &qd_lanes, &qd_lanes);
+    let torques = stance::torques_lanes(&p, &q_lanes, &qd_lanes, &qd_lanes);
+    for lane in 0..LANES {
+        let state: [f64; 6] = std::array::from_fn(|index| q[lane * 6 + index]);
+        let rates: [f64; 6] = std::array::from_fn(|index| qd[lane * 6 + index]);
+        let one_reactions = stance::reactions(&p, &state, &rates, &rates);
+        let one_torques = stance::torques(&p, &state, &rates, &rates);
+        for k in 0..3 {
+            assert_eq!(reactions[k].0[lane].to_bits(), one_reactions[k].to_bits());
+            assert_eq!(torques[k].0[lane].to_bits(), one_torques[k].to_bits());
         }
     }
 }

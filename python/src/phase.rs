@@ -5,7 +5,7 @@
 use crate::errors;
 use crate::model::{PyModel, array};
 use crate::states::Input;
-use exo_interface::{PhaseId, Text};
+use exo_interface::{Model, PhaseId, Text};
 use exo_runtime::derivatives::load_derivatives;
 use exo_runtime::inverse_dynamics::PhaseSolver;
 use pyo3::prelude::*;
@@ -70,30 +70,21 @@ impl PyPhase {
         let reaction_names = &info.phase_info(self.phase).map_err(errors::model)?.reactions;
         let (actuators, loads) =
             (info.actuators.len(), info.actuators.len() + reaction_names.len());
-        let width = loads + 1;
         let model = owner.model.as_ref();
         let phase = self.phase;
-        let solved = py.detach(|| {
-            for_states(
-                count,
-                width,
-                || PhaseSolver::new(model, phase).map_err(|e| e.to_string()),
-                |solver, k, out| {
-                    let [q, qd, qdd] = [0, 1, 2].map(|a| states[a].state(k));
-                    let (torque_out, rest) = out.split_at_mut(actuators);
-                    let (reaction_out, residual) = rest.split_at_mut(loads - actuators);
-                    residual[0] = solver
-                        .loads_into(None, [q, qd, qdd], reaction_out, torque_out)
-                        .map_err(|e| e.to_string())?;
-                    Ok(())
-                },
-            )
-        });
-        let out = solved.map_err(errors::model)?;
+        let parts = [0, 1, 2].map(|a| states[a].values.as_slice());
+        let solved = py.detach(|| solved_states(model, phase, parts, count));
+        let [torques, reactions, residuals] = solved.map_err(errors::model)?;
         let shape = states[0].shape(&[]);
-        let column = |row: usize| array(py, shape.clone(), gather(&out, width, row..row + 1));
+        let column = |row: usize| {
+            let values = match row.checked_sub(actuators) {
+                None => gather(&torques, actuators, row..row + 1),
+                Some(r) => gather(&reactions, loads - actuators, r..r + 1),
+            };
+            array(py, shape.clone(), values)
+        };
         let dict = by_load(py, &info.actuators, reaction_names, |row| Ok(column(row)?.into_any()))?;
-        dict.set_item("residual", column(loads)?)?;
+        dict.set_item("residual", array(py, shape.clone(), residuals)?)?;
         Ok(dict)
     }
 
@@ -179,6 +170,48 @@ fn gather(values: &[f64], width: usize, range: Range<usize>) -> Vec<f64> {
         part.extend_from_slice(&state[range.clone()]);
     }
     part
+}
+
+/// The torques, reactions and residuals of a phase at `count` states (`states` as a batched
+/// call reads them), each state after state, in parallel chunks of [`CHUNK`] states, each
+/// chunk one batched solve (`PhaseSolver::loads_of_states`). An error names its state, the
+/// first in order among the chunks that failed.
+fn solved_states(
+    model: &dyn Model,
+    phase: PhaseId,
+    states: [&[f64]; 3],
+    count: usize,
+) -> Result<[Vec<f64>; 3], String> {
+    let info = model.info();
+    let n = info.coordinates.len();
+    let actuators = info.actuators.len();
+    let reaction_count = info.phase_info(phase).map_err(|e| e.to_string())?.reactions.len();
+    let solve_chunk = |chunk: usize| -> Result<[Vec<f64>; 3], String> {
+        let mut solver = PhaseSolver::new(model, phase).map_err(|e| e.to_string())?;
+        let span = chunk * CHUNK..count.min((chunk + 1) * CHUNK);
+        let widths = [actuators, reaction_count, 1];
+        let [mut torques, mut reactions, mut residuals] =
+            widths.map(|width| vec![0.0; width * span.len()]);
+        let part = states.map(|values| &values[span.start * n..span.end * n]);
+        solver.loads_of_states(None, part, &mut reactions, &mut torques, &mut residuals).map_err(
+            |unsolved| format!("state {}: {}", span.start + unsolved.state, unsolved.error),
+        )?;
+        Ok([torques, reactions, residuals])
+    };
+    let chunks = count.div_ceil(CHUNK);
+    let parts: Vec<Result<[Vec<f64>; 3], String>> = if chunks <= 1 {
+        // One chunk runs on the calling thread: a single state pays no hand-over.
+        vec![solve_chunk(0)]
+    } else {
+        crate::threads::in_pool(|| (0..chunks).into_par_iter().map(solve_chunk).collect())
+    };
+    let mut solved: [Vec<f64>; 3] = Default::default();
+    for part in parts {
+        for (all, values) in solved.iter_mut().zip(part?) {
+            all.extend(values);
+        }
+    }
+    Ok(solved)
 }
 
 /// `each` at every one of `count` states, `width` outputs per state, state after state, in

@@ -89,6 +89,33 @@ def test_every_phase_matches_exo_eval(model_file):
                     close(derivatives[kind][name]["dp"][k], expected["dparams"][parameter])
 
 
+def test_a_phase_solved_at_many_states_gives_each_state_its_own_loads(model_file):
+    # 600 states, solved in batches of states (parallel chunks of 256, the last part-full),
+    # against each state solved alone: the same numbers to the bit.
+    model = exo.load(model_file)
+    rng = np.random.default_rng(5)
+    near = state_near_pose(model, seed=5)
+    states = [part + rng.uniform(-0.01, 0.01, (20, 30, len(part))) for part in near]
+    solved_phases = 0
+    for phase_name in model.phases:
+        phase = model.phase(phase_name)
+        try:
+            many = phase.solve(*states)
+        except exo.ExoError:
+            # Double support without its load-sharing law: refused at every state alike.
+            with pytest.raises(exo.ExoError):
+                phase.solve(*near)
+            continue
+        solved_phases += 1
+        for i, j in ((0, 0), (8, 16), (19, 29), (9, 5)):
+            alone = phase.solve(*(part[i, j] for part in states))
+            for kind in ("torques", "reactions"):
+                for name, value in alone[kind].items():
+                    assert many[kind][name][i, j] == value, (phase_name, kind, name, i, j)
+            assert many["residual"][i, j] == alone["residual"]
+    assert solved_phases > 0
+
+
 def test_inverse_dynamics_is_mass_matrix_times_acceleration_plus_bias(model_file):
     model = exo.load(model_file)
     rng = np.random.default_rng(3)

@@ -1,12 +1,13 @@
 //! Inverse dynamics in a phase: the torques and reactions that produce given accelerations,
 //! from the closed form where the phase has one, otherwise from the phase's mixed system with
 //! every acceleration known (least squares, with the residual saying how well the motion can
-//! be produced); and the same along a programme motion, whose coordinates left to the loops
-//! are solved at every instant ([`crate::closure`]).
+//! be produced); the same at many states, the phase's functions evaluated for all of them
+//! in one batched call; and along a programme motion, whose coordinates left to the loops are
+//! solved at every instant ([`crate::closure`]), its instants taken a batch at a time.
 
 use crate::closure::{ClosureError, LoopClosure};
 use exo_interface::motion::ProgrammeMotion;
-use exo_interface::{Model, ModelError, PhaseId};
+use exo_interface::{Function, Model, ModelError, PhaseFunction, PhaseId};
 use nalgebra::{DMatrix, DVector};
 use thiserror::Error;
 
@@ -46,11 +47,9 @@ pub fn loads(
     qdd: &[f64],
 ) -> Result<Loads, InverseDynamicsError> {
     let mut solver = PhaseSolver::new(d, phase)?;
-    let info = d.info();
-    let reactions = info.phase_info(phase)?.reactions.len();
     let mut loads = Loads {
-        torques: vec![0.0; info.actuators.len()],
-        reactions: vec![0.0; reactions],
+        torques: vec![0.0; solver.actuators],
+        reactions: vec![0.0; solver.reactions],
         residual: 0.0,
     };
     loads.residual =
@@ -65,10 +64,14 @@ pub struct PhaseSolver<'d> {
     d: &'d dyn Model,
     phase: PhaseId,
     closed: bool,
+    actuators: usize,
+    reactions: usize,
     /// The mixed system, row by row, and its right-hand side.
     system: Vec<f64>,
     rhs: Vec<f64>,
     columns: usize,
+    /// The mixed systems of a batch of states, each as `system` and `rhs` one after another.
+    systems: Vec<f64>,
 }
 
 impl<'d> PhaseSolver<'d> {
@@ -82,9 +85,12 @@ impl<'d> PhaseSolver<'d> {
             d,
             phase,
             closed,
+            actuators: info.actuators.len(),
+            reactions: phase_info.reactions.len(),
             system: vec![0.0; rows * columns],
             rhs: vec![0.0; rows],
             columns,
+            systems: Vec::new(),
         })
     }
 
@@ -103,50 +109,188 @@ impl<'d> PhaseSolver<'d> {
             0.0
         } else {
             self.d.mixed_system(self.phase, q, qd, &mut self.system, &mut self.rhs)?;
-            let n = q.len();
-            let matrix = DMatrix::from_row_slice(self.rhs.len(), self.columns, &self.system);
-            let rhs = DVector::from_column_slice(&self.rhs)
-                - matrix.columns(0, n) * DVector::from_row_slice(qdd);
-            let unknowns = matrix.columns(n, self.columns - n).into_owned();
-            let svd = unknowns.clone().svd(true, true);
-            // Dependent columns (a straight leg in double support, two actuators on one joint)
-            // leave some torques and reactions undetermined: a least-squares pick among them
-            // would be printed as if it were the answer.
-            let largest = svd.singular_values.max();
-            let rank = svd.singular_values.iter().filter(|&&sigma| sigma > 1e-10 * largest).count();
-            if rank < unknowns.ncols() || largest == 0.0 {
-                return Err(InverseDynamicsError::Unsolvable {
-                    t,
-                    reason: format!(
-                        "the dynamics do not determine its {} torques and reactions (rank \
-                         {rank}): the pose is singular, or the phase needs more relations, as \
-                         double support needs a load-sharing law",
-                        unknowns.ncols()
-                    ),
-                });
-            }
-            let solution = svd.solve(&rhs, 1e-12).map_err(|reason| {
-                InverseDynamicsError::Unsolvable { t, reason: reason.to_string() }
-            })?;
-            let residual = (&unknowns * &solution - &rhs).norm();
-            let actuators = self.d.info().actuators.len();
-            for (slot, value) in torques.iter_mut().zip(solution.iter().take(actuators)) {
-                *slot = *value;
-            }
-            for (slot, value) in reactions.iter_mut().zip(solution.iter().skip(actuators)) {
-                *slot = *value;
-            }
-            residual
+            let system = MixedSystem {
+                matrix: &self.system,
+                rhs: &self.rhs,
+                columns: self.columns,
+                actuators: self.actuators,
+            };
+            system.solve(t, qdd, reactions, torques)?
         };
-        if !torques.iter().chain(reactions.iter()).all(|v| v.is_finite()) {
-            return Err(InverseDynamicsError::NotFinite { t });
-        }
+        finite(t, reactions, torques)?;
         Ok(residual)
+    }
+
+    /// [`PhaseSolver::loads_into`] at many states, the phase's functions evaluated for all of
+    /// them in one batched call ([`Model::evaluate_batch`]): the interpreter dispatches each
+    /// instruction once for several states, and compiled code runs its lanes versions where
+    /// it has them. `states` holds q, q̇ and q̈ state after state, and each state's reactions,
+    /// torques (or none: reactions only, where the closed form allows) and residual go state
+    /// after state into the caller's slices, `residuals` one per state. `times`, each state's
+    /// t along a motion, name the instant in errors. An error says at which state it
+    /// stopped; the states before it are solved.
+    pub fn loads_of_states(
+        &mut self,
+        times: Option<&[f64]>,
+        states: [&[f64]; 3],
+        reactions: &mut [f64],
+        torques: &mut [f64],
+        residuals: &mut [f64],
+    ) -> Result<(), Unsolved> {
+        let count = residuals.len();
+        let (reaction_count, torque_count) =
+            (self.reactions, if torques.is_empty() { 0 } else { self.actuators });
+        let n = self.d.info().coordinates.len();
+        let at_first = |error: ModelError| Unsolved { state: 0, error: error.into() };
+        let [q, qd, qdd] = states;
+        let lengths = [
+            ("the positions", q.len(), count * n),
+            ("the rates", qd.len(), count * n),
+            ("the accelerations", qdd.len(), count * n),
+            ("the reactions", reactions.len(), count * reaction_count),
+            ("the torques", torques.len(), count * torque_count),
+            ("the times", times.map_or(count, <[f64]>::len), count),
+        ];
+        if let Some(&(what, found, expected)) =
+            lengths.iter().find(|(_, found, expected)| found != expected)
+        {
+            let model = self.d.info().name.to_string();
+            return Err(at_first(ModelError::WrongLength { model, what, expected, found }));
+        }
+        let t = |k: usize| times.map(|times| times[k]);
+        if self.closed {
+            let function = |f| Function::Phase(self.phase, f);
+            batch(self.d, function(PhaseFunction::Reactions), states, reactions)
+                .map_err(at_first)?;
+            batch(self.d, function(PhaseFunction::Torques), states, torques).map_err(at_first)?;
+            residuals.fill(0.0);
+        } else {
+            let size = self.system.len() + self.rhs.len();
+            // Grown to the largest batch seen, then reused.
+            if self.systems.len() < count * size {
+                self.systems.resize(count * size, 0.0);
+            }
+            let systems = &mut self.systems[..count * size];
+            batch(
+                self.d,
+                Function::Phase(self.phase, PhaseFunction::MixedSystem),
+                [q, qd, &[]],
+                systems,
+            )
+            .map_err(at_first)?;
+            for (k, residual) in residuals.iter_mut().enumerate() {
+                let (matrix, rhs) = systems[k * size..(k + 1) * size].split_at(self.system.len());
+                let system =
+                    MixedSystem { matrix, rhs, columns: self.columns, actuators: self.actuators };
+                *residual = system
+                    .solve(
+                        t(k),
+                        &qdd[k * n..(k + 1) * n],
+                        &mut reactions[k * reaction_count..(k + 1) * reaction_count],
+                        &mut torques[k * torque_count..(k + 1) * torque_count],
+                    )
+                    .map_err(|error| Unsolved { state: k, error })?;
+            }
+        }
+        for k in 0..count {
+            finite(
+                t(k),
+                &reactions[k * reaction_count..(k + 1) * reaction_count],
+                &torques[k * torque_count..(k + 1) * torque_count],
+            )
+            .map_err(|error| Unsolved { state: k, error })?;
+        }
+        Ok(())
     }
 
     /// Whether the phase has closed-form reactions.
     pub fn closed_form(&self) -> bool {
         self.closed
+    }
+}
+
+/// [`Model::evaluate_batch`], skipped where the output has no entries (a phase without
+/// reactions, or the torques not asked for): the batch counts its states by its output.
+fn batch(
+    d: &dyn Model,
+    function: Function,
+    states: [&[f64]; 3],
+    out: &mut [f64],
+) -> Result<(), ModelError> {
+    if out.is_empty() { Ok(()) } else { d.evaluate_batch(function, states, out) }
+}
+
+/// A phase's mixed system at one state: `matrix` row by row, `columns` wide (the
+/// accelerations, then the torques and reactions), and its right-hand side.
+struct MixedSystem<'a> {
+    matrix: &'a [f64],
+    rhs: &'a [f64],
+    columns: usize,
+    actuators: usize,
+}
+
+impl MixedSystem<'_> {
+    /// The torques and reactions that give the accelerations `qdd`, in the least-squares
+    /// sense, and the residual |A·x − b|.
+    fn solve(
+        &self,
+        t: Option<f64>,
+        qdd: &[f64],
+        reactions: &mut [f64],
+        torques: &mut [f64],
+    ) -> Result<f64, InverseDynamicsError> {
+        let n = qdd.len();
+        let matrix = DMatrix::from_row_slice(self.rhs.len(), self.columns, self.matrix);
+        let rhs = DVector::from_column_slice(self.rhs)
+            - matrix.columns(0, n) * DVector::from_row_slice(qdd);
+        let unknowns = matrix.columns(n, self.columns - n).into_owned();
+        let svd = unknowns.clone().svd(true, true);
+        // Dependent columns (a straight leg in double support, two actuators on one joint)
+        // leave some torques and reactions undetermined: a least-squares pick among them
+        // would be printed as if it were the answer.
+        let largest = svd.singular_values.max();
+        let rank = svd.singular_values.iter().filter(|&&sigma| sigma > 1e-10 * largest).count();
+        if rank < unknowns.ncols() || largest == 0.0 {
+            return Err(InverseDynamicsError::Unsolvable {
+                t,
+                reason: format!(
+                    "the dynamics do not determine its {} torques and reactions (rank \
+                     {rank}): the pose is singular, or the phase needs more relations, as \
+                     double support needs a load-sharing law",
+                    unknowns.ncols()
+                ),
+            });
+        }
+        let solution = svd
+            .solve(&rhs, 1e-12)
+            .map_err(|reason| InverseDynamicsError::Unsolvable { t, reason: reason.to_string() })?;
+        let residual = (&unknowns * &solution - &rhs).norm();
+        let actuators = self.actuators;
+        for (slot, value) in torques.iter_mut().zip(solution.iter().take(actuators)) {
+            *slot = *value;
+        }
+        for (slot, value) in reactions.iter_mut().zip(solution.iter().skip(actuators)) {
+            *slot = *value;
+        }
+        Ok(residual)
+    }
+}
+
+/// What stopped [`PhaseSolver::loads_of_states`], and at which state: the states before it
+/// are solved.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("state {state}: {error}")]
+pub struct Unsolved {
+    pub state: usize,
+    pub error: InverseDynamicsError,
+}
+
+/// An error unless every torque and reaction is finite.
+fn finite(t: Option<f64>, reactions: &[f64], torques: &[f64]) -> Result<(), InverseDynamicsError> {
+    if torques.iter().chain(reactions).all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(InverseDynamicsError::NotFinite { t })
     }
 }
 
@@ -202,10 +346,130 @@ pub enum Outputs {
     ReactionsOnly,
 }
 
+/// Instants evaluated per batched call along a motion: enough that the interpreter pays its
+/// dispatch once for many states, few enough that a chunk's states, systems and loads stay in
+/// the processor's caches.
+const CHUNK: usize = 64;
+
+/// Buffers for [`CHUNK`] instants of one phase along a motion: their times and states,
+/// instant after instant, filled in order, and their loads.
+struct Chunk {
+    n: usize,
+    times: Vec<f64>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    reactions: Vec<f64>,
+    torques: Vec<f64>,
+    residuals: Vec<f64>,
+}
+
+impl Chunk {
+    fn new(solver: &PhaseSolver<'_>, n: usize, torque_count: usize) -> Chunk {
+        Chunk {
+            n,
+            times: vec![0.0; CHUNK],
+            q: vec![0.0; CHUNK * n],
+            qd: vec![0.0; CHUNK * n],
+            qdd: vec![0.0; CHUNK * n],
+            reactions: vec![0.0; CHUNK * solver.reactions],
+            torques: vec![0.0; CHUNK * torque_count],
+            residuals: vec![0.0; CHUNK],
+        }
+    }
+
+    fn state_mut(&mut self, k: usize) -> [&mut [f64]; 3] {
+        let span = k * self.n..(k + 1) * self.n;
+        [&mut self.q[span.clone()], &mut self.qd[span.clone()], &mut self.qdd[span]]
+    }
+
+    fn instant(&self, k: usize) -> Instant<'_> {
+        Instant {
+            t: self.times[k],
+            q: part(&self.q, k),
+            qd: part(&self.qd, k),
+            qdd: part(&self.qdd, k),
+            torques: part(&self.torques, k),
+            reactions: part(&self.reactions, k),
+            residual: self.residuals[k],
+        }
+    }
+}
+
+/// The `k`-th instant's entries of a chunk's buffer, which holds [`CHUNK`] instants'.
+fn part(values: &[f64], k: usize) -> &[f64] {
+    let width = values.len() / CHUNK;
+    &values[k * width..(k + 1) * width]
+}
+
+/// One instant along a motion with its loads.
+struct Instant<'a> {
+    t: f64,
+    q: &'a [f64],
+    qd: &'a [f64],
+    qdd: &'a [f64],
+    torques: &'a [f64],
+    reactions: &'a [f64],
+    residual: f64,
+}
+
+/// Hands `visit` each of `steps + 1` instants from 0 to `duration` with its loads, in order.
+/// The instants are taken [`CHUNK`] at a time: their states (the loops closed instant after
+/// instant, each from the last), then their loads from one batched evaluation. An error
+/// stops the walk at its instant, every instant before it visited, as one instant at a time
+/// would.
+fn each_instant(
+    d: &dyn Model,
+    phase: PhaseId,
+    motion: &ProgrammeMotion,
+    (duration, steps): (f64, usize),
+    outputs: Outputs,
+    mut visit: impl FnMut(Instant<'_>),
+) -> Result<(), InverseDynamicsError> {
+    let mut solver = PhaseSolver::new(d, phase)?;
+    let reactions_only = solver.closed_form() && outputs == Outputs::ReactionsOnly;
+    let torque_count = if reactions_only { 0 } else { solver.actuators };
+    let mut chunk = Chunk::new(&solver, motion.laws.len(), torque_count);
+    let mut closure = LoopClosure::of_motion(d, phase, motion)?;
+    for first in (0..=steps).step_by(CHUNK) {
+        let count = CHUNK.min(steps + 1 - first);
+        let mut filled = Ok(());
+        let mut ready = 0;
+        while ready < count {
+            let t = duration * (first + ready) as f64 / steps.max(1) as f64;
+            chunk.times[ready] = t;
+            let [q, qd, qdd] = chunk.state_mut(ready);
+            motion.at_into(t, q, qd, qdd);
+            if let Some(closure) = &mut closure
+                && let Err(error) = closure.close(Some(t), q, qd, qdd)
+            {
+                filled = Err(error);
+                break;
+            }
+            ready += 1;
+        }
+        let span = ..ready * chunk.n;
+        let solved = solver.loads_of_states(
+            Some(&chunk.times[..ready]),
+            [&chunk.q[span], &chunk.qd[span], &chunk.qdd[span]],
+            &mut chunk.reactions[..ready * solver.reactions],
+            &mut chunk.torques[..ready * torque_count],
+            &mut chunk.residuals[..ready],
+        );
+        let done = solved.as_ref().map_or_else(|unsolved| unsolved.state, |()| ready);
+        for k in 0..done {
+            visit(chunk.instant(k));
+        }
+        solved.map_err(|unsolved| unsolved.error)?;
+        filled?;
+    }
+    Ok(())
+}
+
 /// Calls `visit(t, q, torques, reactions)` at `steps + 1` instants from 0 to `duration`, with
-/// buffers reused from one instant to the next: nothing is stored, nothing allocated per
-/// instant in closed form (the loop of a sweep over many motions). With
-/// [`Outputs::ReactionsOnly`] on a closed-form phase, `torques` is empty.
+/// buffers reused from one chunk of instants to the next: nothing is stored, nothing allocated
+/// per instant (the loop of a sweep over many motions). With [`Outputs::ReactionsOnly`] on a
+/// closed-form phase, `torques` is empty.
 pub fn for_each_instant(
     d: &dyn Model,
     phase: PhaseId,
@@ -215,29 +479,12 @@ pub fn for_each_instant(
     outputs: Outputs,
     mut visit: impl FnMut(f64, &[f64], &[f64], &[f64]),
 ) -> Result<(), InverseDynamicsError> {
-    let mut solver = PhaseSolver::new(d, phase)?;
-    let info = d.info();
-    let (n, actuators) = (motion.laws.len(), info.actuators.len());
-    let reaction_count = info.phase_info(phase)?.reactions.len();
-    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let reactions_only = solver.closed_form() && outputs == Outputs::ReactionsOnly;
-    let torque_count = if reactions_only { 0 } else { actuators };
-    let (mut torques, mut reactions) = (vec![0.0; torque_count], vec![0.0; reaction_count]);
-    let mut closure = LoopClosure::of_motion(d, phase, motion)?;
-    for k in 0..=steps {
-        let t = duration * k as f64 / steps.max(1) as f64;
-        motion.at_into(t, &mut q, &mut qd, &mut qdd);
-        if let Some(closure) = &mut closure {
-            closure.close(Some(t), &mut q, &mut qd, &mut qdd)?;
-        }
-        solver.loads_into(Some(t), [&q, &qd, &qdd], &mut reactions, &mut torques)?;
-        visit(t, &q, &torques, &reactions);
-    }
-    Ok(())
+    each_instant(d, phase, motion, (duration, steps), outputs, |instant| {
+        visit(instant.t, instant.q, instant.torques, instant.reactions)
+    })
 }
 
-/// Inverse dynamics at `steps + 1` instants from 0 to `duration`. A phase with closed-form
-/// reactions runs without allocating per instant.
+/// Inverse dynamics at `steps + 1` instants from 0 to `duration`, stored.
 pub fn along_motion(
     d: &dyn Model,
     phase: PhaseId,
@@ -245,7 +492,6 @@ pub fn along_motion(
     duration: f64,
     steps: usize,
 ) -> Result<Trajectory, InverseDynamicsError> {
-    let mut solver = PhaseSolver::new(d, phase)?;
     let info = d.info();
     let (n, actuators) = (motion.laws.len(), info.actuators.len());
     let reaction_count = info.phase_info(phase)?.reactions.len();
@@ -255,36 +501,21 @@ pub fn along_motion(
         coordinates: n,
         actuators,
         reaction_count,
-        positions: vec![0.0; n * count],
-        rates: vec![0.0; n * count],
-        accelerations: vec![0.0; n * count],
-        torque_values: vec![0.0; actuators * count],
-        reaction_values: vec![0.0; reaction_count * count],
-        residuals: vec![0.0; count],
+        positions: Vec::with_capacity(n * count),
+        rates: Vec::with_capacity(n * count),
+        accelerations: Vec::with_capacity(n * count),
+        torque_values: Vec::with_capacity(actuators * count),
+        reaction_values: Vec::with_capacity(reaction_count * count),
+        residuals: Vec::with_capacity(count),
     };
-    let mut closure = LoopClosure::of_motion(d, phase, motion)?;
-    for k in 0..count {
-        let t = duration * k as f64 / steps.max(1) as f64;
-        trajectory.times.push(t);
-        let span = k * n..(k + 1) * n;
-        let (q, qd, qdd) = (
-            &mut trajectory.positions[span.clone()],
-            &mut trajectory.rates[span.clone()],
-            &mut trajectory.accelerations[span.clone()],
-        );
-        motion.at_into(t, q, qd, qdd);
-        if let Some(closure) = &mut closure {
-            closure.close(Some(t), q, qd, qdd)?;
-        }
-        let (q, qd, qdd) = (
-            &trajectory.positions[span.clone()],
-            &trajectory.rates[span.clone()],
-            &trajectory.accelerations[span],
-        );
-        let torques = &mut trajectory.torque_values[k * actuators..(k + 1) * actuators];
-        let reactions =
-            &mut trajectory.reaction_values[k * reaction_count..(k + 1) * reaction_count];
-        trajectory.residuals[k] = solver.loads_into(Some(t), [q, qd, qdd], reactions, torques)?;
-    }
+    each_instant(d, phase, motion, (duration, steps), Outputs::ReactionsAndTorques, |instant| {
+        trajectory.times.push(instant.t);
+        trajectory.positions.extend_from_slice(instant.q);
+        trajectory.rates.extend_from_slice(instant.qd);
+        trajectory.accelerations.extend_from_slice(instant.qdd);
+        trajectory.torque_values.extend_from_slice(instant.torques);
+        trajectory.reaction_values.extend_from_slice(instant.reactions);
+        trajectory.residuals.push(instant.residual);
+    })?;
     Ok(trajectory)
 }

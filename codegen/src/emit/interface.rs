@@ -86,24 +86,36 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
 /// `fn evaluate_lanes`: one arm per function with a `*_lanes` version, which reads the
 /// states into lanes and writes each lane's result back as its state's output.
 fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
-    let arms: Vec<TokenStream> = super::module::lanes_functions(ir)
+    let free: Vec<TokenStream> = super::module::lanes_functions(ir)
         .map(|(function, _)| {
             let variant = local(&format!("{function:?}"));
             let name = local(&format!("{}_lanes", function.name()));
-            let reads = function.reads();
-            let arguments = match (reads.qd, reads.qdd) {
-                (false, _) => quote!(&gather(q)),
-                (true, false) => quote!(&gather(q), &gather(qd)),
-                (true, true) => quote!(&gather(q), &gather(qd), &gather(qdd)),
-            };
+            let arguments = lanes_arguments(function.reads());
             quote!(F::#variant => scatter(&#name(p, #arguments), count, out),)
         })
         .collect();
-    if arms.is_empty() {
+    let mut phase_arms = Vec::new();
+    for (index, phase) in ir.phases.iter().enumerate() {
+        let index = Literal::usize_unsuffixed(index);
+        let module = identifier(&phase.name);
+        for (function, _) in super::module::lanes_phase_functions(phase) {
+            let variant = local(&format!("{function:?}"));
+            let name = local(&format!("{}_lanes", function.name()));
+            let arguments = lanes_arguments(phase_reads(function));
+            phase_arms.push(quote! {
+                (#index, P::#variant) => scatter(&#module::#name(p, #arguments), count, out),
+            });
+        }
+    }
+    if free.is_empty() && phase_arms.is_empty() {
         return quote!();
     }
+    let (phase_import, phase_arm) = phase_match(&phase_arms, quote!());
     let reads = |read: fn(exo_interface::Reads) -> bool, name: &str| {
-        let used = super::module::lanes_functions(ir).any(|(key, _)| read(key.reads()));
+        let used = super::module::lanes_functions(ir).any(|(key, _)| read(key.reads()))
+            || ir.phases.iter().any(|phase| {
+                super::module::lanes_phase_functions(phase).any(|(key, _)| read(phase_reads(key)))
+            });
         local(&if used { name.to_string() } else { format!("_{name}") })
     };
     let (qd, qdd) = (reads(|r| r.qd, "qd"), reads(|r| r.qdd, "qdd"));
@@ -117,12 +129,46 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
         ) -> bool {
             use ::exo_interface::Function as F;
             use ::exo_interface::lanes::{gather, scatter};
+            #phase_import
             match function {
-                #(#arms)*
+                #(#free)*
+                #phase_arm
                 _ => return false,
             }
             true
         }
+    }
+}
+
+/// The import and the match arm that send a phase function to its arm of `arms` (by the
+/// phase's index and the function); `none` for the arm where no phase function has one.
+fn phase_match(arms: &[TokenStream], none: TokenStream) -> (TokenStream, TokenStream) {
+    if arms.is_empty() {
+        return (quote!(), none);
+    }
+    let import = quote!(
+        use ::exo_interface::PhaseFunction as P;
+    );
+    let arm = quote! {
+        F::Phase(phase, function) => match (phase.index(), function) {
+            #(#arms)*
+            _ => return false,
+        },
+    };
+    (import, arm)
+}
+
+/// What a phase function reads (the same for every phase).
+fn phase_reads(function: exo_interface::PhaseFunction) -> exo_interface::Reads {
+    exo_interface::Function::Phase(exo_interface::PhaseId::new(0), function).reads()
+}
+
+/// The lanes a `*_lanes` function takes after `p`, gathered from the states.
+fn lanes_arguments(reads: exo_interface::Reads) -> TokenStream {
+    match (reads.qd, reads.qdd) {
+        (false, _) => quote!(&gather(q)),
+        (true, false) => quote!(&gather(q), &gather(qd)),
+        (true, true) => quote!(&gather(q), &gather(qd), &gather(qdd)),
     }
 }
 
@@ -141,35 +187,18 @@ fn evaluate(ir: &ModuleIr, n: &Literal) -> TokenStream {
         for (function, _) in phase.functions.iter() {
             let variant = local(&format!("{function:?}"));
             let name = local(function.name());
-            let arguments = arguments(
-                exo_interface::Function::Phase(exo_interface::PhaseId::new(0), function).reads(),
-            );
+            let arguments = arguments(phase_reads(function));
             arms.push(quote! {
                 (#index, P::#variant) => call.write_values(&#module::#name(p, #arguments)),
             });
         }
     }
-    let (phase_import, phase_arm) = if arms.is_empty() {
-        (quote!(), quote!(F::Phase(..) => return false,))
-    } else {
-        (
-            quote!(
-                use ::exo_interface::PhaseFunction as P;
-            ),
-            quote! {
-                F::Phase(phase, function) => match (phase.index(), function) {
-                    #(#arms)*
-                    _ => return false,
-                },
-            },
-        )
-    };
+    let (phase_import, phase_arm) = phase_match(&arms, quote!(F::Phase(..) => return false,));
     let reads_qdd = ir.free_functions().any(|(function, _)| function.reads().qdd)
-        || ir.phases.iter().any(|phase| {
-            phase.functions.iter().any(|(function, _)| {
-                exo_interface::Function::Phase(exo_interface::PhaseId::new(0), function).reads().qdd
-            })
-        });
+        || ir
+            .phases
+            .iter()
+            .any(|phase| phase.functions.iter().any(|(function, _)| phase_reads(function).qdd));
     let qdd = if reads_qdd { quote!(qdd) } else { quote!(_qdd) };
     // A free function the instruction list lacks has no code (the match would not be
     // exhaustive without this arm, and with every one present the arm would be unreachable).

@@ -11,12 +11,20 @@ use super::function::{item, lanes_item};
 use super::names::identifier;
 use super::program::Naming;
 use super::{absolute, interface, params, phase};
-use crate::ir::{Array, Body, DynamicsIr, FunctionIr, ModuleIr, Shape};
+use crate::ir::{Array, Body, DynamicsIr, FunctionIr, ModuleIr, PhaseIr, Shape};
 
 /// The functions a module also has for [`exo_interface::lanes::LANES`] states at once
 /// (`<name>_lanes`): what batches of independent states evaluate (sweeps, tables, the Python
 /// package's arrays).
 const LANES_FUNCTIONS: [exo_interface::Function; 1] = [exo_interface::Function::MassMatrixAndBias];
+
+/// The functions a phase module also has for [`exo_interface::lanes::LANES`] states at once:
+/// the closed form, which inverse dynamics along a motion and at many states evaluates
+/// (`exo_runtime::inverse_dynamics`). The mixed system has none: its lanes version doubled
+/// the time to rebuild after an edit of the orthosis (10–12 s against 5–6 s), for phases a
+/// sweep rarely has.
+const LANES_PHASE_FUNCTIONS: [exo_interface::PhaseFunction; 2] =
+    [exo_interface::PhaseFunction::Reactions, exo_interface::PhaseFunction::Torques];
 
 /// The functions of `ir` that get a `<name>_lanes` version: those of [`LANES_FUNCTIONS`]
 /// printed from a program of their own (not computed as a whole in another module).
@@ -25,6 +33,16 @@ pub(crate) fn lanes_functions(
 ) -> impl Iterator<Item = (exo_interface::Function, &FunctionIr)> {
     ir.dynamics.functions().iter().filter(|(key, function)| {
         LANES_FUNCTIONS.contains(key) && matches!(function.body, Body::Program(_))
+    })
+}
+
+/// The functions of `phase` that get a `<name>_lanes` version: those of
+/// [`LANES_PHASE_FUNCTIONS`] printed from a program.
+pub(crate) fn lanes_phase_functions(
+    phase: &PhaseIr,
+) -> impl Iterator<Item = (exo_interface::PhaseFunction, &FunctionIr)> {
+    phase.functions.iter().filter(|(key, function)| {
+        LANES_PHASE_FUNCTIONS.contains(key) && matches!(function.body, Body::Program(_))
     })
 }
 
