@@ -5,7 +5,9 @@
 //! call as the median (10th–90th percentile) of 101 interleaved pairs, since this shared
 //! machine's speed drifts. Then the interpreter's batch (four states per run of a program)
 //! against its one call per state. With `--features chain-benchmarks`, the planar chains of
-//! 4 to 20 links in both angle styles the same way as the papers' models.
+//! 4 to 20 links in both angle styles the same way as the papers' models. And paper A's
+//! closed form (its stance phase's reactions and torques, what inverse dynamics along a
+//! motion evaluates) the same way: the generated one-state functions against one batch each.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use exo_generated::{garcia2023_exoskeleton as paper_a, lavrovsky2014_biped as paper_b};
@@ -145,6 +147,68 @@ fn interpreted(name: &str, text: &str) {
     );
 }
 
+/// Paper A's stance closed form over [`STATES`] states: the generated `reactions` and
+/// `torques` once per state against one batch of each through the interface (their
+/// `*_lanes` versions), as [`paired`] does for `mass_matrix_and_bias`.
+fn closed_form_paired() {
+    use exo_interface::{Function, PhaseFunction};
+    let model = paper_a::Model::default();
+    let p = paper_a::Params::default();
+    let n = paper_a::N;
+    let (q, qd) = states(STATES, n);
+    let (qdd, _) = states(STATES + 1, n);
+    let qdd = &qdd[n..];
+    let phase = model.info().phase("stance").expect("a stance phase");
+    let [reactions, torques] =
+        [PhaseFunction::Reactions, PhaseFunction::Torques].map(|f| Function::Phase(phase, f));
+    let (mut reaction_out, mut torque_out) = (vec![0.0; 3 * STATES], vec![0.0; 3 * STATES]);
+    let per_state = |start: Instant| start.elapsed().as_nanos() as f64 / STATES as f64;
+    let direct = || {
+        let start = Instant::now();
+        for ((q, qd), qdd) in q.chunks_exact(n).zip(qd.chunks_exact(n)).zip(qdd.chunks_exact(n)) {
+            let [q, qd, qdd]: [&[f64; 6]; 3] =
+                [q, qd, qdd].map(|values| values.try_into().expect("n values"));
+            black_box(paper_a::stance::reactions(&p, black_box(q), black_box(qd), black_box(qdd)));
+            black_box(paper_a::stance::torques(&p, black_box(q), black_box(qd), black_box(qdd)));
+        }
+        per_state(start)
+    };
+    let interface = || {
+        let start = Instant::now();
+        let (mut reactions, mut torques) = ([0.0; 3], [0.0; 3]);
+        for ((q, qd), qdd) in q.chunks_exact(n).zip(qd.chunks_exact(n)).zip(qdd.chunks_exact(n)) {
+            let state = [black_box(q), black_box(qd), black_box(qdd)];
+            model.closed_form(phase, state, &mut reactions, &mut torques).expect("runs");
+            black_box((&reactions, &torques));
+        }
+        per_state(start)
+    };
+    let mut batch = || {
+        let start = Instant::now();
+        let states = [black_box(q.as_slice()), black_box(qd.as_slice()), black_box(qdd)];
+        model.evaluate_batch(reactions, states, &mut reaction_out).expect("runs");
+        model.evaluate_batch(torques, states, &mut torque_out).expect("runs");
+        black_box((&reaction_out, &torque_out));
+        per_state(start)
+    };
+    let mut runs: Vec<[f64; 3]> = (0..101).map(|_| [direct(), interface(), batch()]).collect();
+    let share = |runs: &[[f64; 3]], of: usize| {
+        let mut shares: Vec<f64> = runs.iter().map(|run| run[2] / run[of]).collect();
+        shares.sort_by(f64::total_cmp);
+        format!("{:.2} ({:.2}–{:.2})", shares[50], shares[10], shares[90])
+    };
+    let (of_direct, of_interface) = (share(&runs, 0), share(&runs, 1));
+    let median = |index: usize, runs: &mut Vec<[f64; 3]>| {
+        runs.sort_by(|a, b| a[index].total_cmp(&b[index]));
+        runs[50][index]
+    };
+    let (one, through, batched) =
+        (median(0, &mut runs), median(1, &mut runs), median(2, &mut runs));
+    println!(
+        "  garcia2023_exoskeleton, stance reactions then torques: one call each {one:.1} ns (through the interface, `closed_form`, {through:.1} ns), batched {batched:.1} ns per state: {of_direct} of the one-state calls, {of_interface} of those through the interface (median, 10th–90th)"
+    );
+}
+
 /// The chains' batches against their one-state calls, as `paired` does for the papers.
 #[cfg(feature = "chain-benchmarks")]
 macro_rules! chains {
@@ -179,6 +243,7 @@ fn benchmarks(c: &mut Criterion) {
         chain16_relative,
         chain20_relative
     );
+    closed_form_paired();
     interpreted(
         "garcia2023_exoskeleton",
         include_str!("../model-spec/models/garcia2023_exoskeleton.yaml"),
