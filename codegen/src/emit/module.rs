@@ -21,8 +21,8 @@ const LANES_FUNCTIONS: [exo_interface::Function; 1] = [exo_interface::Function::
 /// The functions a phase module also has for [`exo_interface::lanes::LANES`] states at once:
 /// the closed form, which inverse dynamics along a motion and at many states evaluates
 /// (`exo_runtime::inverse_dynamics`). The mixed system has none: its lanes version doubled
-/// the time to rebuild after an edit of the orthosis (10–12 s against 5–6 s), for phases a
-/// sweep rarely has.
+/// the time to rebuild after an edit of the orthosis (9–12 s against 5–6 s, where the
+/// edit–rebuild loop's target is 8 s).
 const LANES_PHASE_FUNCTIONS: [exo_interface::PhaseFunction; 2] =
     [exo_interface::PhaseFunction::Reactions, exo_interface::PhaseFunction::Torques];
 
