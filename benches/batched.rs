@@ -112,20 +112,33 @@ macro_rules! one_state {
     }};
 }
 
-fn paired(name: &str, ways: &mut Ways<'_>) {
-    let mut pairs: Vec<[f64; 3]> =
-        (0..101).map(|_| [ways.direct(), ways.interface(), ways.batch()]).collect();
-    let median = |index: usize, pairs: &mut Vec<[f64; 3]>| {
-        pairs.sort_by(|a, b| a[index].total_cmp(&b[index]));
-        pairs[50][index]
-    };
-    let (direct, interface, batch) =
-        (median(0, &mut pairs), median(1, &mut pairs), median(2, &mut pairs));
-    let mut shares: Vec<f64> = pairs.iter().map(|[direct, _, batch]| batch / direct).collect();
+/// Interleaved runs of each way of evaluating the states.
+const RUNS: usize = 101;
+
+/// The median time of each way over the runs.
+fn medians<const K: usize>(runs: &[[f64; K]]) -> [f64; K] {
+    std::array::from_fn(|way| {
+        let mut times: Vec<f64> = runs.iter().map(|run| run[way]).collect();
+        times.sort_by(f64::total_cmp);
+        times[times.len() / 2]
+    })
+}
+
+/// The share of way `way` in way `of`, run by run: "median (10th–90th percentile)".
+fn share<const K: usize>(runs: &[[f64; K]], way: usize, of: usize) -> String {
+    let mut shares: Vec<f64> = runs.iter().map(|run| run[way] / run[of]).collect();
     shares.sort_by(f64::total_cmp);
+    let at = |percent: usize| shares[(shares.len() - 1) * percent / 100];
+    format!("{:.2} (10th–90th {:.2}–{:.2})", at(50), at(10), at(90))
+}
+
+fn paired(name: &str, ways: &mut Ways<'_>) {
+    let runs: Vec<[f64; 3]> =
+        (0..RUNS).map(|_| [ways.direct(), ways.interface(), ways.batch()]).collect();
+    let [direct, interface, batch] = medians(&runs);
     println!(
-        "  {name}: one call {direct:.1} ns (through the interface {interface:.1} ns), batched {batch:.1} ns per state: {:.2} of the one-state call (10th–90th {:.2}–{:.2})",
-        shares[50], shares[10], shares[90]
+        "  {name}: one call {direct:.1} ns (through the interface {interface:.1} ns), batched {batch:.1} ns per state: {} of the one-state call",
+        share(&runs, 2, 0)
     );
 }
 
@@ -135,15 +148,11 @@ fn interpreted(name: &str, text: &str) {
     let file = exo_model_spec::load_str(text, &format!("{name}.yaml")).expect("loads");
     let model = exo_codegen::interpret::Interpreted::new(&file).expect("interprets");
     let mut ways = ways(&model, Box::new(|_: &[f64], _: &[f64], _: &mut [f64]| {}));
-    let mut pairs: Vec<[f64; 2]> = (0..101).map(|_| [ways.interface(), ways.batch()]).collect();
-    let mut shares: Vec<f64> = pairs.iter().map(|[one, batch]| batch / one).collect();
-    shares.sort_by(f64::total_cmp);
-    pairs.sort_by(|a, b| a[0].total_cmp(&b[0]));
-    let one = pairs[50][0];
-    pairs.sort_by(|a, b| a[1].total_cmp(&b[1]));
+    let runs: Vec<[f64; 2]> = (0..RUNS).map(|_| [ways.interface(), ways.batch()]).collect();
+    let [one, batch] = medians(&runs);
     println!(
-        "  {name}, interpreted: one call {one:.1} ns, batched {:.1} ns per state: {:.2} of the one-state call (10th–90th {:.2}–{:.2})",
-        pairs[50][1], shares[50], shares[10], shares[90]
+        "  {name}, interpreted: one call {one:.1} ns, batched {batch:.1} ns per state: {} of the one-state call",
+        share(&runs, 1, 0)
     );
 }
 
@@ -191,21 +200,12 @@ fn closed_form_paired() {
         black_box((&reaction_out, &torque_out));
         per_state(start)
     };
-    let mut runs: Vec<[f64; 3]> = (0..101).map(|_| [direct(), interface(), batch()]).collect();
-    let share = |runs: &[[f64; 3]], of: usize| {
-        let mut shares: Vec<f64> = runs.iter().map(|run| run[2] / run[of]).collect();
-        shares.sort_by(f64::total_cmp);
-        format!("{:.2} ({:.2}–{:.2})", shares[50], shares[10], shares[90])
-    };
-    let (of_direct, of_interface) = (share(&runs, 0), share(&runs, 1));
-    let median = |index: usize, runs: &mut Vec<[f64; 3]>| {
-        runs.sort_by(|a, b| a[index].total_cmp(&b[index]));
-        runs[50][index]
-    };
-    let (one, through, batched) =
-        (median(0, &mut runs), median(1, &mut runs), median(2, &mut runs));
+    let runs: Vec<[f64; 3]> = (0..RUNS).map(|_| [direct(), interface(), batch()]).collect();
+    let [one, through, batched] = medians(&runs);
     println!(
-        "  garcia2023_exoskeleton, stance reactions then torques: one call each {one:.1} ns (through the interface, `closed_form`, {through:.1} ns), batched {batched:.1} ns per state: {of_direct} of the one-state calls, {of_interface} of those through the interface (median, 10th–90th)"
+        "  garcia2023_exoskeleton, stance reactions then torques: one call each {one:.1} ns (through the interface, `closed_form`, {through:.1} ns), batched {batched:.1} ns per state: {} of the one-state calls, {} of those through the interface",
+        share(&runs, 2, 0),
+        share(&runs, 2, 1)
     );
 }
 
@@ -226,7 +226,7 @@ fn benchmarks(c: &mut Criterion) {
         ("garcia2023_exoskeleton", ways(&a, one_state!(paper_a))),
         ("lavrovsky2014_biped", ways(&b, one_state!(paper_b))),
     ];
-    println!("\nmass_matrix_and_bias over {STATES} states, median of 101 interleaved runs:");
+    println!("\nmass_matrix_and_bias over {STATES} states, median of {RUNS} interleaved runs:");
     for (name, ways) in &mut all {
         paired(name, ways);
     }

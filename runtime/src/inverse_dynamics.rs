@@ -124,7 +124,8 @@ impl<'d> PhaseSolver<'d> {
     /// [`PhaseSolver::loads_into`] at many states, the phase's functions evaluated for all of
     /// them in one batched call ([`Model::evaluate_batch`]): the interpreter dispatches each
     /// instruction once for several states, and compiled code runs its lanes versions where
-    /// it has them. `states` holds q, q̇ and q̈ state after state, and each state's reactions,
+    /// it has them. For one state `loads_into` is cheaper: a batch of one fills its other
+    /// lanes with zeros and costs a whole run. `states` holds q, q̇ and q̈ state after state, and each state's reactions,
     /// torques (or none: reactions only, where the closed form allows) and residual go state
     /// after state into the caller's slices, `residuals` one per state. `times`, each state's
     /// t along a motion, name the instant in errors. An error says at which state it
@@ -265,11 +266,10 @@ impl MixedSystem<'_> {
             .solve(&rhs, 1e-12)
             .map_err(|reason| InverseDynamicsError::Unsolvable { t, reason: reason.to_string() })?;
         let residual = (&unknowns * &solution - &rhs).norm();
-        let actuators = self.actuators;
-        for (slot, value) in torques.iter_mut().zip(solution.iter().take(actuators)) {
+        for (slot, value) in torques.iter_mut().zip(solution.iter().take(self.actuators)) {
             *slot = *value;
         }
-        for (slot, value) in reactions.iter_mut().zip(solution.iter().skip(actuators)) {
+        for (slot, value) in reactions.iter_mut().zip(solution.iter().skip(self.actuators)) {
             *slot = *value;
         }
         Ok(residual)
