@@ -1,5 +1,6 @@
 //! Many states per call: `mass_matrix_and_bias` of both papers' models over 1,024 different
-//! states, one call per state (the generated function itself, and through the interface)
+//! states, one call per state (the generated function itself, `*_into` writing into the
+//! caller's buffer as the batch does, and through the interface)
 //! against one `mass_matrix_and_bias_batch` call for all of them (the generated `*_lanes`
 //! function, four states per call). Per-state times, and the batch's share of the one-state
 //! call as the median (10th–90th percentile) of 101 interleaved pairs, since this shared
@@ -93,21 +94,18 @@ fn ways<'m>(model: &'m dyn Model, direct: OneState<'m>) -> Ways<'m> {
     Ways { model, direct, q, qd, out: vec![0.0; STATES * (n * n + n)] }
 }
 
-/// Copies M and h of a generated function into `out`.
-fn write<const N: usize>((mass, bias): ([[f64; N]; N], [f64; N]), out: &mut [f64]) {
-    out[..N * N].copy_from_slice(mass.as_flattened());
-    out[N * N..].copy_from_slice(&bias);
-}
-
-/// A generated module's one-state `mass_matrix_and_bias` at its file's parameters, as a
-/// [`OneState`].
+/// A generated module's one-state `mass_matrix_and_bias_into` at its file's parameters,
+/// writing M and h into the caller's buffer as the batch does, as a [`OneState`].
 macro_rules! one_state {
     ($module:path) => {{
         use $module as module;
+        const N: usize = module::N;
         let p = module::Params::default();
         Box::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
             let (q, qd) = (q.try_into().expect("n values"), qd.try_into().expect("n values"));
-            write(module::mass_matrix_and_bias(&p, q, qd), out)
+            let (mass, bias) = out.split_at_mut(N * N);
+            let mass: &mut [[f64; N]; N] = mass.as_chunks_mut().0.try_into().expect("n rows");
+            module::mass_matrix_and_bias_into(&p, q, qd, mass, bias.try_into().expect("n values"))
         }) as OneState<'static>
     }};
 }
@@ -174,11 +172,14 @@ fn closed_form_paired() {
     let per_state = |start: Instant| start.elapsed().as_nanos() as f64 / STATES as f64;
     let direct = || {
         let start = Instant::now();
+        let (mut reactions, mut torques) = ([0.0; 3], [0.0; 3]);
         for ((q, qd), qdd) in q.chunks_exact(n).zip(qd.chunks_exact(n)).zip(qdd.chunks_exact(n)) {
             let [q, qd, qdd]: [&[f64; 6]; 3] =
                 [q, qd, qdd].map(|values| values.try_into().expect("n values"));
-            black_box(paper_a::stance::reactions(&p, black_box(q), black_box(qd), black_box(qdd)));
-            black_box(paper_a::stance::torques(&p, black_box(q), black_box(qd), black_box(qdd)));
+            let [q, qd, qdd] = [q, qd, qdd].map(black_box);
+            paper_a::stance::reactions_into(&p, q, qd, qdd, &mut reactions);
+            paper_a::stance::torques_into(&p, q, qd, qdd, &mut torques);
+            black_box((&reactions, &torques));
         }
         per_state(start)
     };

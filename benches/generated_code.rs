@@ -26,15 +26,23 @@ const PAIRS: usize = 201;
 const CALLS_PER_BATCH: usize = 500;
 
 /// One chain's interleaved timing: medians per call, and the ratios' median and 10th and
-/// 90th percentiles.
+/// 90th percentiles, of the generated call returning its arrays and of the one writing
+/// into the caller's (as the baseline does).
 struct Paired {
     label: String,
-    generated_ns: f64,
+    by_value_ns: f64,
+    into_ns: f64,
     recursive_ns: f64,
-    speed_up: [f64; 3],
+    speed_up_by_value: [f64; 3],
+    speed_up_into: [f64; 3],
 }
 
-fn paired(label: String, mut generated: impl FnMut(), mut recursive: impl FnMut()) -> Paired {
+fn paired(
+    label: String,
+    mut by_value: impl FnMut(),
+    mut into: impl FnMut(),
+    mut recursive: impl FnMut(),
+) -> Paired {
     fn batch(call: &mut impl FnMut()) -> f64 {
         let start = Instant::now();
         for _ in 0..CALLS_PER_BATCH {
@@ -42,35 +50,42 @@ fn paired(label: String, mut generated: impl FnMut(), mut recursive: impl FnMut(
         }
         start.elapsed().as_secs_f64() * 1e9 / CALLS_PER_BATCH as f64
     }
-    let (mut generated_ns, mut recursive_ns, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    let mut times: [Vec<f64>; 3] = Default::default();
+    let (mut by_value_ratios, mut into_ratios) = (Vec::new(), Vec::new());
     for _ in 0..PAIRS {
-        let (g, r) = (batch(&mut generated), batch(&mut recursive));
-        generated_ns.push(g);
-        recursive_ns.push(r);
-        ratios.push(r / g);
+        let (v, i, r) = (batch(&mut by_value), batch(&mut into), batch(&mut recursive));
+        for (time, list) in [v, i, r].into_iter().zip(&mut times) {
+            list.push(time);
+        }
+        by_value_ratios.push(r / v);
+        into_ratios.push(r / i);
     }
     let quantile = |values: &mut Vec<f64>, q: f64| {
         values.sort_by(f64::total_cmp);
         values[((values.len() - 1) as f64 * q).round() as usize]
     };
+    let [by_value_ns, into_ns, recursive_ns] = times.map(|mut list| quantile(&mut list, 0.5));
     Paired {
         label,
-        generated_ns: quantile(&mut generated_ns, 0.5),
-        recursive_ns: quantile(&mut recursive_ns, 0.5),
-        speed_up: [0.5, 0.1, 0.9].map(|q| quantile(&mut ratios, q)),
+        by_value_ns,
+        into_ns,
+        recursive_ns,
+        speed_up_by_value: [0.5, 0.1, 0.9].map(|q| quantile(&mut by_value_ratios, q)),
+        speed_up_into: [0.5, 0.1, 0.9].map(|q| quantile(&mut into_ratios, q)),
     }
 }
 
 fn print_paired(rows: &[Paired]) {
     println!(
-        "| chain | generated mass_matrix_and_bias | straight-line recursive CRBA + RNEA | speed-up (median of pairs) | 10th–90th percentile |"
+        "| chain | generated, into the caller's arrays | generated, returned | straight-line recursive CRBA + RNEA | speed-up into (median of pairs) | 10th–90th percentile | speed-up returned | 10th–90th percentile |"
     );
-    println!("| --- | ---: | ---: | ---: | ---: |");
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for row in rows {
-        let [median, low, high] = row.speed_up;
+        let [into, into_low, into_high] = row.speed_up_into;
+        let [by_value, low, high] = row.speed_up_by_value;
         println!(
-            "| {} | {:.0} ns | {:.0} ns | {median:.1}× | {low:.1}–{high:.1}× |",
-            row.label, row.generated_ns, row.recursive_ns
+            "| {} | {:.0} ns | {:.0} ns | {:.0} ns | {into:.1}× | {into_low:.1}–{into_high:.1}× | {by_value:.1}× | {low:.1}–{high:.1}× |",
+            row.label, row.into_ns, row.by_value_ns, row.recursive_ns
         );
     }
 }
@@ -134,10 +149,12 @@ macro_rules! chains {
         let qd: [f64; model::N] = std::array::from_fn(|i| 0.2 - 0.05 * i as f64);
         let chain = Chain::<$links>::like_model($style);
         let (mut mass, mut bias) = ([0.0; model::N * model::N], [0.0; model::N]);
+        let (mut rows, mut vector) = ([[0.0; model::N]; model::N], [0.0; model::N]);
         let label = format!("{} n={}", $style.name(), $links);
         $rows.push(paired(
             label.clone(),
             || { black_box(model::mass_matrix_and_bias(black_box(&p), black_box(&q), black_box(&qd))); },
+            || { model::mass_matrix_and_bias_into(black_box(&p), black_box(&q), black_box(&qd), &mut rows, &mut vector); black_box((&rows, &vector)); },
             || { chain.mass_matrix_and_bias(black_box(&q), black_box(&qd), &mut mass, &mut bias); black_box((&mass, &bias)); },
         ));
         $group.bench_with_input(BenchmarkId::new("generated, two calls", &label), &(), |b, _| {

@@ -136,9 +136,15 @@ fn local_diff(description: &str, replacements: &[(&str, &str)]) -> String {
         } else {
             counts.1 += 1
         }
-        let extends_points = POINT_FUNCTIONS.contains(&owner.name.as_str())
-            && (change.tag() == ChangeTag::Insert || change.value().contains("pub fn "));
-        let last_segment = owner.name.rsplit("::").next().unwrap_or_default();
+        // A function's body is its `*_into` version; the one of its name returns the arrays.
+        let function = owner.name.strip_suffix("_into").unwrap_or(&owner.name);
+        // An extended point function changes only the size of its output array (in the
+        // signatures and the returned array's zeros) and adds lines.
+        let extends_points = POINT_FUNCTIONS.contains(&function)
+            && (change.tag() == ChangeTag::Insert
+                || change.value().contains("pub fn ")
+                || change.value().contains("out"));
+        let last_segment = function.rsplit("::").next().unwrap_or_default();
         let of_parameters = PARAMETER_FUNCTIONS.contains(&last_segment);
         if owner.is_function && !extends_points && !of_parameters {
             rewritten.push(format!(

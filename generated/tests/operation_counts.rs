@@ -52,15 +52,20 @@ const BUILT: [(&str, &str, Published); 6] = [
 #[derive(Debug, Default, PartialEq)]
 struct Count(usize, usize, usize);
 
-/// Counts a function body, descending into the calls of the file's other functions.
+/// Counts a function body, descending into the calls of the file's other functions (a path
+/// of the module the body is in, `module::`, or of the file).
 struct Counter<'f> {
     count: Count,
     functions: &'f [(String, &'f syn::ItemFn)],
+    module: String,
 }
 
 impl<'f> Counter<'f> {
-    fn of(function: &syn::ItemFn, functions: &'f [(String, &'f syn::ItemFn)]) -> Count {
-        let mut counter = Counter { count: Count::default(), functions };
+    /// The count of the function the file calls `name`.
+    fn of(name: &str, function: &syn::ItemFn, functions: &'f [(String, &'f syn::ItemFn)]) -> Count {
+        let module =
+            name.rsplit_once("::").map_or(String::new(), |(module, _)| format!("{module}::"));
+        let mut counter = Counter { count: Count::default(), functions, module };
         counter.visit_block(&function.block);
         counter.count
     }
@@ -104,8 +109,13 @@ impl<'a> Visit<'a> for Counter<'_> {
             {
                 self.count.2 += angles.elems.len();
             }
-            if let Some((_, callee)) = self.functions.iter().find(|(n, _)| *n == name.join("::")) {
-                let Count(additions, multiplications, angles) = Counter::of(callee, self.functions);
+            let path = name.join("::");
+            let callee = [format!("{}{path}", self.module), path]
+                .into_iter()
+                .find_map(|path| self.functions.iter().find(|(n, _)| *n == path));
+            if let Some((callee_name, callee)) = callee {
+                let Count(additions, multiplications, angles) =
+                    Counter::of(callee_name, callee, self.functions);
                 self.count.0 += additions;
                 self.count.1 += multiplications;
                 self.count.2 += angles;
@@ -143,7 +153,7 @@ fn every_published_count_is_the_count_of_the_generated_source() {
                 .find(|(found, _)| found == name)
                 .unwrap_or_else(|| panic!("{model}: no function `{name}` in the source"));
             assert_eq!(
-                Counter::of(function, &found),
+                Counter::of(name, function, &found),
                 Count(additions, multiplications, angles),
                 "{model}::{name}: the source's (additions, multiplications, angles) against the published"
             );

@@ -251,7 +251,7 @@ impl Checker<'_> {
                 let functions: Vec<&str> = FREE_FUNCTIONS.iter().map(|f| f.name()).collect();
                 self.diagnostics.push(
                     Diagnostic::new(ErrorKind::InvalidName, phase.span, format!("a phase cannot be called `{}`: {why}", phase.name))
-                        .with_hint(format!("each phase becomes a submodule of the generated module, next to its items {} and its functions {}, and the module's code writes the paths {}; choose another name", MODULE_ITEMS.join(", "), functions.join(", "), MODULE_PATHS.join(", "))),
+                        .with_hint(format!("each phase becomes a submodule of the generated module, next to its items {} and its functions {} (with their versions `_into` and `_lanes`), and the module's code writes the paths {}; choose another name", MODULE_ITEMS.join(", "), functions.join(", "), MODULE_PATHS.join(", "))),
                 );
             }
         }

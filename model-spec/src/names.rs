@@ -52,13 +52,17 @@ pub fn spelling(name: &str) -> Spelling {
 
 /// Names a `let` of a generated function cannot bind. The emitter gives a local that would
 /// be spelled so the next free name instead (`N_2`), so these restrict no model name.
-pub const BINDING_RESERVED: [&str; 14] = [
-    // The arguments of the generated functions and of `precompute`.
+pub const BINDING_RESERVED: [&str; 17] = [
+    // The arguments of the generated functions and of `precompute`, and the output arrays of
+    // the `*_into` functions.
     "p",
     "q",
     "qd",
     "qdd",
     "given",
+    "out",
+    "matrix",
+    "vector",
     // The generated module's constants, static and unit struct: in a pattern such a name is
     // the item, not a new binding (`let N = …` compares with the constant `N`).
     "N",
@@ -126,11 +130,20 @@ pub fn name_problem(name: &str) -> Option<&'static str> {
     })
 }
 
+/// The suffixes of the other versions of a generated function (`mass_matrix_into`,
+/// `mass_matrix_and_bias_lanes`), each an item of the module too.
+pub const FUNCTION_VERSIONS: [&str; 2] = ["_into", "_lanes"];
+
 /// Why `name` cannot name a phase, whose submodule sits in the generated module, beyond
-/// [`name_problem`]: the module has an item of that name ([`MODULE_ITEMS`], its functions)
-/// or its code writes the name as a path ([`MODULE_PATHS`]).
+/// [`name_problem`]: the module has an item of that name ([`MODULE_ITEMS`], its functions
+/// and their versions, [`FUNCTION_VERSIONS`]) or its code writes the name as a path
+/// ([`MODULE_PATHS`]).
 pub fn phase_problem(name: &str) -> Option<&'static str> {
-    if MODULE_ITEMS.contains(&name) || FREE_FUNCTIONS.iter().any(|f| f.name() == name) {
+    let item =
+        FUNCTION_VERSIONS.iter().filter_map(|suffix| name.strip_suffix(suffix)).chain([name]).any(
+            |base| MODULE_ITEMS.contains(&base) || FREE_FUNCTIONS.iter().any(|f| f.name() == base),
+        );
+    if item {
         Some("the generated module of the model has an item of that name")
     } else if MODULE_PATHS.contains(&name) {
         Some(
@@ -183,6 +196,11 @@ mod tests {
     fn modules_stay_off_the_generated_codes_own_names() {
         assert!(phase_problem("Params").is_some());
         assert!(phase_problem("mass_matrix").is_some());
+        // The other versions of the functions are items of the module too.
+        assert!(phase_problem("mass_matrix_into").is_some());
+        assert!(phase_problem("physical_quantities_into").is_some());
+        assert!(phase_problem("mass_matrix_and_bias_lanes").is_some());
+        assert_eq!(phase_problem("stance_into"), None);
         assert!(phase_problem("f64").is_some());
         assert!(phase_problem("F").is_some());
         assert_eq!(phase_problem("stance"), None);

@@ -6,7 +6,8 @@ use quote::quote;
 
 use super::absolute::delegate_item;
 use super::names::local;
-use super::program::{Naming, States, all_snake_case, block};
+use super::program::{Naming, Outputs, States, all_snake_case, block};
+use super::stores;
 use crate::ir::{Body, FunctionIr, Program, Shape};
 
 /// The function item `name`, operands spelled by `naming`, for `n` coordinates.
@@ -69,13 +70,54 @@ fn printed(
                 .into(),
         );
     }
-    let doc = doc.iter().map(|line| format!(" {line}"));
     let allow = (!all_snake_case(program)).then(|| quote!(#[allow(non_snake_case)]));
-    let block = block(program, naming, function.shape, states);
+    let doc: Vec<String> = doc.iter().map(|line| format!(" {line}")).collect();
+    let outputs = stores::arrays(function.shape);
+    if states == States::Lanes || outputs.is_empty() {
+        let body = block(program, naming, function.shape, states, Outputs::Returned);
+        return quote! {
+            #(#[doc = #doc])*
+            #allow
+            pub fn #name(#p: &Params, #(#arrays),*) -> #output #body
+        };
+    }
+    // The body writes into the caller's arrays (`<name>_into`, what the interface calls);
+    // the function of the name returns arrays of its own.
+    let into = local(&format!("{name}_into"));
+    let what = match outputs.as_slice() {
+        [(out, _, _)] => format!("array `{out}`"),
+        _ => "arrays `matrix` and `vector`".to_string(),
+    };
+    let into_doc =
+        format!(" [`{name}`] written into the caller's {what}, each entry where it returns it.");
+    let body = block(program, naming, function.shape, states, Outputs::Stored);
+    let names: Vec<_> = outputs.iter().map(|(name, _, _)| local(name)).collect();
+    let output_arguments = outputs.iter().map(|(name, kind, entries)| {
+        let name = argument(name, *entries > 0);
+        quote!(#name: #kind)
+    });
+    let passed = function.arrays.iter().map(|array| local(array.name()));
+    let typed_arrays = function.arrays.iter().map(|array| {
+        let name = local(array.name());
+        quote!(#name: &[f64; #size])
+    });
+    let zeros = stores::zeros(function.shape);
+    let (pattern, returned) = match names.as_slice() {
+        [out] => (quote!(mut #out), quote!(#out)),
+        _ => (quote!((#(mut #names),*)), quote!((#(#names),*))),
+    };
     quote! {
         #(#[doc = #doc])*
+        #[inline]
+        pub fn #name(p: &Params, #(#typed_arrays),*) -> #output {
+            let #pattern = #zeros;
+            #into(p, #(#passed,)* #(&mut #names),*);
+            #returned
+        }
+
+        #[doc = #into_doc]
         #allow
-        pub fn #name(#p: &Params, #(#arrays),*) -> #output #block
+        pub fn #into(#p: &Params, #(#arrays,)* #(#output_arguments),*) #body
     }
 }
 

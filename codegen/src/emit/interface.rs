@@ -12,7 +12,7 @@ use super::arith::is_near_constant;
 use super::layout::{Lines, Piece, placeholder};
 use super::names::{identifier, local};
 use super::params;
-use crate::ir::ModuleIr;
+use crate::ir::{ModuleIr, Shape};
 
 /// `INFO`, `Model`, `Equations` and the implementation of `exo_interface::compiled::Equations`.
 pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
@@ -174,23 +174,20 @@ fn lanes_arguments(reads: exo_interface::Reads) -> TokenStream {
 
 /// `fn evaluate`: one arm per function of the instruction list; `false` for any other.
 fn evaluate(ir: &ModuleIr, n: &Literal) -> TokenStream {
-    let free = ir.free_functions().map(|(function, _)| {
+    let free = ir.free_functions().map(|(function, ir)| {
         let variant = local(&format!("{function:?}"));
-        let name = local(function.name());
-        let arguments = arguments(function.reads());
-        quote!(F::#variant => call.write_values(&#name(p, #arguments)),)
+        let call = written(quote!(), function.name(), arguments(function.reads()), ir.shape);
+        quote!(F::#variant => #call,)
     });
     let mut arms = Vec::new();
     for (index, phase) in ir.phases.iter().enumerate() {
         let index = Literal::usize_unsuffixed(index);
         let module = identifier(&phase.name);
-        for (function, _) in phase.functions.iter() {
+        for (function, ir) in phase.functions.iter() {
             let variant = local(&format!("{function:?}"));
-            let name = local(function.name());
             let arguments = arguments(phase_reads(function));
-            arms.push(quote! {
-                (#index, P::#variant) => call.write_values(&#module::#name(p, #arguments)),
-            });
+            let call = written(quote!(#module::), function.name(), arguments, ir.shape);
+            arms.push(quote!((#index, P::#variant) => #call,));
         }
     }
     let (phase_import, phase_arm) = phase_match(&arms, quote!(F::Phase(..) => return false,));
@@ -220,6 +217,40 @@ fn evaluate(ir: &ModuleIr, n: &Literal) -> TokenStream {
             }
             true
         }
+    }
+}
+
+/// The call of the generated function `name` (in `module`) that writes its output for
+/// `call`: through its `*_into` version straight into the caller's buffers
+/// (`Call::write_with`), or a scalar's value.
+fn written(module: TokenStream, name: &str, arguments: TokenStream, shape: Shape) -> TokenStream {
+    let size = Literal::usize_unsuffixed;
+    let into = local(&format!("{name}_into"));
+    let (rows, columns) = shape.rows_and_columns();
+    let (rows, columns) = (size(rows), size(columns));
+    match shape {
+        Shape::Scalar => {
+            let name = local(name);
+            quote!(call.write_values(&#module #name(p, #arguments)))
+        }
+        Shape::Vector(n) => {
+            let n = size(n);
+            quote! {
+                call.write_with(|[out]: &mut [[f64; #n]; 1], _: &mut [f64; 0]| {
+                    #module #into(p, #arguments, out)
+                })
+            }
+        }
+        Shape::System { .. } => quote! {
+            call.write_with(|matrix: &mut [[f64; #columns]; #rows], vector: &mut [f64; #rows]| {
+                #module #into(p, #arguments, matrix, vector)
+            })
+        },
+        Shape::Matrix(..) | Shape::Jacobians { .. } | Shape::Forces { .. } => quote! {
+            call.write_with(|out: &mut [[f64; #columns]; #rows], _: &mut [f64; 0]| {
+                #module #into(p, #arguments, out)
+            })
+        },
     }
 }
 

@@ -8,7 +8,10 @@
 //! torques), and `INFO`, `Params` and `Model`, the module behind the interface
 //! (`interface`). The functions are
 //! `f64` arrays: no allocation, no panics, no traits; they call only the interface's
-//! sine–cosine kernel. How the instruction list is made fast is `lower`'s part.
+//! sine–cosine kernel. Each with arrays for output comes as `<name>`, which returns them, and
+//! `<name>_into`, which writes into the caller's: a small function's body returns and its
+//! `_into` assigns the result; a large one's body is its `_into`, which stores each entry
+//! next to its value (`stores`). How the instruction list is made fast is `lower`'s part.
 //!
 //! [`operation_counts`] reports what one call of each function costs; the same table is
 //! written into the module as `OPERATION_COUNTS`.
@@ -33,6 +36,7 @@ mod names;
 mod params;
 mod phase;
 mod program;
+mod stores;
 
 pub use crate::fingerprint::source_digest;
 pub use crate::ir::Counts;

@@ -20,12 +20,23 @@ pub(crate) enum States {
 /// The type of a state-dependent value for `states`.
 pub(crate) const LANES_TYPE: &str = "::exo_interface::lanes::Lanes";
 
-/// `{ inputs; statements; returned }` with operands spelled by `naming`, for `states`.
+/// What a printed block does with its outputs: returns them (laid out in the function's
+/// shape), or stores them into the output arrays a `*_into` function takes
+/// ([`super::stores`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Outputs {
+    Returned,
+    Stored,
+}
+
+/// `{ inputs; statements; returned }` (or with the outputs stored) with operands spelled by
+/// `naming`, for `states`.
 pub(crate) fn block(
     program: &Program,
     naming: &Naming<'_>,
     shape: Shape,
     states: States,
+    outputs: Outputs,
 ) -> TokenStream {
     let locals: Vec<Ident> = program.locals.iter().map(|name| identifier(name)).collect();
     let inputs: Vec<(Array, Vec<Ident>)> = program
@@ -52,7 +63,17 @@ pub(crate) fn block(
         lines.line(0, &["let ", &pattern(*array), " = *", array.name(), ";"]);
     }
     let varying = Varying::of(program);
-    for statement in &program.statements {
+    let stores = match outputs {
+        Outputs::Stored => super::stores::next_to_values(program, shape),
+        Outputs::Returned => None,
+    };
+    let store = |position: usize, lines: &mut Lines| {
+        for (target, value) in stores.iter().filter_map(|stores| stores.get(position)).flatten() {
+            lines.put(0, &format!("{target} = "), &value.piece(&naming), ";");
+        }
+    };
+    store(0, &mut lines);
+    for (k, statement) in program.statements.iter().enumerate() {
         match statement {
             Statement::AbsoluteAngles(array) => {
                 let call = format!("{ABSOLUTE_MODULE}::angles({});", array.name());
@@ -60,6 +81,10 @@ pub(crate) fn block(
             }
             statement => write_statement(statement, &naming, &varying, states, &mut lines),
         }
+        store(k + 1, &mut lines);
+    }
+    if stores.is_some() {
+        return placeholder(lines);
     }
     // In lanes, an output that does not depend on the state (a zero, a parameter) is the
     // same in every lane.
@@ -70,7 +95,23 @@ pub(crate) fn block(
             varying.splatted(output, &naming, states).unwrap_or_else(|| output.piece(&naming))
         })
         .collect();
-    lines.put(0, "", &arrange(shape, entries), "");
+    match (outputs, shape) {
+        (Outputs::Returned, _) => lines.put(0, "", &arrange(shape, entries), ""),
+        // A small function stores its outputs at its end, laid out as it would return them;
+        // an array without entries (`_out`) has nothing to store.
+        (Outputs::Stored, Shape::System { rows, columns }) => {
+            let mut matrix = entries;
+            let vector = matrix.split_off((rows * columns).min(matrix.len()));
+            if !matrix.is_empty() {
+                lines.put(0, "*matrix = ", &arrange(Shape::Matrix(rows, columns), matrix), ";");
+            }
+            if !vector.is_empty() {
+                lines.put(0, "*vector = ", &list("[", vector, "]"), ";");
+            }
+        }
+        (Outputs::Stored, _) if entries.is_empty() => {}
+        (Outputs::Stored, _) => lines.put(0, "*out = ", &arrange(shape, entries), ";"),
+    }
     placeholder(lines)
 }
 
