@@ -2,13 +2,14 @@
 //! `matrix` and `vector` for a system), each entry's place in them, and, in a large
 //! function, the statement after which its store goes.
 //!
-//! A function that holds every output until its end makes them, in a large function,
-//! hundreds of values, more than the registers hold: the compiler spills them to the stack
-//! and reads them back at the end. In a 20-link chain's `mass_matrix_and_bias` (561
-//! statements), storing each entry into the caller's arrays as soon as it is computed cut a
-//! third of the call. A small function's outputs fit in the registers, and there the stores
-//! next to their values were slower (paper A's `mass_matrix_and_bias`, 21 statements: 1.08
-//! of the call that returns, against 0.91 for the stores at the end).
+//! A function that stores its outputs at its end holds them all until then. In a large
+//! function they are hundreds of values, more than the registers hold, and the compiler
+//! spills them to the stack and reads them back for the stores. In a 20-link chain's
+//! `mass_matrix_and_bias` (561 statements), storing each entry into the caller's arrays as
+//! soon as it is computed cut a third of the call. A small function's outputs fit in the
+//! registers, and there the stores next to their values were slower (paper A's
+//! `mass_matrix_and_bias`, 21 statements: 1.08 of the call that returns, against 0.91 for
+//! the stores at the end).
 
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
@@ -146,4 +147,61 @@ fn definitions(program: &Program) -> Vec<usize> {
         }
     }
     defined
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::Local;
+
+    /// A program of `count` statements, each a `let` of a number except statement 3, which
+    /// maps `q` to absolute angles, with `outputs`.
+    fn program(count: usize, outputs: Vec<Node>) -> Program {
+        let mut program = Program { outputs, ..Program::default() };
+        for k in 0..count {
+            let local = program.push_local(format!("v_{k}"));
+            program.statements.push(if k == 3 {
+                Statement::AbsoluteAngles(Array::Q)
+            } else {
+                Statement::Let(local, Node::Literal(k as f64))
+            });
+        }
+        program
+    }
+
+    fn local(k: u32) -> Node {
+        Node::read(Operand::Local(Local(k)))
+    }
+
+    /// Where each output of a vector-valued `program` is stored.
+    fn positions(program: &Program) -> Option<Vec<usize>> {
+        let stores = next_to_values(program, Shape::Vector(program.outputs.len()))?;
+        let mut positions = vec![usize::MAX; program.outputs.len()];
+        for (position, placed) in stores.iter().enumerate() {
+            for (target, _) in placed {
+                let index: usize = target["out[".len()..target.len() - 1].parse().ok()?;
+                positions[index] = position;
+            }
+        }
+        Some(positions)
+    }
+
+    #[test]
+    fn each_store_of_a_large_function_follows_the_last_statement_it_reads() {
+        let outputs = vec![
+            local(10),
+            Node::read(Operand::Parameter(0)),
+            Node::sum(vec![(false, local(250)), (false, local(5))]),
+            Node::read(Operand::Input(Array::Q, 1)),
+            Node::read(Operand::Input(Array::Qd, 1)),
+            Node::product(vec![local(299), Node::read(Operand::Parameter(1))]),
+        ];
+        let large = program(300, outputs.clone());
+        // After the statement that defines what it reads (statement k is position k + 1);
+        // a parameter before every statement; q after its change to absolute angles, the
+        // rates (bound before the statements) at the start.
+        assert_eq!(positions(&large), Some(vec![11, 0, 251, 4, 0, 300]));
+        // A small function stores everything at its end.
+        assert_eq!(positions(&program(299, outputs)), None);
+    }
 }
