@@ -30,16 +30,16 @@ const CALLS_PER_BATCH: usize = 500;
 /// into the caller's (as the baseline does).
 struct Paired {
     label: String,
-    by_value_ns: f64,
+    returned_ns: f64,
     into_ns: f64,
     recursive_ns: f64,
-    speed_up_by_value: [f64; 3],
+    speed_up_returned: [f64; 3],
     speed_up_into: [f64; 3],
 }
 
 fn paired(
     label: String,
-    mut by_value: impl FnMut(),
+    mut returned: impl FnMut(),
     mut into: impl FnMut(),
     mut recursive: impl FnMut(),
 ) -> Paired {
@@ -51,26 +51,26 @@ fn paired(
         start.elapsed().as_secs_f64() * 1e9 / CALLS_PER_BATCH as f64
     }
     let mut times: [Vec<f64>; 3] = Default::default();
-    let (mut by_value_ratios, mut into_ratios) = (Vec::new(), Vec::new());
+    let (mut returned_ratios, mut into_ratios) = (Vec::new(), Vec::new());
     for _ in 0..PAIRS {
-        let (v, i, r) = (batch(&mut by_value), batch(&mut into), batch(&mut recursive));
+        let (v, i, r) = (batch(&mut returned), batch(&mut into), batch(&mut recursive));
         for (time, list) in [v, i, r].into_iter().zip(&mut times) {
             list.push(time);
         }
-        by_value_ratios.push(r / v);
+        returned_ratios.push(r / v);
         into_ratios.push(r / i);
     }
     let quantile = |values: &mut Vec<f64>, q: f64| {
         values.sort_by(f64::total_cmp);
         values[((values.len() - 1) as f64 * q).round() as usize]
     };
-    let [by_value_ns, into_ns, recursive_ns] = times.map(|mut list| quantile(&mut list, 0.5));
+    let [returned_ns, into_ns, recursive_ns] = times.map(|mut list| quantile(&mut list, 0.5));
     Paired {
         label,
-        by_value_ns,
+        returned_ns,
         into_ns,
         recursive_ns,
-        speed_up_by_value: [0.5, 0.1, 0.9].map(|q| quantile(&mut by_value_ratios, q)),
+        speed_up_returned: [0.5, 0.1, 0.9].map(|q| quantile(&mut returned_ratios, q)),
         speed_up_into: [0.5, 0.1, 0.9].map(|q| quantile(&mut into_ratios, q)),
     }
 }
@@ -82,10 +82,10 @@ fn print_paired(rows: &[Paired]) {
     println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for row in rows {
         let [into, into_low, into_high] = row.speed_up_into;
-        let [by_value, low, high] = row.speed_up_by_value;
+        let [returned, low, high] = row.speed_up_returned;
         println!(
-            "| {} | {:.0} ns | {:.0} ns | {:.0} ns | {into:.1}× | {into_low:.1}–{into_high:.1}× | {by_value:.1}× | {low:.1}–{high:.1}× |",
-            row.label, row.into_ns, row.by_value_ns, row.recursive_ns
+            "| {} | {:.0} ns | {:.0} ns | {:.0} ns | {into:.1}× | {into_low:.1}–{into_high:.1}× | {returned:.1}× | {low:.1}–{high:.1}× |",
+            row.label, row.into_ns, row.returned_ns, row.recursive_ns
         );
     }
 }

@@ -140,10 +140,11 @@ fn local_diff(description: &str, replacements: &[(&str, &str)]) -> String {
         let function = owner.name.strip_suffix("_into").unwrap_or(&owner.name);
         // An extended point function changes only the size of its output array (in the
         // signatures and the returned array's zeros) and adds lines.
+        let line = change.value().trim_start();
+        let sizes_the_output =
+            line.starts_with("out: &mut [") || line.starts_with("let mut out = [");
         let extends_points = POINT_FUNCTIONS.contains(&function)
-            && (change.tag() == ChangeTag::Insert
-                || change.value().contains("pub fn ")
-                || change.value().contains("out"));
+            && (change.tag() == ChangeTag::Insert || line.contains("pub fn ") || sizes_the_output);
         let last_segment = function.rsplit("::").next().unwrap_or_default();
         let of_parameters = PARAMETER_FUNCTIONS.contains(&last_segment);
         if owner.is_function && !extends_points && !of_parameters {
