@@ -108,7 +108,10 @@ pub fn sin_cos_slice(angles: &[f64], sines: &mut [f64], cosines: &mut [f64]) {
     if done == count {
         return;
     }
-    let rest = std::array::from_fn(|lane| angles.get(done + lane).map_or(0.0, |angle| *angle));
+    // The last angles padded with zeros, copied rather than built lane by lane: code
+    // compiled for AVX2 kept a generic array builder here as a call.
+    let mut rest = [0.0; 8];
+    rest[..count - done].copy_from_slice(&angles[done..]);
     let (rest_sines, rest_cosines) = sin_cos_8(rest);
     let rest = rest_sines.iter().zip(&rest_cosines);
     for ((sine, cosine), (s, c)) in sines[done..].iter_mut().zip(&mut cosines[done..]).zip(rest) {

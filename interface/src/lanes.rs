@@ -9,13 +9,30 @@
 //! arithmetic as the one-state function, in the same order, so each state's result is the
 //! same to the bit, the sine–cosine kernel's included ([`sin_cos_batch`]) while the angles
 //! are within its range (2²⁰ rad; beyond it, the numbers computed in one pass with such an
-//! angle take libm's, within an ulp).
+//! angle take libm's, within an ulp). The generated modules compile their lanes code for
+//! AVX2 and run it where [`has_wide_registers`] says the processor has it.
 
 use crate::compiled::Values;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// How many states a [`Lanes`] holds: four `f64`, one AVX register or two SSE2 ones.
 pub const LANES: usize = 4;
+
+/// Whether this processor runs the generated modules' lanes code: on x86-64, whether it has
+/// AVX2, which that code is compiled for (a [`Lanes`] in one 256-bit register); elsewhere
+/// always. With baseline x86-64's 128-bit registers alone, four states at once take as many
+/// instructions per state as one state does, since the compiler already pairs a one-state
+/// function's operations (1.2 times the one-state call's time with the lanes in pairs of
+/// registers, measured), so a processor without AVX2 evaluates a batch state by state.
+/// The answer is looked up once and kept.
+#[inline]
+pub fn has_wide_registers() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    let wide = std::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    let wide = true;
+    wide
+}
 
 /// One value for each of [`LANES`] states.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -210,6 +227,11 @@ pub fn gather<const N: usize>(states: &[f64]) -> [Lanes; N] {
 /// [`crate::Model::evaluate_batch`].
 #[inline]
 pub fn scatter(values: &impl Values<Lanes>, states: usize, out: &mut [f64]) {
+    // The values stay in memory as the function that computed them stored them, four
+    // numbers side by side each, rather than being taken apart into single numbers, which
+    // the compiler did without this once that function was inlined here: paper B's batch
+    // took 0.74–0.78 of the one-state call with it against 0.89 without (BENCHMARKS.md).
+    let values = std::hint::black_box(values);
     let [first, second] = values.slices();
     let size = first.len() + second.len();
     // A whole batch: each value's four lanes written at fixed strides (see `gather`).

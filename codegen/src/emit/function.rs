@@ -73,12 +73,43 @@ fn printed(
     let allow = (!all_snake_case(program)).then(|| quote!(#[allow(non_snake_case)]));
     let doc: Vec<String> = doc.iter().map(|line| format!(" {line}")).collect();
     let outputs = stores::arrays(function.shape);
-    if states == States::Lanes || outputs.is_empty() {
+    if outputs.is_empty() {
         let body = block(program, naming, function.shape, states, Outputs::Returned);
         return quote! {
             #(#[doc = #doc])*
             #allow
             pub fn #name(#p: &Params, #(#arrays),*) -> #output #body
+        };
+    }
+    let names: Vec<_> = outputs.iter().map(|(name, _, _)| local(name)).collect();
+    let (pattern, returned) = match names.as_slice() {
+        [out] => (quote!(mut #out), quote!(#out)),
+        _ => (quote!((#(mut #names),*)), quote!((#(#names),*))),
+    };
+    let body = block(program, naming, function.shape, states, Outputs::Stored);
+    if states == States::Lanes {
+        // A lanes function stores into arrays of its own as `_into` does into the caller's (a
+        // large one each entry next to its value, so that the entries, four numbers each, do
+        // not stay live to its end). It is inlined where the batch calls it, in code compiled
+        // for AVX2 (`evaluate_lanes`), which an ordinary call would not be.
+        let zeros =
+            stores::zeros(function.shape, &quote!(::exo_interface::lanes::Lanes::splat(0.0)));
+        let borrowed = outputs.iter().map(|(name, _, entries)| {
+            let (place, array) = (argument(name, *entries > 0), local(name));
+            quote!(let #place = &mut #array;)
+        });
+        return quote! {
+            #(#[doc = #doc])*
+            #allow
+            #[inline(always)]
+            pub fn #name(#p: &Params, #(#arrays),*) -> #output {
+                let #pattern = #zeros;
+                {
+                    #(#borrowed)*
+                    #body
+                }
+                #returned
+            }
         };
     }
     // The body writes into the caller's arrays (`<name>_into`, what the interface calls);
@@ -90,8 +121,6 @@ fn printed(
     };
     let into_doc =
         format!(" [`{name}`] written into the caller's {what}, each entry where it returns it.");
-    let body = block(program, naming, function.shape, states, Outputs::Stored);
-    let names: Vec<_> = outputs.iter().map(|(name, _, _)| local(name)).collect();
     let output_arguments = outputs.iter().map(|(name, kind, entries)| {
         let name = argument(name, *entries > 0);
         quote!(#name: #kind)
@@ -101,11 +130,7 @@ fn printed(
         let name = local(array.name());
         quote!(#name: &[f64; #size])
     });
-    let zeros = stores::zeros(function.shape);
-    let (pattern, returned) = match names.as_slice() {
-        [out] => (quote!(mut #out), quote!(#out)),
-        _ => (quote!((#(mut #names),*)), quote!((#(#names),*))),
-    };
+    let zeros = stores::zeros(function.shape, &quote!(0.0));
     quote! {
         #(#[doc = #doc])*
         #[inline]

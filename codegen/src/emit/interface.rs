@@ -85,6 +85,14 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
 
 /// `fn evaluate_lanes`: one arm per function with a `*_lanes` version, which reads the
 /// states into lanes and writes each lane's result back as its state's output.
+///
+/// The arms are in a function of their own compiled for AVX2 on x86-64, run where the
+/// processor has it (`exo_interface::lanes::has_wide_registers`); the `*_lanes` functions are
+/// inlined into it, so that a [`Lanes`](exo_interface::lanes::Lanes) fills one 256-bit
+/// register instead of two of baseline x86-64's 128-bit ones. The one-state functions already
+/// fill those two by pairing their own operations: paper A's lanes code for baseline x86-64
+/// executed 321 instructions a state, as its one-state function did (callgrind). On an
+/// x86-64 processor without AVX2 the batch goes state by state.
 fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
     let free: Vec<TokenStream> = super::module::lanes_functions(ir)
         .map(|(function, _)| {
@@ -120,22 +128,39 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
     };
     let (qd, qdd) = (reads(|r| r.qd, "qd"), reads(|r| r.qdd, "qdd"));
     quote! {
+        // `unsafe` is needed on x86-64 alone.
+        #[allow(unused_unsafe)]
         fn evaluate_lanes(
             function: ::exo_interface::Function,
             p: &Params,
-            [q, #qd, #qdd]: [&[f64]; 3],
+            states: [&[f64]; 3],
             count: usize,
             out: &mut [f64],
         ) -> bool {
-            use ::exo_interface::Function as F;
-            use ::exo_interface::lanes::{gather, scatter};
-            #phase_import
-            match function {
-                #(#free)*
-                #phase_arm
-                _ => return false,
+            /// The arms, compiled for AVX2 on x86-64: to be called there only where
+            /// `exo_interface::lanes::has_wide_registers()`.
+            #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
+            fn wide(
+                function: ::exo_interface::Function,
+                p: &Params,
+                [q, #qd, #qdd]: [&[f64]; 3],
+                count: usize,
+                out: &mut [f64],
+            ) -> bool {
+                use ::exo_interface::Function as F;
+                use ::exo_interface::lanes::{gather, scatter};
+                #phase_import
+                match function {
+                    #(#free)*
+                    #phase_arm
+                    _ => return false,
+                }
+                true
             }
-            true
+            // SAFETY: on x86-64 `wide` needs AVX2, which `has_wide_registers` found; elsewhere
+            // it is an ordinary function.
+            ::exo_interface::lanes::has_wide_registers()
+                && unsafe { wide(function, p, states, count, out) }
         }
     }
 }

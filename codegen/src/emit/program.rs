@@ -69,7 +69,9 @@ pub(crate) fn block(
     };
     let store = |position: usize, lines: &mut Lines| {
         for (target, value) in stores.iter().filter_map(|stores| stores.get(position)).flatten() {
-            lines.put(0, &format!("{target} = "), &value.piece(&naming), ";");
+            let value =
+                varying.splatted(value, &naming, states).unwrap_or_else(|| value.piece(&naming));
+            lines.put(0, &format!("{target} = "), &value, ";");
         }
     };
     store(0, &mut lines);

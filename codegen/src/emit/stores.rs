@@ -1,6 +1,7 @@
 //! Where a `*_into` function writes its outputs: the caller's arrays it takes (`out`, or
 //! `matrix` and `vector` for a system), each entry's place in them, and, in a large
-//! function, the statement after which its store goes.
+//! function, the statement after which its store goes. A `*_lanes` function stores the same
+//! way into arrays of its own, which it returns.
 //!
 //! A function that stores its outputs at its end holds them all until then. In a large
 //! function they are hundreds of values, more than the registers hold, and the compiler
@@ -47,18 +48,19 @@ pub(crate) fn arrays(shape: Shape) -> Vec<(&'static str, TokenStream, usize)> {
     }
 }
 
-/// Zeros of the output arrays of `shape` (one array, or a system's two as a pair).
-pub(crate) fn zeros(shape: Shape) -> TokenStream {
+/// Zeros of the output arrays of `shape` (one array, or a system's two as a pair), each
+/// entry spelled `zero`.
+pub(crate) fn zeros(shape: Shape, zero: &TokenStream) -> TokenStream {
     let size = Literal::usize_unsuffixed;
     let (rows, columns) = shape.rows_and_columns();
     let (rows, columns) = (size(rows), size(columns));
     match shape {
         Shape::Vector(n) => {
             let n = size(n);
-            quote!([0.0; #n])
+            quote!([#zero; #n])
         }
-        Shape::System { .. } => quote!(([[0.0; #columns]; #rows], [0.0; #rows])),
-        _ => quote!([[0.0; #columns]; #rows]),
+        Shape::System { .. } => quote!(([[#zero; #columns]; #rows], [#zero; #rows])),
+        _ => quote!([[#zero; #columns]; #rows]),
     }
 }
 
