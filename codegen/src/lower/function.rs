@@ -15,7 +15,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use exo_model_spec::exact::MAX_EMITTED_POWER as MAX_POWER;
 
 use super::coefficients::{Coefficient, Coefficients, Place, function_stem};
-use super::coordinate_map::CoordinateMap;
+use super::coordinate_map::{CoordinateMap, MatrixSource};
 use super::error::EmitError;
 use super::names::LocalNames;
 use super::split::{Group, split};
@@ -307,7 +307,7 @@ impl<'c, 'a> Builder<'c, 'a> {
                 uses[i] += 1;
             }
         }
-        let mut values: Vec<Node> = Vec::with_capacity(self.distinct.len());
+        let mut values = Vec::with_capacity(self.distinct.len());
         for i in 0..self.distinct.len() {
             let groups = self.distinct[i].1.clone();
             let place = self.place(function.shape, first_position[i]);
@@ -316,65 +316,24 @@ impl<'c, 'a> Builder<'c, 'a> {
             self.counts += node.counts();
             if (uses[i] > 1 || map.is_some()) && !node.is_trivial() {
                 let base = entry_name(function.shape, first_position[i]);
-                let name = fresh(&mut self.program, &mut self.names, &base);
-                self.program.statements.push(Statement::Let(name, node));
-                values.push(Node::read(Operand::Local(name)));
+                values.push(Value::Unbound { base, node });
             } else {
-                values.push(node);
+                values.push(Value::Bound(node));
             }
         }
-        let mut entries: Vec<Node> = self
-            .signs
-            .iter()
-            .map(|sign| match *sign {
-                // A sign is distributed into a sum rather than written before parentheses.
-                Some((negative, i)) => Node::sum(vec![(negative, values[i].clone())]),
-                None => Node::Literal(0.0),
-            })
-            .collect();
-        if let Some(map) = map {
-            entries = self.mapped(function.shape, entries, map);
-        }
+        let mut outputs = Outputs {
+            names: &mut self.names,
+            program: &mut self.program,
+            counts: &mut self.counts,
+            values,
+            signs: &self.signs,
+        };
+        let entries = match map {
+            Some(map) => mapped(function.shape, &mut outputs, map),
+            None => outputs.all(0..self.signs.len()),
+        };
         self.program.outputs = entries;
         Ok(())
-    }
-
-    /// The entries of a matrix, vector or system in p mapped to the model's coordinates.
-    fn mapped(
-        &mut self,
-        shape: Shape,
-        mut entries: Vec<Node>,
-        map: CoordinateMap<'_>,
-    ) -> Vec<Node> {
-        let (names, program, counts) = (&mut self.names, &mut self.program, &mut self.counts);
-        let mut bind = |base: String, node: Node| {
-            *counts += node.counts();
-            let name = fresh(program, names, &base);
-            program.statements.push(Statement::Let(name, node));
-            Node::read(Operand::Local(name))
-        };
-        match shape {
-            Shape::Scalar => entries,
-            Shape::Vector(_) => map.vector(entries, &mut bind),
-            Shape::Matrix(n, _) => map.matrix(n, entries, &mut bind),
-            Shape::System { rows, .. } => {
-                let rhs = entries.split_off(rows * rows);
-                let mut mapped = map.matrix(rows, entries, &mut bind);
-                mapped.extend(map.vector(rhs, &mut bind));
-                mapped
-            }
-            Shape::Jacobians { n, .. } => {
-                let mut mapped = Vec::with_capacity(entries.len());
-                let mut rest = entries;
-                while !rest.is_empty() {
-                    let tail = rest.split_off((n * n).min(rest.len()));
-                    mapped.extend(map.jacobian(n, rest, &mut bind));
-                    rest = tail;
-                }
-                mapped
-            }
-            Shape::Forces { n, columns } => map.forces(n, columns, entries, &mut bind),
-        }
     }
 
     /// Where the output at `position` is, as the name of a coefficient first read there
@@ -448,6 +407,106 @@ impl<'c, 'a> Builder<'c, 'a> {
             terms.push((all_negative, product));
         }
         Ok(Node::sum(terms))
+    }
+}
+
+/// A distinct output's value: its expression until a `let` binds it, then the `let`'s read
+/// (or the expression itself, if trivial or read once).
+enum Value {
+    Unbound { base: String, node: Node },
+    Bound(Node),
+}
+
+/// The outputs of a function as its last statements read them. Each distinct value gets its
+/// `let` when it is first read, so that the coordinate map, which reads the mass matrix's
+/// entries one row of the lower triangle after another, finds each computed just before.
+struct Outputs<'b> {
+    names: &'b mut LocalNames,
+    program: &'b mut Program,
+    counts: &'b mut Counts,
+    values: Vec<Value>,
+    /// Per output: whether it enters negated and which distinct value it is (none for 0).
+    signs: &'b [Option<(bool, usize)>],
+}
+
+impl Outputs<'_> {
+    /// The output at `position`, its value bound first if this is its first read.
+    fn read(&mut self, position: usize) -> Node {
+        let Some((negative, i)) = self.signs[position] else { return Node::Literal(0.0) };
+        if let Value::Unbound { base, node } = &self.values[i] {
+            let name = fresh(self.program, self.names, base);
+            self.program.statements.push(Statement::Let(name, node.clone()));
+            self.values[i] = Value::Bound(Node::read(Operand::Local(name)));
+        }
+        let value = match &self.values[i] {
+            Value::Bound(value) => value.clone(),
+            Value::Unbound { .. } => unreachable!("bound above"),
+        };
+        // A sign is distributed into a sum rather than written before parentheses.
+        Node::sum(vec![(negative, value)])
+    }
+
+    fn all(&mut self, positions: std::ops::Range<usize>) -> Vec<Node> {
+        positions.map(|position| self.read(position)).collect()
+    }
+
+    /// A sum of the map bound to a new `let`, counted.
+    fn bind(&mut self, base: String, node: Node) -> Node {
+        *self.counts += node.counts();
+        let name = fresh(self.program, self.names, &base);
+        self.program.statements.push(Statement::Let(name, node));
+        Node::read(Operand::Local(name))
+    }
+}
+
+/// The first n × n outputs as a square matrix given row by row, for the matrix map.
+struct Square<'o, 'b> {
+    outputs: &'o mut Outputs<'b>,
+    n: usize,
+}
+
+impl MatrixSource for Square<'_, '_> {
+    fn entry(&mut self, row: usize, column: usize) -> Node {
+        self.outputs.read(row * self.n + column)
+    }
+
+    fn bind(&mut self, base: String, node: Node) -> Node {
+        self.outputs.bind(base, node)
+    }
+}
+
+/// The entries of a matrix, vector or system in p mapped to the model's coordinates.
+fn mapped(shape: Shape, outputs: &mut Outputs<'_>, map: CoordinateMap<'_>) -> Vec<Node> {
+    let count = outputs.signs.len();
+    match shape {
+        Shape::Scalar => outputs.all(0..count),
+        Shape::Vector(_) => {
+            let entries = outputs.all(0..count);
+            map.vector(entries, &mut |base, node| outputs.bind(base, node))
+        }
+        Shape::Matrix(n, _) => map.matrix(n, &mut Square { outputs, n }),
+        Shape::System { rows, .. } => {
+            let mut mapped = map.matrix(rows, &mut Square { outputs, n: rows });
+            let rhs = outputs.all(rows * rows..count);
+            mapped.extend(map.vector(rhs, &mut |base, node| outputs.bind(base, node)));
+            mapped
+        }
+        Shape::Jacobians { n, .. } => {
+            let entries = outputs.all(0..count);
+            let mut bind = |base, node| outputs.bind(base, node);
+            let mut mapped = Vec::with_capacity(entries.len());
+            let mut rest = entries;
+            while !rest.is_empty() {
+                let tail = rest.split_off((n * n).min(rest.len()));
+                mapped.extend(map.jacobian(n, rest, &mut bind));
+                rest = tail;
+            }
+            mapped
+        }
+        Shape::Forces { n, columns } => {
+            let entries = outputs.all(0..count);
+            map.forces(n, columns, entries, &mut |base, node| outputs.bind(base, node))
+        }
     }
 }
 
