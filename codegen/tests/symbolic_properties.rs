@@ -129,6 +129,38 @@ fn tree_strategy_with<S: Strategy<Value = Angle> + 'static>(
     })
 }
 
+/// Replacements for a substitution: sums and products of at most four leaves, without
+/// powers. Every occurrence of the replaced atom is expanded with the replacement, to the
+/// powers the tree raises it to, so a replacement as large as a whole tree (dozens of terms,
+/// raised to a nested power) made one case of the substitution test run for over 20 minutes;
+/// a small polynomial with trig factors exercises the same substitution and expansion code.
+fn replacement_strategy() -> impl Strategy<Value = Tree> {
+    let leaf = prop_oneof![
+        (-5i64..=5, 1i64..=4).prop_map(|(n, d)| Tree::Constant(n, d)),
+        (0usize..8).prop_map(Tree::Atom),
+        angle_strategy().prop_map(Tree::Sin),
+        angle_strategy().prop_map(Tree::Cos),
+    ];
+    leaf.prop_recursive(2, 4, 2, |inner| {
+        prop_oneof![
+            (inner.clone(), inner.clone()).prop_map(|(l, r)| Tree::Add(Box::new(l), Box::new(r))),
+            (inner.clone(), inner.clone()).prop_map(|(l, r)| Tree::Sub(Box::new(l), Box::new(r))),
+            (inner.clone(), inner).prop_map(|(l, r)| Tree::Mul(Box::new(l), Box::new(r))),
+        ]
+    })
+}
+
+/// The largest product of the exponents of the powers nested along one path of `tree` (an
+/// exponent of 0 or 1 counting as 1): the power a substituted atom can be raised to.
+fn nested_power(tree: &Tree) -> u32 {
+    match tree {
+        Tree::Constant(..) | Tree::Atom(_) | Tree::Sin(_) | Tree::Cos(_) => 1,
+        Tree::Add(l, r) | Tree::Sub(l, r) | Tree::Mul(l, r) => nested_power(l).max(nested_power(r)),
+        Tree::Neg(t) | Tree::DivByA(t, _) => nested_power(t),
+        Tree::Pow(t, n) => (*n).max(1).saturating_mul(nested_power(t)),
+    }
+}
+
 /// Values for every symbol of the registry, indexed by id.
 fn values_strategy(count: usize) -> impl Strategy<Value = Vec<f64>> {
     proptest::collection::vec(-2.0f64..2.0, count)
@@ -339,11 +371,14 @@ proptest! {
     #[test]
     fn substitution_agrees_with_evaluation_at_the_substituted_value(
         tree in tree_strategy(),
-        replacement in tree_strategy(),
+        replacement in replacement_strategy(),
         angle in angle_strategy(),
         values in values_strategy(16),
         target in 0usize..3,
     ) {
+        // A replacement of a few terms raised to the 27th power or more expands into
+        // thousands of terms; those cases test nothing the others do not.
+        prop_assume!(nested_power(&tree) <= 9);
         let atoms = Atoms::new().map_err(failure)?;
         let mut values = values;
         values.truncate(atoms.symbols.len());
