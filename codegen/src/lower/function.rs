@@ -486,9 +486,14 @@ fn mapped(shape: Shape, outputs: &mut Outputs<'_>, map: CoordinateMap<'_>) -> Ve
         }
         Shape::Matrix(n, _) => map.matrix(n, &mut Square { outputs, n }),
         Shape::System { rows, .. } => {
-            let mut mapped = map.matrix(rows, &mut Square { outputs, n: rows });
+            // The right-hand side first: a bias written as a Newton–Euler sweep has read its
+            // sweep's values before the matrix's entries are computed, rather than holding
+            // them to the end (the 20-link relative chain's M and h took 637–675 ns with the
+            // matrix first, 590–597 ns with the bias first).
             let rhs = outputs.all(rows * rows..count);
-            mapped.extend(map.vector(rhs, &mut |base, node| outputs.bind(base, node)));
+            let rhs = map.vector(rhs, &mut |base, node| outputs.bind(base, node));
+            let mut mapped = map.matrix(rows, &mut Square { outputs, n: rows });
+            mapped.extend(rhs);
             mapped
         }
         Shape::Jacobians { n, .. } => {
