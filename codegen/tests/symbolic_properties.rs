@@ -103,15 +103,22 @@ fn quarter_turn_tree_strategy() -> impl Strategy<Value = Tree> {
     tree_strategy_with(quarter_turn_angle_strategy)
 }
 
-fn tree_strategy_with<S: Strategy<Value = Angle> + 'static>(
-    angles: impl Fn() -> S,
-) -> impl Strategy<Value = Tree> {
-    let leaf = prop_oneof![
+/// Constants, atoms, sines and cosines of angles drawn from `angles`.
+fn leaf_strategy<S: Strategy<Value = Angle> + 'static>(
+    angles: impl Fn() -> S + 'static,
+) -> impl Strategy<Value = Tree> + Clone {
+    prop_oneof![
         (-5i64..=5, 1i64..=4).prop_map(|(n, d)| Tree::Constant(n, d)),
         (0usize..8).prop_map(Tree::Atom),
         angles().prop_map(Tree::Sin),
         angles().prop_map(Tree::Cos),
-    ];
+    ]
+}
+
+fn tree_strategy_with<S: Strategy<Value = Angle> + 'static>(
+    angles: impl Fn() -> S + 'static,
+) -> impl Strategy<Value = Tree> {
+    let leaf = leaf_strategy(angles);
     // Binary nodes are favoured so that trees expand into sums of dozens of terms.
     leaf.prop_recursive(6, 96, 2, |inner| {
         prop_oneof![
@@ -135,13 +142,7 @@ fn tree_strategy_with<S: Strategy<Value = Angle> + 'static>(
 /// raised to a nested power) made one case of the substitution test run for over 20 minutes;
 /// a small polynomial with trig factors exercises the same substitution and expansion code.
 fn replacement_strategy() -> impl Strategy<Value = Tree> {
-    let leaf = prop_oneof![
-        (-5i64..=5, 1i64..=4).prop_map(|(n, d)| Tree::Constant(n, d)),
-        (0usize..8).prop_map(Tree::Atom),
-        angle_strategy().prop_map(Tree::Sin),
-        angle_strategy().prop_map(Tree::Cos),
-    ];
-    leaf.prop_recursive(2, 4, 2, |inner| {
+    leaf_strategy(angle_strategy).prop_recursive(2, 4, 2, |inner| {
         prop_oneof![
             (inner.clone(), inner.clone()).prop_map(|(l, r)| Tree::Add(Box::new(l), Box::new(r))),
             (inner.clone(), inner.clone()).prop_map(|(l, r)| Tree::Sub(Box::new(l), Box::new(r))),
