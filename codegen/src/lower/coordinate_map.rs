@@ -359,8 +359,7 @@ mod tests {
         let atom = |index: usize| Node::read(Operand::Local(Local(index as u32)));
         let mut source = Recorder { n, values: &mut values, read: BTreeSet::new() };
         let mapped_matrix = map.matrix(n, &mut source);
-        let read = source.read.len();
-        assert_eq!(read, n * (n + 1) / 2, "each pair of M read once");
+        assert_eq!(source.read.len(), n * (n + 1) / 2, "each pair of M read");
         let mut bind = |_: String, node: Node| {
             let value = value_of(&node, &values);
             values.push(value);
@@ -456,7 +455,7 @@ mod tests {
                     .sum();
                 let got = mapped[row * n + column];
                 assert!(
-                    (got - expected).abs() < 1e-9 * expected.abs().max(1.0),
+                    (got - expected).abs() < 1e-12 * expected.abs().max(1.0),
                     "M[{row}][{column}] = {got}, want {expected}"
                 );
             }

@@ -433,14 +433,15 @@ impl Outputs<'_> {
     /// The output at `position`, its value bound first if this is its first read.
     fn read(&mut self, position: usize) -> Node {
         let Some((negative, i)) = self.signs[position] else { return Node::Literal(0.0) };
-        if let Value::Unbound { base, node } = &self.values[i] {
-            let name = fresh(self.program, self.names, base);
-            self.program.statements.push(Statement::Let(name, node.clone()));
-            self.values[i] = Value::Bound(Node::read(Operand::Local(name)));
-        }
         let value = match &self.values[i] {
             Value::Bound(value) => value.clone(),
-            Value::Unbound { .. } => unreachable!("bound above"),
+            Value::Unbound { base, node } => {
+                // Counted when it was built, as every distinct value is.
+                let (base, node) = (base.clone(), node.clone());
+                let read = self.push_let(&base, node);
+                self.values[i] = Value::Bound(read.clone());
+                read
+            }
         };
         // A sign is distributed into a sum rather than written before parentheses.
         Node::sum(vec![(negative, value)])
@@ -453,7 +454,12 @@ impl Outputs<'_> {
     /// A sum of the map bound to a new `let`, counted.
     fn bind(&mut self, base: String, node: Node) -> Node {
         *self.counts += node.counts();
-        let name = fresh(self.program, self.names, &base);
+        self.push_let(&base, node)
+    }
+
+    /// `let <fresh name after base> = node;`, read back.
+    fn push_let(&mut self, base: &str, node: Node) -> Node {
+        let name = fresh(self.program, self.names, base);
         self.program.statements.push(Statement::Let(name, node));
         Node::read(Operand::Local(name))
     }
