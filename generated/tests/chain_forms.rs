@@ -2,7 +2,8 @@
 //! evaluated against the Lagrange equations in the model's own coordinates: an 8-link chain
 //! in absolute angles (bias as a Newton–Euler sweep) and the same chain in relative angles
 //! (everything evaluated in absolute angles and mapped back by p = A·q inside each function,
-//! plus the sweep; and the absolute-angle functions mapped by the module's public maps).
+//! plus the sweep, but the mass matrix, which comes from composite bodies in q; and the
+//! absolute-angle functions mapped by the module's public maps).
 
 use exo_codegen::emit::emit_model;
 use exo_codegen::mechanics::derive;
@@ -61,7 +62,7 @@ fn relative_angle_chain_evaluated_in_absolute_angles_agrees_with_lagrange() {
     assert_chain_agrees_with_lagrange(
         AngleStyle::Relative,
         &compiled,
-        &["] = absolute_angles::angles(", "let m_2_2 =", "let joint_link1_x"],
+        &["] = absolute_angles::angles(", "let coupling_link3 =", "let joint_link1_x"],
     );
 }
 

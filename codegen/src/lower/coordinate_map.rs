@@ -19,6 +19,10 @@ use crate::mechanics::absolute_angles::AngleStep;
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct CoordinateMap<'s> {
     pub(crate) steps: &'s [AngleStep],
+    /// Whether the matrix of a matrix or system function is in p and mapped by
+    /// [`CoordinateMap::matrix`], or is in q already (M from composite bodies,
+    /// [`crate::mechanics::composite`]) and taken as it is.
+    pub(crate) maps_matrix: bool,
 }
 
 /// What [`CoordinateMap::matrix`] reads and writes through: the entries of M in p, asked
@@ -432,7 +436,7 @@ mod tests {
     /// Maps a symmetric M with one zero pair and a vector, on numbers, and checks them
     /// against Aᵀ·M·A and Aᵀ·v computed from A's definition.
     fn check_against_definition(steps: &[AngleStep], n: usize) {
-        let map = CoordinateMap { steps };
+        let map = CoordinateMap { steps, maps_matrix: true };
         let mut m = vec![0.0; n * n];
         for i in 0..n {
             for j in 0..=i {

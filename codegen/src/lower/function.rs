@@ -77,12 +77,17 @@ impl<'a> Context<'a> {
         }
     }
 
-    /// What one call of `function` would cost, leaving no trace (no coefficient fields, no
-    /// counts): to choose between two forms of the same function.
-    pub(crate) fn trial(&mut self, function: &Function<'_>) -> Result<Counts, EmitError> {
+    /// What one call of `function` (with `map`, as [`Context::function_mapped`]) would cost,
+    /// leaving no trace (no coefficient fields, no counts): to choose between two forms of
+    /// the same function.
+    pub(crate) fn trial(
+        &mut self,
+        function: &Function<'_>,
+        map: Option<CoordinateMap<'_>>,
+    ) -> Result<Counts, EmitError> {
         let coefficients = self.coefficients.clone();
         let recorded = self.counts.len();
-        let result = self.function(function);
+        let result = self.function_mapped(function, map);
         let counts = self.counts.get(recorded).map(|(_, counts)| *counts).unwrap_or_default();
         self.coefficients = coefficients;
         self.counts.truncate(recorded);
@@ -490,6 +495,7 @@ fn mapped(shape: Shape, outputs: &mut Outputs<'_>, map: CoordinateMap<'_>) -> Ve
             let entries = outputs.all(0..count);
             map.vector(entries, &mut |base, node| outputs.bind(base, node))
         }
+        Shape::Matrix(..) if !map.maps_matrix => outputs.all(0..count),
         Shape::Matrix(n, _) => map.matrix(n, &mut Square { outputs, n }),
         Shape::System { rows, .. } => {
             // The right-hand side first: a bias written as a Newton–Euler sweep has read its
@@ -498,7 +504,11 @@ fn mapped(shape: Shape, outputs: &mut Outputs<'_>, map: CoordinateMap<'_>) -> Ve
             // matrix first, 590–597 ns with the bias first).
             let rhs = outputs.all(rows * rows..count);
             let rhs = map.vector(rhs, &mut |base, node| outputs.bind(base, node));
-            let mut mapped = map.matrix(rows, &mut Square { outputs, n: rows });
+            let mut mapped = if map.maps_matrix {
+                map.matrix(rows, &mut Square { outputs, n: rows })
+            } else {
+                outputs.all(0..rows * rows)
+            };
             mapped.extend(rhs);
             mapped
         }

@@ -15,7 +15,11 @@
 //! - A model whose body angles are sums of coordinates is evaluated in absolute angles and
 //!   mapped back by the constant change of coordinates ([`absolute`]): O(n²) for M instead of
 //!   O(n⁴) terms. The map is written into each function as `let`s on the entries, one
-//!   addition per step and entry of M's lower triangle ([`coordinate_map`]).
+//!   addition per step and entry of M's lower triangle ([`coordinate_map`]). Where the
+//!   joints turn the bodies beyond them, M is instead built in q from composite bodies
+//!   (`let`s of pivots, first moments and inertias, four operations an entry,
+//!   [`crate::mechanics::composite`]) when that costs at most 5 % more operations: its
+//!   entries go straight into the outputs, which the compiler vectorizes.
 //! - The bias is the derivation's Newton–Euler sweep (`let`s of intermediate accelerations
 //!   and forces, O(n)) when that costs fewer operations than the Lagrange form, which is
 //!   decided by building both ([`function::Context::trial`]).

@@ -341,8 +341,8 @@ impl<'e> Dynamics<'e> {
     ) -> Result<Vec<(Key, Function<'e>)>, EmitError> {
         let n = context.n;
         let flops = |counts: Counts| counts.additions + counts.multiplications;
-        let sweep = flops(context.trial(&self.bias_function(n, true))?);
-        let lagrange = flops(context.trial(&self.bias_function(n, false))?);
+        let sweep = flops(context.trial(&self.bias_function(n, true), None)?);
+        let lagrange = flops(context.trial(&self.bias_function(n, false), None)?);
         let use_sweep = sweep < lagrange;
         let (outputs, steps): (&'e [Expr], &'e [(SymbolId, Expr)]) =
             if use_sweep { (&self.sweep.bias, &self.sweep.steps) } else { (&self.bias, &[]) };

@@ -16,6 +16,7 @@
 //! the absolute angle that coordinate j adds to its parent body's. Models whose body angles
 //! are single coordinates already (both papers') have no such form and need none.
 
+use super::composite::{CompositeMassMatrix, composite_mass_matrix};
 use super::kinematics::{self, BodyMotion, angular_velocity, velocity};
 use super::lagrange::{Energies, LagrangeRows, energies, lagrange_rows};
 use super::lower::ModelSymbols;
@@ -46,6 +47,17 @@ pub struct AbsoluteAngles {
     pub equations: LagrangeRows,
     /// h_p as a Newton–Euler sweep in p.
     pub sweep: Sweep,
+    /// M_q from composite bodies, where the model's joints turn the bodies beyond them (on
+    /// the sweep's symbols).
+    pub composite: Option<CompositeMassMatrix>,
+}
+
+impl AbsoluteAngles {
+    /// The symbols the functions in p are lowered with: those of the sweep's steps and, if
+    /// there is one, of the composite bodies'.
+    pub fn lowering_symbols(&self) -> &ModelSymbols {
+        self.composite.as_ref().map_or(&self.sweep.symbols, |composite| &composite.symbols)
+    }
 }
 
 /// The absolute-angle form, if the body angles are sums of coordinates that a forest of
@@ -138,6 +150,14 @@ pub fn absolute_angles(
             .push([substitute(&position[0]).map_err(at)?, substitute(&position[1]).map_err(at)?]);
     }
     let sweep = newton_euler::sweep(model, &symbols, &absolute_motions, &point_positions)?;
+    let composite = composite_mass_matrix(
+        model,
+        &sweep.symbols,
+        &steps,
+        &bodies,
+        &absolute_motions,
+        &point_positions,
+    )?;
     Ok(Some(AbsoluteAngles {
         symbols,
         steps,
@@ -145,6 +165,7 @@ pub fn absolute_angles(
         potential_energy: energies.potential,
         equations,
         sweep,
+        composite,
     }))
 }
 

@@ -91,7 +91,12 @@ pub fn gap(
         })
     };
     let (first, second) = (place(bodies[0], &points[0])?, place(bodies[1], &points[1])?);
-    Ok([&second[0] - &first[0], &second[1] - &first[1]])
+    Ok(difference(&second, &first))
+}
+
+/// `a − b`, component by component.
+pub fn difference(a: &Point2, b: &Point2) -> Point2 {
+    [&a[0] - &b[0], &a[1] - &b[1]]
 }
 
 /// A model 2-vector lowered to expressions.

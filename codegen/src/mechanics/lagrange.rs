@@ -61,14 +61,28 @@ pub fn energies(
         total.kinetic += &part.kinetic;
         total.potential += &part.potential;
     }
+    for (inertia, rate) in rotors(model, s, motions)? {
+        total.kinetic += &half * inertia * (&rate * &rate);
+    }
+    Ok(total)
+}
+
+/// The inertia I_r and angular rate ω_r = ω_first + G·(ω_second − ω_first) of the rotor of
+/// each geared drive that has one, in the order of the actuators.
+pub(crate) fn rotors(
+    model: &Model,
+    s: &ModelSymbols,
+    motions: &[BodyMotion],
+) -> Result<Vec<(Expr, Expr)>, Diagnostic> {
+    let mut rotors = Vec::new();
     for actuator in &model.actuators {
         let Some(drive) = &actuator.drive else { continue };
         let Some(inertia) = &drive.rotor_inertia else { continue };
         let [first, second] = actuator.between.map(|a| angular_velocity_of(a, motions));
-        let rotor = &first + &(s.expr(&drive.gear_ratio)? * (&second - &first));
-        total.kinetic += &half * s.expr(inertia)? * (&rotor * &rotor);
+        let rate = &first + &(s.expr(&drive.gear_ratio)? * (&second - &first));
+        rotors.push((s.expr(inertia)?, rate));
     }
-    Ok(total)
+    Ok(rotors)
 }
 
 /// The angular velocity of a body, or zero for the ground.

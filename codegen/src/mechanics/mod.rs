@@ -8,10 +8,11 @@
 //! inverse-dynamics system ([`inverse_dynamics`]). [`print`](mod@print) writes all of it as text or LaTeX.
 //! For the generated code it also gives the bias as a Newton–Euler sweep ([`newton_euler`])
 //! and, where body angles are sums of coordinates, the equations in absolute angles
-//! ([`absolute_angles`]), and the exact derivatives of the inverse dynamics with respect to
+//! ([`absolute_angles`]) with the mass matrix from composite bodies ([`composite`]), and the exact derivatives of the inverse dynamics with respect to
 //! the state and the given parameters ([`derivatives`]).
 
 pub mod absolute_angles;
+pub mod composite;
 pub mod constraints;
 pub mod derivatives;
 pub mod forces;
@@ -24,6 +25,7 @@ pub mod newton_euler;
 pub mod print;
 pub mod reactions;
 pub mod size;
+mod steps;
 
 use absolute_angles::AbsoluteAngles;
 use constraints::PhaseEquations;

@@ -16,10 +16,9 @@
 //! The intermediate values are [`Sweep::steps`]: new symbols, each defined by an expression
 //! of the coordinates, rates and earlier steps, which the emitter writes as `let`s.
 
-use std::collections::BTreeSet;
-
-use super::kinematics::{BodyMotion, Point2, at, vector, velocity};
+use super::kinematics::{BodyMotion, Point2, at, difference, vector, velocity};
 use super::lower::ModelSymbols;
+use super::steps::Steps;
 use crate::symbolic::{Expr, SymbolId, SymbolicError};
 use exo_model_spec::model::{Attachment, Model};
 use exo_model_spec::{Diagnostic, Span};
@@ -45,7 +44,7 @@ pub fn sweep(
     point_positions: &[Point2],
 ) -> Result<Sweep, Diagnostic> {
     let gravity = vector(s, &model.gravity)?;
-    let mut builder = Builder { symbols: s.clone(), steps: Vec::new() };
+    let mut builder = Steps::new(s.clone());
     // Segments and the force each carries, as symbols of steps.
     let mut segments: Vec<(Point2, Point2)> = Vec::new();
     let mut origin_accelerations: Vec<Point2> = Vec::with_capacity(motions.len());
@@ -69,7 +68,8 @@ pub fn sweep(
             body.span,
         )?;
         let offset = difference(&motion.center_of_mass, &motion.origin);
-        let force = builder.mass_force(
+        let force = mass_force(
+            &mut builder,
             &format!("f_{}", body.name),
             &s.expr(&body.mass)?,
             &origin_acceleration,
@@ -85,7 +85,8 @@ pub fn sweep(
     for (point, position) in model.point_masses.iter().zip(point_positions) {
         let body = point.body.0;
         let offset = difference(position, &motions[body].origin);
-        let force = builder.mass_force(
+        let force = mass_force(
+            &mut builder,
             &format!("f_{}", point.name),
             &s.expr(&point.mass)?,
             &origin_accelerations[body],
@@ -121,72 +122,27 @@ pub fn sweep(
                 .sum()
         })
         .collect();
-    let steps = live_steps(builder.steps, &bias);
-    Ok(Sweep { symbols: builder.symbols, steps, bias })
+    let (symbols, steps) = builder.live(&bias.iter().collect::<Vec<_>>());
+    Ok(Sweep { symbols, steps, bias })
 }
 
-/// The steps the outputs read, directly or through later steps (a cart that only slides
-/// sideways needs no vertical joint force).
-fn live_steps(steps: Vec<(SymbolId, Expr)>, outputs: &[Expr]) -> Vec<(SymbolId, Expr)> {
-    let mut read: BTreeSet<SymbolId> = outputs.iter().flat_map(|output| output.symbols()).collect();
-    let mut live = Vec::with_capacity(steps.len());
-    for (symbol, value) in steps.into_iter().rev() {
-        if read.contains(&symbol) {
-            read.extend(value.symbols());
-            live.push((symbol, value));
-        }
-    }
-    live.reverse();
-    live
-}
-
-/// Makes the steps.
-struct Builder {
-    symbols: ModelSymbols,
-    steps: Vec<(SymbolId, Expr)>,
-}
-
-impl Builder {
-    /// A step per non-zero component, named `<name>_x`, `<name>_y`; zero stays zero.
-    fn point(&mut self, name: &str, value: Point2, span: Span) -> Result<Point2, Diagnostic> {
-        let [x, y] = value;
-        Ok([
-            self.scalar(&format!("{name}_x"), x, span)?,
-            self.scalar(&format!("{name}_y"), y, span)?,
-        ])
-    }
-
-    fn scalar(&mut self, name: &str, value: Expr, span: Span) -> Result<Expr, Diagnostic> {
-        if value.is_zero() {
-            return Ok(value);
-        }
-        let mut unused = name.to_string();
-        while self.symbols.symbols.by_name(&unused).is_some() {
-            unused.push('_');
-        }
-        let id = self.symbols.symbols.add_input(&unused).map_err(|e| at(e, span))?;
-        self.steps.push((id, value));
-        Ok(Expr::symbol(id))
-    }
-
-    /// m·(a_origin + a_offset − g) as a step: the force of a mass at `offset` from a body
-    /// origin whose acceleration (with q̈ = 0) is `origin_acceleration`.
-    fn mass_force(
-        &mut self,
-        name: &str,
-        mass: &Expr,
-        origin_acceleration: &Point2,
-        offset: &Point2,
-        gravity: &Point2,
-        span: Span,
-    ) -> Result<Point2, Diagnostic> {
-        let offset_acceleration =
-            bias_acceleration(offset, &self.symbols).map_err(|e| at(e, span))?;
-        let component = |axis: usize| {
-            mass * (&origin_acceleration[axis] + &offset_acceleration[axis] - &gravity[axis])
-        };
-        self.point(name, [component(0), component(1)], span)
-    }
+/// m·(a_origin + a_offset − g) as a step: the force of a mass at `offset` from a body
+/// origin whose acceleration (with q̈ = 0) is `origin_acceleration`.
+fn mass_force(
+    builder: &mut Steps,
+    name: &str,
+    mass: &Expr,
+    origin_acceleration: &Point2,
+    offset: &Point2,
+    gravity: &Point2,
+    span: Span,
+) -> Result<Point2, Diagnostic> {
+    let offset_acceleration =
+        bias_acceleration(offset, &builder.symbols).map_err(|e| at(e, span))?;
+    let component = |axis: usize| {
+        mass * (&origin_acceleration[axis] + &offset_acceleration[axis] - &gravity[axis])
+    };
+    builder.point(name, [component(0), component(1)], span)
 }
 
 /// J̇·q̇ of a position: its second time derivative with the accelerations set to zero.
@@ -194,10 +150,6 @@ fn bias_acceleration(position: &Point2, s: &ModelSymbols) -> Result<Point2, Symb
     let rate = velocity(position, s)?;
     let second = velocity(&rate, s)?;
     Ok([second[0].constant_in(&s.accelerations), second[1].constant_in(&s.accelerations)])
-}
-
-fn difference(a: &Point2, b: &Point2) -> Point2 {
-    [&a[0] - &b[0], &a[1] - &b[1]]
 }
 
 #[cfg(test)]
