@@ -16,6 +16,7 @@ use exo_model_spec::exact::MAX_EMITTED_POWER as MAX_POWER;
 
 use super::coefficients::{Coefficient, Coefficients, Place, function_stem};
 use super::coordinate_map::{CoordinateMap, MatrixSource};
+use super::deferred::Deferred;
 use super::error::EmitError;
 use super::names::LocalNames;
 use super::split::{Group, split};
@@ -141,6 +142,8 @@ struct Builder<'c, 'a> {
     signs: Vec<Option<(bool, usize)>>,
     /// `k_mm`: the stem of the names of coefficients first read here.
     stem: String,
+    /// The steps not yet bound (all but the springs' lengths, which come first).
+    deferred: Deferred,
 }
 
 /// A fresh local named after `base` (made unique among the function's names).
@@ -259,6 +262,7 @@ impl<'c, 'a> Builder<'c, 'a> {
             distinct,
             signs,
             stem: format!("k_{}", function_stem(&function.path)),
+            deferred: Deferred::default(),
         };
         for (monomial, uses) in monomial_uses {
             if uses > 1 && degree(&monomial) > 1 {
@@ -279,16 +283,19 @@ impl<'c, 'a> Builder<'c, 'a> {
             let node = body.node(groups, &place)?;
             body.counts += node.counts();
             let name = body.locals[symbol];
+            let Some([_, length, inverse]) = roots.iter().find(|root| root[0] == *symbol) else {
+                body.deferred.push(name, node);
+                continue;
+            };
+            // A spring's length and its inverse are bound at once, before everything.
             body.program.statements.push(Statement::Let(name, node));
-            if let Some([_, length, inverse]) = roots.iter().find(|root| root[0] == *symbol) {
-                let read = |local| Box::new(Node::read(Operand::Local(local)));
-                let (length, inverse) = (body.locals[length], body.locals[inverse]);
-                let root = Node::Method { receiver: read(name), method: Method::Sqrt };
-                let reciprocal = Node::Quotient(Box::new(Node::Literal(1.0)), read(length));
-                for (local, value) in [(length, root), (inverse, reciprocal)] {
-                    body.counts += value.counts();
-                    body.program.statements.push(Statement::Let(local, value));
-                }
+            let read = |local| Box::new(Node::read(Operand::Local(local)));
+            let (length, inverse) = (body.locals[length], body.locals[inverse]);
+            let root = Node::Method { receiver: read(name), method: Method::Sqrt };
+            let reciprocal = Node::Quotient(Box::new(Node::Literal(1.0)), read(length));
+            for (local, value) in [(length, root), (inverse, reciprocal)] {
+                body.counts += value.counts();
+                body.program.statements.push(Statement::Let(local, value));
             }
         }
         Ok(body)
@@ -330,6 +337,7 @@ impl<'c, 'a> Builder<'c, 'a> {
             names: &mut self.names,
             program: &mut self.program,
             counts: &mut self.counts,
+            deferred: &mut self.deferred,
             values,
             signs: &self.signs,
         };
@@ -337,6 +345,7 @@ impl<'c, 'a> Builder<'c, 'a> {
             Some(map) => mapped(function.shape, &mut outputs, map),
             None => outputs.all(0..self.signs.len()),
         };
+        self.deferred.flush(&mut self.program);
         self.program.outputs = entries;
         Ok(())
     }
@@ -429,6 +438,8 @@ struct Outputs<'b> {
     names: &'b mut LocalNames,
     program: &'b mut Program,
     counts: &'b mut Counts,
+    /// The steps, bound as the outputs' `let`s first read them.
+    deferred: &'b mut Deferred,
     values: Vec<Value>,
     /// Per output: whether it enters negated and which distinct value it is (none for 0).
     signs: &'b [Option<(bool, usize)>],
@@ -456,6 +467,20 @@ impl Outputs<'_> {
         positions.map(|position| self.read(position)).collect()
     }
 
+    /// The first n × n outputs, a symmetric matrix given row by row, bound one row of its
+    /// lower triangle after another. An entry of M from composite bodies reads the deeper
+    /// coordinate's moment and coupling and the other's pivot; in the lower triangle the
+    /// deeper coordinate is the row's, so a row's entries share theirs (kept in registers)
+    /// and are stored next to each other.
+    fn by_lower_rows(&mut self, n: usize) -> Vec<Node> {
+        for row in (0..n).rev() {
+            for column in 0..=row {
+                self.read(row * n + column);
+            }
+        }
+        self.all(0..n * n)
+    }
+
     /// A sum of the map bound to a new `let`, counted.
     fn bind(&mut self, base: String, node: Node) -> Node {
         *self.counts += node.counts();
@@ -464,6 +489,7 @@ impl Outputs<'_> {
 
     /// `let <fresh name after base> = node;`, read back.
     fn push_let(&mut self, base: &str, node: Node) -> Node {
+        self.deferred.require(&node, self.program);
         let name = fresh(self.program, self.names, base);
         self.program.statements.push(Statement::Let(name, node));
         Node::read(Operand::Local(name))
@@ -495,7 +521,7 @@ fn mapped(shape: Shape, outputs: &mut Outputs<'_>, map: CoordinateMap<'_>) -> Ve
             let entries = outputs.all(0..count);
             map.vector(entries, &mut |base, node| outputs.bind(base, node))
         }
-        Shape::Matrix(..) if !map.maps_matrix => outputs.all(0..count),
+        Shape::Matrix(n, _) if !map.maps_matrix => outputs.by_lower_rows(n),
         Shape::Matrix(n, _) => map.matrix(n, &mut Square { outputs, n }),
         Shape::System { rows, .. } => {
             // The right-hand side first: a bias written as a Newton–Euler sweep has read its
@@ -507,7 +533,7 @@ fn mapped(shape: Shape, outputs: &mut Outputs<'_>, map: CoordinateMap<'_>) -> Ve
             let mut mapped = if map.maps_matrix {
                 map.matrix(rows, &mut Square { outputs, n: rows })
             } else {
-                outputs.all(0..rows * rows)
+                outputs.by_lower_rows(rows)
             };
             mapped.extend(rhs);
             mapped

@@ -34,6 +34,7 @@
 mod absolute;
 mod coefficients;
 mod coordinate_map;
+mod deferred;
 mod error;
 mod function;
 mod info;
