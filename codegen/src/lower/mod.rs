@@ -24,6 +24,9 @@
 //!   and forces, O(n)) when that costs fewer operations than the Lagrange form, which is
 //!   decided by building both ([`function::Context::trial`]).
 //! - `mass_matrix_and_bias` gives both in one call, sharing the trig values and products.
+//! - A function's steps (the sweep's, the composite bodies') are bound just before the first
+//!   statement that reads them ([`deferred`]), so one part of a function's values are dead
+//!   before the next part's are computed.
 //!
 //! # Determinism
 //! The same model gives the same instruction list: every table is a `BTreeMap` or a `Vec`
