@@ -3,14 +3,16 @@
 # (target/python-venv), the packages they need installed by name from PyPI, the package
 # built into it from this checkout (maturin's debug build: a test profile build of a library
 # is a test harness, which Python cannot load), then pytest, comparing against the `exo`
-# binary that `cargo test` builds (the test profile, so it is not compiled again after it).
+# binary that `cargo test --workspace` builds. It is built here the same way, so that after
+# CI's test run nothing is compiled again: `cargo build --bin exo` resolves the dependencies'
+# features without the workspace's dev-dependencies and recompiled them (4 min 41 s of CI).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 venv=target/python-venv
 python3 -m venv "$venv"
 "$venv/bin/pip" install --quiet --disable-pip-version-check \
     "maturin>=1.9,<2" numpy pytest "dask[distributed]" matplotlib mypy
-cargo build --locked --profile test --bin exo
+cargo test --workspace --locked --no-run
 VIRTUAL_ENV="$PWD/$venv" PATH="$PWD/$venv/bin:$PATH" \
     maturin develop --locked --quiet --manifest-path python/Cargo.toml
 EXO="$PWD/target/debug/exo" "$venv/bin/python" -m pytest -q python/tests "$@"
