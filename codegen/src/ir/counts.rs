@@ -11,6 +11,13 @@ pub struct Counts {
     pub sin_cos_calls: usize,
 }
 
+impl Counts {
+    /// Additions and multiplications together: what two forms of a function are compared by.
+    pub fn flops(&self) -> usize {
+        self.additions + self.multiplications
+    }
+}
+
 impl std::ops::AddAssign for Counts {
     fn add_assign(&mut self, other: Counts) {
         self.additions += other.additions;

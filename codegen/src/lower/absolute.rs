@@ -16,9 +16,7 @@ use super::coordinate_map::CoordinateMap;
 use super::error::EmitError;
 use super::function::{Context, Function};
 use super::names::checked;
-use crate::ir::{
-    ABSOLUTE_MODULE as MODULE, AbsoluteIr, Body, Counts, FunctionIr, Functions, Shape,
-};
+use crate::ir::{ABSOLUTE_MODULE as MODULE, AbsoluteIr, Body, FunctionIr, Functions, Shape};
 use crate::mechanics::absolute_angles::AbsoluteAngles;
 use crate::symbolic::{Expr, SymbolId};
 use exo_interface::Function as Key;
@@ -94,10 +92,12 @@ pub(crate) fn absolute_functions<'e>(
             .composite
             .as_ref()
             .filter(|_| matches!(key, Key::MassMatrix | Key::MassMatrixAndBias));
-        let wrapper = match composite {
+        let by_bodies_steps: Vec<(SymbolId, Expr)>;
+        let by_bodies: Function<'_>;
+        let in_q = CoordinateMap { maps_matrix: false, ..map };
+        let (chosen, chosen_map) = match composite {
             Some(composite) => {
-                let steps: Vec<(SymbolId, Expr)> =
-                    function.steps.iter().chain(&composite.steps).cloned().collect();
+                by_bodies_steps = function.steps.iter().chain(&composite.steps).cloned().collect();
                 let n = composite.mass_matrix.len();
                 let outputs = composite
                     .mass_matrix
@@ -112,25 +112,23 @@ pub(crate) fn absolute_functions<'e>(
                     }
                     _ => "M_q from composite bodies, with the arguments mapped to p first",
                 };
-                let by_bodies = Function {
+                by_bodies = Function {
                     doc: composite_doc(function, back),
                     outputs,
-                    steps: &steps,
+                    steps: &by_bodies_steps,
                     ..function.clone()
                 };
-                let in_q = CoordinateMap { maps_matrix: false, ..map };
-                let flops = |counts: Counts| (counts.additions + counts.multiplications) as f64;
-                let by_map_flops = flops(inner.trial(&mapped, Some(map))?);
-                if flops(inner.trial(&by_bodies, Some(in_q))?) <= COMPOSITE_ALLOWANCE * by_map_flops
-                {
-                    inner.function_mapped(&by_bodies, Some(in_q))?
+                let by_map_flops = inner.trial(&mapped, Some(map))?.flops() as f64;
+                let by_bodies_flops = inner.trial(&by_bodies, Some(in_q))?.flops() as f64;
+                if by_bodies_flops <= COMPOSITE_ALLOWANCE * by_map_flops {
+                    (&by_bodies, in_q)
                 } else {
-                    inner.function_mapped(&mapped, Some(map))?
+                    (&mapped, map)
                 }
             }
-            None => inner.function_mapped(&mapped, Some(map))?,
+            None => (&mapped, map),
         };
-        wrappers.push(*key, wrapper);
+        wrappers.push(*key, inner.function_mapped(chosen, Some(chosen_map))?);
     }
     context.coefficients = inner.coefficients;
     context.counts.append(&mut inner.counts);

@@ -14,7 +14,7 @@ use super::names::checked;
 use super::params;
 use super::phase::{phase_derivatives, phase_ir};
 use super::points::points;
-use crate::ir::{Array, Coefficient, Counts, DynamicsIr, Functions, ModuleIr, Shape};
+use crate::ir::{Array, Coefficient, DynamicsIr, Functions, ModuleIr, Shape};
 use crate::mechanics::absolute_angles::AbsoluteAngles;
 use crate::mechanics::derivatives::{
     InverseDynamicsDerivatives, StateColumns, derivative_rows, inverse_dynamics_derivatives,
@@ -340,9 +340,8 @@ impl<'e> Dynamics<'e> {
         context: &mut Context<'_>,
     ) -> Result<Vec<(Key, Function<'e>)>, EmitError> {
         let n = context.n;
-        let flops = |counts: Counts| counts.additions + counts.multiplications;
-        let sweep = flops(context.trial(&self.bias_function(n, true), None)?);
-        let lagrange = flops(context.trial(&self.bias_function(n, false), None)?);
+        let sweep = context.trial(&self.bias_function(n, true), None)?.flops();
+        let lagrange = context.trial(&self.bias_function(n, false), None)?.flops();
         let use_sweep = sweep < lagrange;
         let (outputs, steps): (&'e [Expr], &'e [(SymbolId, Expr)]) =
             if use_sweep { (&self.sweep.bias, &self.sweep.steps) } else { (&self.bias, &[]) };

@@ -169,14 +169,30 @@ pub fn absolute_angles(
     }))
 }
 
-/// The steps and, for each, the first body whose angle it is; `None` when the body angles
-/// are single coordinates already or no forest of steps produces them.
+/// A as integers: row i holds p_i's coefficients of q (a step's row is its parent's plus ±1
+/// at its own coordinate, the other coordinates' rows are those of the identity).
+pub(crate) fn change_of_coordinates(n: usize, steps: &[AngleStep]) -> Vec<Vec<i64>> {
+    let mut rows: Vec<Vec<i64>> =
+        (0..n).map(|i| (0..n).map(|j| i64::from(i == j)).collect()).collect();
+    for step in steps {
+        let mut row = match step.parent {
+            Some(parent) => rows[parent].clone(),
+            None => vec![0; n],
+        };
+        row[step.coordinate] = if step.negated { -1 } else { 1 };
+        rows[step.coordinate] = row;
+    }
+    rows
+}
+
 /// Whether the model's angles are sums of coordinates, so that it has an absolute-angle form
 /// (what [`absolute_angles`] derives when it does).
 pub(crate) fn applies(s: &ModelSymbols, motions: &[BodyMotion]) -> bool {
     find_steps(s, motions).is_some()
 }
 
+/// The steps and, for each, the first body whose angle it is; `None` when the body angles
+/// are single coordinates already or no forest of steps produces them.
 fn find_steps(s: &ModelSymbols, motions: &[BodyMotion]) -> Option<(Vec<AngleStep>, Vec<usize>)> {
     let position = |atom: SymbolId| s.coordinates.iter().position(|&q| q == atom);
     let angle_coordinates = s
@@ -261,21 +277,6 @@ mod tests {
     use crate::mechanics::derive;
     use exo_model_spec::chain::{AngleStyle, chain_model};
 
-    /// A as a matrix of rationals: row i is p_i in terms of q.
-    fn change_matrix(n: usize, steps: &[AngleStep]) -> Vec<Vec<Rational>> {
-        let mut rows: Vec<Vec<Rational>> =
-            (0..n).map(|i| (0..n).map(|j| Rational::from(i64::from(i == j))).collect()).collect();
-        for step in steps {
-            let mut row = match step.parent {
-                Some(parent) => rows[parent].clone(),
-                None => vec![Rational::from(0); n],
-            };
-            row[step.coordinate] = if step.negated { Rational::from(-1) } else { Rational::one() };
-            rows[step.coordinate] = row;
-        }
-        rows
-    }
-
     /// Aᵀ·M_θ(A·q)·A and Aᵀ·h_θ(A·q, A·q̇), written back in q, equal the equations derived in
     /// q directly: exactly, term by term.
     fn assert_change_of_coordinates_is_exact(text: &str, expected_steps: usize) {
@@ -286,7 +287,10 @@ mod tests {
         let s = &derivation.symbols;
         let p = &absolute.symbols;
         let n = s.coordinates.len();
-        let a = change_matrix(n, &absolute.steps);
+        let a: Vec<Vec<Rational>> = change_of_coordinates(n, &absolute.steps)
+            .into_iter()
+            .map(|row| row.into_iter().map(Rational::from).collect())
+            .collect();
         let back = |expr: &Expr| {
             let mut result = expr.clone();
             for step in &absolute.steps {

@@ -23,7 +23,7 @@
 //! compared with the derivatives of the positions and angles (a body whose angle is not its
 //! joint's, or a slide along a turning axis, has none), and the sets of masses must nest.
 
-use super::absolute_angles::AngleStep;
+use super::absolute_angles::{AngleStep, change_of_coordinates};
 use super::kinematics::{BodyMotion, Point2, difference};
 use super::lagrange::rotors;
 use super::lower::ModelSymbols;
@@ -189,22 +189,6 @@ fn motion_of(
     Some((motion, moved))
 }
 
-/// A as integers: row i holds p_i's coefficients of q (a step's row is its parent's plus ±1
-/// at its own coordinate, the other coordinates' rows are those of the identity).
-fn change_of_coordinates(n: usize, steps: &[AngleStep]) -> Vec<Vec<i64>> {
-    let mut rows: Vec<Vec<i64>> =
-        (0..n).map(|i| (0..n).map(|j| i64::from(i == j)).collect()).collect();
-    for step in steps {
-        let mut row = match step.parent {
-            Some(parent) => rows[parent].clone(),
-            None => vec![0; n],
-        };
-        row[step.coordinate] = if step.negated { -1 } else { 1 };
-        rows[step.coordinate] = row;
-    }
-    rows
-}
-
 /// The bodies, then the point masses, as the kinetic energy sums them.
 fn masses(
     model: &Model,
@@ -323,10 +307,13 @@ impl Bodies {
         // A turn's parent: the smallest turn after it in key order whose masses hold its own.
         let parents: Vec<Option<usize>> = (0..n)
             .map(|i| {
+                if !turns.contains(&i) {
+                    return None;
+                }
                 turns
                     .iter()
                     .copied()
-                    .filter(|&j| turns.contains(&i) && keys[j] > keys[i] && within(i, j))
+                    .filter(|&j| keys[j] > keys[i] && within(i, j))
                     .min_by_key(|&j| keys[j])
             })
             .collect();
