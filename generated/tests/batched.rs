@@ -95,23 +95,29 @@ fn every_closed_forms_batch_gives_each_state_its_own_call() {
     assert!(checked >= 24, "{checked} batches checked");
     // The batch runs the lanes versions (not only one call per state): paper A's, lane by lane.
     use exo_generated::garcia2023_exoskeleton::stance;
-    use exo_interface::lanes::{LANES, Lanes};
+    use exo_interface::lanes::{LANES, Lanes, Wide};
+    let Some(wide) = Wide::detect() else {
+        eprintln!("this processor has no AVX2: the lanes functions are not run here");
+        return;
+    };
     let p = exo_generated::garcia2023_exoskeleton::Params::default();
     let (q, qd) = states(LANES, 6);
     let lanes = |values: &[f64]| -> [Lanes; 6] {
-        std::array::from_fn(|index| Lanes(std::array::from_fn(|lane| values[lane * 6 + index])))
+        std::array::from_fn(|index| {
+            wide.lanes(std::array::from_fn(|lane| values[lane * 6 + index]))
+        })
     };
     let (q_lanes, qd_lanes) = (lanes(&q), lanes(&qd));
-    let reactions = stance::reactions_lanes(&p, &q_lanes, &qd_lanes, &qd_lanes);
-    let torques = stance::torques_lanes(&p, &q_lanes, &qd_lanes, &qd_lanes);
+    let reactions = stance::reactions_lanes(wide, &p, &q_lanes, &qd_lanes, &qd_lanes);
+    let torques = stance::torques_lanes(wide, &p, &q_lanes, &qd_lanes, &qd_lanes);
     for lane in 0..LANES {
         let state: [f64; 6] = std::array::from_fn(|index| q[lane * 6 + index]);
         let rates: [f64; 6] = std::array::from_fn(|index| qd[lane * 6 + index]);
         let one_reactions = stance::reactions(&p, &state, &rates, &rates);
         let one_torques = stance::torques(&p, &state, &rates, &rates);
         for k in 0..3 {
-            assert_eq!(reactions[k].0[lane].to_bits(), one_reactions[k].to_bits());
-            assert_eq!(torques[k].0[lane].to_bits(), one_torques[k].to_bits());
+            assert_eq!(reactions[k].to_array()[lane].to_bits(), one_reactions[k].to_bits());
+            assert_eq!(torques[k].to_array()[lane].to_bits(), one_torques[k].to_bits());
         }
     }
 }
@@ -163,21 +169,28 @@ fn a_batch_whose_buffers_do_not_fit_says_which() {
 #[test]
 fn the_lanes_function_is_the_one_state_function_in_each_lane() {
     use exo_generated::lavrovsky2014_biped as biped;
-    use exo_interface::lanes::{LANES, Lanes};
+    use exo_interface::lanes::{LANES, Lanes, Wide};
+    let Some(wide) = Wide::detect() else {
+        eprintln!("this processor has no AVX2: the lanes functions are not run here");
+        return;
+    };
     let p = biped::Params::default();
     let (q, qd) = states(LANES, 7);
     let lanes = |values: &[f64]| -> [Lanes; 7] {
-        std::array::from_fn(|index| Lanes(std::array::from_fn(|lane| values[lane * 7 + index])))
+        std::array::from_fn(|index| {
+            wide.lanes(std::array::from_fn(|lane| values[lane * 7 + index]))
+        })
     };
-    let (mass, bias) = biped::mass_matrix_and_bias_lanes(&p, &lanes(&q), &lanes(&qd));
+    let (mass, bias) = biped::mass_matrix_and_bias_lanes(wide, &p, &lanes(&q), &lanes(&qd));
     for lane in 0..LANES {
         let state: [f64; 7] = std::array::from_fn(|index| q[lane * 7 + index]);
         let rates: [f64; 7] = std::array::from_fn(|index| qd[lane * 7 + index]);
         let (one_mass, one_bias) = biped::mass_matrix_and_bias(&p, &state, &rates);
         for row in 0..7 {
-            assert_eq!(bias[row].0[lane].to_bits(), one_bias[row].to_bits());
+            assert_eq!(bias[row].to_array()[lane].to_bits(), one_bias[row].to_bits());
             for column in 0..7 {
-                assert_eq!(mass[row][column].0[lane].to_bits(), one_mass[row][column].to_bits());
+                let lanes = mass[row][column].to_array();
+                assert_eq!(lanes[lane].to_bits(), one_mass[row][column].to_bits());
             }
         }
     }

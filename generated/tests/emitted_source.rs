@@ -71,7 +71,7 @@ fn at_most_one_trig_call_per_angle_coordinate_and_nothing_that_allocates_or_pani
         // The interface's one `unsafe`: the batch's call of its code compiled for AVX2, behind
         // the check that the processor has it.
         let words: Vec<&str> = interface.split_whitespace().collect();
-        let guarded = "::exo_interface::lanes::has_wide_registers() && unsafe { wide(function,";
+        let guarded = ".is_some_and(|wide| unsafe { arms(wide, function,";
         let interface = words.join(" ").replacen(guarded, "", 1);
         let interface = interface.replacen("#[allow(unused_unsafe)]", "", 1);
         for word in ["unwrap", "expect(", "panic!", "unsafe", "Vec", "vec!", "to_string", "Owned"] {

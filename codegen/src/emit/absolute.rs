@@ -132,8 +132,10 @@ impl Change<'_> {
             quote! {
                 /// p = A·q: each absolute angle is its parent body's plus (or minus) one
                 /// coordinate. The same map takes rates q̇ to ṗ, of one state (`f64`) or of
-                /// several (`exo_interface::lanes::Lanes`).
-                #[inline]
+                /// several (`exo_interface::lanes::Lanes`). Always inlined: a batch calls it
+                /// in code compiled for AVX2, and a call would take the lanes' additions out of
+                /// that code.
+                #[inline(always)]
                 pub fn angles<T>(q: &[T; #n]) -> [T; #n]
                 where
                     T: Copy + ::core::ops::Add<Output = T> + ::core::ops::Sub<Output = T> + ::core::ops::Neg<Output = T>,

@@ -6,7 +6,7 @@ use quote::quote;
 
 use super::absolute::delegate_item;
 use super::names::local;
-use super::program::{Naming, Outputs, States, all_snake_case, block};
+use super::program::{LANES_TOKEN, Naming, Outputs, States, all_snake_case, block};
 use super::stores;
 use crate::ir::{Body, FunctionIr, Program, Shape};
 
@@ -61,12 +61,19 @@ fn printed(
     let output = shape_type(function.shape, &number);
     let name = local(name);
     let mut doc = documented(function);
+    // A lanes function makes its constant lanes with the `Wide` it is given.
+    let wide = local(LANES_TOKEN);
+    let token = match states {
+        States::One => quote!(),
+        States::Lanes => quote!(#wide: ::exo_interface::lanes::Wide,),
+    };
     if states == States::Lanes {
         doc.insert(0, String::new());
         doc.insert(
             0,
             "At `exo_interface::lanes::LANES` states at once, each lane one state: the same \
-             statements as the one-state function, with lanes for numbers."
+             statements as the one-state function, with lanes for numbers (`wide` makes the \
+             constant ones)."
                 .into(),
         );
     }
@@ -78,7 +85,7 @@ fn printed(
         return quote! {
             #(#[doc = #doc])*
             #allow
-            pub fn #name(#p: &Params, #(#arrays),*) -> #output #body
+            pub fn #name(#token #p: &Params, #(#arrays),*) -> #output #body
         };
     }
     let names: Vec<_> = outputs.iter().map(|(name, _, _)| local(name)).collect();
@@ -92,8 +99,7 @@ fn printed(
         // large one each entry next to its value, so that the entries, four numbers each, do
         // not stay live to its end). It is inlined where the batch calls it, in code compiled
         // for AVX2 (`evaluate_lanes`), which an ordinary call would not be.
-        let zeros =
-            stores::zeros(function.shape, &quote!(::exo_interface::lanes::Lanes::splat(0.0)));
+        let zeros = stores::zeros(function.shape, &quote!(#wide.splat(0.0)));
         let borrowed = outputs.iter().map(|(name, _, entries)| {
             let (place, array) = (argument(name, *entries > 0), local(name));
             quote!(let #place = &mut #array;)
@@ -102,7 +108,7 @@ fn printed(
             #(#[doc = #doc])*
             #allow
             #[inline(always)]
-            pub fn #name(#p: &Params, #(#arrays),*) -> #output {
+            pub fn #name(#token #p: &Params, #(#arrays),*) -> #output {
                 let #pattern = #zeros;
                 {
                     #(#borrowed)*

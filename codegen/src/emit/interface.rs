@@ -86,20 +86,21 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
 /// `fn evaluate_lanes`: one arm per function with a `*_lanes` version, which reads the
 /// states into lanes and writes each lane's result back as its state's output.
 ///
-/// The arms are in a function of their own compiled for AVX2 on x86-64, run where the
-/// processor has it (`exo_interface::lanes::has_wide_registers`); the `*_lanes` functions are
-/// inlined into it, so that a [`Lanes`](exo_interface::lanes::Lanes) fills one 256-bit
-/// register instead of two of baseline x86-64's 128-bit ones. The one-state functions already
-/// fill those two by pairing their own operations: paper A's lanes code for baseline x86-64
-/// executed 321 instructions a state, as its one-state function did (callgrind). On an
-/// x86-64 processor without AVX2 the batch goes state by state.
+/// The arms are in a function of their own compiled for AVX2 on x86-64, run with the
+/// [`Wide`](exo_interface::lanes::Wide) that says the processor has it; the `*_lanes`
+/// functions are inlined into it, so that each operation on a
+/// [`Lanes`](exo_interface::lanes::Lanes), an AVX intrinsic, is one instruction on a 256-bit
+/// register. (Lanes as arrays of four in baseline x86-64's 128-bit registers gained nothing:
+/// the one-state functions already fill those by pairing their own operations, and paper A's
+/// lanes code executed 321 instructions a state, as its one-state function did, callgrind.)
+/// On an x86-64 processor without AVX2 the batch goes state by state.
 fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
     let free: Vec<TokenStream> = super::module::lanes_functions(ir)
         .map(|(function, _)| {
             let variant = local(&format!("{function:?}"));
             let name = local(&format!("{}_lanes", function.name()));
             let arguments = lanes_arguments(function.reads());
-            quote!(F::#variant => scatter(&#name(p, #arguments), count, out),)
+            quote!(F::#variant => scatter(&#name(wide, p, #arguments), count, out),)
         })
         .collect();
     let mut phase_arms = Vec::new();
@@ -111,7 +112,9 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
             let name = local(&format!("{}_lanes", function.name()));
             let arguments = lanes_arguments(phase_reads(function));
             phase_arms.push(quote! {
-                (#index, P::#variant) => scatter(&#module::#name(p, #arguments), count, out),
+                (#index, P::#variant) => {
+                    scatter(&#module::#name(wide, p, #arguments), count, out)
+                }
             });
         }
     }
@@ -137,10 +140,11 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
             count: usize,
             out: &mut [f64],
         ) -> bool {
-            /// The arms, compiled for AVX2 on x86-64: to be called there only where
-            /// `exo_interface::lanes::has_wide_registers()`.
+            /// The arms, compiled for AVX2 on x86-64: to be called there only with the `Wide`
+            /// that says the processor has it.
             #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
-            fn wide(
+            fn arms(
+                wide: ::exo_interface::lanes::Wide,
                 function: ::exo_interface::Function,
                 p: &Params,
                 [q, #qd, #qdd]: [&[f64]; 3],
@@ -157,10 +161,10 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
                 }
                 true
             }
-            // SAFETY: on x86-64 `wide` needs AVX2, which `has_wide_registers` found; elsewhere
-            // it is an ordinary function.
-            ::exo_interface::lanes::has_wide_registers()
-                && unsafe { wide(function, p, states, count, out) }
+            // SAFETY: on x86-64 `arms` needs AVX2, which `Wide::detect` found; elsewhere it is
+            // an ordinary function.
+            ::exo_interface::lanes::Wide::detect()
+                .is_some_and(|wide| unsafe { arms(wide, function, p, states, count, out) })
         }
     }
 }
@@ -191,9 +195,9 @@ fn phase_reads(function: exo_interface::PhaseFunction) -> exo_interface::Reads {
 /// The lanes a `*_lanes` function takes after `p`, gathered from the states.
 fn lanes_arguments(reads: exo_interface::Reads) -> TokenStream {
     match (reads.qd, reads.qdd) {
-        (false, _) => quote!(&gather(q)),
-        (true, false) => quote!(&gather(q), &gather(qd)),
-        (true, true) => quote!(&gather(q), &gather(qd), &gather(qdd)),
+        (false, _) => quote!(&gather(wide, q)),
+        (true, false) => quote!(&gather(wide, q), &gather(wide, qd)),
+        (true, true) => quote!(&gather(wide, q), &gather(wide, qd), &gather(wide, qdd)),
     }
 }
 

@@ -17,8 +17,9 @@ pub(crate) enum States {
     Lanes,
 }
 
-/// The type of a state-dependent value for `states`.
-pub(crate) const LANES_TYPE: &str = "::exo_interface::lanes::Lanes";
+/// The argument of a `*_lanes` function that makes its constant lanes (an
+/// `exo_interface::lanes::Wide`).
+pub(crate) const LANES_TOKEN: &str = "wide";
 
 /// What a printed block does with its outputs: returns them (laid out in the function's
 /// shape), or stores them into the output arrays a `*_into` function takes
@@ -199,7 +200,7 @@ impl Varying {
     }
 
     /// In lanes, a value that does not depend on the state (a zero, a parameter, a constant
-    /// angle) as `Lanes::splat(value)`, the same in every lane; `None` for any other.
+    /// angle) as `wide.splat(value)`, the same in every lane; `None` for any other.
     fn splatted(
         &self,
         node: &crate::ir::Node,
@@ -207,7 +208,7 @@ impl Varying {
         states: States,
     ) -> Option<Piece> {
         (states == States::Lanes && !self.reads(node))
-            .then(|| Piece::Text(format!("{LANES_TYPE}::splat({})", node.text(naming))))
+            .then(|| Piece::Text(format!("{LANES_TOKEN}.splat({})", node.text(naming))))
     }
 
     /// Whether `node` reads an input or a local that does.

@@ -6,7 +6,7 @@
 //! Registers live in a per-thread scratch buffer that grows to the largest program once and
 //! is reused, so a call allocates nothing (and parallel sweeps share no state).
 //!
-//! A register holds an `f64`, or a [`Lanes`] of several states, which the same runs fill
+//! A register holds an `f64`, or a [`LaneArray`] of several states, which the same runs fill
 //! with the same operations lane by lane ([`Code::run_lanes`]): the dispatch is paid once
 //! for all the lanes.
 
@@ -14,7 +14,7 @@ use std::cell::RefCell;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use exo_interface::kernel::sin_cos_slice;
-use exo_interface::lanes::{LANES, Lanes};
+use exo_interface::lanes::{LANES, LaneArray};
 
 /// Where a register's starting value comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -197,38 +197,38 @@ impl Register for f64 {
     }
 }
 
-/// Lane by lane what `f64` does (`Lanes` mirrors its methods, libm's sine and cosine
+/// Lane by lane what `f64` does (`LaneArray` mirrors its methods, libm's sine and cosine
 /// included).
-impl Register for Lanes {
-    fn sqrt(self) -> Lanes {
-        Lanes::sqrt(self)
+impl Register for LaneArray {
+    fn sqrt(self) -> LaneArray {
+        LaneArray::sqrt(self)
     }
-    fn ln(self) -> Lanes {
-        Lanes::ln(self)
+    fn ln(self) -> LaneArray {
+        LaneArray::ln(self)
     }
-    fn sin(self) -> Lanes {
-        Lanes::sin(self)
+    fn sin(self) -> LaneArray {
+        LaneArray::sin(self)
     }
-    fn cos(self) -> Lanes {
-        Lanes::cos(self)
+    fn cos(self) -> LaneArray {
+        LaneArray::cos(self)
     }
-    fn sin_cos(self) -> (Lanes, Lanes) {
-        Lanes::sin_cos(self)
+    fn sin_cos(self) -> (LaneArray, LaneArray) {
+        LaneArray::sin_cos(self)
     }
-    fn powi(self, power: i32) -> Lanes {
-        Lanes::powi(self, power)
+    fn powi(self, power: i32) -> LaneArray {
+        LaneArray::powi(self, power)
     }
-    fn powf(self, exponent: Lanes) -> Lanes {
-        Lanes::powf(self, exponent)
+    fn powf(self, exponent: LaneArray) -> LaneArray {
+        LaneArray::powf(self, exponent)
     }
-    fn sin_cos_slice(angles: &[Lanes], sines: &mut [Lanes], cosines: &mut [Lanes]) {
+    fn sin_cos_slice(angles: &[LaneArray], sines: &mut [LaneArray], cosines: &mut [LaneArray]) {
         exo_interface::lanes::sin_cos_slice(angles, sines, cosines);
     }
 }
 
 thread_local! {
     static REGISTERS: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
-    static LANE_REGISTERS: RefCell<Vec<Lanes>> = const { RefCell::new(Vec::new()) };
+    static LANE_REGISTERS: RefCell<Vec<LaneArray>> = const { RefCell::new(Vec::new()) };
 }
 
 impl Code {
@@ -255,21 +255,21 @@ impl Code {
     pub(crate) fn run_lanes(&self, inputs: Inputs<'_>, count: usize, out: &mut [f64]) {
         LANE_REGISTERS.with_borrow_mut(|registers| {
             if registers.len() < self.registers {
-                registers.resize(self.registers, Lanes::splat(0.0));
+                registers.resize(self.registers, LaneArray::splat(0.0));
             }
             let value = |values: &[f64], k: u32| values.get(k as usize).copied().unwrap_or(0.0);
             let state = |array: u8, k: u32| {
                 let values = inputs.state[array as usize];
                 let n = values.len() / count.max(1);
-                Lanes(std::array::from_fn(|lane| {
+                LaneArray(std::array::from_fn(|lane| {
                     if lane < count { value(values, lane as u32 * n as u32 + k) } else { 0.0 }
                 }))
             };
             self.execute(registers, |source| match source {
-                Source::Params(k) => Lanes::splat(value(inputs.params, k)),
-                Source::Given(k) => Lanes::splat(value(inputs.given, k)),
+                Source::Params(k) => LaneArray::splat(value(inputs.params, k)),
+                Source::Given(k) => LaneArray::splat(value(inputs.given, k)),
                 Source::State(array, k) => state(array, k),
-                Source::Constant(constant) => Lanes::splat(constant),
+                Source::Constant(constant) => LaneArray::splat(constant),
             });
             let size = self.outputs.len();
             for (lane, state) in
