@@ -1,6 +1,7 @@
 //! Many states per call: `mass_matrix_and_bias` of both papers' models over 1,024 different
-//! states, one call per state (the generated function itself, `*_into` writing into the
-//! caller's buffer as the batch does, and through the interface)
+//! states, one call per state (the generated function itself, `*_into` writing each state's
+//! output into its place in the caller's buffer as the batch does, and through the interface;
+//! and, as this benchmark did until 2026-12-25, into one small buffer reused)
 //! against one `mass_matrix_and_bias_batch` call for all of them (the generated `*_lanes`
 //! function, four states per call). Per-state times, and the batch's share of the one-state
 //! call as the median (10th–90th percentile) of 101 interleaved pairs, since this shared
@@ -51,7 +52,25 @@ impl Ways<'_> {
         start.elapsed().as_nanos() as f64 / STATES as f64
     }
 
+    /// One call per state, each state's M and h written into its place in one buffer for all
+    /// the states, as the batch writes them (for the 20-link chains, 4 MB).
     fn direct(&mut self) -> f64 {
+        let mut out = std::mem::take(&mut self.out);
+        let time = self.time(|ways| {
+            let n = ways.n();
+            let states = ways.q.chunks_exact(n).zip(ways.qd.chunks_exact(n));
+            for ((q, qd), state_out) in states.zip(out.chunks_exact_mut(n * n + n)) {
+                (ways.direct)(black_box(q), black_box(qd), state_out);
+            }
+            black_box(&out);
+        });
+        self.out = out;
+        time
+    }
+
+    /// One call per state into one small buffer, reused, which stays in the nearest cache
+    /// (how this benchmark measured the one call until 2026-12-25).
+    fn direct_reused(&mut self) -> f64 {
         self.time(|ways| {
             let n = ways.n();
             let mut out = vec![0.0; n * n + n];
@@ -62,17 +81,22 @@ impl Ways<'_> {
         })
     }
 
+    /// One call per state through the interface, into each state's place as [`Self::direct`].
     fn interface(&mut self) -> f64 {
-        self.time(|ways| {
+        let mut out = std::mem::take(&mut self.out);
+        let time = self.time(|ways| {
             let n = ways.n();
-            let (mut mass, mut bias) = (vec![0.0; n * n], vec![0.0; n]);
-            for (q, qd) in ways.q.chunks_exact(n).zip(ways.qd.chunks_exact(n)) {
+            let states = ways.q.chunks_exact(n).zip(ways.qd.chunks_exact(n));
+            for ((q, qd), state_out) in states.zip(out.chunks_exact_mut(n * n + n)) {
+                let (mass, bias) = state_out.split_at_mut(n * n);
                 ways.model
-                    .mass_matrix_and_bias(black_box(q), black_box(qd), &mut mass, &mut bias)
+                    .mass_matrix_and_bias(black_box(q), black_box(qd), mass, bias)
                     .expect("runs");
-                black_box((&mass, &bias));
             }
-        })
+            black_box(&out);
+        });
+        self.out = out;
+        time
     }
 
     fn batch(&mut self) -> f64 {
@@ -131,12 +155,14 @@ fn share<const K: usize>(runs: &[[f64; K]], way: usize, of: usize) -> String {
 }
 
 fn paired(name: &str, ways: &mut Ways<'_>) {
-    let runs: Vec<[f64; 3]> =
-        (0..RUNS).map(|_| [ways.direct(), ways.interface(), ways.batch()]).collect();
-    let [direct, interface, batch] = medians(&runs);
+    let runs: Vec<[f64; 4]> = (0..RUNS)
+        .map(|_| [ways.direct(), ways.interface(), ways.batch(), ways.direct_reused()])
+        .collect();
+    let [direct, interface, batch, reused] = medians(&runs);
     println!(
-        "  {name}: one call {direct:.1} ns (through the interface {interface:.1} ns), batched {batch:.1} ns per state: {} of the one-state call",
-        share(&runs, 2, 0)
+        "  {name}: one call {direct:.1} ns (through the interface {interface:.1} ns; into one reused buffer {reused:.1} ns), batched {batch:.1} ns per state: {} of the one-state call ({} of the one call into one reused buffer)",
+        share(&runs, 2, 0),
+        share(&runs, 2, 3)
     );
 }
 

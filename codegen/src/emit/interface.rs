@@ -86,11 +86,14 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
 /// `fn evaluate_lanes`: one arm per function with a `*_lanes` version, which reads the
 /// states into lanes and writes each lane's result back as its state's output.
 ///
-/// The arms are in a function of their own compiled for AVX2 on x86-64, run with the
-/// [`Wide`](exo_interface::lanes::Wide) that says the processor has it; the `*_lanes`
-/// functions are inlined into it, so that each operation on a
+/// The arms are inlined into two functions compiled on x86-64 for AVX2 and for AVX-512, run
+/// with the [`Wide`](exo_interface::lanes::Wide) that says the processor has what they need;
+/// the `*_lanes` functions are inlined into them, so that each operation on a
 /// [`Lanes`](exo_interface::lanes::Lanes), an AVX intrinsic, is one instruction on a 256-bit
-/// register. (Lanes as arrays of four in baseline x86-64's 128-bit registers gained nothing:
+/// register. AVX-512 runs the same instructions with 32 registers instead of 16, so that the
+/// larger functions spill less (paper B's batch 0.39–0.42 of the one-state call against
+/// 0.47–0.55 with AVX2, the 12-link absolute chain's 0.47–0.50 against 0.59–0.61, in a crate
+/// of their own). (Lanes as arrays of four in baseline x86-64's 128-bit registers gained nothing:
 /// the one-state functions already fill those by pairing their own operations, and paper A's
 /// lanes code executed 321 instructions a state, as its one-state function did, callgrind.)
 /// On an x86-64 processor without AVX2 the batch goes state by state.
@@ -140,9 +143,8 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
             count: usize,
             out: &mut [f64],
         ) -> bool {
-            /// The arms, compiled for AVX2 on x86-64: to be called there only with the `Wide`
-            /// that says the processor has it.
-            #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
+            /// The arms, inlined into the two functions below.
+            #[inline(always)]
             fn arms(
                 wide: ::exo_interface::lanes::Wide,
                 function: ::exo_interface::Function,
@@ -161,10 +163,43 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
                 }
                 true
             }
-            // SAFETY: on x86-64 `arms` needs AVX2, which `Wide::detect` found; elsewhere it is
-            // an ordinary function.
-            ::exo_interface::lanes::Wide::detect()
-                .is_some_and(|wide| unsafe { arms(wide, function, p, states, count, out) })
+            /// The arms compiled for AVX2 on x86-64.
+            #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
+            fn sixteen_registers(
+                wide: ::exo_interface::lanes::Wide,
+                function: ::exo_interface::Function,
+                p: &Params,
+                states: [&[f64]; 3],
+                count: usize,
+                out: &mut [f64],
+            ) -> bool {
+                arms(wide, function, p, states, count, out)
+            }
+            /// The arms compiled for AVX-512 (F and VL) on x86-64: the same instructions on
+            /// the same four lanes, with 32 registers to hold them.
+            #[cfg_attr(
+                target_arch = "x86_64",
+                target_feature(enable = "avx2,avx512f,avx512vl")
+            )]
+            fn thirty_two_registers(
+                wide: ::exo_interface::lanes::Wide,
+                function: ::exo_interface::Function,
+                p: &Params,
+                states: [&[f64]; 3],
+                count: usize,
+                out: &mut [f64],
+            ) -> bool {
+                arms(wide, function, p, states, count, out)
+            }
+            // SAFETY: on x86-64 the two functions need what `Wide::detect` and
+            // `Wide::has_thirty_two_registers` found; elsewhere they are ordinary functions.
+            ::exo_interface::lanes::Wide::detect().is_some_and(|wide| unsafe {
+                if wide.has_thirty_two_registers() {
+                    thirty_two_registers(wide, function, p, states, count, out)
+                } else {
+                    sixteen_registers(wide, function, p, states, count, out)
+                }
+            })
         }
     }
 }

@@ -175,6 +175,20 @@ impl Wide {
         wide.then_some(Wide(()))
     }
 
+    /// Whether the processor also has AVX-512 (F and VL), which gives code compiled for it
+    /// 32 vector registers instead of 16 for the same instructions on `Lanes`: the
+    /// generated batches have a second copy compiled so, which spills less. (Looked up once
+    /// and kept; elsewhere than on x86-64, `false`.)
+    #[inline]
+    pub fn has_thirty_two_registers(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        let more =
+            std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl");
+        #[cfg(not(target_arch = "x86_64"))]
+        let more = false;
+        more
+    }
+
     /// The same value in every lane (a parameter or a constant).
     #[inline(always)]
     pub fn splat(self, value: f64) -> Lanes {
