@@ -133,6 +133,35 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
         local(&if used { name.to_string() } else { format!("_{name}") })
     };
     let (qd, qdd) = (reads(|r| r.qd, "qd"), reads(|r| r.qdd, "qdd"));
+    let parameters = quote! {
+        wide: ::exo_interface::lanes::Wide,
+        function: ::exo_interface::Function,
+        p: &Params,
+        states: [&[f64]; 3],
+        count: usize,
+        out: &mut [f64],
+    };
+    // The arms compiled for the target features `features` on x86-64.
+    let compiled = |name: &str, features: &str, doc: &[&str]| {
+        let name = local(name);
+        quote! {
+            #(#[doc = #doc])*
+            #[cfg_attr(target_arch = "x86_64", target_feature(enable = #features))]
+            fn #name(#parameters) -> bool {
+                arms(wide, function, p, states, count, out)
+            }
+        }
+    };
+    let sixteen_registers =
+        compiled("sixteen_registers", "avx2", &[" The arms compiled for AVX2 on x86-64."]);
+    let thirty_two_registers = compiled(
+        "thirty_two_registers",
+        "avx2,avx512f,avx512vl",
+        &[
+            " The arms compiled for AVX-512 (F and VL) on x86-64: the same instructions on",
+            " the same four lanes, with 32 registers to hold them.",
+        ],
+    );
     quote! {
         // `unsafe` is needed on x86-64 alone.
         #[allow(unused_unsafe)]
@@ -145,14 +174,8 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
         ) -> bool {
             /// The arms, inlined into the two functions below.
             #[inline(always)]
-            fn arms(
-                wide: ::exo_interface::lanes::Wide,
-                function: ::exo_interface::Function,
-                p: &Params,
-                [q, #qd, #qdd]: [&[f64]; 3],
-                count: usize,
-                out: &mut [f64],
-            ) -> bool {
+            fn arms(#parameters) -> bool {
+                let [q, #qd, #qdd] = states;
                 use ::exo_interface::Function as F;
                 use ::exo_interface::lanes::{gather, scatter};
                 #phase_import
@@ -163,34 +186,8 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
                 }
                 true
             }
-            /// The arms compiled for AVX2 on x86-64.
-            #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
-            fn sixteen_registers(
-                wide: ::exo_interface::lanes::Wide,
-                function: ::exo_interface::Function,
-                p: &Params,
-                states: [&[f64]; 3],
-                count: usize,
-                out: &mut [f64],
-            ) -> bool {
-                arms(wide, function, p, states, count, out)
-            }
-            /// The arms compiled for AVX-512 (F and VL) on x86-64: the same instructions on
-            /// the same four lanes, with 32 registers to hold them.
-            #[cfg_attr(
-                target_arch = "x86_64",
-                target_feature(enable = "avx2,avx512f,avx512vl")
-            )]
-            fn thirty_two_registers(
-                wide: ::exo_interface::lanes::Wide,
-                function: ::exo_interface::Function,
-                p: &Params,
-                states: [&[f64]; 3],
-                count: usize,
-                out: &mut [f64],
-            ) -> bool {
-                arms(wide, function, p, states, count, out)
-            }
+            #sixteen_registers
+            #thirty_two_registers
             // SAFETY: on x86-64 the two functions need what `Wide::detect` and
             // `Wide::has_thirty_two_registers` found; elsewhere they are ordinary functions.
             ::exo_interface::lanes::Wide::detect().is_some_and(|wide| unsafe {
