@@ -71,7 +71,7 @@ fn at_most_one_trig_call_per_angle_coordinate_and_nothing_that_allocates_or_pani
         // The interface's one `unsafe`: the batch's call of its code compiled for AVX2 or for
         // AVX-512, behind the checks that the processor has them.
         let words: Vec<&str> = interface.split_whitespace().collect();
-        let guarded = ".is_some_and(|wide| unsafe { if wide.has_thirty_two_registers() {";
+        let guarded = "unsafe { if wide.has_thirty_two_registers() {";
         let interface = words.join(" ").replacen(guarded, "", 1);
         let interface = interface.replacen("#[allow(unused_unsafe)]", "", 1);
         for word in ["unwrap", "expect(", "panic!", "unsafe", "Vec", "vec!", "to_string", "Owned"] {

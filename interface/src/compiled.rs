@@ -53,9 +53,10 @@ pub trait Equations: Send + Sync + Sized + 'static {
 
     /// Writes `function` at up to [`LANES`](crate::lanes::LANES) states at once into `out`
     /// (each state's output in turn), from `states` (each array's `count` states one after
-    /// another), with the module's `*_lanes` function; `false` if it has none for
-    /// `function`.
+    /// another), with the module's `*_lanes` function compiled for what `wide` says the
+    /// processor has; `false` if it has none for `function`.
     fn evaluate_lanes(
+        _wide: crate::lanes::Wide,
         _function: Function,
         _params: &Params<Self>,
         _states: [&[f64]; 3],
@@ -327,7 +328,7 @@ impl<E: Equations> Model for Compiled<E> {
     }
 
     /// Runs of [`LANES`](crate::lanes::LANES) states through the module's lanes version of
-    /// `function`, where it has one; else state by state.
+    /// `function`, where it has one and the processor runs lanes; else state by state.
     fn evaluate_states(
         &self,
         function: Function,
@@ -338,10 +339,11 @@ impl<E: Equations> Model for Compiled<E> {
         let n = E::info().coordinates.len();
         // Whether the module has a lanes version depends on the function alone, so a `false`
         // comes at the first run, before anything is written.
-        let has_lanes =
+        let has_lanes = crate::lanes::Wide::detect().is_some_and(|wide| {
             crate::lanes::runs(count, n, states, &mut *out).all(|(in_run, part, run_out)| {
-                E::evaluate_lanes(function, &self.params, part, in_run, run_out)
-            });
+                E::evaluate_lanes(wide, function, &self.params, part, in_run, run_out)
+            })
+        });
         if has_lanes {
             Ok(())
         } else {

@@ -87,7 +87,8 @@ pub(crate) fn items(model: &Model, ir: &ModuleIr) -> TokenStream {
 /// states into lanes and writes each lane's result back as its state's output.
 ///
 /// The arms are inlined into two functions compiled on x86-64 for AVX2 and for AVX-512, run
-/// with the [`Wide`](exo_interface::lanes::Wide) that says the processor has what they need;
+/// with the [`Wide`](exo_interface::lanes::Wide) that says the processor has what they need
+/// (the batch detects it once, `Compiled::evaluate_states`);
 /// the `*_lanes` functions are inlined into them, so that each operation on a
 /// [`Lanes`](exo_interface::lanes::Lanes), an AVX intrinsic, is one instruction on a 256-bit
 /// register. AVX-512 runs the same instructions with 32 registers instead of 16, so that the
@@ -166,6 +167,7 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
         // `unsafe` is needed on x86-64 alone.
         #[allow(unused_unsafe)]
         fn evaluate_lanes(
+            wide: ::exo_interface::lanes::Wide,
             function: ::exo_interface::Function,
             p: &Params,
             states: [&[f64]; 3],
@@ -188,15 +190,15 @@ fn evaluate_lanes(ir: &ModuleIr) -> TokenStream {
             }
             #sixteen_registers
             #thirty_two_registers
-            // SAFETY: on x86-64 the two functions need what `Wide::detect` and
-            // `Wide::has_thirty_two_registers` found; elsewhere they are ordinary functions.
-            ::exo_interface::lanes::Wide::detect().is_some_and(|wide| unsafe {
+            // SAFETY: on x86-64 the two functions need what `Wide::detect`, which made `wide`,
+            // found (AVX2, and for the second AVX-512); elsewhere they are ordinary functions.
+            unsafe {
                 if wide.has_thirty_two_registers() {
                     thirty_two_registers(wide, function, p, states, count, out)
                 } else {
                     sixteen_registers(wide, function, p, states, count, out)
                 }
-            })
+            }
         }
     }
 }

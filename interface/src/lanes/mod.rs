@@ -162,31 +162,31 @@ impl Exponent for f64 {
 /// call's time with lanes in pairs of registers, measured), so such a processor evaluates a
 /// batch state by state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Wide(());
+pub struct Wide {
+    thirty_two_registers: bool,
+}
 
 impl Wide {
-    /// `Some` where the processor runs `Lanes` (the answer is looked up once and kept).
+    /// `Some` where the processor runs `Lanes`, with what else it has (a batch asks once).
     #[inline]
     pub fn detect() -> Option<Wide> {
         #[cfg(target_arch = "x86_64")]
-        let wide = std::is_x86_feature_detected!("avx2");
+        let (wide, thirty_two_registers) = (
+            std::is_x86_feature_detected!("avx2"),
+            std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl"),
+        );
         #[cfg(not(target_arch = "x86_64"))]
-        let wide = true;
-        wide.then_some(Wide(()))
+        let (wide, thirty_two_registers) = (true, false);
+        wide.then_some(Wide { thirty_two_registers })
     }
 
     /// Whether the processor also has AVX-512 (F and VL), which gives code compiled for it
     /// 32 vector registers instead of 16 for the same instructions on `Lanes`: the
-    /// generated batches have a second copy compiled so, which spills less. (Looked up once
-    /// and kept; elsewhere than on x86-64, `false`.)
-    #[inline]
+    /// generated batches have a second copy compiled so, which spills less (elsewhere than on
+    /// x86-64, `false`).
+    #[inline(always)]
     pub fn has_thirty_two_registers(self) -> bool {
-        #[cfg(target_arch = "x86_64")]
-        let more =
-            std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl");
-        #[cfg(not(target_arch = "x86_64"))]
-        let more = false;
-        more
+        self.thirty_two_registers
     }
 
     /// The same value in every lane (a parameter or a constant).
@@ -395,33 +395,22 @@ mod tests {
     #[test]
     fn each_lane_is_computed_as_one_f64_would_be() {
         let Some(wide) = wide() else { return };
-        let numbers = ([0.3, -1.2, 7.5, 1e-3, -0.0], [2.0, 0.25, -3.0, 5.0, 0.0]);
-        let formula = |x: f64, y: f64| {
-            (2.0 * x - y / 3.0) * x.powi(3) + (-x).sqrt().ln() + x.powf(y) - x.powf(0.5)
-                + x.sin() * y.cos()
-                - x.sin_cos().1 / y.sin_cos().0
-                + -(x * y)
-        };
-        let (x, y) = (
-            wide.lanes(numbers.0[..4].try_into().unwrap()),
-            wide.lanes(numbers.1[..4].try_into().unwrap()),
-        );
-        let mixed = (2.0 * x - y / 3.0) * x.powi(3) + (-x).sqrt().ln() + x.powf(y) - x.powf(0.5)
-            + x.sin() * y.cos()
-            - x.sin_cos().1 / y.sin_cos().0
-            + -(x * y);
-        let array = |values: [f64; 5]| LaneArray(values[..4].try_into().unwrap());
-        let (x_array, y_array) = (array(numbers.0), array(numbers.1));
-        let mixed_array = (2.0 * x_array - y_array / 3.0) * x_array.powi(3)
-            + (-x_array).sqrt().ln()
-            + x_array.powf(y_array)
-            - x_array.powf(0.5)
-            + x_array.sin() * y_array.cos()
-            - x_array.sin_cos().1 / y_array.sin_cos().0
-            + -(x_array * y_array);
+        let numbers = ([0.3, -1.2, 7.5, -0.0], [2.0, 0.25, -3.0, 0.0]);
+        // One expression, written once, for `f64`, `Lanes` and `LaneArray` alike.
+        macro_rules! formula {
+            ($x:expr, $y:expr) => {{
+                let (x, y) = ($x, $y);
+                (2.0 * x - y / 3.0) * x.powi(3) + (-x).sqrt().ln() + x.powf(y) - x.powf(0.5)
+                    + x.sin() * y.cos()
+                    - x.sin_cos().1 / y.sin_cos().0
+                    + -(x * y)
+            }};
+        }
+        let lanes = formula!(wide.lanes(numbers.0), wide.lanes(numbers.1));
+        let arrays = formula!(LaneArray(numbers.0), LaneArray(numbers.1));
         for lane in 0..LANES {
-            let expected = formula(numbers.0[lane], numbers.1[lane]);
-            for got in [mixed.to_array()[lane], mixed_array.0[lane]] {
+            let expected: f64 = formula!(numbers.0[lane], numbers.1[lane]);
+            for got in [lanes.to_array()[lane], arrays.0[lane]] {
                 assert!(got.to_bits() == expected.to_bits() || got.is_nan() && expected.is_nan());
             }
         }
